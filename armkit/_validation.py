@@ -1,0 +1,106 @@
+"""Coerce user input to float arrays of a known shape, or raise :class:`InvalidInput`.
+
+Every public entry point validates through these helpers, so error messages look alike
+everywhere: they name the argument, say what shape/value was expected and what was received.
+"""
+
+from __future__ import annotations
+
+import numbers
+from collections.abc import Sequence
+
+import numpy as np
+
+from .errors import InvalidInput
+
+
+def _describe(x: object) -> str:
+    if isinstance(x, np.ndarray):
+        return f"array of shape {x.shape} and dtype {x.dtype}"
+    return f"{type(x).__name__} {x!r}"[:200]
+
+
+def as_array(x: object, name: str) -> np.ndarray:
+    """Return ``x`` as a float64 array, raising :class:`InvalidInput` if it is not numeric."""
+    try:
+        arr = np.asarray(x, dtype=float)
+    except (TypeError, ValueError) as e:
+        raise InvalidInput(f"{name} must be numeric, got {_describe(x)}") from e
+    return arr
+
+
+def check_finite(arr: np.ndarray, name: str) -> np.ndarray:
+    """Raise :class:`InvalidInput` if ``arr`` holds NaN or infinity."""
+    if not np.all(np.isfinite(arr)):
+        bad = np.argwhere(~np.isfinite(arr))
+        where = ", ".join(str(tuple(int(i) for i in b)) for b in bad[:5])
+        raise InvalidInput(f"{name} must be finite; it has NaN/inf at index {where}")
+    return arr
+
+
+def as_scalar(x: object, name: str) -> float:
+    """Return a finite Python float, raising :class:`InvalidInput` otherwise."""
+    if isinstance(x, numbers.Real) and not isinstance(x, bool):
+        v = float(x)
+    else:
+        arr = as_array(x, name)
+        if arr.size != 1 or arr.ndim > 1:
+            raise InvalidInput(f"{name} must be a scalar, got {_describe(x)}")
+        v = float(arr.reshape(()))
+    if not np.isfinite(v):
+        raise InvalidInput(f"{name} must be finite, got {v}")
+    return v
+
+
+def as_vector(x: object, dim: int | None, name: str, *, finite: bool = True) -> np.ndarray:
+    """Return ``x`` as a (dim,) float array (a copy), or raise :class:`InvalidInput`.
+
+    Args:
+        x: Array-like input.
+        dim: Required length, or None for any length.
+        name: Argument name used in error messages.
+        finite: Also reject NaN/inf.
+    """
+    arr = as_array(x, name)
+    if arr.ndim != 1 or (dim is not None and arr.shape[0] != dim):
+        want = f"({dim},)" if dim is not None else "a 1-D array"
+        raise InvalidInput(f"{name} must have shape {want}, got {_describe(x)}")
+    if finite:
+        check_finite(arr, name)
+    return arr.copy() if arr is x else arr
+
+
+def as_matrix(
+    x: object, shape: Sequence[int | None], name: str, *, finite: bool = True
+) -> np.ndarray:
+    """Return ``x`` as a float array of the given shape (None = any size on that axis)."""
+    arr = as_array(x, name)
+    if arr.ndim != len(shape) or any(
+        s is not None and a != s for a, s in zip(arr.shape, shape, strict=True)
+    ):
+        want = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ")"
+        raise InvalidInput(f"{name} must have shape {want}, got {_describe(x)}")
+    if finite:
+        check_finite(arr, name)
+    return arr
+
+
+def as_points(x: object, dim: int, name: str) -> tuple[np.ndarray, bool]:
+    """Return (points as (N, dim), was_single) for a (dim,) point or an (N, dim) array."""
+    arr = as_array(x, name)
+    if arr.ndim == 1 and arr.shape[0] == dim:
+        check_finite(arr, name)
+        return arr[None, :], True
+    if arr.ndim == 2 and arr.shape[1] == dim:
+        check_finite(arr, name)
+        return arr, False
+    raise InvalidInput(
+        f"{name} must be a ({dim},) point or an (N, {dim}) array, got {_describe(x)}"
+    )
+
+
+def check_choice(value: object, allowed: Sequence[str], name: str) -> str:
+    """Return ``value`` if it is one of ``allowed`` strings, else raise :class:`InvalidInput`."""
+    if not isinstance(value, str) or value not in allowed:
+        raise InvalidInput(f"{name} must be one of {list(allowed)}, got {value!r}")
+    return value

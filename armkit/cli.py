@@ -1,0 +1,87 @@
+"""The ``armkit`` command line.
+
+User mistakes (unknown robot, bad numbers, ...) end with one line on stderr and exit status 2,
+never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+import numpy as np
+
+from . import __version__
+from .errors import ArmkitError
+
+
+def _fmt(v: np.ndarray, digits: int = 4) -> str:
+    return np.array2string(np.asarray(v), precision=digits, suppress_small=True, separator=", ")
+
+
+def _demo(args: argparse.Namespace) -> int:
+    from .spatial import SE3, SO3
+
+    out = sys.stdout
+    out.write(f"armkit {__version__}: a short tour of the pose types\n\n")
+
+    R = SO3.from_rpy(0.1, 0.2, 0.3)
+    out.write("R = SO3.from_rpy(roll=0.1, pitch=0.2, yaw=0.3)   # Rz(yaw) Ry(pitch) Rx(roll)\n")
+    out.write(f"{R}\n")
+    out.write(f"  as_rpy()             = {_fmt(R.as_rpy())}\n")
+    out.write(f"  as_quaternion_wxyz() = {_fmt(R.as_quaternion_wxyz())}\n")
+    theta, axis = R.as_angle_axis()
+    out.write(f"  as_angle_axis()      = {theta:.4f} rad about {_fmt(axis)}\n")
+    out.write(f"  as_euler('ZYZ')      = {_fmt(R.as_euler('ZYZ'))}\n\n")
+
+    T_world_base = SE3.Trans(1.0, 0.0, 0.5) @ SE3.Rz(np.pi / 2)
+    T_base_tool = SE3.Trans(0.0, 0.2, 0.0) @ SE3.Rx(np.pi / 4)
+    T_world_tool = T_world_base @ T_base_tool
+    out.write("T_world_base = SE3.Trans(1, 0, 0.5) @ SE3.Rz(pi/2)\n")
+    out.write("T_base_tool  = SE3.Trans(0, 0.2, 0) @ SE3.Rx(pi/4)\n")
+    out.write(f"T_world_tool = T_world_base @ T_base_tool = {T_world_tool!r}\n")
+    p_tool = np.array([0.0, 0.0, 0.1])
+    out.write(f"  the point {_fmt(p_tool)} of the tool, in world: {_fmt(T_world_tool @ p_tool)}\n")
+    swapped = T_base_tool @ T_world_base
+    out.write(f"  composition is not commutative: T_base_tool @ T_world_base = {swapped!r}\n\n")
+
+    # The twist example from the course notes: {B} relative to {C}.
+    T_C_B = SE3.from_rotation_translation(SO3.Rz(np.pi / 4), [0.0, 3.0, 0.0])
+    v_B = np.array([-np.sqrt(2) / 2, np.sqrt(2) / 2, 0.0, 0.0, 0.0, 1.0])
+    out.write(
+        "Twist of {B} seen in {C}:  T_C_B = (Rz(pi/4), [0, 3, 0]),  "
+        "v_B = [-√2/2, √2/2, 0, 0, 0, 1]\n"
+    )
+    out.write(f"  T_C_B.adjoint() @ v_B = {_fmt(T_C_B.adjoint() @ v_B)}   # [v; ω]\n")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``armkit`` command."""
+    parser = argparse.ArgumentParser(
+        prog="armkit",
+        description="Robot-arm kinematics on Pinocchio, with mobile-robot estimation.",
+    )
+    parser.add_argument("--version", action="version", version=f"armkit {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    demo = sub.add_parser("demo", help="a short tour of armkit (the README's main job)")
+    demo.set_defaults(func=_demo)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args))
+    except ArmkitError as e:
+        print(f"armkit: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("armkit: interrupted", file=sys.stderr)
+        return 130

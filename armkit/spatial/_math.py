@@ -1,0 +1,157 @@
+"""Small numerical kernels shared by the pose types (no validation; callers validate)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+TWO_PI = 2.0 * math.pi
+
+
+def skew(v: np.ndarray) -> np.ndarray:
+    """Return the 3x3 skew-symmetric matrix ``[v]x`` with ``[v]x @ u == cross(v, u)``."""
+    x, y, z = float(v[0]), float(v[1]), float(v[2])
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def so3_exp(w: np.ndarray) -> np.ndarray:
+    """Rodrigues' formula ``exp([w]x)``, with Taylor series near zero."""
+    theta2 = float(w @ w)
+    theta = math.sqrt(theta2)
+    K = skew(w)
+    if theta < 1e-4:
+        # sin(t)/t and (1-cos t)/t^2 by their series; error O(t^6) < 1e-24.
+        A = 1.0 - theta2 / 6.0 + theta2 * theta2 / 120.0
+        B = 0.5 - theta2 / 24.0 + theta2 * theta2 / 720.0
+    else:
+        A = math.sin(theta) / theta
+        h = math.sin(0.5 * theta)
+        B = 2.0 * h * h / theta2  # (1 - cos t) / t² without cancellation
+    return np.eye(3) + A * K + B * (K @ K)
+
+
+def quat_wxyz_from_matrix(R: np.ndarray) -> np.ndarray:
+    """Shepperd's method: the unit quaternion of a rotation matrix, canonical sign (see SO3)."""
+    r00, r01, r02 = R[0]
+    r10, r11, r12 = R[1]
+    r20, r21, r22 = R[2]
+    tr = r00 + r11 + r22
+    if tr >= r00 and tr >= r11 and tr >= r22:
+        s = 2.0 * math.sqrt(max(1.0 + tr, 0.0))
+        q = np.array([0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s])
+    elif r00 >= r11 and r00 >= r22:
+        s = 2.0 * math.sqrt(max(1.0 + r00 - r11 - r22, 0.0))
+        q = np.array([(r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s])
+    elif r11 >= r22:
+        s = 2.0 * math.sqrt(max(1.0 + r11 - r00 - r22, 0.0))
+        q = np.array([(r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s])
+    else:
+        s = 2.0 * math.sqrt(max(1.0 + r22 - r00 - r11, 0.0))
+        q = np.array([(r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s])
+    q /= math.sqrt(float(q @ q))
+    return canonical_quat_wxyz(q)
+
+
+def canonical_quat_wxyz(q: np.ndarray) -> np.ndarray:
+    """Canonical sign of a unit quaternion: w > 0, or if w == 0, first non-zero of x, y, z > 0."""
+    if q[0] < 0.0:
+        return -q
+    if q[0] == 0.0:
+        for c in q[1:]:
+            if c != 0.0:
+                return -q if c < 0.0 else q
+    return q
+
+
+def matrix_from_quat_wxyz(q: np.ndarray) -> np.ndarray:
+    """Rotation matrix of a unit quaternion (w, x, y, z)."""
+    w, x, y, z = (float(c) for c in q)
+    xx, yy, zz = x * x, y * y, z * z
+    xy, xz, yz = x * y, x * z, y * z
+    wx, wy, wz = w * x, w * y, w * z
+    return np.array(
+        [
+            [1.0 - 2.0 * (yy + zz), 2.0 * (xy - wz), 2.0 * (xz + wy)],
+            [2.0 * (xy + wz), 1.0 - 2.0 * (xx + zz), 2.0 * (yz - wx)],
+            [2.0 * (xz - wy), 2.0 * (yz + wx), 1.0 - 2.0 * (xx + yy)],
+        ]
+    )
+
+
+def so3_log(R: np.ndarray) -> np.ndarray:
+    """Rotation vector of R (angle in [0, π]) via the quaternion, accurate near 0 and near π."""
+    q = quat_wxyz_from_matrix(R)  # w >= 0
+    v = q[1:]
+    n = math.sqrt(float(v @ v))
+    if n < 1e-8:
+        # theta = 2 atan2(n, w) ~ 2 n / w; factor 2 atan2(n,w)/n -> 2/w (1 - n^2/(3 w^2))
+        w = q[0]
+        return (2.0 / w) * (1.0 - n * n / (3.0 * w * w)) * v
+    theta = 2.0 * math.atan2(n, q[0])
+    return (theta / n) * v
+
+
+def wrap(a: float) -> float:
+    """Wrap one angle into [-π, π); angles already in range are returned unchanged."""
+    if -math.pi <= a < math.pi:
+        return a
+    r = (a + math.pi) % TWO_PI - math.pi
+    if r >= math.pi:  # rounding of the modulo can land exactly on +π
+        r -= TWO_PI
+    return r
+
+
+_AXES = {"x": 0, "y": 1, "z": 2}
+
+
+def elementary(axis: int, angle: float) -> np.ndarray:
+    """Rotation matrix about a coordinate axis (0 = x, 1 = y, 2 = z)."""
+    c, s = math.cos(angle), math.sin(angle)
+    if axis == 0:
+        return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+    if axis == 1:
+        return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def euler_from_quat_intrinsic(q_wxyz: np.ndarray, seq: str) -> np.ndarray:
+    """Intrinsic Euler angles (seq of 3 lowercase axis letters, applied left to right).
+
+    Uses the quaternion method of Bernardes & Viollet, "Quaternion to Euler angles conversion:
+    A direct, general and computationally efficient method", PLoS ONE 17(11), 2022. The method
+    is written for the extrinsic sequence (i, j, k); intrinsic "ABC" equals extrinsic "CBA" with
+    the angles reversed. At a gimbal lock (middle angle 0/π for proper, ±π/2 for Cardan
+    sequences) only a sum or difference of the outer angles is defined; the third angle is then
+    set to zero.
+    """
+    # extrinsic axes: i applied first
+    i, j, k = _AXES[seq[2]], _AXES[seq[1]], _AXES[seq[0]]
+    symmetric = i == k
+    if symmetric:
+        k = 3 - i - j
+    sign = (i - j) * (j - k) * (k - i) // 2
+    w = q_wxyz[0]
+    qi, qj, qk = q_wxyz[1 + i], q_wxyz[1 + j], q_wxyz[1 + k]
+    if symmetric:
+        a, b, c, d = w, qi, qj, qk * sign
+    else:
+        a, b, c, d = w - qj, qi + qk * sign, qj + w, qk * sign - qi
+    hcd = math.hypot(c, d)
+    hab = math.hypot(a, b)
+    theta2 = 2.0 * math.atan2(hcd, hab)
+    half_sum = math.atan2(b, a)
+    half_diff = math.atan2(d, c)
+    tiny = 1e-14
+    if hcd < tiny:  # middle angle at its first singular value: only theta1 + theta3 is defined
+        half_diff = half_sum
+    elif hab < tiny:  # second singular value: only theta3 - theta1 is defined
+        half_sum = half_diff
+    theta1 = half_sum - half_diff  # about axis i (applied first, extrinsic)
+    theta3 = half_sum + half_diff
+    if not symmetric:
+        theta3 *= sign
+        theta2 -= math.pi / 2.0
+    # intrinsic order: (k, j, i) angles = (theta3, theta2, theta1)
+    # the middle angle is already in [0, π] (proper) or [-π/2, π/2] (Cardan)
+    return np.array([wrap(theta3), theta2, wrap(theta1)])
