@@ -30,17 +30,26 @@ from .spatial import SE2, SE3, SO3
 __version__ = "0.1.0"
 
 # name -> module that defines it; imported on first attribute access (PEP 562).
-_LAZY: dict[str, str] = {}
+_LAZY: dict[str, str] = {
+    "Robot": ".robot",
+    "DHLink": ".models.dh",
+    "DHRobot": ".models.dh",
+    "KinematicModel": ".models.model",
+}
 
 __all__ = [
     "SE2",
     "SE3",
     "SO3",
     "ArmkitError",
+    "DHLink",
+    "DHRobot",
     "FrameNotFound",
     "InvalidInput",
+    "KinematicModel",
     "ModelError",
     "NotSupported",
+    "Robot",
     "RobotNotFound",
     "SingularityError",
     "SolverError",

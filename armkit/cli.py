@@ -57,6 +57,38 @@ def _demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _urdf(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .errors import InvalidInput
+    from .models.library import BUNDLED
+
+    if args.all:
+        if args.name:
+            raise InvalidInput("give either a robot NAME or --all, not both")
+        outdir = Path(args.output or "urdf")
+        outdir.mkdir(parents=True, exist_ok=True)
+        for name, factory in BUNDLED.items():
+            path = outdir / f"{name}.urdf"
+            path.write_text(factory().to_urdf(), encoding="utf-8")
+            print(f"wrote {path}")
+        return 0
+    if not args.name:
+        raise InvalidInput(f"give a robot NAME (one of {sorted(BUNDLED)}) or --all")
+    factory = BUNDLED.get(args.name.lower())
+    if factory is None:
+        from .errors import RobotNotFound
+
+        raise RobotNotFound(args.name, BUNDLED)
+    text = factory().to_urdf()
+    if args.output in (None, "-"):
+        sys.stdout.write(text)
+    else:
+        Path(args.output).write_text(text, encoding="utf-8")
+        print(f"wrote {args.output}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``armkit`` command."""
     parser = argparse.ArgumentParser(
@@ -67,6 +99,17 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     demo = sub.add_parser("demo", help="a short tour of armkit (the README's main job)")
     demo.set_defaults(func=_demo)
+    urdf = sub.add_parser(
+        "urdf",
+        help="write the URDF of a bundled DH robot",
+        description="Write the URDF generated from a bundled robot's DH table.",
+    )
+    urdf.add_argument("name", nargs="?", help="bundled robot name (e.g. puma560)")
+    urdf.add_argument(
+        "-o", "--output", help="output file ('-' or absent: stdout); with --all a folder"
+    )
+    urdf.add_argument("--all", action="store_true", help="write every bundled robot into a folder")
+    urdf.set_defaults(func=_urdf)
     return parser
 
 

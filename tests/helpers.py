@@ -53,3 +53,61 @@ def random_rotation(rng):
 
 def assert_rot_close(R1, R2, atol=1e-12):
     np.testing.assert_allclose(np.asarray(R1), np.asarray(R2), rtol=0, atol=atol)
+
+
+def dh_fk_ref(dh, q):
+    """Independent DH product from elementary transforms (Corke RVC §7.1 / Craig §3.4).
+
+    Returns the list of 4x4 frames [T0 (= base), T1, ..., Tn] and the tool pose.
+    """
+    T = dh.base.as_matrix()
+    frames = [T.copy()]
+    for link, qi in zip(dh.links, q, strict=True):
+        var = (-qi if link.flip else qi) + link.offset
+        theta = var if link.joint == "R" else link.theta
+        d = var if link.joint == "P" else link.d
+        if dh.mdh:
+            A = (
+                homog(rotx(link.alpha))
+                @ transl(link.a, 0, 0)
+                @ homog(rotz(theta))
+                @ transl(0, 0, d)
+            )
+        else:
+            A = (
+                homog(rotz(theta))
+                @ transl(0, 0, d)
+                @ transl(link.a, 0, 0)
+                @ homog(rotx(link.alpha))
+            )
+        T = T @ A
+        frames.append(T.copy())
+    return frames, T @ dh.tool.as_matrix()
+
+
+def dh_jacob0_ref(dh, q):
+    """World Jacobian [v; w] of the tool by the textbook column formula.
+
+    Standard DH: joint j moves about/along z_{j-1}; modified DH: about/along z_j.
+    Revolute: [z x (p_tool - p_axis); z]; prismatic: [z; 0]; flipped joints negate z.
+    """
+    frames, T_tool = dh_fk_ref(dh, q)
+    p = T_tool[:3, 3]
+    J = np.zeros((6, dh.n))
+    for j, link in enumerate(dh.links):
+        F = frames[j + 1] if dh.mdh else frames[j]
+        z = F[:3, 2] * (-1.0 if link.flip else 1.0)
+        o = F[:3, 3]
+        if link.joint == "R":
+            J[:3, j] = np.cross(z, p - o)
+            J[3:, j] = z
+        else:
+            J[:3, j] = z
+    return J
+
+
+def random_q_ref(dh, rng):
+    lo, hi = dh.qlim
+    lo = np.where(np.isfinite(lo), lo, -np.pi)
+    hi = np.where(np.isfinite(hi), hi, np.pi)
+    return rng.uniform(lo, hi)

@@ -57,12 +57,15 @@ class SE3:
         T.flags.writeable = False
         object.__setattr__(self, "_T", T)
 
-    @classmethod
-    def _trusted(cls, T: np.ndarray) -> SE3:
-        """Wrap an owned, valid 4x4 homogeneous matrix without checks (internal fast path)."""
-        obj = object.__new__(cls)
-        T.flags.writeable = False
-        object.__setattr__(obj, "_T", T)
+    @staticmethod
+    def _trusted(T: np.ndarray) -> SE3:
+        """Wrap an owned, valid 4x4 homogeneous matrix without checks (internal fast path).
+
+        The array must not be shared: ``_T`` never leaves the object (accessors copy), which is
+        what keeps an SE3 immutable.
+        """
+        obj = _new(SE3)
+        _set_T(obj, T)
         return obj
 
     @classmethod
@@ -286,6 +289,10 @@ class SE3:
 
     def __str__(self) -> str:
         return np.array2string(self._T, precision=4, suppress_small=True)
+
+
+_new = object.__new__
+_set_T = SE3._T.__set__  # type: ignore[attr-defined]  # the slot's descriptor: fastest setter
 
 
 def _check_homogeneous(T: np.ndarray, normalize: bool) -> np.ndarray:

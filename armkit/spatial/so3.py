@@ -97,12 +97,14 @@ class SO3:
         R.flags.writeable = False
         object.__setattr__(self, "_R", R)
 
-    @classmethod
-    def _trusted(cls, R: np.ndarray) -> SO3:
-        """Wrap an owned, valid 3x3 rotation matrix without checks (internal fast path)."""
-        obj = object.__new__(cls)
-        R.flags.writeable = False
-        object.__setattr__(obj, "_R", R)
+    @staticmethod
+    def _trusted(R: np.ndarray) -> SO3:
+        """Wrap an owned, valid 3x3 rotation matrix without checks (internal fast path).
+
+        The array must not be shared: ``_R`` never leaves the object (accessors copy).
+        """
+        obj = _new(SO3)
+        _set_R(obj, R)
         return obj
 
     def __setattr__(self, name: str, value: object) -> None:
@@ -358,6 +360,10 @@ class SO3:
 
     def __str__(self) -> str:
         return np.array2string(self._R, precision=4, suppress_small=True)
+
+
+_new = object.__new__
+_set_R = SO3._R.__set__  # type: ignore[attr-defined]  # the slot's descriptor: fastest setter
 
 
 def _as_rotation_matrix(R: object, name: str = "rotation") -> np.ndarray:

@@ -1,0 +1,79 @@
+"""Forward kinematics on a :class:`~armkit.models.model.KinematicModel` (Pinocchio underneath)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from ..models.model import KinematicModel
+from ..spatial import SE3
+from ..spatial.se3 import _new, _set_T
+
+_ndarray = np.ndarray
+_F64 = np.dtype(np.float64)
+_isfinite = math.isfinite
+_forward = pin.forwardKinematics
+_update_frame = pin.updateFramePlacement
+
+
+def fk(km: KinematicModel, q: object, frame: str | None = None) -> SE3:
+    """``T_world_frame`` at configuration ``q``.
+
+    Args:
+        km: The model.
+        q: (nq,) joint coordinates [rad or m].
+        frame: Frame name; None for the tool frame.
+
+    Returns:
+        The frame's pose in the world (the URDF root).
+
+    Raises:
+        InvalidInput: ``q`` has the wrong shape or is not finite.
+        FrameNotFound: Unknown frame (the message lists the frames).
+    """
+    # The common case (a float64 array of the right shape, all finite) is checked inline: this
+    # function is the hot path of IK and trajectory loops.
+    if not (
+        q.__class__ is _ndarray
+        and q.dtype is _F64
+        and q.shape == km._shape
+        and _isfinite(sum(q.tolist()))  # type: ignore[attr-defined]
+    ):
+        q = km.check_q(q)
+    fid = km.tool_frame_id if frame is None else km.frame_id(frame)
+    model = km.model
+    data = km.data
+    _forward(model, data, q)
+    T = _new(SE3)
+    _set_T(T, _update_frame(model, data, fid).homogeneous)
+    return T
+
+
+def fk_frames(km: KinematicModel, q: object, frames: list[str]) -> dict[str, SE3]:
+    """Poses of several frames from one FK pass, as ``{name: T_world_frame}``."""
+    qv = km.check_q(q)
+    ids = [km.frame_id(f) for f in frames]
+    model, data = km.model, km.data
+    pin.forwardKinematics(model, data, qv)
+    return {
+        f: SE3._trusted(pin.updateFramePlacement(model, data, i).homogeneous)
+        for f, i in zip(frames, ids, strict=True)
+    }
+
+
+def fk_batch(km: KinematicModel, Q: object, frame: str | None = None) -> np.ndarray:
+    """``T_world_frame`` for each row of ``Q`` (N, nq), as an (N, 4, 4) array.
+
+    One validation for the whole batch, then a tight loop over Pinocchio calls.
+    """
+    Qv = km.check_Q(Q)
+    fid = km.frame_id(frame)
+    model, data = km.model, km.data
+    out = np.empty((Qv.shape[0], 4, 4))
+    fkin, upd = pin.forwardKinematics, pin.updateFramePlacement
+    for i, qi in enumerate(Qv):
+        fkin(model, data, qi)
+        out[i] = upd(model, data, fid).homogeneous
+    return out

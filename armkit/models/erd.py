@@ -1,0 +1,92 @@
+"""example-robot-data robots, found on disk (never downloaded).
+
+The data come with the ``example-robot-data-loaders`` package. armkit reads only the loader
+classes' file locations (URDF path, package directory) and builds its own model from the URDF,
+so meshes resolve offline through the package directory.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from os.path import exists, join
+from typing import Any
+
+from ..errors import ModelError, NotSupported, RobotNotFound
+
+
+@dataclass(frozen=True)
+class ERDArm:
+    """How armkit loads one example-robot-data arm.
+
+    Attributes:
+        tool_frame: Default frame for FK/IK.
+        locked: Joints fixed at a value (e.g. the Panda's fingers), name -> position.
+    """
+
+    tool_frame: str | None = None
+    locked: dict[str, float] = field(default_factory=dict)
+
+
+#: The arms armkit knows how to present (others may still load by their ERD name).
+ARMS: dict[str, ERDArm] = {
+    "panda": ERDArm("panda_hand_tcp", {"panda_finger_joint1": 0.0, "panda_finger_joint2": 0.0}),
+    "ur3": ERDArm("tool0"),
+    "ur5": ERDArm("tool0"),
+    "ur10": ERDArm("tool0"),
+    "ur3_limited": ERDArm("tool0"),
+    "ur5_limited": ERDArm("tool0"),
+    "ur10_limited": ERDArm("tool0"),
+    "kinova": ERDArm(),
+    "z1": ERDArm(),
+    "xarm7": ERDArm(),
+    "double_pendulum": ERDArm(),
+}
+
+
+def _loaders() -> dict[str, Any]:
+    try:
+        from example_robot_data import robots_loader
+    except ImportError as e:  # pragma: no cover - it is a dependency
+        raise ModelError(
+            "example-robot-data is not installed (pip install example-robot-data-loaders)"
+        ) from e
+    return dict(robots_loader.ROBOTS)
+
+
+def available() -> list[str]:
+    """Names of the example-robot-data arms armkit presents (see ``ARMS``)."""
+    try:
+        loaders = _loaders()
+    except ModelError:
+        return []
+    return sorted(n for n in ARMS if n in loaders)
+
+
+def locate(name: str) -> tuple[str, str, ERDArm]:
+    """``(urdf_path, package_dir, settings)`` of an example-robot-data robot.
+
+    Raises:
+        RobotNotFound: Not an example-robot-data name.
+        NotSupported: A floating-base or SDF robot (armkit models fixed-base serial arms).
+    """
+    loaders = _loaders()
+    cls = loaders.get(name)
+    if cls is None:
+        raise RobotNotFound(name, loaders)
+    if getattr(cls, "free_flyer", False) or not getattr(cls, "urdf_filename", ""):
+        raise NotSupported(
+            f"example-robot-data robot {name!r} has a floating base or no URDF; armkit loads "
+            f"fixed-base arms such as {sorted(ARMS)}"
+        )
+    from example_robot_data.robots_loader import getModelPath
+
+    rel = join(cls.path, cls.urdf_subpath, cls.urdf_filename)
+    try:
+        model_path = cls.model_path or getModelPath(rel)
+    except OSError as e:
+        raise ModelError(f"example-robot-data files for {name!r} are not on disk: {e}") from e
+    urdf_path = join(model_path, rel)
+    if not exists(urdf_path):
+        raise ModelError(f"example-robot-data URDF for {name!r} not found at {urdf_path}")
+    package_dir = join(model_path, "..", "..")
+    return urdf_path, package_dir, ARMS.get(name, ERDArm())

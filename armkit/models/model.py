@@ -1,0 +1,215 @@
+"""The Pinocchio model wrapper: one ``pinocchio.Model`` + ``Data``, frame ids and limits.
+
+Every kinematic function in :mod:`armkit.kinematics` takes a :class:`KinematicModel`. It is built
+from URDF text (a DH robot's generated URDF, a URDF file, or an example-robot-data robot), after
+:func:`armkit.models.urdf.prepare_for_pinocchio` has checked and normalised the text.
+
+The joint coordinates ``q`` are one number per joint (an angle [rad] for revolute and
+continuous joints, a length [m] for prismatic joints), so ``nq == nv``. Continuous joints are
+loaded as revolute joints with infinite limits, so their coordinate is an angle too (Pinocchio
+would use a (cos, sin) pair).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import FrameNotFound, InvalidInput, ModelError
+from .urdf import prepare_for_pinocchio
+
+_ndarray = np.ndarray
+_F64 = np.dtype(np.float64)
+
+
+class KinematicModel:
+    """A Pinocchio model of a serial robot, ready for kinematics.
+
+    Attributes:
+        model: The ``pinocchio.Model``.
+        data: Its ``pinocchio.Data`` (work space; not thread-safe: use one model per thread).
+        name: Robot name.
+        urdf: The URDF text the model was built from (after armkit's normalisation).
+        package_dirs: Directories used to resolve ``package://`` mesh paths.
+        joint_names: Names of the joints, in ``q`` order.
+        lower, upper: Joint limits, (nq,) each; ±inf for continuous joints.
+        velocity_limit: Joint speed limits from the URDF, (nv,); inf where the URDF gives 0.
+        continuous: (nq,) bool mask of continuous joints.
+        tool_frame: Name of the default frame for FK/Jacobians/IK.
+    """
+
+    def __init__(
+        self,
+        urdf_text: str,
+        *,
+        tool_frame: str | None = None,
+        package_dirs: Sequence[str | Path] = (),
+        locked_joints: dict[str, float] | None = None,
+        urdf_path: str | None = None,
+    ):
+        import pinocchio as pin
+
+        prepared = prepare_for_pinocchio(urdf_text)
+        try:
+            model = pin.buildModelFromXML(prepared.text)
+        except (ValueError, RuntimeError) as e:
+            raise ModelError(f"Pinocchio could not load the URDF: {e}") from e
+        # continuous joints: revolute with no limits
+        for jname in prepared.continuous:
+            jid = model.getJointId(jname)
+            iq = model.joints[jid].idx_q
+            model.lowerPositionLimit[iq] = -np.inf
+            model.upperPositionLimit[iq] = np.inf
+        if locked_joints:
+            model = self._lock(model, locked_joints)
+        for j in model.joints[1:]:
+            if j.nq != 1 or j.nv != 1:
+                raise ModelError(
+                    f"joint type {j.shortname()} has nq={j.nq}, nv={j.nv}; armkit supports "
+                    "serial chains of 1-DoF joints"
+                )
+        self.model = model
+        self.data = model.createData()
+        self.name = prepared.name
+        self.urdf = prepared.text
+        self.urdf_path = urdf_path
+        self.package_dirs = tuple(str(p) for p in package_dirs)
+        self.joint_names: tuple[str, ...] = tuple(model.names[1:])
+        self.lower = np.array(model.lowerPositionLimit, dtype=float)
+        self.upper = np.array(model.upperPositionLimit, dtype=float)
+        vel = np.array(model.velocityLimit, dtype=float)
+        self.velocity_limit = np.where(vel > 0, vel, np.inf)
+        cont = set(prepared.continuous)
+        self.continuous = np.array([n in cont for n in self.joint_names], dtype=bool)
+        self.prismatic = np.array(
+            [j.shortname().startswith("JointModelP") for j in model.joints[1:]], dtype=bool
+        )
+        self.lower.flags.writeable = False
+        self.upper.flags.writeable = False
+        self.velocity_limit.flags.writeable = False
+        self.continuous.flags.writeable = False
+        self.prismatic.flags.writeable = False
+        self._frame_ids: dict[str, int] = {}
+        for i, f in enumerate(model.frames):
+            self._frame_ids.setdefault(f.name, i)
+        self.frame_names: tuple[str, ...] = tuple(self._frame_ids)
+        self.tool_frame = tool_frame if tool_frame is not None else self._default_tool_frame()
+        self.tool_frame_id = self.frame_id(self.tool_frame)
+        self.nq = int(model.nq)
+        self.nv = int(model.nv)
+        self._shape = (self.nq,)
+        self._pin = pin
+
+    # ----------------------------------------------------------------- construction helpers
+    @staticmethod
+    def _lock(model: Any, locked: dict[str, float]) -> Any:
+        import pinocchio as pin
+
+        names = list(model.names)
+        ids = []
+        q_ref = pin.neutral(model)
+        for jname, value in locked.items():
+            if jname not in names:
+                raise FrameNotFound(jname, names[1:], kind="joint")
+            jid = model.getJointId(jname)
+            ids.append(jid)
+            q_ref[model.joints[jid].idx_q] = float(value)
+        return pin.buildReducedModel(model, ids, q_ref)
+
+    def _default_tool_frame(self) -> str:
+        """The leaf link deepest in the tree (ties: the first one)."""
+        frames = self.model.frames
+        import pinocchio as pin
+
+        depth = [0] * len(frames)
+        parents = {f.parentFrame for f in frames}
+        for i, f in enumerate(frames):
+            depth[i] = 0 if i == 0 else depth[f.parentFrame] + 1
+        best, best_depth = None, -1
+        for i, f in enumerate(frames):
+            if f.type == pin.FrameType.BODY and i not in parents and depth[i] > best_depth:
+                best, best_depth = f.name, depth[i]
+        if best is None:
+            raise ModelError("the model has no link frames to use as the tool frame")
+        return best
+
+    # ----------------------------------------------------------------- frames
+    def frame_id(self, name: str | None) -> int:
+        """Pinocchio frame index of ``name`` (None: the tool frame).
+
+        Raises:
+            FrameNotFound: The name is not a frame; the message lists the frames.
+        """
+        if name is None:
+            return self.tool_frame_id
+        fid = self._frame_ids.get(name) if isinstance(name, str) else None
+        if fid is None:
+            raise FrameNotFound(str(name), self.frame_names)
+        return fid
+
+    # ----------------------------------------------------------------- configurations
+    def check_q(self, q: object, name: str = "q") -> np.ndarray:
+        """Return q as a finite float (nq,) array, or raise :class:`InvalidInput` (fast path)."""
+        if type(q) is _ndarray and q.dtype is _F64 and q.shape == self._shape:
+            arr = q
+        else:
+            try:
+                arr = np.asarray(q, dtype=float)
+            except (TypeError, ValueError) as e:
+                raise InvalidInput(f"{name} must be numeric, got {type(q).__name__}") from e
+            if arr.shape != (self.nq,):
+                raise InvalidInput(
+                    f"{name} must have shape ({self.nq},) for {self.name!r} "
+                    f"(joints {list(self.joint_names)}), got shape {arr.shape}"
+                )
+        if not math.isfinite(sum(arr.tolist())):  # NaN/inf propagate; fastest test for small n
+            bad = [self.joint_names[i] for i in np.flatnonzero(~np.isfinite(arr))]
+            if not bad:
+                raise InvalidInput(f"{name} has values too large to be joint coordinates")
+            raise InvalidInput(f"{name} must be finite; non-finite values for joints {bad}")
+        return arr
+
+    def check_Q(self, Q: object, name: str = "Q") -> np.ndarray:
+        """Return Q as a finite (N, nq) float array, or raise :class:`InvalidInput`."""
+        try:
+            arr = np.asarray(Q, dtype=float)
+        except (TypeError, ValueError) as e:
+            raise InvalidInput(f"{name} must be numeric, got {type(Q).__name__}") from e
+        if arr.ndim != 2 or arr.shape[1] != self.nq:
+            raise InvalidInput(f"{name} must have shape (N, {self.nq}), got shape {arr.shape}")
+        if not np.all(np.isfinite(arr)):
+            rows = np.flatnonzero(~np.all(np.isfinite(arr), axis=1))[:5].tolist()
+            raise InvalidInput(f"{name} must be finite; rows {rows} hold NaN/inf")
+        return arr
+
+    def within_limits(self, q: np.ndarray, tol: float = 0.0) -> bool:
+        """True if ``lower - tol <= q <= upper + tol`` for every joint."""
+        return bool(np.all(q >= self.lower - tol) and np.all(q <= self.upper + tol))
+
+    def random_q(self, rng: np.random.Generator) -> np.ndarray:
+        """A configuration uniform within the limits; continuous joints uniform in [-π, π)."""
+        if not isinstance(rng, np.random.Generator):
+            raise InvalidInput(
+                f"rng must be a numpy.random.Generator (np.random.default_rng(seed)), got "
+                f"{type(rng).__name__}"
+            )
+        lo = np.where(self.continuous, -math.pi, self.lower)
+        hi = np.where(self.continuous, math.pi, self.upper)
+        return rng.uniform(lo, hi)
+
+    def neutral(self) -> np.ndarray:
+        """Zero where zero is inside the limits, else the middle of the range."""
+        q = np.zeros(self.nq)
+        outside = (q < self.lower) | (q > self.upper)
+        q[outside] = 0.5 * (self.lower[outside] + self.upper[outside])
+        return q
+
+    def has_inertia(self) -> bool:
+        """True if the model has any mass or rotational inertia."""
+        return any(
+            inert.mass > 0 or np.any(inert.inertia != 0) for inert in self.model.inertias[1:]
+        )

@@ -1,0 +1,278 @@
+"""The :class:`Robot` facade: one object for a robot arm, whatever it was built from.
+
+The work lives in :mod:`armkit.kinematics` (and, later, :mod:`armkit.ik`); ``Robot`` validates
+nothing itself and adds no math, it only holds the model and forwards.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from . import kinematics as _kin
+from .errors import InvalidInput, RobotNotFound
+from .kinematics.manipulability import Ellipsoid
+from .models import erd as _erd
+from .models.dh import DHRobot
+from .models.library import BUNDLED
+from .models.model import KinematicModel
+from .spatial import SE3
+
+
+def _read_urdf(path_or_string: str | Path) -> tuple[str, str | None]:
+    if isinstance(path_or_string, Path) or not str(path_or_string).lstrip().startswith("<"):
+        path = Path(path_or_string)
+        if not path.is_file():
+            raise InvalidInput(
+                f"URDF file {str(path)!r} does not exist (pass a path to a .urdf file or the "
+                "URDF text itself)"
+            )
+        return path.read_text(encoding="utf-8"), str(path.resolve())
+    return str(path_or_string), None
+
+
+class Robot:
+    """A robot arm: a Pinocchio model plus the DH table it came from, if any.
+
+    Build one with :meth:`from_dh`, :meth:`from_urdf` or :meth:`load`. Joint coordinates ``q``
+    are (nq,) arrays in URDF joint order: radians for revolute and continuous joints, metres for
+    prismatic ones.
+    """
+
+    def __init__(self, model: KinematicModel, *, dh: DHRobot | None = None, source: str = ""):
+        if not isinstance(model, KinematicModel):
+            raise InvalidInput(
+                "Robot(...) takes a KinematicModel; use Robot.from_dh, Robot.from_urdf or "
+                "Robot.load"
+            )
+        self._km = model
+        self.dh = dh
+        self.source = source
+
+    # ----------------------------------------------------------------- construction
+    @classmethod
+    def from_dh(cls, dh: DHRobot) -> Robot:
+        """The robot of a DH table, through its generated URDF; the tool frame is ``"tool"``."""
+        if not isinstance(dh, DHRobot):
+            raise InvalidInput(f"from_dh takes a DHRobot, got {type(dh).__name__}")
+        km = KinematicModel(dh.to_urdf(), tool_frame="tool")
+        return cls(km, dh=dh, source=f"DH table {dh.name!r}")
+
+    @classmethod
+    def from_urdf(
+        cls,
+        path_or_string: str | Path,
+        tool_frame: str | None = None,
+        *,
+        package_dirs: Sequence[str | Path] = (),
+        locked_joints: dict[str, float] | None = None,
+    ) -> Robot:
+        """A robot from a URDF file or URDF text.
+
+        Args:
+            path_or_string: Path to a ``.urdf`` file, or the URDF document itself.
+            tool_frame: Default frame for FK/Jacobians/IK; None picks the deepest leaf link.
+            package_dirs: Where ``package://`` mesh paths resolve (used by the viewer).
+            locked_joints: Joints to fix, ``{name: position}`` (e.g. gripper fingers).
+
+        Raises:
+            InvalidInput: The file does not exist.
+            ModelError: The URDF is malformed (every problem found is listed).
+            FrameNotFound: ``tool_frame`` or a locked joint is not in the model.
+        """
+        text, path = _read_urdf(path_or_string)
+        dirs = list(package_dirs)
+        if path is not None:
+            dirs.append(str(Path(path).parent))
+        km = KinematicModel(
+            text,
+            tool_frame=tool_frame,
+            package_dirs=dirs,
+            locked_joints=locked_joints,
+            urdf_path=path,
+        )
+        return cls(km, source=path or "URDF text")
+
+    @classmethod
+    def load(cls, name: str, tool_frame: str | None = None) -> Robot:
+        """A bundled robot (see :meth:`available`) or an example-robot-data arm, by name.
+
+        Bundled DH robots: ``puma560``, ``stanford``, ``ur5_dh``, ``kr5``, ``cobra600``,
+        ``planar2``, ``planar3``, ``panda_mdh``. Example-robot-data arms (e.g. ``panda``,
+        ``ur5``) are read from the installed data, offline; the Panda's fingers are locked so it
+        is the 7-DoF arm, with ``panda_hand_tcp`` as tool frame.
+
+        Raises:
+            RobotNotFound: The name is neither; the message lists what can be loaded.
+        """
+        if not isinstance(name, str):
+            raise InvalidInput(f"robot name must be a string, got {type(name).__name__}")
+        key = name.strip().lower()
+        factory = BUNDLED.get(key)
+        if factory is not None:
+            robot = cls.from_dh(factory())
+            if tool_frame is not None:
+                robot._km.tool_frame = tool_frame
+                robot._km.tool_frame_id = robot._km.frame_id(tool_frame)
+            return robot
+        try:
+            urdf_path, package_dir, arm = _erd.locate(key)
+        except RobotNotFound:
+            raise RobotNotFound(name, cls.available()) from None
+        robot = cls.from_urdf(
+            urdf_path,
+            tool_frame=tool_frame or arm.tool_frame,
+            package_dirs=[package_dir],
+            locked_joints=arm.locked or None,
+        )
+        robot.source = f"example-robot-data {key!r}"
+        return robot
+
+    @staticmethod
+    def available() -> list[str]:
+        """Names :meth:`load` accepts: the bundled DH robots, then example-robot-data arms."""
+        return list(BUNDLED) + _erd.available()
+
+    # ----------------------------------------------------------------- properties
+    @property
+    def model(self) -> KinematicModel:
+        """The :class:`~armkit.models.model.KinematicModel` (Pinocchio model and data)."""
+        return self._km
+
+    @property
+    def name(self) -> str:
+        """Robot name."""
+        return self._km.name
+
+    @property
+    def nq(self) -> int:
+        """Number of joint coordinates (one per joint)."""
+        return self._km.nq
+
+    @property
+    def nv(self) -> int:
+        """Number of joint velocities (equal to ``nq``)."""
+        return self._km.nv
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Joint names in ``q`` order."""
+        return self._km.joint_names
+
+    @property
+    def qlim(self) -> np.ndarray:
+        """(2, nq) array: row 0 the lower, row 1 the upper limits (±inf for continuous joints)."""
+        return np.array([self._km.lower, self._km.upper])
+
+    @property
+    def continuous(self) -> np.ndarray:
+        """(nq,) bool mask of continuous (unlimited revolute) joints."""
+        return self._km.continuous
+
+    @property
+    def velocity_limit(self) -> np.ndarray:
+        """(nv,) joint speed limits from the URDF [rad/s or m/s]; inf where none is given."""
+        return self._km.velocity_limit
+
+    @property
+    def frames(self) -> tuple[str, ...]:
+        """Names of every frame (links, joints, fixed frames)."""
+        return self._km.frame_names
+
+    @property
+    def tool_frame(self) -> str:
+        """The default frame of FK, Jacobians and IK."""
+        return self._km.tool_frame
+
+    @property
+    def urdf(self) -> str:
+        """The URDF text the model was built from."""
+        return self._km.urdf
+
+    def random_q(self, rng: np.random.Generator) -> np.ndarray:
+        """A configuration drawn uniformly within the limits (continuous joints in [-π, π))."""
+        return self._km.random_q(rng)
+
+    def neutral(self) -> np.ndarray:
+        """Zeros, except the middle of the range for joints whose range excludes zero."""
+        return self._km.neutral()
+
+    def within_limits(self, q: object, tol: float = 0.0) -> bool:
+        """True if ``q`` is inside the joint limits (widened by ``tol``)."""
+        return self._km.within_limits(self._km.check_q(q), tol)
+
+    # ----------------------------------------------------------------- kinematics
+    def fk(self, q: object, frame: str | None = None) -> SE3:
+        """``T_world_frame`` at ``q`` (the tool frame by default): :func:`armkit.kinematics.fk`."""
+        return _kin.fk(self._km, q, frame)
+
+    def fk_all(self, q: object) -> dict[str, SE3]:
+        """Every joint frame at ``q``, as ``{name: T_world_frame}``.
+
+        For a DH robot these are the DH frames ``link0`` … ``linkN`` (frame j moves with
+        joint j); for a URDF robot the frames of its joints, in joint order.
+        """
+        if self.dh is not None:
+            names = [f"link{j}" for j in range(self.dh.n + 1)]
+        else:
+            names = list(self.joint_names)
+        return _kin.fk_frames(self._km, q, names)
+
+    def fk_batch(self, Q: object, frame: str | None = None) -> np.ndarray:
+        """FK for each row of ``Q`` (N, nq), as (N, 4, 4) homogeneous matrices."""
+        return _kin.fk_batch(self._km, Q, frame)
+
+    def jacobian(self, q: object, frame: str | None = None, reference: str = "world") -> np.ndarray:
+        """Geometric Jacobian (6, nv), rows ``[v; ω]``; ``reference`` "world" or "local"."""
+        return _kin.jacobian(self._km, q, frame, reference)  # type: ignore[arg-type]
+
+    def jacobian_batch(
+        self, Q: object, frame: str | None = None, reference: str = "world"
+    ) -> np.ndarray:
+        """Geometric Jacobians for each row of ``Q`` (N, nq), as (N, 6, nv)."""
+        return _kin.jacobian_batch(self._km, Q, frame, reference)  # type: ignore[arg-type]
+
+    def jacobian_analytical(
+        self, q: object, representation: str = "rpy", frame: str | None = None
+    ) -> np.ndarray:
+        """Analytical Jacobian (6, nv) for ``"rpy"``, ``"euler"`` (ZYZ) or ``"exp"`` rates."""
+        return _kin.jacobian_analytical(self._km, q, representation, frame)  # type: ignore[arg-type]
+
+    def jacobian_dot(
+        self, q: object, qd: object, frame: str | None = None, reference: str = "world"
+    ) -> np.ndarray:
+        """``dJ/dt`` (6, nv) along joint velocity ``qd``."""
+        return _kin.jacobian_dot(self._km, q, qd, frame, reference)  # type: ignore[arg-type]
+
+    def manipulability(
+        self,
+        q: object,
+        method: str = "yoshikawa",
+        axes: str | Sequence[int] = "all",
+        frame: str | None = None,
+    ) -> float:
+        """Manipulability at ``q``: "yoshikawa", "invcondition", "minsingular" or "asada"."""
+        return _kin.manipulability(self._km, q, method, axes, frame)  # type: ignore[arg-type]
+
+    def velocity_ellipsoid(
+        self, q: object, axes: str = "trans", frame: str | None = None
+    ) -> Ellipsoid:
+        """Radii, principal axes and centre of the velocity ellipsoid at ``q``."""
+        return _kin.velocity_ellipsoid(self._km, q, axes, frame)  # type: ignore[arg-type]
+
+    # ----------------------------------------------------------------- display
+    def __repr__(self) -> str:
+        return (
+            f"Robot({self.name!r}, nq={self.nq}, tool_frame={self.tool_frame!r}, "
+            f"source={self.source!r})"
+        )
+
+    def __str__(self) -> str:
+        lines = [repr(self)]
+        lo, hi = self.qlim
+        for name, a, b, c in zip(self.joint_names, lo, hi, self.continuous, strict=True):
+            rng = "continuous" if c else f"[{a:.4g}, {b:.4g}]"
+            lines.append(f"  {name}: {rng}")
+        return "\n".join(lines)

@@ -1,0 +1,197 @@
+<?xml version='1.0' encoding='utf-8'?>
+<robot name="stanford">
+  <link name="base_link"/>
+  <link name="link0">
+    <visual name="pedestal">
+      <geometry>
+        <cylinder radius="0.041" length="0.041"/>
+      </geometry>
+      <origin xyz="0.0 0.0 -0.0205" rpy="0.0 -0.0 0.0"/>
+      <material name="armkit_base"/>
+    </visual>
+  </link>
+  <link name="rotor1">
+    <visual name="rotor1_hub">
+      <geometry>
+        <cylinder radius="0.0246" length="0.0533"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+      <material name="armkit_joint"/>
+    </visual>
+    <visual name="rotor1_bone0">
+      <geometry>
+        <cylinder radius="0.0164" length="0.412"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.206" rpy="0.0 -0.0 0.0"/>
+      <material name="armkit_link"/>
+    </visual>
+  </link>
+  <link name="link1"/>
+  <link name="rotor2">
+    <visual name="rotor2_hub">
+      <geometry>
+        <cylinder radius="0.0246" length="0.0533"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+      <material name="armkit_joint"/>
+    </visual>
+    <visual name="rotor2_bone0">
+      <geometry>
+        <cylinder radius="0.0164" length="0.154"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.077" rpy="0.0 -0.0 0.0"/>
+      <material name="armkit_link"/>
+    </visual>
+  </link>
+  <link name="link2"/>
+  <link name="rotor3">
+    <visual name="rotor3_hub">
+      <geometry>
+        <box size="0.0369 0.0369 0.0533"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+      <material name="armkit_joint"/>
+    </visual>
+    <visual name="rotor3_bone1">
+      <geometry>
+        <cylinder radius="0.0164" length="0.0203"/>
+      </geometry>
+      <origin xyz="0.01015 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
+      <material name="armkit_link"/>
+    </visual>
+  </link>
+  <link name="link3"/>
+  <link name="rotor4">
+    <visual name="rotor4_hub">
+      <geometry>
+        <cylinder radius="0.0246" length="0.0533"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+      <material name="armkit_joint"/>
+    </visual>
+  </link>
+  <link name="link4"/>
+  <link name="rotor5">
+    <visual name="rotor5_hub">
+      <geometry>
+        <cylinder radius="0.0246" length="0.0533"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+      <material name="armkit_joint"/>
+    </visual>
+  </link>
+  <link name="link5"/>
+  <link name="rotor6">
+    <visual name="rotor6_hub">
+      <geometry>
+        <cylinder radius="0.0246" length="0.0533"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+      <material name="armkit_joint"/>
+    </visual>
+  </link>
+  <link name="link6"/>
+  <link name="tool">
+    <visual name="tool_tip">
+      <geometry>
+        <box size="0.0246 0.0246 0.0123"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+      <material name="armkit_tool"/>
+    </visual>
+  </link>
+  <joint name="base_fixed" type="fixed">
+    <parent link="base_link"/>
+    <child link="link0"/>
+    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+  </joint>
+  <joint name="joint1" type="revolute">
+    <parent link="link0"/>
+    <child link="rotor1"/>
+    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <axis xyz="0.0 0.0 1.0"/>
+    <limit effort="0.0" velocity="0.0" lower="-2.9670597283903604" upper="2.9670597283903604"/>
+  </joint>
+  <joint name="link1_fixed" type="fixed">
+    <parent link="rotor1"/>
+    <child link="link1"/>
+    <origin xyz="0.0 0.0 0.412" rpy="-1.5707963267948966 -0.0 0.0"/>
+  </joint>
+  <joint name="joint2" type="revolute">
+    <parent link="link1"/>
+    <child link="rotor2"/>
+    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <axis xyz="0.0 0.0 1.0"/>
+    <limit effort="0.0" velocity="0.0" lower="-2.9670597283903604" upper="2.9670597283903604"/>
+  </joint>
+  <joint name="link2_fixed" type="fixed">
+    <parent link="rotor2"/>
+    <child link="link2"/>
+    <origin xyz="0.0 0.0 0.154" rpy="1.5707963267948966 -0.0 0.0"/>
+  </joint>
+  <joint name="joint3" type="prismatic">
+    <parent link="link2"/>
+    <child link="rotor3"/>
+    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 -1.5707963267948966"/>
+    <axis xyz="0.0 0.0 1.0"/>
+    <limit effort="0.0" velocity="0.0" lower="0.30479999999999996" upper="1.2191999999999998"/>
+  </joint>
+  <joint name="link3_fixed" type="fixed">
+    <parent link="rotor3"/>
+    <child link="link3"/>
+    <origin xyz="0.0203 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+  </joint>
+  <joint name="joint4" type="revolute">
+    <parent link="link3"/>
+    <child link="rotor4"/>
+    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <axis xyz="0.0 0.0 1.0"/>
+    <limit effort="0.0" velocity="0.0" lower="-2.9670597283903604" upper="2.9670597283903604"/>
+  </joint>
+  <joint name="link4_fixed" type="fixed">
+    <parent link="rotor4"/>
+    <child link="link4"/>
+    <origin xyz="0.0 0.0 0.0" rpy="-1.5707963267948966 -0.0 0.0"/>
+  </joint>
+  <joint name="joint5" type="revolute">
+    <parent link="link4"/>
+    <child link="rotor5"/>
+    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <axis xyz="0.0 0.0 1.0"/>
+    <limit effort="0.0" velocity="0.0" lower="-1.5707963267948966" upper="1.5707963267948966"/>
+  </joint>
+  <joint name="link5_fixed" type="fixed">
+    <parent link="rotor5"/>
+    <child link="link5"/>
+    <origin xyz="0.0 0.0 0.0" rpy="1.5707963267948966 -0.0 0.0"/>
+  </joint>
+  <joint name="joint6" type="revolute">
+    <parent link="link5"/>
+    <child link="rotor6"/>
+    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <axis xyz="0.0 0.0 1.0"/>
+    <limit effort="0.0" velocity="0.0" lower="-2.9670597283903604" upper="2.9670597283903604"/>
+  </joint>
+  <joint name="link6_fixed" type="fixed">
+    <parent link="rotor6"/>
+    <child link="link6"/>
+    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+  </joint>
+  <joint name="tool_fixed" type="fixed">
+    <parent link="link6"/>
+    <child link="tool"/>
+    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+  </joint>
+  <material name="armkit_link">
+    <color rgba="0.62 0.66 0.72 1.0"/>
+  </material>
+  <material name="armkit_joint">
+    <color rgba="0.95 0.55 0.15 1.0"/>
+  </material>
+  <material name="armkit_tool">
+    <color rgba="0.25 0.55 0.85 1.0"/>
+  </material>
+  <material name="armkit_base">
+    <color rgba="0.35 0.35 0.38 1.0"/>
+  </material>
+</robot>
