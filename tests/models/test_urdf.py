@@ -61,7 +61,6 @@ def test_round_trip_is_exact(seed):
         xyz = [float(v) for v in o.get("xyz").split()]
         rpy = [float(v) for v in o.get("rpy").split()]
         origins[el.get("name")] = SE3.from_xyz_rpy(xyz, rpy).as_matrix()
-    frames, T_tool = dh_fk_ref(dh, np.zeros(dh.n))
     np.testing.assert_allclose(origins["base_fixed"], dh.base.as_matrix(), atol=1e-15)
     np.testing.assert_allclose(origins["tool_fixed"], dh.tool.as_matrix(), atol=1e-15)
     # written -> parsed by yourdfpy -> written again: same joints, limits and axes, bit for bit,
