@@ -17,7 +17,9 @@ from .errors import ArmkitError
 
 
 def _fmt(v: np.ndarray, digits: int = 4) -> str:
-    return np.array2string(np.asarray(v), precision=digits, suppress_small=True, separator=", ")
+    a = np.asarray(v, dtype=float)
+    a = np.where(np.abs(a) < 0.5 * 10.0**-digits, 0.0, a)  # no "-0." for round-off
+    return np.array2string(a, precision=digits, suppress_small=True, separator=", ")
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -53,7 +55,29 @@ def _demo(args: argparse.Namespace) -> int:
         "Twist of {B} seen in {C}:  T_C_B = (Rz(pi/4), [0, 3, 0]),  "
         "v_B = [-√2/2, √2/2, 0, 0, 0, 1]\n"
     )
-    out.write(f"  T_C_B.adjoint() @ v_B = {_fmt(T_C_B.adjoint() @ v_B)}   # [v; ω]\n")
+    out.write(f"  T_C_B.adjoint() @ v_B = {_fmt(T_C_B.adjoint() @ v_B)}   # [v; ω]\n\n")
+
+    from .robot import Robot
+
+    robot = Robot.load(args.robot)
+    out.write(f"{robot!r}\n")
+    if robot.dh is not None:
+        out.write(f"{robot.dh}\n")
+    q = robot.neutral()
+    if robot.nq >= 3:  # a bent arm, away from the singular stretched pose
+        q[1] += 0.3
+        q[2] -= 0.4
+    if robot.nq >= 5:
+        q[4] += 0.6
+    T = robot.fk(q)
+    out.write(f"q = {_fmt(q)}\n")
+    out.write(f"robot.fk(q)   = {T!r}\n")
+    J = robot.jacobian(q)
+    out.write(f"robot.jacobian(q)   # (6, {robot.nv}), rows [v; ω], world axes\n{_fmt(J, 3)}\n")
+    m = robot.manipulability(q, axes="trans")
+    out.write(f"robot.manipulability(q, axes='trans') = {m:.4g}\n")
+    E = robot.velocity_ellipsoid(q)
+    out.write(f"velocity ellipsoid radii [m/s per rad/s] = {_fmt(E.radii)}\n")
     return 0
 
 
@@ -98,6 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"armkit {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     demo = sub.add_parser("demo", help="a short tour of armkit (the README's main job)")
+    demo.add_argument("--robot", default="puma560", help="robot to show (default: puma560)")
     demo.set_defaults(func=_demo)
     urdf = sub.add_parser(
         "urdf",

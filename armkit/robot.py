@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from types import MethodType
 
 import numpy as np
 
@@ -50,6 +51,11 @@ class Robot:
         self._km = model
         self.dh = dh
         self.source = source
+        # The two hot paths (IK and trajectory loops call them per sample) are bound straight
+        # to the kinematics functions, skipping one Python call; the class methods below
+        # document them and behave the same.
+        self.fk = MethodType(_kin.fk, model)  # type: ignore[method-assign]
+        self.jacobian = MethodType(_kin.jacobian, model)  # type: ignore[method-assign]
 
     # ----------------------------------------------------------------- construction
     @classmethod

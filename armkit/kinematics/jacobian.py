@@ -39,6 +39,8 @@ _ndarray = np.ndarray
 _F64 = np.dtype(np.float64)
 _isfinite = math.isfinite
 _frame_jacobian = pin.computeFrameJacobian
+_LWA = pin.LOCAL_WORLD_ALIGNED
+_LOCAL = pin.LOCAL
 #: Default distance from a representation singularity (|det B| or π - θ) that raises.
 SINGULARITY_TOL = 1e-6
 
@@ -66,11 +68,17 @@ def jacobian(
         and _isfinite(sum(q.tolist()))  # type: ignore[attr-defined]
     ):
         q = km.check_q(q)
-    rf = _REFS.get(reference) if reference.__class__ is str else None
-    if rf is None:
+    if reference == "world":
+        rf = _LWA
+    elif reference == "local":
+        rf = _LOCAL
+    else:
         rf = _ref(reference)
     fid = km.tool_frame_id if frame is None else km.frame_id(frame)
-    return _frame_jacobian(km.model, km.data, q, fid, rf)
+    J = _frame_jacobian(km.model, km.data, q, fid, rf)
+    if km.nv == 1:  # eigenpy returns a 6x1 matrix as a (6,) vector; keep (6, nv) always
+        J = J.reshape(6, 1)
+    return J
 
 
 def jacobian_batch(
@@ -84,7 +92,7 @@ def jacobian_batch(
     out = np.empty((Qv.shape[0], 6, km.nv))
     f = pin.computeFrameJacobian
     for i, qi in enumerate(Qv):
-        out[i] = f(model, data, qi, fid, rf)
+        out[i] = f(model, data, qi, fid, rf).reshape(6, -1)
     return out
 
 
@@ -157,7 +165,7 @@ def jacobian_analytical(
     if representation not in ("rpy", "euler", "exp"):
         check_choice(representation, ["rpy", "euler", "exp"], "representation")
     fid = km.frame_id(frame)
-    J = pin.computeFrameJacobian(km.model, km.data, qv, fid, pin.LOCAL_WORLD_ALIGNED)
+    J = pin.computeFrameJacobian(km.model, km.data, qv, fid, pin.LOCAL_WORLD_ALIGNED).reshape(6, -1)
     R = km.data.oMf[fid].rotation
     J[3:] = rate_matrix(np.array(R), representation, tol) @ J[3:]
     return J
@@ -183,4 +191,4 @@ def jacobian_dot(
     model, data = km.model, km.data
     pin.computeJointJacobiansTimeVariation(model, data, qv, vd)
     pin.updateFramePlacement(model, data, fid)
-    return pin.getFrameJacobianTimeVariation(model, data, fid, rf)
+    return pin.getFrameJacobianTimeVariation(model, data, fid, rf).reshape(6, -1)

@@ -79,12 +79,14 @@ def manipulability(
     sl = _rows(axes)
     qv = km.check_q(q)
     J = jacobian(km, qv, frame, "world")[sl]
-    if method == "yoshikawa":
-        return float(np.sqrt(max(np.linalg.det(J @ J.T), 0.0)))
-    if method in ("invcondition", "minsingular"):
+    if method in ("yoshikawa", "invcondition", "minsingular"):
         s = np.linalg.svd(J, compute_uv=False)
-        m = min(J.shape)
-        smin = s[m - 1] if len(s) >= m else 0.0
+        m = J.shape[0]
+        smin = s[m - 1] if len(s) >= m else 0.0  # fewer joints than rows: rank-deficient
+        if method == "yoshikawa":
+            # sqrt(det(J Jᵀ)) = the product of J's singular values; the product is accurate
+            # near singularities, where det(J Jᵀ) drowns in round-off.
+            return float(np.prod(s)) if len(s) >= m else 0.0
         if method == "minsingular":
             return float(smin)
         return float(smin / s[0]) if s[0] > 0 else 0.0

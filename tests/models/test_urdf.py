@@ -259,3 +259,16 @@ def test_writer_refuses_a_non_rigid_base():
         check_structure(bad)
     dh = DHRobot([DHLink(a=1, qlim=(-1, 1))], tool=SE3.Trans(0, 0, 0.1))
     assert "tool_fixed" in dh.to_urdf()
+
+
+@pytest.mark.parametrize("name", sorted(BUNDLED))
+def test_shipped_urdf_loads_like_the_table(name):
+    from armkit.models.library import urdf_path
+
+    path = urdf_path(name)
+    assert path.is_file()
+    robot = Robot.from_urdf(path, tool_frame="tool")
+    dh = BUNDLED[name]()
+    rng = np.random.default_rng(3)
+    q = random_q_ref(dh, rng)
+    np.testing.assert_allclose(robot.fk(q).as_matrix(), dh_fk_ref(dh, q)[1], atol=1e-12)

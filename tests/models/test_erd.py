@@ -1,0 +1,74 @@
+"""example-robot-data arms: loaded offline from the installed data, checked against yourdfpy."""
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yourdfpy
+
+from armkit import Robot
+
+pytestmark = pytest.mark.erd
+
+
+@pytest.fixture(scope="module", params=["panda", "ur5"])
+def erd_robot(request):
+    return Robot.load(request.param)
+
+
+def test_loads_offline_with_expected_shape(erd_robot):
+    assert erd_robot.nq == (7 if erd_robot.name == "panda" else 6)
+    assert erd_robot.model.urdf_path and Path(erd_robot.model.urdf_path).is_file()
+    assert erd_robot.tool_frame in ("panda_hand_tcp", "tool0")
+
+
+def test_mesh_paths_resolve_on_disk(erd_robot):
+    pkg = [Path(p) for p in erd_robot.model.package_dirs]
+    meshes = set(re.findall(r'filename="package://([^"]+)"', erd_robot.urdf))
+    assert meshes
+    for m in meshes:
+        assert any((p / m).is_file() for p in pkg), m
+
+
+def test_fk_agrees_with_yourdfpy(erd_robot):
+    u = yourdfpy.URDF.load(erd_robot.model.urdf_path, load_meshes=False, build_scene_graph=True)
+    root = u.base_link
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        q = erd_robot.random_q(rng)
+        cfg = dict(zip(erd_robot.joint_names, q, strict=True))
+        if erd_robot.name == "panda":
+            cfg.update(panda_finger_joint1=0.0, panda_finger_joint2=0.0)
+        u.update_cfg(cfg)
+        middle = "panda_link4" if erd_robot.name == "panda" else "forearm_link"
+        for name in (erd_robot.tool_frame, middle):
+            T_ref = u.get_transform(name, root)
+            np.testing.assert_allclose(erd_robot.fk(q, name).as_matrix(), T_ref, atol=1e-12)
+
+
+def test_panda_mdh_table_matches_franka_urdf():
+    """The bundled modified-DH Panda and Franka's URDF describe the same arm (flange = link8)."""
+    dh = Robot.load("panda_mdh")
+    urdf = Robot.load("panda")
+    rng = np.random.default_rng(1)
+    for _ in range(30):
+        q = urdf.random_q(rng)
+        np.testing.assert_allclose(
+            dh.fk(q).as_matrix(), urdf.fk(q, "panda_link8").as_matrix(), atol=1e-12
+        )
+
+
+def test_jacobian_by_finite_differences(erd_robot):
+    rng = np.random.default_rng(2)
+    q = erd_robot.random_q(rng)
+    J = erd_robot.jacobian(q)
+    h = 1e-6
+    for i in range(erd_robot.nv):
+        dq = np.zeros(erd_robot.nq)
+        dq[i] = h
+        Tp, Tm = erd_robot.fk(q + dq), erd_robot.fk(q - dq)
+        np.testing.assert_allclose(J[:3, i], (Tp.translation - Tm.translation) / (2 * h), atol=1e-8)
+        np.testing.assert_allclose(
+            J[3:, i], (Tp.rotation @ Tm.rotation.inverse()).log() / (2 * h), atol=1e-8
+        )
