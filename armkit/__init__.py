@@ -35,6 +35,7 @@ _LAZY: dict[str, str] = {
     "DHLink": ".models.dh",
     "DHRobot": ".models.dh",
     "KinematicModel": ".models.model",
+    "IKResult": ".ik",
 }
 
 __all__ = [

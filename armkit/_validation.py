@@ -40,7 +40,9 @@ def check_finite(arr: np.ndarray, name: str) -> np.ndarray:
 
 def as_scalar(x: object, name: str) -> float:
     """Return a finite Python float, raising :class:`InvalidInput` otherwise."""
-    if isinstance(x, numbers.Real) and not isinstance(x, bool):
+    if type(x) is float or type(x) is int:
+        v = float(x)
+    elif isinstance(x, numbers.Real) and not isinstance(x, bool):
         v = float(x)
     else:
         arr = as_array(x, name)

@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 from types import MethodType
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -20,6 +21,10 @@ from .models.dh import DHRobot
 from .models.library import BUNDLED
 from .models.model import KinematicModel
 from .spatial import SE3
+
+if TYPE_CHECKING:
+    from .ik import AnalyticSolution, IKPathResult, IKResult
+    from .ik.rrmc import ResolvedRateController
 
 
 def _read_urdf(path_or_string: str | Path) -> tuple[str, str | None]:
@@ -267,6 +272,50 @@ class Robot:
     ) -> Ellipsoid:
         """Radii, principal axes and centre of the velocity ellipsoid at ``q``."""
         return _kin.velocity_ellipsoid(self._km, q, axes, frame)  # type: ignore[arg-type]
+
+    # ----------------------------------------------------------------- inverse kinematics
+    def ik(
+        self, target: SE3, q0: object = None, frame: str | None = None, **options: Any
+    ) -> IKResult:
+        """Numerical IK with hard joint limits; see :func:`armkit.ik.solve_ik` for the options.
+
+        Returns an :class:`~armkit.ik.IKResult` (``q`` always inside the limits; ``success``
+        from the FK error). An unreachable target does not raise: ``success`` is False and
+        ``reason`` says why.
+        """
+        from .ik import solve_ik
+
+        return solve_ik(self._km, target, q0, frame, **options)
+
+    def ik_batch(self, targets: Sequence[SE3], q0: object = None, **options: Any) -> list[IKResult]:
+        """IK of many independent targets (``workers=`` processes, ``progress=True``)."""
+        from .ik.path import ik_batch
+
+        return ik_batch(self._km, targets, q0, **options)
+
+    def ik_path(self, poses: Sequence[SE3], q0: object, **options: Any) -> IKPathResult:
+        """IK along a path, warm-starting each pose from the previous solution."""
+        from .ik.path import ik_path
+
+        return ik_path(self._km, poses, q0, **options)
+
+    def ik_analytic(self, target: SE3, within_limits: bool = True) -> list[AnalyticSolution]:
+        """Every closed-form solution (named) for ``target``, inside the limits by default.
+
+        Available for two- and three-link planar arms and Puma560-type arms (DH robots).
+
+        Raises:
+            NotSupported: This robot has no closed-form solver.
+        """
+        from .ik.analytic import solve_analytic
+
+        return solve_analytic(self.dh, target, self._km.lower, self._km.upper, within_limits)
+
+    def resolved_rate(self, goal: SE3, **options: Any) -> ResolvedRateController:
+        """A resolved-rate motion controller toward ``goal`` (see :mod:`armkit.ik.rrmc`)."""
+        from .ik.rrmc import ResolvedRateController
+
+        return ResolvedRateController(self._km, goal, **options)
 
     # ----------------------------------------------------------------- display
     def __repr__(self) -> str:

@@ -53,6 +53,13 @@ class KinematicModel:
     ):
         import pinocchio as pin
 
+        self._init_args = {
+            "urdf_text": urdf_text,
+            "tool_frame": tool_frame,
+            "package_dirs": tuple(str(p) for p in package_dirs),
+            "locked_joints": dict(locked_joints) if locked_joints else None,
+            "urdf_path": urdf_path,
+        }
         prepared = prepare_for_pinocchio(urdf_text)
         try:
             model = pin.buildModelFromXML(prepared.text)
@@ -85,6 +92,7 @@ class KinematicModel:
         self.velocity_limit = np.where(vel > 0, vel, np.inf)
         cont = set(prepared.continuous)
         self.continuous = np.array([n in cont for n in self.joint_names], dtype=bool)
+        self.any_continuous = bool(self.continuous.any())
         self.prismatic = np.array(
             [j.shortname().startswith("JointModelP") for j in model.joints[1:]], dtype=bool
         )
@@ -103,6 +111,12 @@ class KinematicModel:
         self.nv = int(model.nv)
         self._shape = (self.nq,)
         self._pin = pin
+
+    def init_args(self) -> dict[str, Any]:
+        """Keyword arguments that rebuild this model (e.g. in a worker process)."""
+        args = dict(self._init_args)
+        args["tool_frame"] = self.tool_frame
+        return args
 
     # ----------------------------------------------------------------- construction helpers
     @staticmethod
@@ -188,6 +202,8 @@ class KinematicModel:
 
     def within_limits(self, q: np.ndarray, tol: float = 0.0) -> bool:
         """True if ``lower - tol <= q <= upper + tol`` for every joint."""
+        if tol == 0.0:
+            return bool((q.clip(self.lower, self.upper) == q).all())
         return bool(np.all(q >= self.lower - tol) and np.all(q <= self.upper + tol))
 
     def random_q(self, rng: np.random.Generator) -> np.ndarray:

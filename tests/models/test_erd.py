@@ -72,3 +72,12 @@ def test_jacobian_by_finite_differences(erd_robot):
         np.testing.assert_allclose(
             J[3:, i], (Tp.rotation @ Tm.rotation.inverse()).log() / (2 * h), atol=1e-8
         )
+
+
+def test_ik_round_trip(erd_robot):
+    rng = np.random.default_rng(3)
+    for k in range(30):
+        T = erd_robot.fk(erd_robot.random_q(rng))
+        res = erd_robot.ik(T, erd_robot.random_q(rng), rng=k, timeout=0.2)
+        assert res.success and erd_robot.within_limits(res.q)
+        assert np.linalg.norm((T.inverse() @ erd_robot.fk(res.q)).log()) <= 1e-6

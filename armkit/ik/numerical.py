@@ -1,0 +1,693 @@
+r"""Numerical IK: damped Gauss-Newton (Levenberg-Marquardt) steps as small box-constrained QPs.
+
+The error of a configuration ``q`` against the target ``T_t`` is the twist
+:math:`e(q) = \log_6(T_t^{-1} T(q)) = [v; \omega]` in target axes; it is zero exactly when the
+frame is on the target, and its Jacobian is :math:`A = J_{\log_6}(T_t^{-1}T)\, J^{local}(q)`
+(Pinocchio's ``Jlog6`` and the frame Jacobian in ``LOCAL``). With a task mask, the error is
+the decoupled :math:`[R_t^\top (p - p_t);\ \log(R_t^\top R)]` and only the kept rows are used
+(position only, orientation only, a free spin about the target z axis, or any subset).
+
+Each iteration solves
+
+.. math::
+    \min_{\delta}\; \tfrac12 \|A\delta + e\|^2 + \tfrac12 \lambda\, \delta^\top W_q \delta
+    + \tfrac12 \mu\, \|P_N(\delta - (q_{ref} - q))\|^2
+    \quad\text{s.t.}\quad \max(q_{lo} - q, -s) \le \delta \le \min(q_{hi} - q, s)
+
+with damping :math:`\lambda = \bar w + c\,\|e\|^2` (after Sugihara, "Solvability-unconcerned
+inverse kinematics by the Levenberg-Marquardt method", IEEE T-RO 27(5), 2011), raised tenfold
+whenever a step would increase the error (Levenberg-Marquardt), joint weights :math:`W_q`, the
+posture preference restricted to the null space of ``A`` (the projector :math:`P_N`, so it
+never pulls the frame off the target) and an optional step bound ``s``. The joint limits are
+hard bounds. When the unconstrained minimiser already satisfies the bounds it *is* the QP's
+solution, so the QP solver is only called when a bound is active.
+
+Restarts: after the first attempt (from ``q0``), each new attempt starts from one of a bank of
+random configurations (seeded, drawn once per model) whose tool pose is nearest the target,
+nearest first; when the bank is used up, from fresh random configurations.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from collections.abc import Sequence
+from typing import Any
+
+import daqp
+import numpy as np
+import pinocchio as pin
+from scipy.linalg.lapack import dposv
+
+from .._validation import as_scalar, as_vector
+from ..errors import InvalidInput, SolverError
+from ..models.model import KinematicModel
+from ..spatial import SE3
+from ..spatial._math import TWO_PI
+from .result import IKResult
+
+_MASKS = {
+    "full": (True, True, True, True, True, True),
+    "position": (True, True, True, False, False, False),
+    "orientation": (False, False, False, True, True, True),
+    "5dof": (True, True, True, True, True, False),
+}
+#: QP solvers armkit accepts by name (those installed are usable).
+SOLVERS = ("daqp", "osqp", "proxqp", "quadprog")
+_BIG = 1e10  # stands for an infinite bound inside the QP
+_ALL3 = np.arange(3)
+_FULL = np.ones(6, dtype=bool)
+_FULL.flags.writeable = False
+_DAMP_C = 0.05  # damping = w̄ + _DAMP_C |e|² (Sugihara uses ½; smaller converges faster here)
+_STALL_WINDOW = 4  # an attempt stalls when the cost has not fallen by _STALL_RATIO in this many
+_STALL_RATIO = 0.5  # iterations
+_CLOSE = 1e-8  # cost below which slow but steady progress is not a stall
+_EXTRA_DOWN = 0.3  # Levenberg-Marquardt: damping factor after an accepted step ...
+_EXTRA_MIN = 1e-3  # ... down to this
+_MARGIN = 0.5  # attempts iterate to this fraction of the tolerances
+_STALL_NEEDS_LIMIT = False
+_LOCAL = pin.LOCAL
+#: Configurations in the restart bank of each model.
+SEED_BANK_SIZE = 1000
+#: Restarts drawn from the bank (nearest first) before fresh random configurations.
+_BANK_RESTARTS = 32
+
+
+def parse_mask(mask: object) -> np.ndarray:
+    """A task mask as a (6,) bool array over ``[x, y, z, rx, ry, rz]`` in target axes.
+
+    Accepts ``None``/"full", "position", "orientation", "5dof" (free spin about the target's z
+    axis), or six booleans.
+
+    Raises:
+        InvalidInput: Anything else, or a mask that keeps no row.
+    """
+    if mask is None:
+        return _FULL
+    if isinstance(mask, str):
+        m = _MASKS.get(mask)
+        if m is None:
+            raise InvalidInput(f"mask must be one of {list(_MASKS)} or six booleans, got {mask!r}")
+        return np.array(m, dtype=bool)
+    arr = np.asarray(mask)
+    if arr.shape != (6,) or not (arr.dtype == bool or np.all(np.isin(arr, (0, 1)))):
+        raise InvalidInput(
+            f"mask must be one of {list(_MASKS)} or six booleans over [x, y, z, rx, ry, rz], "
+            f"got {mask!r}"
+        )
+    arr = arr.astype(bool)
+    if not arr.any():
+        raise InvalidInput("mask selects no task rows; keep at least one of [x, y, z, rx, ry, rz]")
+    return arr
+
+
+def _as_rng(rng: object) -> np.random.Generator:
+    if rng is None:
+        return np.random.default_rng(0)
+    if isinstance(rng, np.random.Generator):
+        return rng
+    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
+        return np.random.default_rng(int(rng))
+    raise InvalidInput(
+        f"rng must be a seed (int), a numpy Generator or None, got {type(rng).__name__}"
+    )
+
+
+def _check_solver(solver: object) -> str:
+    if solver not in SOLVERS:
+        raise InvalidInput(f"solver must be one of {list(SOLVERS)}, got {solver!r}")
+    if solver != "daqp":
+        import qpsolvers
+
+        if solver not in qpsolvers.available_solvers:
+            raise InvalidInput(
+                f"QP solver {solver!r} is not installed; installed: "
+                f"{sorted(qpsolvers.available_solvers)}"
+            )
+    return str(solver)
+
+
+def solve_box_qp(
+    H: np.ndarray, g: np.ndarray, lb: np.ndarray, ub: np.ndarray, solver: str = "daqp"
+) -> np.ndarray:
+    """``argmin ½ xᵀHx + gᵀx`` subject to ``lb <= x <= ub`` (H positive definite).
+
+    daqp is called through its own Python API (qpsolvers' wrapper adds ~9 µs per call, more
+    than the solve itself); the other solvers go through qpsolvers. The answer is projected
+    onto the box, since solver tolerances (osqp's in particular) can leave it slightly outside.
+
+    Raises:
+        SolverError: The solver failed; ``details`` holds the problem and its answer.
+    """
+    lbq = np.maximum(lb, -_BIG)
+    ubq = np.minimum(ub, _BIG)
+    if solver == "daqp":
+        Hs = H
+        x, _, flag, info = daqp.solve(H, g, _EMPTY[len(g)], ubq, lbq, _SENSE[len(g)])
+        ok = flag == 1
+        details: dict[str, Any] = {"exitflag": flag, "info": info}
+    else:
+        import qpsolvers
+
+        Hs = 0.5 * (H + H.T)
+        kwargs: dict[str, Any] = {}
+        P: Any = Hs
+        if solver == "osqp":
+            import scipy.sparse as sp
+
+            P = sp.csc_matrix(Hs)
+            kwargs = {"eps_abs": 1e-10, "eps_rel": 1e-10, "max_iter": 20000}
+        try:
+            with warnings.catch_warnings():  # solver-version chatter, not the user's concern
+                warnings.simplefilter("ignore")
+                x = qpsolvers.solve_qp(P, g, lb=lbq, ub=ubq, solver=solver, **kwargs)
+        except Exception as e:
+            raise SolverError(
+                f"QP solver {solver!r} raised on the IK step: {e}",
+                solver=solver,
+                details={"P": Hs, "q": g, "lb": lbq, "ub": ubq, "exception": e},
+            ) from e
+        ok = x is not None
+        details = {}
+    if not ok or x is None or not np.all(np.isfinite(x)):
+        details.update({"P": Hs, "q": g, "lb": lbq, "ub": ubq, "x": x})
+        raise SolverError(
+            f"QP solver {solver!r} found no IK step for a box-constrained, strictly convex "
+            "problem (this should not happen; the problem is attached)",
+            solver=solver,
+            details=details,
+        )
+    return np.clip(x, lbq, ubq)
+
+
+class _Empty(dict):
+    def __missing__(self, n: int) -> np.ndarray:
+        v = np.zeros((0, n))
+        self[n] = v
+        return v
+
+
+class _Sense(dict):
+    def __missing__(self, n: int) -> np.ndarray:
+        v = np.zeros(n, dtype=np.int32)
+        self[n] = v
+        return v
+
+
+_EMPTY = _Empty()
+_SENSE = _Sense()
+
+
+def _seed_bank(
+    km: KinematicModel, fid: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(Q, P, R, P²): bank configurations, their frame positions, flattened rotations and |P|²."""
+    cache = km.__dict__.setdefault("_ik_seed_banks", {})
+    bank = cache.get(fid)
+    if bank is None:
+        gen = np.random.default_rng(12345)
+        Q = np.array([km.random_q(gen) for _ in range(SEED_BANK_SIZE)])
+        P = np.empty((len(Q), 3))
+        R = np.empty((len(Q), 9))
+        for i, qi in enumerate(Q):
+            pin.forwardKinematics(km.model, km.data, qi)
+            M = pin.updateFramePlacement(km.model, km.data, fid)
+            P[i] = M.translation
+            R[i] = M.rotation.ravel()
+        bank = cache[fid] = (Q, P, R, (P * P).sum(axis=1))
+    return bank
+
+
+def _nearest_seeds(km: KinematicModel, fid: int, T: np.ndarray, k: int) -> np.ndarray:
+    """Indices of the k bank configurations nearest to pose T, nearest first.
+
+    Distance: ``|p - p_t|² + ½ |R - R_t|²_F`` (the second term is ``3 - tr(R_tᵀ R)``, the
+    rotation angle's ``2 - 2 cos θ`` summed... in [0, 4]), so 1 m of position weighs like a
+    half turn.
+    """
+    _, P, R, P2 = _seed_bank(km, fid)
+    d = P2 - 2.0 * (P @ T[:3, 3]) - R @ T[:3, :3].ravel()
+    k = min(k, len(d))
+    idx = np.argpartition(d, k - 1)[:k]
+    return idx[np.argsort(d[idx])]
+
+
+class _Solver:
+    """One IK request: validated settings and the iteration kernels."""
+
+    def __init__(
+        self,
+        km: KinematicModel,
+        target: SE3,
+        frame: str | None,
+        mask: np.ndarray,
+        joint_weights: np.ndarray | None,
+        posture: np.ndarray | None,
+        posture_weight: float,
+        damping: float,
+        max_step: float | None,
+        solver: str,
+    ):
+        self.km = km
+        self.model = km.model
+        self.data = km.data
+        self.fid = km.frame_id(frame)
+        T = target._T
+        self.Rt_T = T[:3, :3].T
+        self.pt = T[:3, 3]
+        self.Mt_inv = pin.SE3(T).inverse()
+        self.mask = mask
+        self.full = mask is _FULL or bool(mask.all())
+        if self.full:
+            self.rows = self.pos_rows = self.rot_rows = _ALL3
+        else:
+            self.rows = np.flatnonzero(mask)
+            self.pos_rows = np.flatnonzero(mask[:3])
+            self.rot_rows = np.flatnonzero(mask[3:])
+        self.n = km.nv
+        self.Wq = None if joint_weights is None else np.diag(joint_weights)
+        self.posture = posture
+        self.mu = posture_weight
+        self.wbar = damping
+        self.lo = km.lower
+        self.hi = km.upper
+        self.cont = km.continuous
+        self.any_cont = km.any_continuous
+        self.max_step = max_step
+        self.solver = solver
+        self.simple = self.full and posture is None and joint_weights is None
+        self.target = target
+
+    # -- error and its Jacobian ----------------------------------------------------------
+    def evaluate(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, float]:
+        """(e, A, position error, rotation error) at q (masked rows for e and A)."""
+        model, data, fid = self.model, self.data, self.fid
+        pin.computeJointJacobians(model, data, q)
+        M = pin.updateFramePlacement(model, data, fid)
+        J = pin.getFrameJacobian(model, data, fid, _LOCAL)
+        if J.ndim == 1:
+            J = J.reshape(6, 1)
+        if self.full:
+            Me = self.Mt_inv * M
+            e = pin.log6(Me).vector
+            A = pin.Jlog6(Me) @ J
+            t = Me.translation
+            w = e[3:]
+            return e, A, math.sqrt(t.dot(t)), math.sqrt(w.dot(w))
+        ER = self.Rt_T @ M.rotation
+        e = np.empty(6)
+        e[:3] = self.Rt_T @ (M.translation - self.pt)
+        e[3:] = pin.log3(ER)
+        A = np.empty((6, self.n))
+        A[:3] = ER @ J[:3]
+        A[3:] = pin.Jlog3(ER) @ J[3:]
+        ep, er = e[:3][self.pos_rows], e[3:][self.rot_rows]
+        return e[self.rows], A[self.rows], math.sqrt(ep.dot(ep)), math.sqrt(er.dot(er))
+
+    def errors(self, q: np.ndarray) -> tuple[float, float]:
+        """(position error [m], rotation error [rad]) of q by a fresh FK (masked rows)."""
+        pin.forwardKinematics(self.model, self.data, q)
+        M = pin.updateFramePlacement(self.model, self.data, self.fid)
+        if self.full:
+            Me = self.Mt_inv * M
+            t = Me.translation
+            w = pin.log3(Me.rotation)
+            return math.sqrt(t.dot(t)), math.sqrt(w.dot(w))
+        ER = self.Rt_T @ M.rotation
+        ep = (self.Rt_T @ (M.translation - self.pt))[self.pos_rows]
+        er = pin.log3(ER)[self.rot_rows]
+        return math.sqrt(ep.dot(ep)), math.sqrt(er.dot(er))
+
+    # -- one step ------------------------------------------------------------------------
+    def step(self, q: np.ndarray, e: np.ndarray, A: np.ndarray, lam: float) -> np.ndarray:
+        """The damped, bounded step from q (the QP solution)."""
+        H = A.T @ A
+        g = A.T @ e
+        n = self.n
+        if self.Wq is None:
+            H.flat[:: n + 1] += lam
+        else:
+            H += lam * self.Wq
+        if self.posture is not None:
+            d = self.posture - q
+            if self.any_cont:
+                d[self.cont] = (d[self.cont] + math.pi) % TWO_PI - math.pi
+            _, s, Vt = np.linalg.svd(A)
+            rank = int(np.sum(s > 1e-9 * s[0])) if len(s) and s[0] > 0 else 0
+            Z = Vt[rank:].T
+            if Z.shape[1]:
+                PN = Z @ Z.T
+                H += self.mu * PN
+                g = g - self.mu * (PN @ d)
+        _, dq, info = dposv(H, g)
+        if info != 0:  # cannot happen for lam > 0; fall back to a general solve
+            dq = np.linalg.solve(H, g)
+        dq = -dq
+        x = q + dq
+        if self.max_step is None:
+            if (x.clip(self.lo, self.hi) == x).all():
+                return dq
+        elif (x.clip(self.lo, self.hi) == x).all() and float(np.abs(dq).max()) <= self.max_step:
+            return dq
+        lb = self.lo - q
+        ub = self.hi - q
+        if self.max_step is not None:
+            np.maximum(lb, -self.max_step, out=lb)
+            np.minimum(ub, self.max_step, out=ub)
+        return solve_box_qp(H, g, lb, ub, self.solver)
+
+    def wrap(self, q: np.ndarray) -> np.ndarray:
+        if self.any_cont:
+            q[self.cont] = (q[self.cont] + math.pi) % TWO_PI - math.pi
+        return q
+
+    # -- one attempt ---------------------------------------------------------------------
+    def attempt_simple(
+        self, q: np.ndarray, tol_p: float, tol_r: float, max_iterations: int, deadline: float | None
+    ) -> tuple[np.ndarray, float, int, str]:
+        """:meth:`attempt` for the common case, with the kernels inlined.
+
+        The common case is a full pose with no posture, joint weights or step bound; the
+        iteration is the same, with about half the Python overhead.
+        """
+        model, data, fid, Mt_inv = self.model, self.data, self.fid, self.Mt_inv
+        lo, hi, n, wbar = self.lo, self.hi, self.n, self.wbar
+        cjj, upd, gfj, log6, jlog6 = (
+            pin.computeJointJacobians,
+            pin.updateFramePlacement,
+            pin.getFrameJacobian,
+            pin.log6,
+            pin.Jlog6,
+        )
+        one_dof = n == 1
+        daqp_direct = self.solver == "daqp"
+        daqp_solve = daqp.solve
+        empty, sense = _EMPTY[n], _SENSE[n]
+        lob, hib = np.maximum(lo, -_BIG), np.minimum(hi, _BIG)
+        sqrt = math.sqrt
+        perf = time.perf_counter
+        wrap = self.any_cont
+
+        near = 4.0 * (tol_p * tol_p + tol_r * tol_r)  # below this cost, test the tolerances
+        span = 1e-3 * np.minimum(hi - lo, 1.0)
+        lo2, hi2 = lo + span, hi - span  # a joint outside [lo2, hi2] is "at its limit"
+
+        def evaluate(x: np.ndarray):
+            cjj(model, data, x)
+            Me = Mt_inv * upd(model, data, fid)
+            J = gfj(model, data, fid, _LOCAL)
+            if one_dof:
+                J = J.reshape(6, 1)
+            e = log6(Me).vector
+            c = e.dot(e)
+            if c < near:  # |v| and |t| differ at second order, so test the true errors here
+                t = Me.translation
+                w = e[3:]
+                return e, jlog6(Me) @ J, sqrt(t.dot(t)), sqrt(w.dot(w)), c
+            return e, jlog6(Me) @ J, math.inf, math.inf, c
+
+        e, A, pe, re, cost = evaluate(q)
+        extra = 1.0
+        it = 0
+        history = [cost]
+        # iterate to half the tolerances: the last Gauss-Newton step usually lands far below
+        # them anyway, and the margin keeps |log6| itself below the tolerance
+        tp, tr = _MARGIN * tol_p, _MARGIN * tol_r
+        while True:
+            if pe <= tp and re <= tr:
+                return q, cost, it, "converged"
+            if it >= max_iterations:
+                return q, cost, it, "converged" if pe <= tol_p and re <= tol_r else "max_iterations"
+            if deadline is not None and perf() > deadline:
+                return q, cost, it, "converged" if pe <= tol_p and re <= tol_r else "timeout"
+            H = A.T @ A
+            H.flat[:: n + 1] += (wbar + _DAMP_C * cost) * extra + 1e-12
+            g = A.T @ e
+            _, dq, info = dposv(H, g)
+            if info != 0:
+                dq = np.linalg.solve(H, g)
+            x = q - dq
+            xc = x.clip(lo, hi)
+            if not (xc == x).all():
+                if daqp_direct:
+                    sol, _, flag, _ = daqp_solve(H, g, empty, hib - q, lob - q, sense)
+                    if flag != 1:  # ill-conditioned at tiny damping: retry better conditioned
+                        H.flat[:: n + 1] += 1e-6 * (1.0 + float(H.trace()) / n)
+                        sol = solve_box_qp(H, g, lo - q, hi - q, "daqp")  # raises with evidence
+                    xc = (q + sol).clip(lo, hi)
+                else:
+                    xc = (q + solve_box_qp(H, g, lo - q, hi - q, self.solver)).clip(lo, hi)
+            if wrap:
+                xc = self.wrap(xc)
+            it += 1
+            e2, A2, pe2, re2, cost2 = evaluate(xc)
+            if cost2 <= cost:
+                q, e, A, pe, re, cost = xc, e2, A2, pe2, re2, cost2
+                extra = max(extra * _EXTRA_DOWN, _EXTRA_MIN)
+            else:
+                if pe <= tol_p and re <= tol_r:
+                    return q, cost, it, "converged"
+                extra *= 10.0  # reject the step, damp harder
+                if extra > 1e6:
+                    return q, cost, it, "stalled"
+            history.append(cost)
+            if len(history) > _STALL_WINDOW and cost > _STALL_RATIO * history[-_STALL_WINDOW - 1]:
+                # too little progress over the window: a local minimum -- unless already close
+                # and still improving (linear convergence at a workspace-boundary target)
+                if (cost > _CLOSE or cost > 0.999 * history[-2]) and (
+                    not _STALL_NEEDS_LIMIT or not (q.clip(lo2, hi2) == q).all()
+                ):
+                    return q, cost, it, "stalled"
+
+    def attempt(
+        self, q: np.ndarray, tol_p: float, tol_r: float, max_iterations: int, deadline: float | None
+    ) -> tuple[np.ndarray, float, int, str]:
+        """Iterate from q; returns (q, cost, iterations, outcome).
+
+        The outcome is one of "converged", "stalled", "max_iterations" or "timeout".
+        """
+        e, A, pe, re = self.evaluate(q)
+        cost = float(e.dot(e))
+        extra = 1.0
+        it = 0
+        posture = self.posture is not None
+        history = [cost]
+        lo, hi = self.lo, self.hi
+        perf = time.perf_counter
+        tp, tr = _MARGIN * tol_p, _MARGIN * tol_r  # as in attempt_simple
+        while True:
+            on_target = pe <= tp and re <= tr
+            if on_target and not posture:
+                return q, cost, it, "converged"
+            if it >= max_iterations:
+                done = pe <= tol_p and re <= tol_r
+                return q, cost, it, "converged" if done else "max_iterations"
+            if deadline is not None and perf() > deadline:
+                return q, cost, it, "converged" if pe <= tol_p and re <= tol_r else "timeout"
+            lam = (self.wbar + _DAMP_C * cost) * extra + 1e-12
+            dq = self.step(q, e, A, lam)
+            it += 1
+            if on_target and float(np.abs(dq).max()) < 1e-7:
+                return q, cost, it, "converged"  # posture: settled in the null space
+            x = (q + dq).clip(lo, hi)  # the step respects the bounds; this removes round-off
+            if self.any_cont:
+                x = self.wrap(x)
+            e2, A2, pe2, re2 = self.evaluate(x)
+            cost2 = float(e2.dot(e2))
+            if cost2 <= cost or (posture and pe2 <= tp and re2 <= tr):
+                q, e, A, pe, re, cost = x, e2, A2, pe2, re2, cost2
+                extra = max(extra * _EXTRA_DOWN, _EXTRA_MIN)
+            else:
+                extra *= 10.0  # reject the step, damp harder
+                if extra > 1e6:
+                    return q, cost, it, "stalled"
+            history.append(cost)
+            w = _STALL_WINDOW
+            if len(history) > w and cost > _STALL_RATIO * history[-w - 1] and not on_target:
+                if cost > _CLOSE or cost > 0.999 * history[-2]:
+                    return q, cost, it, "stalled"  # too little progress: a local minimum
+
+
+def solve_ik(
+    km: KinematicModel,
+    target: SE3,
+    q0: object = None,
+    frame: str | None = None,
+    *,
+    mask: str | Sequence[bool] | None = None,
+    position_tolerance: float = 1e-6,
+    rotation_tolerance: float = 1e-6,
+    max_iterations: int = 100,
+    max_restarts: int = 100,
+    timeout: float | None = 0.05,
+    damping: float = 1e-9,
+    max_step: float | None = None,
+    joint_weights: object = None,
+    posture: object = None,
+    posture_weight: float = 1.0,
+    solver: str = "daqp",
+    rng: int | np.random.Generator | None = None,
+    allow_q0_outside_limits: bool = False,
+) -> IKResult:
+    """Inverse kinematics of one target pose, with hard joint limits.
+
+    Args:
+        km: The model.
+        target: ``T_world_target`` (SE3).
+        q0: (nq,) start configuration; None starts from the model's neutral configuration.
+        frame: Frame to place on the target; None for the tool frame.
+        mask: Task rows to satisfy: "full" (default), "position", "orientation", "5dof" (free
+            spin about the target z axis) or six booleans over ``[x, y, z, rx, ry, rz]`` in
+            target axes.
+        position_tolerance: Success threshold on the position error [m].
+        rotation_tolerance: Success threshold on the rotation error [rad].
+        max_iterations: Iteration cap of each attempt.
+        max_restarts: Attempts after the first one (see the module docstring for the seeds).
+        timeout: Time budget for the whole request [s]; None for no budget.
+        damping: Minimum Levenberg-Marquardt damping ``w̄`` (the damping is
+            ``w̄ + ½|e|²``).
+        max_step: Bound on each joint's change per iteration [rad or m]; None for no bound.
+        joint_weights: (nv,) positive weights of each joint's motion (heavier moves less).
+        posture: (nq,) preferred configuration, followed in the null space of the task only.
+        posture_weight: Weight of the posture preference (relative to the damping).
+        solver: QP solver for steps that hit a bound: "daqp" (default), "osqp", "proxqp",
+            "quadprog" (the latter two when installed).
+        rng: Seed or ``numpy.random.Generator`` for the restarts (default: seed 0, so results
+            are reproducible); the global RNG is never used.
+        allow_q0_outside_limits: Accept a ``q0`` outside the limits (it is projected onto them
+            first) instead of raising.
+
+    Returns:
+        An :class:`IKResult`; an unreachable target gives ``success=False`` with a reason.
+
+    Raises:
+        InvalidInput: Bad target, q0, mask, tolerances, weights or solver name; q0 outside
+            the limits (unless allowed).
+        FrameNotFound: Unknown frame.
+        SolverError: The QP solver failed on a step (the problem is attached).
+    """
+    t_start = time.perf_counter()
+    if not isinstance(target, SE3):
+        raise InvalidInput(f"target must be an SE3 (T_world_target), got {type(target).__name__}")
+    m = parse_mask(mask)
+    tol_p = as_scalar(position_tolerance, "position_tolerance")
+    tol_r = as_scalar(rotation_tolerance, "rotation_tolerance")
+    if tol_p <= 0 or tol_r <= 0:
+        raise InvalidInput(f"tolerances must be > 0, got position {tol_p}, rotation {tol_r}")
+    if not isinstance(max_iterations, (int, np.integer)) or max_iterations < 1:
+        raise InvalidInput(f"max_iterations must be a positive integer, got {max_iterations!r}")
+    if not isinstance(max_restarts, (int, np.integer)) or max_restarts < 0:
+        raise InvalidInput(f"max_restarts must be an integer >= 0, got {max_restarts!r}")
+    if timeout is not None:
+        timeout = as_scalar(timeout, "timeout")
+        if timeout <= 0:
+            raise InvalidInput(f"timeout must be > 0 seconds or None, got {timeout}")
+    damp = as_scalar(damping, "damping")
+    if damp <= 0:
+        raise InvalidInput(f"damping must be > 0, got {damp}")
+    if max_step is not None:
+        max_step = as_scalar(max_step, "max_step")
+        if max_step <= 0:
+            raise InvalidInput(f"max_step must be > 0 or None, got {max_step}")
+    wq = None
+    if joint_weights is not None:
+        wq = as_vector(joint_weights, km.nv, "joint_weights")
+        if np.any(wq <= 0):
+            raise InvalidInput("joint_weights must all be > 0")
+    post = None
+    if posture is not None:
+        post = np.array(km.check_q(posture, "posture"))
+    mu = as_scalar(posture_weight, "posture_weight")
+    if mu < 0:
+        raise InvalidInput(f"posture_weight must be >= 0, got {mu}")
+    solver = _check_solver(solver)
+    if rng is not None and not (
+        isinstance(rng, np.random.Generator)
+        or (isinstance(rng, (int, np.integer)) and not isinstance(rng, bool))
+    ):
+        _as_rng(rng)  # raises; the generator itself is made only when a restart needs it
+    gen: np.random.Generator | None = None
+    if q0 is None:
+        q = km.neutral()
+    else:
+        q = np.array(km.check_q(q0, "q0"), dtype=float)
+        if not km.within_limits(q):
+            if not allow_q0_outside_limits:
+                bad = [
+                    f"{n}={v:.4g} not in [{lo:.4g}, {hi:.4g}]"
+                    for n, v, lo, hi in zip(km.joint_names, q, km.lower, km.upper, strict=True)
+                    if not lo <= v <= hi
+                ]
+                raise InvalidInput(
+                    "q0 is outside the joint limits: "
+                    + "; ".join(bad)
+                    + " (pass allow_q0_outside_limits=True to start from its projection)"
+                )
+            q = np.clip(q, km.lower, km.upper)
+    s = _Solver(km, target, frame, m, wq, post, mu, damp, max_step, solver)
+    q = s.wrap(q)
+
+    deadline = None if timeout is None else t_start + timeout
+    best_q, best_cost = q.copy(), math.inf
+    iterations = restarts = attempts = stalled = 0
+    outcome = "max_iterations"
+    order: np.ndarray | None = None
+    while True:
+        attempts += 1
+        run = s.attempt_simple if s.simple and max_step is None else s.attempt
+        q, cost, its, outcome = run(q, tol_p, tol_r, max_iterations, deadline)
+        iterations += its
+        if cost < best_cost or outcome == "converged":
+            best_q, best_cost = q.copy(), cost
+        if outcome == "converged" or outcome == "timeout":
+            break
+        stalled += outcome == "stalled"
+        if restarts >= max_restarts:
+            outcome = "max_restarts" if max_restarts > 0 else outcome
+            break
+        if deadline is not None and time.perf_counter() > deadline:
+            outcome = "timeout"
+            break
+        # next seed: the nearest unused bank configurations, then fresh random ones
+        if order is None:
+            order = _nearest_seeds(km, s.fid, target._T, _BANK_RESTARTS)
+        if restarts < len(order):
+            q = s.wrap(np.array(_seed_bank(km, s.fid)[0][order[restarts]]))
+        else:
+            if gen is None:
+                gen = _as_rng(rng)
+            q = s.wrap(km.random_q(gen))
+        restarts += 1
+
+    q_final = s.wrap(best_q.clip(km.lower, km.upper))
+    # success from an independent FK of the returned q, never from the loop's bookkeeping
+    pe, re = s.errors(q_final)
+    success = pe <= tol_p and re <= tol_r and km.within_limits(q_final)
+    if success:
+        reason = "converged"
+    elif attempts >= 2 and stalled == attempts - (outcome == "timeout"):
+        reason = "unreachable-looking"
+    else:
+        reason = (
+            outcome
+            if outcome in ("max_iterations", "max_restarts", "timeout")
+            else "max_iterations"
+        )
+    return IKResult(
+        q=q_final,
+        success=bool(success),
+        position_error=pe,
+        rotation_error=re,
+        iterations=iterations,
+        restarts=restarts,
+        reason=reason,
+        duration=time.perf_counter() - t_start,
+    )
+
+
+def pose_error(km: KinematicModel, q: object, target: SE3, frame: str | None = None) -> np.ndarray:
+    """``log6(T_target⁻¹ T(q))`` (6,), ``[v; ω]``: the error measure of the IK benchmark."""
+    from ..kinematics import fk
+
+    return (target.inverse() @ fk(km, q, frame)).log()

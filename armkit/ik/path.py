@@ -1,0 +1,192 @@
+"""Many IK requests: independent targets (``ik_batch``) and a path of poses (``ik_path``)."""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from .._validation import as_scalar
+from ..errors import InvalidInput
+from ..models.model import KinematicModel
+from ..spatial import SE3
+from .numerical import solve_ik
+from .result import IKPathResult, IKResult
+
+
+def _targets(poses: object, name: str) -> list[SE3]:
+    if isinstance(poses, SE3):
+        raise InvalidInput(f"{name} must be a sequence of SE3 poses, got a single SE3")
+    try:
+        seq = list(poses)  # type: ignore[call-overload]
+    except TypeError as e:
+        raise InvalidInput(f"{name} must be a sequence of SE3 poses") from e
+    if not seq:
+        raise InvalidInput(f"{name} is empty")
+    for k, T in enumerate(seq):
+        if not isinstance(T, SE3):
+            raise InvalidInput(f"{name}[{k}] must be an SE3, got {type(T).__name__}")
+    return seq
+
+
+class _Progress:
+    """A one-line progress bar on stderr (no dependency)."""
+
+    def __init__(self, total: int, enabled: bool):
+        self.total, self.enabled, self.done = total, enabled, 0
+        self.t0 = time.perf_counter()
+        self.last = -1
+
+    def update(self, k: int = 1) -> None:
+        if not self.enabled:
+            return
+        self.done += k
+        pct = int(100 * self.done / self.total)
+        if pct != self.last:
+            self.last = pct
+            bar = "#" * (pct // 4)
+            rate = self.done / max(time.perf_counter() - self.t0, 1e-9)
+            sys.stderr.write(f"\rIK {self.done}/{self.total} [{bar:<25}] {pct:3d}% {rate:.0f}/s")
+            sys.stderr.flush()
+        if self.done >= self.total:
+            sys.stderr.write("\n")
+
+
+_WORKER: dict[str, Any] = {}
+
+
+def _worker_init(args: dict[str, Any]) -> None:
+    _WORKER["km"] = KinematicModel(**args)
+
+
+def _worker_solve(job: tuple[np.ndarray, np.ndarray | None, dict[str, Any]]) -> IKResult:
+    T, q0, kwargs = job
+    return solve_ik(_WORKER["km"], SE3._trusted(T), q0, **kwargs)
+
+
+def ik_batch(
+    km: KinematicModel,
+    targets: Sequence[SE3],
+    q0: object = None,
+    *,
+    workers: int = 0,
+    progress: bool = False,
+    **kwargs: Any,
+) -> list[IKResult]:
+    """Solve many independent targets; the same options as :func:`solve_ik`.
+
+    Args:
+        km: The model.
+        targets: SE3 targets.
+        q0: One (nq,) start for all, an (N, nq) array (one per target), or None.
+        workers: Worker processes (0: solve in this process). Each worker rebuilds the model
+            from its URDF; results come back in order.
+        progress: Print a progress bar on stderr.
+        **kwargs: Passed to :func:`solve_ik` (``rng`` seeds each target as ``rng + k`` when it
+            is an int, so results do not depend on ``workers``).
+
+    Returns:
+        One :class:`IKResult` per target, in order.
+    """
+    Ts = _targets(targets, "targets")
+    n = len(Ts)
+    if q0 is None:
+        starts: list[Any] = [None] * n
+    else:
+        arr = np.asarray(q0, dtype=float)
+        if arr.ndim == 1:
+            starts = [km.check_q(arr, "q0")] * n
+        elif arr.shape == (n, km.nq):
+            starts = [km.check_q(a, f"q0[{k}]") for k, a in enumerate(arr)]
+        else:
+            raise InvalidInput(f"q0 must be ({km.nq},) or ({n}, {km.nq}), got shape {arr.shape}")
+    if not isinstance(workers, int) or workers < 0:
+        raise InvalidInput(f"workers must be an integer >= 0, got {workers!r}")
+    seed = kwargs.pop("rng", None)
+    if seed is not None and not isinstance(seed, (int, np.integer)):
+        raise InvalidInput("ik_batch takes rng as an int seed (target k uses seed + k)")
+    base = 0 if seed is None else int(seed)
+    bar = _Progress(n, progress)
+    if workers == 0:
+        out = []
+        for k, (T, s) in enumerate(zip(Ts, starts, strict=True)):
+            out.append(solve_ik(km, T, s, rng=base + k, **kwargs))
+            bar.update()
+        return out
+    import multiprocessing as mp
+
+    init = km.init_args()
+    jobs = [
+        (T.as_matrix(), s, {**kwargs, "rng": base + k})
+        for k, (T, s) in enumerate(zip(Ts, starts, strict=True))
+    ]
+    ctx = mp.get_context("spawn")
+    out = []
+    with ctx.Pool(workers, initializer=_worker_init, initargs=(init,)) as pool:
+        for res in pool.imap(_worker_solve, jobs, chunksize=max(1, n // (workers * 20))):
+            out.append(res)
+            bar.update()
+    return out
+
+
+def ik_path(
+    km: KinematicModel,
+    poses: Sequence[SE3],
+    q0: object,
+    *,
+    jump_threshold: float = 0.5,
+    **kwargs: Any,
+) -> IKPathResult:
+    """IK along a path of poses, each solve warm-started from the previous solution.
+
+    The warm start keeps consecutive solutions on one IK branch. Each pose is first solved from
+    the previous solution alone (no restarts); only if that fails are restarts allowed, and a
+    change of more than ``jump_threshold`` in any joint between consecutive solutions is
+    reported in ``jumps``.
+
+    Args:
+        km: The model.
+        poses: The SE3 poses, in order.
+        q0: (nq,) configuration to start from (near the first pose).
+        jump_threshold: Largest joint change between consecutive poses not reported [rad or m].
+        **kwargs: Passed to :func:`solve_ik`.
+    """
+    Ts = _targets(poses, "poses")
+    thr = as_scalar(jump_threshold, "jump_threshold")
+    if thr <= 0:
+        raise InvalidInput(f"jump_threshold must be > 0, got {thr}")
+    q = np.array(km.check_q(q0, "q0"))
+    restarts = kwargs.pop("max_restarts", 100)
+    results = []
+    qs = np.empty((len(Ts), km.nq))
+    jumps = []
+    prev = q
+    for k, T in enumerate(Ts):
+        res = solve_ik(km, T, prev, max_restarts=0, **kwargs)
+        if not res.success and restarts > 0:
+            retry = solve_ik(km, T, prev, max_restarts=restarts, **kwargs)
+            if (
+                retry.success
+                or retry.position_error + retry.rotation_error
+                < res.position_error + res.rotation_error
+            ):
+                res = retry
+        results.append(res)
+        qs[k] = res.q
+        d = res.q - prev
+        if km.any_continuous:
+            c = km.continuous
+            d[c] = (d[c] + np.pi) % (2 * np.pi) - np.pi
+        if k > 0 and float(np.max(np.abs(d))) > thr:
+            jumps.append(k)
+        prev = res.q
+    return IKPathResult(
+        q=qs,
+        success=np.array([r.success for r in results]),
+        results=tuple(results),
+        jumps=tuple(jumps),
+        jump_threshold=thr,
+    )

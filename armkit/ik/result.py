@@ -1,0 +1,99 @@
+"""Result records of the IK solvers."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+
+#: Every value ``IKResult.reason`` can take, and what it means.
+REASONS: dict[str, str] = {
+    "converged": "the FK error of q is within both tolerances",
+    "max_iterations": "the iteration cap was reached without converging",
+    "max_restarts": "every allowed restart was used without converging",
+    "timeout": "the time budget ran out before convergence",
+    "unreachable-looking": (
+        "every attempt stalled at a non-zero error (a local minimum): the target is probably "
+        "outside the workspace or behind the joint limits"
+    ),
+}
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """The outcome of one IK request.
+
+    ``q`` is always finite and inside the joint limits, even when ``success`` is False (then it
+    is the best configuration found). ``success`` is computed from the FK error of ``q``, never
+    from a solver flag.
+
+    Attributes:
+        q: (nq,) joint coordinates [rad or m]; continuous joints wrapped into [-π, π).
+        success: Both errors are within their tolerances.
+        position_error: Distance between the frame origin and the target [m] (masked rows only).
+        rotation_error: Rotation angle between the frame and the target [rad] (with a rotation
+            mask: the norm of the kept rotation-vector components).
+        iterations: Iterations used, all attempts together.
+        restarts: Attempts started from a new random configuration.
+        reason: One of ``REASONS`` (e.g. "converged", "timeout", "unreachable-looking").
+        duration: Wall time of the solve [s].
+    """
+
+    q: np.ndarray
+    success: bool
+    position_error: float
+    rotation_error: float
+    iterations: int
+    restarts: int
+    reason: str
+    duration: float
+
+    def __post_init__(self) -> None:
+        self.q.flags.writeable = False
+
+    def __repr__(self) -> str:
+        q = np.array2string(self.q, precision=4, separator=", ", suppress_small=True)
+        return (
+            f"IKResult(success={self.success}, reason={self.reason!r}, q={q}, "
+            f"position_error={self.position_error:.3g} m, "
+            f"rotation_error={self.rotation_error:.3g} rad, iterations={self.iterations}, "
+            f"restarts={self.restarts}, duration={1e3 * self.duration:.3g} ms)"
+        )
+
+
+class AnalyticSolution(NamedTuple):
+    """One closed-form IK solution.
+
+    Attributes:
+        name: The configuration, e.g. ``"elbow_up"`` or ``"right-up-noflip"``.
+        q: (nq,) joint coordinates.
+    """
+
+    name: str
+    q: np.ndarray
+
+
+@dataclass(frozen=True)
+class IKPathResult:
+    """IK along a sequence of poses, each solve warm-started from the previous solution.
+
+    Attributes:
+        q: (N, nq) joint coordinates, one row per pose.
+        success: (N,) bool, per pose.
+        results: The per-pose :class:`IKResult`.
+        jumps: Indices k where ``max|q[k] - q[k-1]|`` exceeds ``jump_threshold`` (a branch
+            change or a discontinuity a controller cannot follow).
+        jump_threshold: The threshold used [rad or m].
+    """
+
+    q: np.ndarray
+    success: np.ndarray
+    results: tuple[IKResult, ...] = field(repr=False)
+    jumps: tuple[int, ...]
+    jump_threshold: float
+
+    @property
+    def all_success(self) -> bool:
+        """True if every pose was solved."""
+        return bool(np.all(self.success))

@@ -1,0 +1,373 @@
+"""IK against independent checks: FK of the answer, the joint limits, closed forms, definitions."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from armkit import SE3, SO3, FrameNotFound, InvalidInput, NotSupported, Robot
+from armkit.ik import REASONS, IKResult
+from armkit.models.library import BUNDLED
+from tests.helpers import dh_fk_ref
+
+ROBOTS = {name: Robot.load(name) for name in BUNDLED}
+
+
+def fk_error(robot, q, T):
+    """Position [m] and rotation [rad] error of q against T, from our own FK call."""
+    M = T.inverse() @ robot.fk(q)
+    return float(np.linalg.norm(M.translation)), M.rotation.angle()
+
+
+def log6_norm(robot, q, T):
+    return float(np.linalg.norm((T.inverse() @ robot.fk(q)).log()))
+
+
+# ----------------------------------------------------------------------------- round trips
+SIX_DOF_PLUS = ["puma560", "stanford", "ur5_dh", "kr5", "panda_mdh"]
+
+
+@pytest.mark.parametrize("name", SIX_DOF_PLUS)
+def test_fk_ik_round_trip(name):
+    robot = ROBOTS[name]
+    rng = np.random.default_rng(10)
+    for k in range(25):
+        q_true = robot.random_q(rng)
+        T = robot.fk(q_true)
+        res = robot.ik(T, robot.random_q(rng), rng=k, timeout=0.2)
+        assert res.success, res
+        assert robot.within_limits(res.q)
+        assert log6_norm(robot, res.q, T) <= 1e-6
+        # also against the independent DH product
+        T_ref = dh_fk_ref(robot.dh, res.q)[1]
+        np.testing.assert_allclose(T_ref, T.as_matrix(), atol=2e-6)
+
+
+def test_round_trip_planar_and_scara_with_masks():
+    p3 = ROBOTS["planar3"]
+    rng = np.random.default_rng(11)
+    for _ in range(10):
+        T = p3.fk(p3.random_q(rng))
+        # a planar arm controls x, y and the heading: the rest of the pose follows by itself
+        res = p3.ik(T, p3.random_q(rng), mask=[1, 1, 0, 0, 0, 1])
+        assert res.success and fk_error(p3, res.q, T)[0] < 1e-6 and fk_error(p3, res.q, T)[1] < 1e-6
+    cobra = ROBOTS["cobra600"]  # RRPR with a continuous last joint
+    for _ in range(10):
+        T = cobra.fk(cobra.random_q(rng))
+        res = cobra.ik(T, cobra.random_q(rng), mask=[1, 1, 1, 0, 0, 1])
+        assert res.success and cobra.within_limits(res.q)
+        assert -np.pi <= res.q[3] < np.pi  # continuous joint wrapped
+        assert fk_error(cobra, res.q, T)[0] < 1e-6
+
+
+def test_result_record():
+    robot = ROBOTS["puma560"]
+    T = robot.fk(np.array([0.1, -0.5, 0.6, 0.2, 0.7, -0.3]))
+    res = robot.ik(T, np.zeros(6))
+    assert isinstance(res, IKResult) and res.reason == "converged" and res.reason in REASONS
+    pe, re = fk_error(robot, res.q, T)
+    assert res.position_error == pytest.approx(pe, abs=1e-12)
+    assert res.rotation_error == pytest.approx(re, abs=1e-9)
+    assert res.iterations >= 1 and res.restarts >= 0 and res.duration > 0
+    with pytest.raises(AttributeError):
+        res.q = np.zeros(6)
+    with pytest.raises(ValueError):
+        res.q[0] = 1.0
+    assert "converged" in repr(res)
+
+
+# ----------------------------------------------------------------------------- limits
+@settings(max_examples=60)
+@given(seed=st.integers(0, 2**31 - 1), solver=st.sampled_from(["daqp", "osqp"]))
+def test_limits_never_violated(seed, solver):
+    robot = ROBOTS["panda_mdh"]
+    rng = np.random.default_rng(seed)
+    # targets inside and outside the workspace, seeds anywhere within the limits
+    T = robot.fk(robot.random_q(rng))
+    if rng.random() < 0.3:
+        T = SE3.Trans(rng.uniform(-2, 2, 3)) @ T
+    res = robot.ik(T, robot.random_q(rng), solver=solver, rng=seed, timeout=0.01, max_restarts=3)
+    lo, hi = robot.qlim
+    assert np.all(np.isfinite(res.q))
+    assert np.all(res.q >= lo) and np.all(res.q <= hi)
+    pe, re = fk_error(robot, res.q, T)
+    assert res.success == (pe <= 1e-6 and re <= 1e-6)
+
+
+def test_osqp_solves_too():
+    robot = ROBOTS["puma560"]
+    rng = np.random.default_rng(12)
+    for k in range(5):
+        T = robot.fk(robot.random_q(rng))
+        res = robot.ik(T, robot.random_q(rng), solver="osqp", rng=k, timeout=0.5)
+        assert res.success and robot.within_limits(res.q)
+
+
+def test_solution_with_active_limit():
+    """A target whose only solutions put a joint on its limit is reached without crossing it."""
+    robot = ROBOTS["planar2"]
+    lo, hi = robot.qlim
+    q_true = np.array([hi[0], 0.5])  # joint 1 exactly at its upper limit
+    T = robot.fk(q_true)
+    res = robot.ik(T, np.array([1.0, 0.3]), mask="position")
+    assert res.success and np.all(res.q <= hi) and np.all(res.q >= lo)
+
+
+# ----------------------------------------------------------------------------- unreachable
+def test_unreachable_target_reports_instead_of_raising():
+    robot = ROBOTS["puma560"]
+    T = SE3.Trans(5.0, 0.0, 0.0)
+    res = robot.ik(T, np.zeros(6), timeout=0.05)
+    assert not res.success
+    assert res.reason in ("unreachable-looking", "timeout", "max_restarts")
+    assert res.reason in REASONS
+    assert np.all(np.isfinite(res.q)) and robot.within_limits(res.q)
+    assert res.position_error > 3.5  # the best found is the arm stretched toward it
+    res = robot.ik(T, np.zeros(6), timeout=None, max_restarts=3)
+    assert res.reason == "unreachable-looking"
+
+
+def test_timeout_is_respected():
+    robot = ROBOTS["panda_mdh"]
+    res = robot.ik(SE3.Trans(3.0, 0, 0), robot.neutral(), timeout=0.01, max_restarts=10**6)
+    assert res.reason in ("timeout", "unreachable-looking")
+    assert res.duration < 0.01 + 0.005
+
+
+# ----------------------------------------------------------------------------- masks, posture
+def test_position_only_and_orientation_only():
+    robot = ROBOTS["panda_mdh"]
+    rng = np.random.default_rng(13)
+    T = robot.fk(robot.random_q(rng))
+    target = SE3.from_rotation_translation(SO3.sample_uniform(rng), T.translation)
+    res = robot.ik(target, robot.neutral(), mask="position")
+    assert res.success and np.linalg.norm(robot.fk(res.q).translation - T.translation) < 1e-6
+    res = robot.ik(T, robot.neutral(), mask="orientation")
+    assert res.success and robot.fk(res.q).rotation.isclose(T.rotation, atol=1e-6)
+
+
+def test_five_dof_target_leaves_the_spin_free():
+    robot = ROBOTS["puma560"]
+    q = np.array([0.3, -0.4, 0.5, 0.1, 0.8, 0.2])
+    T = robot.fk(q) @ SE3.Rz(1.0)  # spun about the tool's z axis: a 6-DoF target that q misses
+    res = robot.ik(T, q, mask="5dof")
+    assert res.success
+    Tq = robot.fk(res.q)
+    np.testing.assert_allclose(Tq.translation, T.translation, atol=1e-6)
+    z_q, z_t = Tq.rotation.as_matrix()[:, 2], T.rotation.as_matrix()[:, 2]
+    assert np.arccos(np.clip(z_q @ z_t, -1, 1)) < 1e-6
+
+
+def test_posture_changes_the_redundant_solution_not_the_pose():
+    robot = ROBOTS["panda_mdh"]
+    rng = np.random.default_rng(14)
+    q_true = robot.random_q(rng)
+    T = robot.fk(q_true)
+    lo, hi = robot.qlim
+    postures = [0.7 * lo + 0.3 * hi, 0.3 * lo + 0.7 * hi]
+    sols = []
+    for p in postures:
+        res = robot.ik(T, q_true, posture=p)
+        assert res.success and robot.within_limits(res.q)
+        assert log6_norm(robot, res.q, T) <= 1e-6
+        sols.append(res.q)
+    assert np.max(np.abs(sols[0] - sols[1])) > 0.05
+    # each posture pulls its solution toward itself
+    assert np.linalg.norm(sols[0] - postures[0]) < np.linalg.norm(sols[1] - postures[0])
+
+
+def test_joint_weights_shape_the_redundant_motion():
+    robot = ROBOTS["panda_mdh"]
+    q0 = robot.neutral() + 0.1
+    T = robot.fk(q0) @ SE3.Trans(0.03, 0.02, 0.0)
+    heavy = np.ones(7)
+    heavy[0] = 1e4
+    res = robot.ik(T, q0, joint_weights=heavy)
+    light = robot.ik(T, q0)
+    assert res.success and light.success
+    assert abs(res.q[0] - q0[0]) < abs(light.q[0] - q0[0])
+
+
+# ----------------------------------------------------------------------------- invalid input
+def test_invalid_requests_raise():
+    robot = ROBOTS["puma560"]
+    T = robot.fk(np.zeros(6))
+    with pytest.raises(InvalidInput, match="SE3"):
+        robot.ik(np.eye(4), np.zeros(6))
+    with pytest.raises(InvalidInput, match=r"shape \(6,\)"):
+        robot.ik(T, np.zeros(5))
+    with pytest.raises(InvalidInput, match="finite"):
+        robot.ik(T, np.full(6, np.nan))
+    with pytest.raises(InvalidInput, match="outside the joint limits"):
+        robot.ik(T, np.array([0, 0, 0, 0, 3.0, 0]))
+    res = robot.ik(T, np.array([0, 0, 0, 0, 3.0, 0]), allow_q0_outside_limits=True)
+    assert res.success
+    with pytest.raises(InvalidInput, match="mask"):
+        robot.ik(T, mask="xyz")
+    with pytest.raises(InvalidInput, match="no task rows"):
+        robot.ik(T, mask=[0] * 6)
+    with pytest.raises(InvalidInput, match="solver"):
+        robot.ik(T, solver="cvxopt")
+    with pytest.raises(InvalidInput, match="not installed"):
+        robot.ik(T, solver="quadprog")
+    with pytest.raises(InvalidInput, match="timeout"):
+        robot.ik(T, timeout=-1)
+    with pytest.raises(InvalidInput, match="tolerances"):
+        robot.ik(T, position_tolerance=0)
+    with pytest.raises(InvalidInput, match="rng"):
+        robot.ik(T, rng="seed")
+    with pytest.raises(InvalidInput, match="joint_weights"):
+        robot.ik(T, joint_weights=[1, 1, 1, 1, 1, -1])
+    with pytest.raises(FrameNotFound):
+        robot.ik(T, frame="gripper")
+
+
+def test_reproducible_with_the_same_seed():
+    robot = ROBOTS["panda_mdh"]
+    rng = np.random.default_rng(15)
+    T = robot.fk(robot.random_q(rng))
+    q0 = robot.random_q(rng)
+    a = robot.ik(T, q0, rng=3, timeout=None)
+    b = robot.ik(T, q0, rng=3, timeout=None)
+    np.testing.assert_array_equal(a.q, b.q)
+
+
+# ----------------------------------------------------------------------------- closed form
+def test_planar2_closed_form_both_elbows():
+    robot = ROBOTS["planar2"]
+    rng = np.random.default_rng(16)
+    for _ in range(50):
+        q = robot.random_q(rng)
+        T = robot.fk(q)
+        sols = robot.ik_analytic(T, within_limits=False)
+        assert {s.name for s in sols} == {"elbow_up", "elbow_down"}
+        for s in sols:
+            x, y = T.translation[:2]
+            q1, q2 = s.q
+            # the notes' FK
+            assert np.cos(q1) + np.cos(q1 + q2) == pytest.approx(x, abs=1e-12)
+            assert np.sin(q1) + np.sin(q1 + q2) == pytest.approx(y, abs=1e-12)
+        assert any(np.allclose(s.q, q, atol=1e-9) for s in sols)
+        up = next(s for s in sols if s.name == "elbow_up")
+        assert up.q[1] < 0
+    assert robot.ik_analytic(SE3.Trans(2.5, 0, 0)) == []
+
+
+def test_planar3_closed_form_with_heading():
+    robot = ROBOTS["planar3"]
+    rng = np.random.default_rng(17)
+    for _ in range(30):
+        T = robot.fk(robot.random_q(rng))
+        sols = robot.ik_analytic(T, within_limits=False)
+        assert len(sols) == 2
+        for s in sols:
+            assert robot.fk(s.q).isclose(T, atol=1e-12)
+
+
+def test_puma_eight_solutions():
+    robot = ROBOTS["puma560"]
+    rng = np.random.default_rng(18)
+    for _ in range(50):
+        q = robot.random_q(rng)
+        if abs(np.sin(q[4])) < 0.05:
+            continue  # wrist singular: infinitely many
+        T = robot.fk(q)
+        sols = robot.ik_analytic(T, within_limits=False)
+        assert len(sols) == 8
+        assert len({s.name for s in sols}) == 8
+        for s in sols:
+            np.testing.assert_allclose(dh_fk_ref(robot.dh, s.q)[1], T.as_matrix(), atol=1e-9)
+        # the configuration we started from is one of them (joint angles modulo 2π)
+        d = [np.abs(np.angle(np.exp(1j * (s.q - q)))).max() for s in sols]
+        assert min(d) < 1e-8
+        inside = robot.ik_analytic(T)
+        assert all(robot.within_limits(s.q) for s in inside)
+        assert 1 <= len(inside) <= 8
+
+
+def test_no_closed_form_raises():
+    with pytest.raises(NotSupported, match="no closed-form IK"):
+        ROBOTS["kr5"].ik_analytic(SE3())
+    with pytest.raises(InvalidInput):
+        ROBOTS["puma560"].ik_analytic(np.eye(4))
+
+
+# ----------------------------------------------------------------------------- paths, batches
+def test_ik_path_stays_on_one_branch():
+    robot = ROBOTS["puma560"]
+    q_a = np.array([0.2, -0.6, 0.7, 0.3, 0.9, -0.2])
+    q_b = np.array([0.8, -0.3, 0.4, -0.4, 1.2, 0.5])
+    s = np.linspace(0, 1, 60)
+    poses = [robot.fk(q_a + si * (q_b - q_a)) for si in s]
+    res = robot.ik_path(poses, q_a)
+    assert res.all_success and res.jumps == ()
+    assert np.max(np.abs(np.diff(res.q, axis=0))) < 0.1
+    np.testing.assert_allclose(res.q[-1], q_b, atol=1e-5)
+
+
+def test_ik_path_reports_jumps():
+    robot = ROBOTS["planar2"]
+    # the same point twice, then the mirror elbow: force a branch change with a tiny threshold
+    T = robot.fk(np.array([0.3, 1.0]))
+    res = robot.ik_path([T, T], np.array([0.3, 1.0]), mask="position", jump_threshold=1e-3)
+    assert res.jumps == ()
+    # a pose far from the previous one: the warm-started solution moves joint 1 by 1.2 rad
+    res = robot.ik_path(
+        [T, robot.fk(np.array([1.5, 1.0]))],
+        np.array([0.3, 1.0]),
+        mask="position",
+        jump_threshold=0.5,
+    )
+    assert res.all_success and res.jumps == (1,)
+
+
+def test_ik_batch_matches_single_solves():
+    robot = ROBOTS["ur5_dh"]
+    rng = np.random.default_rng(19)
+    Ts = [robot.fk(robot.random_q(rng)) for _ in range(12)]
+    q0 = robot.neutral()
+    batch = robot.ik_batch(Ts, q0, rng=5, timeout=None)
+    for k, (T, r) in enumerate(zip(Ts, batch, strict=True)):
+        single = robot.ik(T, q0, rng=5 + k, timeout=None)
+        np.testing.assert_array_equal(single.q, r.q)
+        assert r.success
+
+
+@pytest.mark.slow
+def test_ik_batch_with_workers_gives_the_same_answers(capsys):
+    robot = ROBOTS["ur5_dh"]
+    rng = np.random.default_rng(20)
+    Ts = [robot.fk(robot.random_q(rng)) for _ in range(8)]
+    a = robot.ik_batch(Ts, robot.neutral(), rng=1, timeout=None)
+    b = robot.ik_batch(Ts, robot.neutral(), rng=1, timeout=None, workers=2, progress=True)
+    for x, y in zip(a, b, strict=True):
+        np.testing.assert_array_equal(x.q, y.q)
+    assert "8/8" in capsys.readouterr().err
+
+
+# ----------------------------------------------------------------------------- resolved rate
+def test_resolved_rate_arrives_with_separate_thresholds():
+    robot = ROBOTS["puma560"]
+    q0 = np.array([0.0, -0.5, 0.6, 0.0, 0.7, 0.0])
+    goal = robot.fk(q0) @ SE3.Trans(0.05, -0.04, 0.03) @ SE3.Rx(0.3)
+    ctl = robot.resolved_rate(goal, position_tolerance=1e-4, rotation_tolerance=1e-3, dt=0.01)
+    out = ctl.run(q0, max_steps=3000)
+    assert out.arrived
+    assert out.position_error[-1] <= 1e-4 and out.rotation_error[-1] <= 1e-3
+    assert np.all(out.manipulability > 0)
+    T = robot.fk(out.q[-1])
+    assert np.linalg.norm(T.translation - goal.translation) <= 1e-4
+    # the error decays: the law closes a fixed fraction per second
+    assert out.position_error[len(out.position_error) // 2] < out.position_error[0]
+
+
+def test_resolved_rate_damps_near_singularities():
+    robot = ROBOTS["puma560"]
+    q_sing = np.array([0.0, -0.5, 0.6, 0.0, 1e-4, 0.0])  # wrist nearly singular (q5 ≈ 0)
+    goal = robot.fk(q_sing) @ SE3.Trans(0.01, 0, 0)
+    ctl = robot.resolved_rate(goal, manipulability_threshold=0.05, max_damping=0.01)
+    st = ctl.step(q_sing)
+    assert st.damping > 0 and np.all(np.isfinite(st.qd))
+    assert st.manipulability < 0.05
+    with pytest.raises(InvalidInput):
+        robot.resolved_rate(goal, gain=0)
