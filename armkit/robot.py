@@ -285,7 +285,36 @@ class Robot:
         """
         from .ik import solve_ik
 
+        if (
+            "seeds" not in options
+            and frame is None
+            and options.get("mask") in (None, "full")
+            and self._analytic_solver() is not None
+            and isinstance(target, SE3)
+        ):
+            # closed-form solutions as restart seeds, nearest to q0 first (computed only if
+            # the attempt from q0 does not converge)
+            def closed_form_seeds() -> list[np.ndarray]:
+                sols = self.ik_analytic(target)
+                ref = self._km.neutral() if q0 is None else np.asarray(q0, dtype=float)
+                if ref.shape == (self.nq,):
+                    sols.sort(key=lambda s: float(np.abs(s.q - ref).sum()))
+                return [s.q for s in sols]
+
+            options["seeds"] = closed_form_seeds
         return solve_ik(self._km, target, q0, frame, **options)
+
+    def _analytic_solver(self):
+        """The closed-form solver of this robot, or None (cached)."""
+        if "_analytic" not in self.__dict__:
+            from .errors import NotSupported
+            from .ik.analytic import solver_for
+
+            try:
+                self._analytic = solver_for(self.dh)
+            except NotSupported:
+                self._analytic = None
+        return self._analytic
 
     def ik_batch(self, targets: Sequence[SE3], q0: object = None, **options: Any) -> list[IKResult]:
         """IK of many independent targets (``workers=`` processes, ``progress=True``)."""
@@ -307,9 +336,18 @@ class Robot:
         Raises:
             NotSupported: This robot has no closed-form solver.
         """
-        from .ik.analytic import solve_analytic
+        solver = self._analytic_solver()
+        if solver is None:
+            from .ik.analytic import solver_for
 
-        return solve_analytic(self.dh, target, self._km.lower, self._km.upper, within_limits)
+            solver_for(self.dh)  # raises NotSupported with the explanation
+        if not isinstance(target, SE3):
+            raise InvalidInput(f"target must be an SE3, got {type(target).__name__}")
+        sols = solver(self.dh, target)  # type: ignore[arg-type]
+        if not within_limits:
+            return sols
+        lo, hi = self._km.lower, self._km.upper
+        return [s for s in sols if (s.q.clip(lo, hi) == s.q).all()]
 
     def resolved_rate(self, goal: SE3, **options: Any) -> ResolvedRateController:
         """A resolved-rate motion controller toward ``goal`` (see :mod:`armkit.ik.rrmc`)."""

@@ -28,6 +28,7 @@ from .result import AnalyticSolution
 
 _TOL = 1e-9
 pi = math.pi
+_IDENTITY = SE3.identity()
 
 
 def _wrap(a: float) -> float:
@@ -36,7 +37,16 @@ def _wrap(a: float) -> float:
 
 def _base_tool_free(dh: DHRobot, T: SE3) -> np.ndarray:
     """``base⁻¹ T tool⁻¹`` as a 4x4 array."""
-    return dh.base.inverse()._T @ T._T @ dh.tool.inverse()._T
+    M = T._T
+    if not _is_identity(dh.base):
+        M = dh.base.inverse()._T @ M
+    if not _is_identity(dh.tool):
+        M = M @ dh.tool.inverse()._T
+    return M
+
+
+def _is_identity(T: SE3) -> bool:
+    return T is _IDENTITY or T == _IDENTITY
 
 
 def _two_link(x: float, y: float, a1: float, a2: float) -> list[tuple[str, float, float]]:
@@ -121,16 +131,18 @@ def _is_puma(dh: DHRobot) -> bool:
 def puma(dh: DHRobot, T: SE3) -> list[AnalyticSolution]:
     """The (up to) eight solutions of a Puma560-type arm for pose ``T`` (see module docstring).
 
-    At a wrist singularity (q₅ = 0) only q₄ + q₆ is defined; q₄ is then 0.
+    At a wrist singularity (q₅ = 0) only q₄ + q₆ is defined; q₄ is then 0. Joints whose range
+    exceeds ±π (the Puma's q₄ and q₆) also reach each solution shifted by 2π; those copies
+    are not listed.
     """
     L = dh.links
     d1, d3, d4, d6 = L[0].d, L[2].d, L[3].d, L[5].d
     a2, a3 = L[1].a, L[2].a
     M = _base_tool_free(dh, T)
-    R06 = M[:3, :3]
-    px = M[0, 3] - d6 * R06[0, 2]
-    py = M[1, 3] - d6 * R06[1, 2]
-    pz = M[2, 3] - d6 * R06[2, 2]
+    (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = M.tolist()
+    px -= d6 * r02
+    py -= d6 * r12
+    pz -= d6 * r22
     r2 = px * px + py * py - d3 * d3
     if r2 < -_TOL:
         return []
@@ -138,47 +150,47 @@ def puma(dh: DHRobot, T: SE3) -> list[AnalyticSolution]:
     Y = pz - d1
     Lw = math.hypot(a3, d4)
     gamma = math.atan2(d4, a3)
+    atan2, cos, sin, hypot = math.atan2, math.cos, math.sin, math.hypot
     out: list[AnalyticSolution] = []
     for shoulder, X in (("right", X0), ("left", -X0)):
-        q1 = math.atan2(py, px) - math.atan2(-d3, X)
+        q1 = atan2(py, px) - atan2(-d3, X)
+        c1, s1 = cos(q1), sin(q1)
+        # M1 = Rz(-q1) R06, by rows
+        m00, m01, m02 = c1 * r00 + s1 * r10, c1 * r01 + s1 * r11, c1 * r02 + s1 * r12
+        m10, m12 = -s1 * r00 + c1 * r10, -s1 * r02 + c1 * r12
         for elbow_name, q2, phi3 in _elbows(X, Y, a2, Lw):
             q3 = _wrap(phi3 - gamma)
             # elbow above or below the shoulder-wrist line, in world terms
-            ex, ey = a2 * math.cos(q2), a2 * math.sin(q2)
+            ex, ey = a2 * cos(q2), a2 * sin(q2)
             up = (X * ey - Y * ex) * (1.0 if X >= 0 else -1.0) > 0
-            elbow = "up" if up else "down"
-            if elbow_name == "single":
-                elbow = "up"
-            c1, s1 = math.cos(q1), math.sin(q1)
+            elbow = "up" if up or elbow_name == "single" else "down"
             q23 = q2 + q3
-            c23, s23 = math.cos(q23), math.sin(q23)
-            # R03 = Rz(q1) Ry(-q23)  =>  R36 = Ry(q23) Rz(-q1) R06
-            Rz_t = np.array([[c1, s1, 0.0], [-s1, c1, 0.0], [0.0, 0.0, 1.0]])
-            Ry = np.array([[c23, 0.0, s23], [0.0, 1.0, 0.0], [-s23, 0.0, c23]])
-            R36 = Ry @ (Rz_t @ R06)
-            r02, r12, r22 = R36[0, 2], R36[1, 2], R36[2, 2]
-            st = math.hypot(r02, r12)
-            theta = math.atan2(st, r22)
+            c23, s23 = cos(q23), sin(q23)
+            # R03 = Rz(q1) Ry(-q23), so R36 = Ry(q23) Rz(-q1) R06 = Ry(q23) M1
+            R02 = c23 * m02 + s23 * r22
+            R12 = m12
+            R22 = -s23 * m02 + c23 * r22
+            st = hypot(R02, R12)
+            theta = atan2(st, R22)
             if st > 1e-12:
-                phi = math.atan2(r12, r02)
-                psi = math.atan2(R36[2, 1], -R36[2, 0])
+                phi = atan2(R12, R02)
+                # third row of R36: R20 = -s23 m00 + c23 r20, R21 = -s23 m01 + c23 r21
+                psi = atan2(-s23 * m01 + c23 * r21, s23 * m00 - c23 * r20)
             else:  # wrist singular: only phi + psi is defined
                 phi = 0.0
-                psi = (
-                    math.atan2(R36[1, 0], R36[0, 0])
-                    if r22 > 0
-                    else math.atan2(-R36[1, 0], -R36[0, 0])
-                )
-            base = [_wrap(q1), _wrap(q2), q3]
+                R00, R10 = c23 * m00 + s23 * r20, m10
+                psi = atan2(R10, R00) if R22 > 0 else atan2(-R10, -R00)
+            q1w, q2w = _wrap(q1), _wrap(q2)
             out.append(
                 AnalyticSolution(
-                    f"{shoulder}-{elbow}-noflip", np.array([*base, _wrap(phi), -theta, _wrap(psi)])
+                    f"{shoulder}-{elbow}-noflip",
+                    np.array([q1w, q2w, q3, _wrap(phi), -theta, _wrap(psi)]),
                 )
             )
             out.append(
                 AnalyticSolution(
                     f"{shoulder}-{elbow}-flip",
-                    np.array([*base, _wrap(phi + pi), theta, _wrap(psi + pi)]),
+                    np.array([q1w, q2w, q3, _wrap(phi + pi), theta, _wrap(psi + pi)]),
                 )
             )
     return out

@@ -32,7 +32,7 @@ from __future__ import annotations
 import math
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import daqp
@@ -529,6 +529,7 @@ def solve_ik(
     solver: str = "daqp",
     rng: int | np.random.Generator | None = None,
     allow_q0_outside_limits: bool = False,
+    seeds: Sequence[object] | Callable[[], Sequence[object]] = (),
 ) -> IKResult:
     """Inverse kinematics of one target pose, with hard joint limits.
 
@@ -557,6 +558,13 @@ def solve_ik(
             are reproducible); the global RNG is never used.
         allow_q0_outside_limits: Accept a ``q0`` outside the limits (it is projected onto them
             first) instead of raising.
+        seeds: Extra start configurations (those inside the limits are used), tried in order
+            as the first restarts; or a callable returning them, called only if a restart is
+            needed. ``Robot.ik`` passes the closed-form solutions this way when the robot has
+            them.
+
+    The first request for a frame of a model builds its restart bank (``SEED_BANK_SIZE``
+    FK evaluations, about 2 ms), before the clock of the request starts.
 
     Returns:
         An :class:`IKResult`; an unreachable target gives ``success=False`` with a reason.
@@ -567,6 +575,9 @@ def solve_ik(
         FrameNotFound: Unknown frame.
         SolverError: The QP solver failed on a step (the problem is attached).
     """
+    banks = km.__dict__.get("_ik_seed_banks")
+    if banks is None or km.frame_id(frame) not in banks:
+        _seed_bank(km, km.frame_id(frame))  # one-time set-up, outside the time budget
     t_start = time.perf_counter()
     if not isinstance(target, SE3):
         raise InvalidInput(f"target must be an SE3 (T_world_target), got {type(target).__name__}")
@@ -625,6 +636,8 @@ def solve_ik(
                     + " (pass allow_q0_outside_limits=True to start from its projection)"
                 )
             q = np.clip(q, km.lower, km.upper)
+    seed_source = seeds
+    extra_seeds: list[np.ndarray] | None = None
     s = _Solver(km, target, frame, m, wq, post, mu, damp, max_step, solver)
     q = s.wrap(q)
 
@@ -649,15 +662,24 @@ def solve_ik(
         if deadline is not None and time.perf_counter() > deadline:
             outcome = "timeout"
             break
-        # next seed: the nearest unused bank configurations, then fresh random ones
-        if order is None:
-            order = _nearest_seeds(km, s.fid, target._T, _BANK_RESTARTS)
-        if restarts < len(order):
-            q = s.wrap(np.array(_seed_bank(km, s.fid)[0][order[restarts]]))
+        # next start: the caller's extra seeds, then the nearest bank configurations, then
+        # fresh random ones
+        if extra_seeds is None:  # evaluated only when a restart is needed
+            raw = seed_source() if callable(seed_source) else seed_source
+            extra_seeds = [km.check_q(x, "seeds[k]") for x in raw]
+            extra_seeds = [x for x in extra_seeds if km.within_limits(x)]
+        k = restarts - len(extra_seeds)
+        if k < 0:
+            q = s.wrap(np.array(extra_seeds[restarts]))
         else:
-            if gen is None:
-                gen = _as_rng(rng)
-            q = s.wrap(km.random_q(gen))
+            if order is None:
+                order = _nearest_seeds(km, s.fid, target._T, _BANK_RESTARTS)
+            if k < len(order):
+                q = s.wrap(np.array(_seed_bank(km, s.fid)[0][order[k]]))
+            else:
+                if gen is None:
+                    gen = _as_rng(rng)
+                q = s.wrap(km.random_q(gen))
         restarts += 1
 
     q_final = s.wrap(best_q.clip(km.lower, km.upper))
