@@ -36,6 +36,7 @@ _LAZY: dict[str, str] = {
     "DHRobot": ".models.dh",
     "KinematicModel": ".models.model",
     "IKResult": ".ik",
+    "Trajectory": ".trajectory",
 }
 
 __all__ = [
@@ -62,6 +63,10 @@ __all__ = [
 
 
 def __getattr__(name: str) -> Any:
+    if name == "trajectory":
+        value = importlib.import_module(".trajectory", __name__)
+        globals()[name] = value
+        return value
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'armkit' has no attribute {name!r}")

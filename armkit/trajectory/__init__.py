@@ -1,0 +1,19 @@
+"""Trajectories in true seconds: Ruckig-timed joint and Cartesian motion, and classic profiles.
+
+``ruckig`` is imported only by :mod:`armkit.trajectory.ruckig_`.
+"""
+
+from .cartesian import CartesianTrajectory, cartesian
+from .core import Trajectory, concatenate, time_grid
+from .joint import joint, quintic, trapezoidal
+
+__all__ = [
+    "CartesianTrajectory",
+    "Trajectory",
+    "cartesian",
+    "concatenate",
+    "joint",
+    "quintic",
+    "time_grid",
+    "trapezoidal",
+]

@@ -1,0 +1,302 @@
+"""Joint-space trajectories: Ruckig-timed (jerk-limited) and the classic teaching profiles."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .._validation import as_matrix, as_scalar, as_vector
+from ..errors import InvalidInput, TrajectoryError
+from . import ruckig_
+from .core import Piece, Trajectory, check_dt
+
+if TYPE_CHECKING:
+    from ..robot import Robot
+
+
+def _limit(x: object, n: int, name: str) -> np.ndarray:
+    arr = np.asarray(x, dtype=float)
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
+    arr = as_vector(arr, n, name)
+    if np.any(arr <= 0):
+        raise InvalidInput(f"{name} must be > 0 for every joint, got {arr.tolist()}")
+    return arr
+
+
+def _state(x: object, n: int, name: str) -> np.ndarray:
+    return np.zeros(n) if x is None else as_vector(x, n, name)
+
+
+def joint(
+    q_start: object,
+    q_goal: object,
+    *,
+    max_velocity: object = None,
+    max_acceleration: object,
+    max_jerk: object,
+    v_start: object = None,
+    v_goal: object = None,
+    a_start: object = None,
+    a_goal: object = None,
+    waypoints: object = None,
+    stop_at_waypoints: bool = False,
+    dt: float = 0.001,
+    robot: Robot | None = None,
+) -> Trajectory:
+    """A time-optimal, jerk-limited joint trajectory (Ruckig), optionally through waypoints.
+
+    All joints are synchronised to finish together.
+
+    Args:
+        q_start: (n,) start positions [rad or m].
+        q_goal: (n,) goal positions.
+        max_velocity: Speed limit(s), scalar or (n,) [rad/s]; with ``robot``, defaults to its
+            URDF velocity limits.
+        max_acceleration: Acceleration limit(s), scalar or (n,) [rad/s²].
+        max_jerk: Jerk limit(s), scalar or (n,) [rad/s³].
+        v_start: (n,) start velocity (default 0).
+        v_goal: (n,) goal velocity (default 0).
+        a_start: (n,) start acceleration (default 0).
+        a_goal: (n,) goal acceleration (default 0).
+        waypoints: (k, n) positions to pass through, in order.
+        stop_at_waypoints: Stop at each waypoint; otherwise pass through with a velocity chosen
+            from the neighbouring segments (zero for joints that turn back there).
+        dt: Sampling period of the returned arrays [s].
+        robot: Take default speed limits from it and check its joint position limits.
+
+    Returns:
+        A :class:`Trajectory` (``info["segments"]`` holds each segment's duration).
+
+    Raises:
+        InvalidInput: Bad shapes, non-finite values, non-positive limits.
+        TrajectoryError: Ruckig rejects the request (e.g. a boundary velocity above the limit),
+            or the motion leaves the robot's joint position limits (the violations are listed
+            in ``details``).
+    """
+    p0 = as_vector(q_start, None, "q_start")
+    n = len(p0)
+    p1 = as_vector(q_goal, n, "q_goal")
+    if max_velocity is None:
+        if robot is None or not np.all(np.isfinite(robot.velocity_limit)):
+            raise InvalidInput(
+                "max_velocity is required (pass it, or a robot whose URDF gives every joint a "
+                "velocity limit)"
+            )
+        max_velocity = robot.velocity_limit
+    vmax = _limit(max_velocity, n, "max_velocity")
+    amax = _limit(max_acceleration, n, "max_acceleration")
+    jmax = _limit(max_jerk, n, "max_jerk")
+    dt = check_dt(dt)
+    v0, v1 = _state(v_start, n, "v_start"), _state(v_goal, n, "v_goal")
+    a0, a1 = _state(a_start, n, "a_start"), _state(a_goal, n, "a_goal")
+    points = [p0]
+    if waypoints is not None:
+        W = as_matrix(waypoints, (None, n), "waypoints")
+        points += list(W)
+    points.append(p1)
+    if robot is not None:
+        if robot.nq != n:
+            raise InvalidInput(f"the robot has {robot.nq} joints, the trajectory {n}")
+        lo, hi = robot.qlim
+        for k, p in enumerate(points):
+            if not robot.within_limits(p):
+                raise TrajectoryError(
+                    f"point {k} of the trajectory ({np.round(p, 4).tolist()}) is outside the joint "
+                    f"limits [{np.round(lo, 4).tolist()}, {np.round(hi, 4).tolist()}]"
+                )
+    vias = _via_velocities(points, vmax, amax, stop_at_waypoints)
+    pieces = []
+    seg_durations = []
+    t0 = 0.0
+    violations = []
+    for k in range(len(points) - 1):
+        va = v0 if k == 0 else vias[k]
+        vb = v1 if k == len(points) - 2 else vias[k + 1]
+        aa = a0 if k == 0 else np.zeros(n)
+        ab = a1 if k == len(points) - 2 else np.zeros(n)
+        tr = ruckig_.state_to_state(points[k], va, aa, points[k + 1], vb, ab, vmax, amax, jmax)
+        d = ruckig_.duration(tr)
+        if robot is not None:
+            mn, mx, tmn, tmx = ruckig_.position_extrema(tr)
+            lo, hi = robot.qlim
+            for j in range(n):
+                name = robot.joint_names[j]
+                if mn[j] < lo[j] - 1e-12:
+                    at = t0 + tmn[j]
+                    violations.append(
+                        f"joint {name} reaches {mn[j]:.6g} < {lo[j]:.6g} at {at:.4g} s"
+                    )
+                if mx[j] > hi[j] + 1e-12:
+                    at = t0 + tmx[j]
+                    violations.append(
+                        f"joint {name} reaches {mx[j]:.6g} > {hi[j]:.6g} at {at:.4g} s"
+                    )
+        pieces.append(Piece(t0, d, ruckig_.evaluator(tr)))
+        seg_durations.append(d)
+        t0 += d
+    if violations:
+        raise TrajectoryError(
+            "the time-optimal motion leaves the joint position limits (Ruckig ignores them): "
+            + "; ".join(violations[:6])
+            + ". Add waypoints, stop at them, or lower the boundary velocities.",
+            details=violations,
+        )
+    limits = {"qd": vmax, "qdd": amax, "jerk": jmax}
+    names = None
+    if robot is not None:
+        limits["q"] = robot.qlim
+        names = robot.joint_names
+    return Trajectory(
+        pieces,
+        dt,
+        limits=limits,
+        joint_names=names,
+        info={"segments": seg_durations, "via_velocities": vias},
+    )
+
+
+def _via_velocities(
+    points: list[np.ndarray], vmax: np.ndarray, amax: np.ndarray, stop: bool
+) -> list[np.ndarray]:
+    """Velocities at the waypoints (index 0 and -1 are placeholders for the ends).
+
+    Each segment's rest-to-rest time is estimated from its largest joint motion; at a waypoint
+    a joint keeps moving with the smaller of its two neighbouring mean speeds when both
+    segments move it the same way, and stops where it turns back (a monotone choice, as in
+    Fritsch-Carlson interpolation), capped at 80 % of its speed limit.
+    """
+    n = len(points[0])
+    vias = [np.zeros(n) for _ in points]
+    if stop or len(points) <= 2:
+        return vias
+    T = []
+    for k in range(len(points) - 1):
+        d = np.abs(points[k + 1] - points[k])
+        t_acc = vmax / amax
+        # time to cover d with trapezoidal velocity (triangular when short)
+        tk = np.where(d > vmax * t_acc, d / vmax + t_acc, 2.0 * np.sqrt(d / amax))
+        T.append(max(float(tk.max()), 1e-9))
+    slopes = [(points[k + 1] - points[k]) / T[k] for k in range(len(points) - 1)]
+    for k in range(1, len(points) - 1):
+        s0, s1 = slopes[k - 1], slopes[k]
+        same = np.sign(s0) * np.sign(s1) > 0
+        v = np.where(same, np.sign(s1) * np.minimum(np.abs(s0), np.abs(s1)), 0.0)
+        vias[k] = np.clip(v, -0.8 * vmax, 0.8 * vmax)
+    return vias
+
+
+# ----------------------------------------------------------------------------- classic
+def quintic(
+    q_start: object,
+    q_goal: object,
+    duration: float,
+    *,
+    dt: float = 0.001,
+    v_start: object = None,
+    v_goal: object = None,
+    a_start: object = None,
+    a_goal: object = None,
+) -> Trajectory:
+    """Quintic polynomial from one state to another in ``duration`` seconds (Corke's ``jtraj``).
+
+    Each joint follows ``q(t) = Σ c_k t^k``, k = 0..5, matching position, velocity and
+    acceleration at both ends.
+
+    Raises:
+        InvalidInput: Non-positive duration or bad shapes.
+    """
+    p0 = as_vector(q_start, None, "q_start")
+    n = len(p0)
+    p1 = as_vector(q_goal, n, "q_goal")
+    T = as_scalar(duration, "duration")
+    if T <= 0:
+        raise InvalidInput(f"duration must be > 0 seconds, got {T}")
+    v0, v1 = _state(v_start, n, "v_start"), _state(v_goal, n, "v_goal")
+    a0, a1 = _state(a_start, n, "a_start"), _state(a_goal, n, "a_goal")
+    M = np.array(
+        [
+            [1, 0, 0, 0, 0, 0],
+            [0, 1, 0, 0, 0, 0],
+            [0, 0, 2, 0, 0, 0],
+            [1, T, T**2, T**3, T**4, T**5],
+            [0, 1, 2 * T, 3 * T**2, 4 * T**3, 5 * T**4],
+            [0, 0, 2, 6 * T, 12 * T**2, 20 * T**3],
+        ]
+    )
+    C = np.linalg.solve(M, np.vstack([p0, v0, a0, p1, v1, a1]))  # (6, n)
+
+    def ev(tau: np.ndarray):
+        t = tau[:, None]
+        P = np.hstack([t**k for k in range(6)])
+        V = np.hstack([np.zeros_like(t)] + [k * t ** (k - 1) for k in range(1, 6)])
+        A = np.hstack([np.zeros_like(t)] * 2 + [k * (k - 1) * t ** (k - 2) for k in range(2, 6)])
+        J = np.hstack(
+            [np.zeros_like(t)] * 3 + [k * (k - 1) * (k - 2) * t ** (k - 3) for k in range(3, 6)]
+        )
+        return P @ C, V @ C, A @ C, J @ C
+
+    return Trajectory([Piece(0.0, T, ev)], check_dt(dt), info={"coefficients": C})
+
+
+def trapezoidal(
+    q_start: object,
+    q_goal: object,
+    duration: float,
+    *,
+    dt: float = 0.001,
+    velocity: object = None,
+) -> Trajectory:
+    """Linear segment with parabolic blends (LSPB, a trapezoidal speed profile), rest to rest.
+
+    Args:
+        q_start: (n,) start positions.
+        q_goal: (n,) goal positions.
+        duration: Total time T [s].
+        velocity: Cruise speed per joint (scalar or (n,), sign ignored); default
+            ``1.5 |q_goal - q_start| / T``. It must lie in ``(|Δq| / T, 2 |Δq| / T]``.
+        dt: Sampling period [s].
+
+    Raises:
+        InvalidInput: A cruise speed outside the feasible range (the message gives it).
+    """
+    p0 = as_vector(q_start, None, "q_start")
+    n = len(p0)
+    p1 = as_vector(q_goal, n, "q_goal")
+    T = as_scalar(duration, "duration")
+    if T <= 0:
+        raise InvalidInput(f"duration must be > 0 seconds, got {T}")
+    d = p1 - p0
+    if velocity is None:
+        V = 1.5 * np.abs(d) / T
+    else:
+        V = np.abs(np.broadcast_to(np.asarray(velocity, dtype=float), (n,))).copy()
+    moving = np.abs(d) > 0
+    lo_v, hi_v = np.abs(d) / T, 2 * np.abs(d) / T
+    bad = moving & ((V <= lo_v * (1 + 1e-12)) | (V > hi_v * (1 + 1e-12)))
+    if np.any(bad):
+        j = int(np.flatnonzero(bad)[0])
+        raise InvalidInput(
+            f"joint {j}: cruise speed {V[j]:.6g} is outside ({lo_v[j]:.6g}, {hi_v[j]:.6g}] for a "
+            f"move of {d[j]:.6g} in {T} s"
+        )
+    Vs = np.where(moving, np.sign(d) * V, 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tb = np.where(moving, (V * T - np.abs(d)) / np.where(V > 0, V, 1.0), T / 2)
+        acc = np.where(moving, Vs / np.where(tb > 0, tb, 1.0), 0.0)
+
+    def ev(tau: np.ndarray):
+        t = tau[:, None]
+        q = np.where(
+            t <= tb,
+            p0 + 0.5 * acc * t**2,
+            np.where(
+                t <= T - tb, p0 + 0.5 * acc * tb**2 + Vs * (t - tb), p1 - 0.5 * acc * (T - t) ** 2
+            ),
+        )
+        qd = np.where(t <= tb, acc * t, np.where(t <= T - tb, Vs, acc * (T - t)))
+        qdd = np.where(t < tb, acc, np.where(t <= T - tb, 0.0, -acc))
+        return q, qd, qdd, np.zeros_like(q)
+
+    return Trajectory([Piece(0.0, T, ev)], check_dt(dt), info={"blend_time": tb, "velocity": Vs})

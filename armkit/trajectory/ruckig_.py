@@ -1,0 +1,140 @@
+"""Everything that touches Ruckig (the only module that imports it).
+
+Ruckig (Berscheid & Kröger, "Jerk-limited real-time trajectory generation with arbitrary
+target states", RSS 2021) computes time-optimal, jerk-limited state-to-state motions. The
+community build sends intermediate waypoints to a cloud service, which armkit never uses:
+waypoints are chained state-to-state segments. Ruckig ignores position limits, so results are
+checked against them here (exactly, from Ruckig's own position extrema).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import ruckig
+
+from ..errors import SolverError, TrajectoryError
+from .core import Evaluator
+
+_OK = (ruckig.Result.Working, ruckig.Result.Finished)
+
+
+def state_to_state(
+    p0: np.ndarray,
+    v0: np.ndarray,
+    a0: np.ndarray,
+    p1: np.ndarray,
+    v1: np.ndarray,
+    a1: np.ndarray,
+    vmax: np.ndarray,
+    amax: np.ndarray,
+    jmax: np.ndarray,
+    min_duration: float | None = None,
+) -> ruckig.Trajectory:
+    """One time-optimal, time-synchronised Ruckig trajectory between two states.
+
+    Raises:
+        TrajectoryError: Ruckig rejects the input (its message is kept in ``details``).
+        SolverError: Ruckig could not compute a trajectory for valid input.
+    """
+    n = len(p0)
+    inp = ruckig.InputParameter(n)
+    inp.current_position = p0.tolist()
+    inp.current_velocity = v0.tolist()
+    inp.current_acceleration = a0.tolist()
+    inp.target_position = p1.tolist()
+    inp.target_velocity = v1.tolist()
+    inp.target_acceleration = a1.tolist()
+    inp.max_velocity = vmax.tolist()
+    inp.max_acceleration = amax.tolist()
+    inp.max_jerk = jmax.tolist()
+    if min_duration is not None:
+        inp.minimum_duration = float(min_duration)
+    traj = ruckig.Trajectory(n)
+    otg = ruckig.Ruckig(n)
+    try:
+        result = otg.calculate(inp, traj)
+    except ruckig.RuckigError as e:
+        raise TrajectoryError(
+            f"Ruckig rejected the request: {str(e).strip()}", details={"input": str(inp)}
+        ) from e
+    if result not in _OK:
+        raise SolverError(
+            f"Ruckig could not compute the trajectory ({result.name})",
+            solver="ruckig",
+            details={"result": result, "input": str(inp)},
+        )
+    return traj
+
+
+def duration(traj: ruckig.Trajectory) -> float:
+    """Total duration [s]."""
+    return float(traj.duration)
+
+
+def position_extrema(
+    traj: ruckig.Trajectory,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Exact (min, max, t_min, t_max) of each DoF's position over the trajectory."""
+    ext = traj.position_extrema
+    return (
+        np.array([e.min for e in ext]),
+        np.array([e.max for e in ext]),
+        np.array([e.t_min for e in ext]),
+        np.array([e.t_max for e in ext]),
+    )
+
+
+def evaluator(traj: ruckig.Trajectory) -> Evaluator:
+    """A vectorised exact evaluator built from the trajectory's piecewise-constant-jerk phases."""
+    section = traj.profiles[-1] if len(traj.profiles) == 1 else None
+    if section is None:  # pragma: no cover - armkit never asks for multi-section trajectories
+        raise SolverError("unexpected multi-section Ruckig trajectory", solver="ruckig")
+    dofs = []
+    for prof in section:
+        starts, p, v, a, j = [], [], [], [], []
+        t0 = 0.0
+        br = prof.brake
+        if br.duration > 0:
+            for k in range(2):
+                if br.t[k] > 0:
+                    starts.append(t0)
+                    p.append(br.p[k])
+                    v.append(br.v[k])
+                    a.append(br.a[k])
+                    j.append(br.j[k])
+                    t0 += br.t[k]
+        for k in range(7):
+            starts.append(t0)
+            p.append(prof.p[k])
+            v.append(prof.v[k])
+            a.append(prof.a[k])
+            j.append(prof.j[k])
+            t0 += prof.t[k]
+        # after the last phase: hold the final state (constant velocity, no jerk)
+        starts.append(t0)
+        p.append(prof.p[7])
+        v.append(prof.v[7])
+        a.append(prof.a[7])
+        j.append(0.0)
+        dofs.append(tuple(np.array(x) for x in (starts, p, v, a, j)))
+
+    def ev(tau: np.ndarray):
+        m = len(tau)
+        out = [np.empty((m, len(dofs))) for _ in range(4)]
+        for d, (st, p, v, a, j) in enumerate(dofs):
+            k = np.clip(np.searchsorted(st, tau, side="right") - 1, 0, len(st) - 1)
+            h = tau - st[k]
+            jk, ak, vk = j[k], a[k], v[k]
+            out[0][:, d] = p[k] + h * (vk + h * (ak / 2.0 + h * jk / 6.0))
+            out[1][:, d] = vk + h * (ak + h * jk / 2.0)
+            out[2][:, d] = ak + h * jk
+            out[3][:, d] = jk
+        return tuple(out)
+
+    return ev
+
+
+def at_time(traj: ruckig.Trajectory, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Ruckig's own evaluation (used to cross-check the vectorised evaluator)."""
+    p, v, a = traj.at_time(t)
+    return np.array(p), np.array(v), np.array(a)
