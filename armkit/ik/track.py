@@ -65,13 +65,23 @@ def track_poses(
     re_out = np.empty(N)
     it_out = np.zeros(N, dtype=int)
     q = np.array(q0, dtype=float)
+    one = n == 1
+    # inverses of all targets at once: [Rᵀ, -Rᵀ p]
+    Tinv = np.empty_like(targets)
+    Rt = np.transpose(targets[:, :3, :3], (0, 2, 1))
+    Tinv[:, :3, :3] = Rt
+    Tinv[:, :3, 3] = -np.einsum("kij,kj->ki", Rt, targets[:, :3, 3])
+    Tinv[:, 3] = (0.0, 0.0, 0.0, 1.0)
+    SE3p = pin.SE3
     cjj(model, data, q)
     M = upd(model, data, fid)
-    J = gfj(model, data, fid, LOCAL).reshape(6, n)
+    J = gfj(model, data, fid, LOCAL)
+    if one:
+        J = J.reshape(6, 1)
     D = damping * np.eye(n)
     q_prev = None
     for k in range(N):
-        Mt_inv = pin.SE3(targets[k]).inverse()
+        Mt_inv = SE3p(Tinv[k])
         it = 0
         if q_prev is not None:
             # linear predictor: the next solution is about q + (q - q_prev), second-order close
@@ -81,7 +91,9 @@ def track_poses(
             q = xpc
             cjj(model, data, q)
             M = upd(model, data, fid)
-            J = gfj(model, data, fid, LOCAL).reshape(6, n)
+            J = gfj(model, data, fid, LOCAL)
+            if one:
+                J = J.reshape(6, 1)
         else:
             q_prev = q
         while True:
@@ -114,7 +126,9 @@ def track_poses(
             it += 1
             cjj(model, data, q)
             M = upd(model, data, fid)
-            J = gfj(model, data, fid, LOCAL).reshape(6, n)
+            J = gfj(model, data, fid, LOCAL)
+            if one:
+                J = J.reshape(6, 1)
         Q[k] = q
         pe_out[k], re_out[k] = pe, re
         if stop_on_failure and (pe > position_tolerance or re > rotation_tolerance):
