@@ -37,6 +37,7 @@ _LAZY: dict[str, str] = {
     "KinematicModel": ".models.model",
     "IKResult": ".ik",
     "Trajectory": ".trajectory",
+    "Viewer": ".viz",
 }
 
 __all__ = [

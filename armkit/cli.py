@@ -77,7 +77,53 @@ def _demo(args: argparse.Namespace) -> int:
     m = robot.manipulability(q, axes="trans")
     out.write(f"robot.manipulability(q, axes='trans') = {m:.4g}\n")
     E = robot.velocity_ellipsoid(q)
-    out.write(f"velocity ellipsoid radii [m/s per rad/s] = {_fmt(E.radii)}\n")
+    out.write(f"velocity ellipsoid radii [m/s per rad/s] = {_fmt(E.radii)}\n\n")
+
+    # an IK request: 5 cm along world x and a 0.3 rad twist about the tool's z axis
+    target = SE3.Trans(0.05, 0.0, 0.0) @ T @ SE3.Rz(0.3)
+    res = robot.ik(target, q)
+    out.write(f"robot.ik(target, q0=q) -> {res!r}\n")
+    if not res.success:
+        out.write("  (the target is out of reach; stopping the tour here)\n")
+        return 0
+
+    from . import trajectory as tj
+
+    ct = tj.cartesian(
+        robot,
+        q,
+        target,
+        max_linear_velocity=0.1,
+        max_linear_acceleration=0.5,
+        max_linear_jerk=5.0,
+        max_angular_velocity=0.5,
+        max_angular_acceleration=2.0,
+        max_angular_jerk=20.0,
+    )
+    out.write(
+        f"trajectory.cartesian(...): {ct.duration:.3f} s, {len(ct.t)} samples, IK at each; "
+        f"max IK error {ct.position_error.max():.2g} m / {ct.rotation_error.max():.2g} rad\n"
+    )
+    if args.no_viewer and not args.html:
+        return 0
+    from .viz import Viewer
+
+    viewer = Viewer(robot)
+    try:
+        viewer.show(q)
+        viewer.target(target)
+        viewer.frame("goal", target, 0.08)
+        viewer.play(ct)
+        viewer.camera("iso", target=T.translation)
+        if args.html:
+            path = viewer.save_html(args.html)
+            out.write(f"static scene written to {path} (opens offline in any browser)\n")
+        if not args.no_viewer:
+            out.write(f"viewer: {viewer.url}\n")
+            if sys.stdin is not None and sys.stdin.isatty():
+                input("press Enter to stop the viewer... ")
+    finally:
+        viewer.close()
     return 0
 
 
@@ -123,6 +169,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     demo = sub.add_parser("demo", help="a short tour of armkit (the README's main job)")
     demo.add_argument("--robot", default="puma560", help="robot to show (default: puma560)")
+    demo.add_argument("--no-viewer", action="store_true", help="do not start the Meshcat viewer")
+    demo.add_argument("--html", metavar="FILE", help="write the scene as a static HTML page")
     demo.set_defaults(func=_demo)
     urdf = sub.add_parser(
         "urdf",

@@ -65,26 +65,38 @@ def main():
     print(__doc__.split("Protocol:")[1].strip())
     print(f"\n7-DoF joint trajectory, {d_ours:.3f} s, {len(q_ours)} samples")
     print(f"  raw Ruckig + at_time sampling : {1e3 * t_raw:8.3f} ms")
-    print(f"  armkit trajectory.joint       : {1e3 * t_ours:8.3f} ms   ratio {t_ours / t_raw:.2f} (target <= 2)")
+    print(
+        f"  armkit trajectory.joint       : {1e3 * t_ours:8.3f} ms   ratio {t_ours / t_raw:.2f} (target <= 2)"
+    )
 
     q0 = robot.neutral()
     T0 = robot.fk(q0)
     Tg = T0 @ SE3.Trans(0.3, -0.2, 0.1) @ SE3.Rx(0.3)
-    lim = dict(max_linear_jerk=10.0, max_angular_velocity=1.0, max_angular_acceleration=3.0,
-               max_angular_jerk=30.0)
+    lim = dict(
+        max_linear_jerk=10.0,
+        max_angular_velocity=1.0,
+        max_angular_acceleration=3.0,
+        max_angular_jerk=30.0,
+    )
     # choose the linear speed/acceleration that make this a 2 s move (within 1 %)
     vlin = 0.25
     for _ in range(30):
-        ct = tj.cartesian(robot, q0, Tg, max_linear_velocity=vlin, max_linear_acceleration=4 * vlin, **lim)
+        ct = tj.cartesian(
+            robot, q0, Tg, max_linear_velocity=vlin, max_linear_acceleration=4 * vlin, **lim
+        )
         if abs(ct.duration - 2.0) < 0.02:
             break
         vlin *= ct.duration / 2.0
     args = dict(max_linear_velocity=vlin, max_linear_acceleration=4 * vlin, **lim)
     t_cart = best(lambda: tj.cartesian(robot, q0, Tg, **args), 5)
-    print(f"\nCartesian move {ct.duration:.3f} s at 1 kHz ({len(ct.t)} IK samples, max IK error "
-          f"{ct.position_error.max():.2g} m / {ct.rotation_error.max():.2g} rad)")
-    print(f"  trajectory.cartesian          : {1e3 * t_cart:8.3f} ms total, "
-          f"{1e6 * t_cart / len(ct.t):.1f} µs per sample (target: < 50 ms)")
+    print(
+        f"\nCartesian move {ct.duration:.3f} s at 1 kHz ({len(ct.t)} IK samples, max IK error "
+        f"{ct.position_error.max():.2g} m / {ct.rotation_error.max():.2g} rad)"
+    )
+    print(
+        f"  trajectory.cartesian          : {1e3 * t_cart:8.3f} ms total, "
+        f"{1e6 * t_cart / len(ct.t):.1f} µs per sample (target: < 50 ms)"
+    )
 
 
 if __name__ == "__main__":

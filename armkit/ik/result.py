@@ -53,7 +53,8 @@ class IKResult:
         self.q.flags.writeable = False
 
     def __repr__(self) -> str:
-        q = np.array2string(self.q, precision=4, separator=", ", suppress_small=True)
+        shown = np.where(np.abs(self.q) < 5e-5, 0.0, self.q)  # no "-0." from round-off
+        q = np.array2string(shown, precision=4, separator=", ", suppress_small=True)
         return (
             f"IKResult(success={self.success}, reason={self.reason!r}, q={q}, "
             f"position_error={self.position_error:.3g} m, "

@@ -71,8 +71,10 @@ class KinematicModel:
             iq = model.joints[jid].idx_q
             model.lowerPositionLimit[iq] = -np.inf
             model.upperPositionLimit[iq] = np.inf
+        self._full_model = model
+        self._locked: tuple[list[int], np.ndarray] | None = None
         if locked_joints:
-            model = self._lock(model, locked_joints)
+            model, self._locked = self._lock(model, locked_joints)
         for j in model.joints[1:]:
             if j.nq != 1 or j.nv != 1:
                 raise ModelError(
@@ -120,7 +122,7 @@ class KinematicModel:
 
     # ----------------------------------------------------------------- construction helpers
     @staticmethod
-    def _lock(model: Any, locked: dict[str, float]) -> Any:
+    def _lock(model: Any, locked: dict[str, float]) -> tuple[Any, tuple[list[int], np.ndarray]]:
         import pinocchio as pin
 
         names = list(model.names)
@@ -132,7 +134,7 @@ class KinematicModel:
             jid = model.getJointId(jname)
             ids.append(jid)
             q_ref[model.joints[jid].idx_q] = float(value)
-        return pin.buildReducedModel(model, ids, q_ref)
+        return pin.buildReducedModel(model, ids, q_ref), (ids, q_ref)
 
     def _default_tool_frame(self) -> str:
         """The leaf link deepest in the tree (ties: the first one)."""
@@ -223,6 +225,34 @@ class KinematicModel:
         outside = (q < self.lower) | (q > self.upper)
         q[outside] = 0.5 * (self.lower[outside] + self.upper[outside])
         return q
+
+    def visual_model(self) -> Any:
+        """The ``pinocchio.GeometryModel`` of the URDF's visual geometry, matching ``model``.
+
+        Meshes resolve through ``package_dirs`` (offline). Built on first use.
+
+        Raises:
+            ModelError: Pinocchio cannot read the visual geometry (e.g. a missing mesh file).
+        """
+        cached = self.__dict__.get("_visual")
+        if cached is not None:
+            return cached
+        import pinocchio as pin
+
+        try:
+            geom = pin.buildGeomFromUrdfString(
+                self._full_model,
+                self.urdf,
+                pin.GeometryType.VISUAL,
+                package_dirs=list(self.package_dirs),
+            )
+        except (ValueError, RuntimeError, OSError) as e:
+            raise ModelError(f"cannot load the visual geometry of {self.name!r}: {e}") from e
+        if self._locked is not None:
+            ids, q_ref = self._locked
+            _, geom = pin.buildReducedModel(self._full_model, geom, ids, q_ref)
+        self._visual = geom
+        return geom
 
     def has_inertia(self) -> bool:
         """True if the model has any mass or rotational inertia."""

@@ -1,0 +1,388 @@
+"""The Meshcat viewer: in a notebook cell, in a browser tab, or as a static HTML file.
+
+A :class:`Viewer` starts its own Meshcat server on localhost (or connects to one already
+running on localhost), draws the robot with its URDF visual geometry (meshes for
+example-robot-data robots, the generated cylinders and boxes for DH robots), and adds frames,
+targets, velocity ellipsoids, paths and trajectory animations with a scrubbable timeline.
+``close()`` stops the server it started.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+from urllib.parse import urlparse
+
+import numpy as np
+
+from .._validation import as_matrix, as_scalar, as_vector
+from ..errors import InvalidInput
+from ..spatial import SE2, SE3
+
+if TYPE_CHECKING:
+    from ..robot import Robot
+
+#: Camera presets: (yaw of the viewpoint about the vertical [rad], distance [m], height [m]).
+CAMERA_PRESETS: dict[str, tuple[float, float, float]] = {
+    "iso": (-math.pi / 4, 1.6, 1.0),
+    "front": (0.0, 2.0, 0.5),
+    "side": (-math.pi / 2, 2.0, 0.5),
+    "back": (math.pi, 2.0, 0.5),
+    "top": (0.0, 0.01, 2.5),
+}
+_LOCAL_HOSTS = ("127.0.0.1", "localhost", "::1")
+
+
+def _hex(rgb: Sequence[float]) -> int:
+    r, g, b = (round(255 * float(np.clip(c, 0, 1))) for c in rgb[:3])
+    return (r << 16) + (g << 8) + b
+
+
+class Viewer:
+    """A Meshcat scene, optionally with a robot.
+
+    Args:
+        robot: The robot to draw (None: an empty scene, e.g. for mobile-robot drawings).
+        zmq_url: Connect to a running Meshcat server at this ``tcp://127.0.0.1:PORT`` address
+            instead of starting one. Only local servers are accepted.
+        open: Open the scene in the default web browser.
+
+    Raises:
+        InvalidInput: A ``zmq_url`` that is not on localhost.
+        ModelError: The robot's visual geometry cannot be loaded.
+    """
+
+    def __init__(
+        self, robot: Robot | None = None, *, zmq_url: str | None = None, open: bool = False
+    ):
+        import meshcat
+
+        if zmq_url is not None:
+            host = urlparse(zmq_url).hostname
+            if host not in _LOCAL_HOSTS:
+                raise InvalidInput(
+                    "zmq_url must point to a Meshcat server on this machine "
+                    f"({', '.join(_LOCAL_HOSTS)}), "
+                    f"got {zmq_url!r}"
+                )
+        with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL itself
+            self._vis = meshcat.Visualizer(zmq_url=zmq_url)
+        self._owns_server = zmq_url is None
+        self._closed = False
+        self.robot = robot
+        self._viz: Any = None
+        self._n_targets = 0
+        if robot is not None:
+            self._load_robot(robot)
+        if open:
+            self._vis.open()
+
+    # ----------------------------------------------------------------- robot
+    def _load_robot(self, robot: Robot) -> None:
+        import pinocchio as pin
+        from pinocchio.visualize import MeshcatVisualizer
+
+        km = robot.model
+        geom = km.visual_model()
+        viz = MeshcatVisualizer(km.model, pin.GeometryModel(), geom)  # visuals only
+        with contextlib.redirect_stdout(io.StringIO()):
+            viz.initViewer(viewer=self._vis)
+            viz.loadViewerModel(rootNodeName="armkit/robot")
+        self._viz = viz
+        viz.display(km.neutral())
+
+    def show(self, q: object) -> None:
+        """Draw the robot at configuration ``q``."""
+        robot = self._need_robot()
+        self._viz.display(robot.model.check_q(q))
+
+    def _need_robot(self) -> Robot:
+        if self._closed:
+            raise InvalidInput("the viewer is closed")
+        if self._viz is None or self.robot is None:
+            raise InvalidInput("this viewer has no robot; create it as Viewer(robot)")
+        return self.robot
+
+    def _geometry_transforms(self, q: np.ndarray) -> list[tuple[str, np.ndarray]]:
+        import pinocchio as pin
+
+        viz = self._viz
+        pin.forwardKinematics(viz.model, viz.data, q)
+        pin.updateGeometryPlacements(viz.model, viz.data, viz.visual_model, viz.visual_data)
+        out = []
+        for obj in viz.visual_model.geometryObjects:
+            gid = viz.visual_model.getGeometryId(obj.name)
+            T = viz.visual_data.oMg[gid].homogeneous.copy()
+            T[:3, :3] = T[:3, :3] * np.asarray(obj.meshScale)[None, :]
+            out.append((viz.getViewerNodeName(obj, pin.GeometryType.VISUAL), T))
+        return out
+
+    # ----------------------------------------------------------------- markers
+    def frame(self, name: str, T: SE3, length: float = 0.1) -> None:
+        """A coordinate triad (x red, y green, z blue) of ``length`` [m] at pose ``T``."""
+        import meshcat.geometry as g
+
+        self._check_open()
+        if not isinstance(T, SE3):
+            raise InvalidInput(f"T must be an SE3, got {type(T).__name__}")
+        L = as_scalar(length, "length")
+        node = self._vis["armkit/frames"][str(name)]
+        node.set_object(g.triad(L))
+        node.set_transform(T.as_matrix())
+
+    def target(self, T: SE3, name: str | None = None, radius: float = 0.015) -> str:
+        """A target marker (sphere and triad) at pose ``T``; returns its name."""
+        import meshcat.geometry as g
+
+        self._check_open()
+        if not isinstance(T, SE3):
+            raise InvalidInput(f"T must be an SE3, got {type(T).__name__}")
+        if name is None:
+            name = f"target{self._n_targets}"
+            self._n_targets += 1
+        node = self._vis["armkit/targets"][name]
+        node["sphere"].set_object(
+            g.Sphere(as_scalar(radius, "radius")),
+            g.MeshLambertMaterial(color=0xE8501A, opacity=0.7, transparent=True),
+        )
+        node["triad"].set_object(g.triad(4 * radius))
+        node.set_transform(T.as_matrix())
+        return name
+
+    def ellipsoid(
+        self, q: object, axes: str = "trans", scale: float = 0.2, name: str = "ellipsoid"
+    ) -> None:
+        """The velocity ellipsoid at the tool for configuration ``q``, radii scaled by ``scale``."""
+        import meshcat.geometry as g
+
+        robot = self._need_robot()
+        E = robot.velocity_ellipsoid(q, axes)
+        radii = np.maximum(E.radii * as_scalar(scale, "scale"), 1e-4)
+        R = E.axes.copy()
+        if np.linalg.det(R) < 0:
+            R[:, 2] *= -1
+        T = np.eye(4)
+        T[:3, :3] = R
+        T[:3, 3] = E.center
+        node = self._vis["armkit/ellipsoids"][name]
+        node.set_object(
+            g.Ellipsoid(radii),
+            g.MeshLambertMaterial(color=0x3C8DDE, opacity=0.35, transparent=True),
+        )
+        node.set_transform(T)
+
+    def path(
+        self, points: object, name: str = "path", color: Sequence[float] = (0.9, 0.2, 0.2)
+    ) -> None:
+        """A polyline through (N, 3) points [m] (or (N, 2) points on the ground plane)."""
+        import meshcat.geometry as g
+
+        self._check_open()
+        P = np.asarray(points, dtype=float)
+        if P.ndim == 2 and P.shape[1] == 2:
+            P = np.c_[P, np.zeros(len(P))]
+        P = as_matrix(P, (None, 3), "points")
+        if len(P) < 2:
+            raise InvalidInput("a path needs at least two points")
+        self._vis["armkit/paths"][name].set_object(
+            g.Line(
+                g.PointsGeometry(P.T.astype(np.float32)),
+                g.LineBasicMaterial(color=_hex(color), linewidth=2),
+            )
+        )
+
+    def delete(self, name: str = "") -> None:
+        """Remove drawn objects: one group ("frames", "targets", "paths", ...) or all of them."""
+        self._check_open()
+        node = self._vis["armkit"]
+        if name:
+            node = node[name]
+        node.delete()
+        if self.robot is not None and not name:
+            self._load_robot(self.robot)
+
+    # ----------------------------------------------------------------- animation
+    def play(
+        self, trajectory: Any, fps: float = 30.0, repetitions: int = 1, draw_path: bool = True
+    ) -> None:
+        """Animate a joint trajectory (or a CartesianTrajectory) on a scrubbable timeline.
+
+        The animation is part of the scene, so :meth:`save_html` keeps it.
+        """
+        from meshcat.animation import Animation
+
+        robot = self._need_robot()
+        tr = getattr(trajectory, "joint", trajectory)
+        if not hasattr(tr, "sample") or not hasattr(tr, "duration"):
+            raise InvalidInput("play takes a Trajectory or a CartesianTrajectory")
+        f = as_scalar(fps, "fps")
+        if f <= 0:
+            raise InvalidInput(f"fps must be > 0, got {f}")
+        n_frames = max(2, math.ceil(tr.duration * f) + 1)
+        times = np.minimum(np.arange(n_frames) / f, tr.duration)
+        Q = tr.sample_many(times)[0]
+        anim = Animation(default_framerate=f)
+        tool = []
+        for k, q in enumerate(Q):
+            with anim.at_frame(self._vis, k) as frame:
+                for node, T in self._geometry_transforms(q):
+                    frame[node].set_transform(T)
+            tool.append(robot.fk(q).translation)
+        if draw_path:
+            self.path(np.array(tool), name="trajectory")
+        self._vis.set_animation(anim, play=True, repetitions=int(repetitions))
+        self._viz.display(Q[-1])
+
+    # ----------------------------------------------------------------- camera
+    def camera(self, preset: str = "iso", target: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
+        """Move the camera to a preset ("iso", "front", "side", "back", "top") around ``target``."""
+        self._check_open()
+        if preset not in CAMERA_PRESETS:
+            raise InvalidInput(
+                f"camera preset must be one of {list(CAMERA_PRESETS)}, got {preset!r}"
+            )
+        tgt = as_vector(target, 3, "target")
+        yaw, dist, height = CAMERA_PRESETS[preset]
+        # meshcat's camera rig: /Cameras/default (placed here: at the target, turned by the yaw)
+        # holds a y-up frame in which the camera sits at (distance, height, 0)
+        self._vis["/Cameras/default"].set_transform((SE3.Trans(tgt) @ SE3.Rz(yaw)).as_matrix())
+        self._vis["/Cameras/default/rotated/<object>"].set_property("position", [dist, height, 0.0])
+
+    # ----------------------------------------------------------------- mobile robots (ground plane)
+    def vehicle(
+        self,
+        pose: SE2,
+        name: str = "vehicle",
+        length: float = 0.4,
+        color: Sequence[float] = (0.2, 0.5, 0.9),
+    ) -> None:
+        """A planar vehicle (a box with a nose) at ``pose`` on the ground plane."""
+        import meshcat.geometry as g
+
+        self._check_open()
+        if not isinstance(pose, SE2):
+            pose = SE2.from_vector(pose)
+        L = as_scalar(length, "length")
+        node = self._vis["armkit/mobile"][name]
+        node["body"].set_object(
+            g.Box([L, 0.6 * L, 0.2 * L]), g.MeshLambertMaterial(color=_hex(color))
+        )
+        T = np.eye(4)
+        T[:3, 3] = [0.35 * L, 0.0, 0.1 * L]
+        node["nose"].set_object(g.Sphere(0.12 * L), g.MeshLambertMaterial(color=0xFFFFFF))
+        node["nose"].set_transform(T)
+        node.set_transform(pose.to_se3().as_matrix() @ SE3.Trans(0, 0, 0.1 * L).as_matrix())
+
+    def landmarks(self, points: object, name: str = "landmarks", radius: float = 0.05) -> None:
+        """Landmarks as small spheres at (N, 2) ground-plane positions [m]."""
+        import meshcat.geometry as g
+
+        self._check_open()
+        P = as_matrix(points, (None, 2), "points")
+        node = self._vis["armkit/mobile"][name]
+        node.delete()
+        for i, p in enumerate(P):
+            s = node[f"L{i}"]
+            s.set_object(
+                g.Sphere(as_scalar(radius, "radius")), g.MeshLambertMaterial(color=0x2E8B57)
+            )
+            s.set_transform(SE3.Trans(p[0], p[1], radius).as_matrix())
+
+    def covariance_ellipse(
+        self,
+        mean: object,
+        P: object,
+        name: str = "cov",
+        confidence: float = 0.95,
+        color: Sequence[float] = (0.9, 0.4, 0.1),
+    ) -> None:
+        """The ``confidence`` ellipse of a 2-D Gaussian (mean (2,), P (2, 2)) on the ground."""
+        import meshcat.geometry as g
+        from scipy.stats import chi2
+
+        self._check_open()
+        m = as_vector(mean, 2, "mean")
+        C = as_matrix(P, (2, 2), "P")
+        c = as_scalar(confidence, "confidence")
+        if not 0 < c < 1:
+            raise InvalidInput(f"confidence must be in (0, 1), got {c}")
+        w, V = np.linalg.eigh(0.5 * (C + C.T))
+        if np.any(w < -1e-12):
+            raise InvalidInput("P must be positive semi-definite")
+        k = math.sqrt(chi2.ppf(c, 2))
+        a = np.linspace(0, 2 * math.pi, 64)
+        pts = (
+            V @ (np.sqrt(np.maximum(w, 0))[:, None] * np.vstack([np.cos(a), np.sin(a)])) * k
+        ).T + m
+        P3 = np.c_[pts, np.full(len(pts), 0.005)]
+        self._vis["armkit/mobile"][name].set_object(
+            g.LineLoop(
+                g.PointsGeometry(P3.T.astype(np.float32)), g.LineBasicMaterial(color=_hex(color))
+            )
+        )
+
+    # ----------------------------------------------------------------- output and lifecycle
+    @property
+    def url(self) -> str:
+        """The scene's address in a web browser (on localhost)."""
+        return self._vis.url()
+
+    def jupyter(self, height: int = 420) -> Any:
+        """The live scene as a notebook cell output (an iframe onto the local server)."""
+        return self._vis.jupyter_cell(height=height)
+
+    def static_html(self) -> str:
+        """The whole scene, animation included, as one self-contained HTML page."""
+        self._check_open()
+        return self._vis.static_html()
+
+    def save_html(self, path: str | Path) -> Path:
+        """Write :meth:`static_html` to ``path``: it opens offline, without a kernel or server."""
+        p = Path(path)
+        p.write_text(self.static_html(), encoding="utf-8")
+        return p
+
+    def _check_open(self) -> None:
+        if self._closed:
+            raise InvalidInput("the viewer is closed")
+
+    @property
+    def server_process(self) -> Any:
+        """The Meshcat server process this viewer started (None if it connected to one)."""
+        return self._vis.window.server_proc if self._owns_server else None
+
+    def close(self) -> None:
+        """Disconnect, and stop the Meshcat server if this viewer started it."""
+        if self._closed:
+            return
+        self._closed = True
+        win = self._vis.window
+        with contextlib.suppress(Exception):
+            win.zmq_socket.close(linger=0)  # the zmq context is process-wide: leave it open
+        proc = self.server_process
+        if proc is not None and proc.poll() is None:
+            proc.terminate()
+            try:
+                proc.wait(timeout=5)
+            except Exception:
+                proc.kill()
+                proc.wait(timeout=5)
+
+    def __enter__(self) -> Viewer:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        with contextlib.suppress(Exception):
+            self.close()
+
+    def __repr__(self) -> str:
+        state = "closed" if self._closed else self.url
+        name = self.robot.name if self.robot is not None else "no robot"
+        return f"Viewer({name}, {state})"
