@@ -64,8 +64,8 @@ __all__ = [
 
 
 def __getattr__(name: str) -> Any:
-    if name == "trajectory":
-        value = importlib.import_module(".trajectory", __name__)
+    if name in ("trajectory", "mobile", "estimation", "viz", "ik", "kinematics", "models"):
+        value = importlib.import_module(f".{name}", __name__)
         globals()[name] = value
         return value
     module = _LAZY.get(name)

@@ -1,0 +1,241 @@
+r"""Landmark maps and sensors (Corke, *RVC* §6.2-6.4).
+
+Range-bearing observation of landmark :math:`p = (p_x, p_y)` from :math:`x = (x, y, θ)`:
+
+.. math:: z = h(x, p) = \big(\sqrt{Δx^2 + Δy^2},\ \operatorname{atan2}(Δy, Δx) \ominus θ\big)
+   + w
+   \quad w \sim N(0, W)
+
+and the landmark from an observation, :math:`g(x, z) = (x + r\cos(θ + β),\ y + r \sin(θ + β))`.
+Landmarks are given by id (an index into the map) or by coordinates alike.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._validation import as_matrix, as_scalar, as_vector
+from ..errors import InvalidInput
+from ..spatial._math import wrap
+from .vehicles import as_state
+
+
+def _rng(rng: object) -> np.random.Generator:
+    if rng is None or isinstance(rng, (int, np.integer)):
+        return np.random.default_rng(0 if rng is None else int(rng))
+    if isinstance(rng, np.random.Generator):
+        return rng
+    raise InvalidInput(f"rng must be a seed or a numpy Generator, got {type(rng).__name__}")
+
+
+class LandmarkMap:
+    """Point landmarks in the plane, (N, 2) coordinates [m], ids 0..N-1.
+
+    Build with ``LandmarkMap(points)`` or ``LandmarkMap.random(n, size, rng)``.
+    """
+
+    def __init__(self, points: object):
+        self.landmarks = as_matrix(points, (None, 2), "landmark coordinates")
+        self.landmarks.flags.writeable = False
+
+    @classmethod
+    def random(cls, n: int, size: float = 10.0, rng: object = None) -> LandmarkMap:
+        """``n`` landmarks uniform in the square ``[-size, size]²`` (seeded)."""
+        if not isinstance(n, (int, np.integer)) or n < 1:
+            raise InvalidInput(f"n must be a positive integer, got {n!r}")
+        s = as_scalar(size, "size")
+        return cls(_rng(rng).uniform(-s, s, (int(n), 2)))
+
+    def __len__(self) -> int:
+        return len(self.landmarks)
+
+    def __getitem__(self, i: int) -> np.ndarray:
+        return self.landmark(i)
+
+    def landmark(self, i: object) -> np.ndarray:
+        """Coordinates of landmark ``i``.
+
+        Raises:
+            InvalidInput: ``i`` is not a valid id (the message gives the range).
+        """
+        if isinstance(i, (bool, np.bool_)) or not isinstance(i, (int, np.integer)):
+            raise InvalidInput(f"landmark id must be an integer, got {i!r}")
+        if not 0 <= int(i) < len(self.landmarks):
+            raise InvalidInput(
+                f"unknown landmark id {i}; this map has ids 0..{len(self.landmarks) - 1}"
+            )
+        return self.landmarks[int(i)].copy()
+
+    def __repr__(self) -> str:
+        return f"LandmarkMap({len(self)} landmarks)"
+
+
+class RangeBearingSensor:
+    """A range-bearing sensor with Gaussian noise, range and field-of-view limits.
+
+    Args:
+        map: The landmarks it sees (needed for ids and ``reading``).
+        W: (2, 2) noise covariance on ``(r, β)`` [m², rad²].
+        range: Maximum range, or ``(min, max)`` [m].
+        angle: Half field of view (bearings in ``[-angle, angle]``) or ``(min, max)`` [rad].
+        rng: Seed or Generator for the noise.
+        max_readings: Return at most this many of the visible landmarks per reading (chosen at
+            random; Corke's toolbox returns one), or None for all.
+    """
+
+    def __init__(
+        self,
+        map: LandmarkMap | None = None,
+        W: object = None,
+        *,
+        range: object = math.inf,
+        angle: object = math.pi,
+        rng: object = None,
+        max_readings: int | None = None,
+    ):
+        self.map = map
+        self.W = np.zeros((2, 2)) if W is None else as_matrix(W, (2, 2), "W")
+        if not np.allclose(self.W, self.W.T) or np.any(
+            np.linalg.eigvalsh(0.5 * (self.W + self.W.T)) < -1e-15
+        ):
+            raise InvalidInput("W must be a symmetric positive semi-definite (2, 2) covariance")
+        rr = np.atleast_1d(np.asarray(range, dtype=float))
+        self.range = (0.0, float(rr[0])) if rr.size == 1 else (float(rr[0]), float(rr[1]))
+        aa = np.atleast_1d(np.asarray(angle, dtype=float))
+        self.angle = (-float(aa[0]), float(aa[0])) if aa.size == 1 else (float(aa[0]), float(aa[1]))
+        if not self.range[0] < self.range[1] or not self.angle[0] < self.angle[1]:
+            raise InvalidInput("range and angle limits must be increasing intervals")
+        self.rng = _rng(rng)
+        if max_readings is not None and (not isinstance(max_readings, int) or max_readings < 1):
+            raise InvalidInput("max_readings must be a positive integer or None")
+        self.max_readings = max_readings
+
+    def _p(self, p: object) -> np.ndarray:
+        if isinstance(p, (int, np.integer)) and not isinstance(p, (bool, np.bool_)):
+            if self.map is None:
+                raise InvalidInput("a landmark id needs the sensor's map; pass coordinates instead")
+            return self.map.landmark(p)
+        return as_vector(p, 2, "landmark p (an id or (2,) coordinates)")
+
+    # ---------------------------------------------------------------- the model
+    def h(self, x: object, p: object) -> np.ndarray:
+        """Noise-free observation ``(r, β)`` of landmark ``p`` (id or coordinates) from ``x``."""
+        s, q = as_state(x), self._p(p)
+        dx, dy = q[0] - s[0], q[1] - s[1]
+        return np.array([math.hypot(dx, dy), wrap(math.atan2(dy, dx) - s[2])])
+
+    def _d(self, x: object, p: object) -> tuple[float, float, float]:
+        s, q = as_state(x), self._p(p)
+        dx, dy = q[0] - s[0], q[1] - s[1]
+        r2 = dx * dx + dy * dy
+        if r2 < 1e-24:
+            raise InvalidInput("the landmark is at the sensor's position: bearing undefined")
+        return dx, dy, r2
+
+    def Hx(self, x: object, p: object) -> np.ndarray:
+        """∂h/∂x, (2, 3)."""
+        dx, dy, r2 = self._d(x, p)
+        r = math.sqrt(r2)
+        return np.array([[-dx / r, -dy / r, 0.0], [dy / r2, -dx / r2, -1.0]])
+
+    def Hp(self, x: object, p: object) -> np.ndarray:
+        """∂h/∂p, (2, 2)."""
+        dx, dy, r2 = self._d(x, p)
+        r = math.sqrt(r2)
+        return np.array([[dx / r, dy / r], [-dy / r2, dx / r2]])
+
+    def Hw(self, x: object = None, p: object = None) -> np.ndarray:
+        """∂h/∂w = I (additive noise), (2, 2)."""
+        return np.eye(2)
+
+    def g(self, x: object, z: object) -> np.ndarray:
+        """Landmark position (2,) from the observation ``z = (r, β)`` made at ``x``."""
+        s = as_state(x)
+        r, b = as_vector(z, 2, "z = (r, beta)")
+        return np.array([s[0] + r * math.cos(s[2] + b), s[1] + r * math.sin(s[2] + b)])
+
+    def Gx(self, x: object, z: object) -> np.ndarray:
+        """∂g/∂x, (2, 3)."""
+        s = as_state(x)
+        r, b = as_vector(z, 2, "z")
+        a = s[2] + b
+        return np.array([[1.0, 0.0, -r * math.sin(a)], [0.0, 1.0, r * math.cos(a)]])
+
+    def Gz(self, x: object, z: object) -> np.ndarray:
+        """∂g/∂z, (2, 2)."""
+        s = as_state(x)
+        r, b = as_vector(z, 2, "z")
+        a = s[2] + b
+        return np.array([[math.cos(a), -r * math.sin(a)], [math.sin(a), r * math.cos(a)]])
+
+    # ---------------------------------------------------------------- readings
+    def visible(self, x: object) -> list[int]:
+        """Ids of the map's landmarks inside the range and field of view from ``x``."""
+        if self.map is None:
+            raise InvalidInput("visible() needs the sensor's map")
+        s = as_state(x)
+        d = self.map.landmarks - s[:2]
+        r = np.hypot(d[:, 0], d[:, 1])
+        b = (np.arctan2(d[:, 1], d[:, 0]) - s[2] + math.pi) % (2 * math.pi) - math.pi
+        ok = (
+            (r >= self.range[0])
+            & (r <= self.range[1])
+            & (b >= self.angle[0])
+            & (b <= self.angle[1])
+        )
+        return [int(i) for i in np.flatnonzero(ok)]
+
+    def reading(self, x: object) -> list[tuple[int, np.ndarray]]:
+        """Noisy observations ``[(id, z), ...]`` of the visible landmarks (β wrapped)."""
+        ids = self.visible(x)
+        if self.max_readings is not None and len(ids) > self.max_readings:
+            ids = sorted(self.rng.choice(ids, self.max_readings, replace=False).tolist())
+        out = []
+        for i in ids:
+            z = self.h(x, i)
+            if np.any(self.W):
+                z = z + self.rng.multivariate_normal(np.zeros(2), self.W)
+            z[1] = wrap(z[1])
+            out.append((i, z))
+        return out
+
+    @staticmethod
+    def residual(z: object, z_hat: object) -> np.ndarray:
+        """``z - ẑ`` with the bearing difference wrapped into [-π, π)."""
+        a, b = np.asarray(z, float), np.asarray(z_hat, float)
+        return np.array([a[0] - b[0], wrap(a[1] - b[1])])
+
+
+class CompassSensor:
+    """A heading sensor (electronic compass): ``z = θ + w``, ``w ~ N(0, W)``.
+
+    Args:
+        W: Noise variance [rad²].
+        rng: Seed or Generator.
+    """
+
+    def __init__(self, W: float = 0.0, rng: object = None):
+        self.W = np.array([[as_scalar(W, "W")]])
+        if self.W[0, 0] < 0:
+            raise InvalidInput("W must be >= 0")
+        self.rng = _rng(rng)
+
+    def h(self, x: object) -> np.ndarray:
+        """Noise-free heading (1,)."""
+        return np.array([wrap(as_state(x)[2])])
+
+    def Hx(self, x: object = None) -> np.ndarray:
+        """∂h/∂x = [0, 0, 1], (1, 3)."""
+        return np.array([[0.0, 0.0, 1.0]])
+
+    def reading(self, x: object) -> np.ndarray:
+        """A noisy heading (1,)."""
+        z = self.h(x) + (self.rng.normal(0.0, math.sqrt(self.W[0, 0])) if self.W[0, 0] > 0 else 0.0)
+        return np.array([wrap(float(z[0]))])
+
+    @staticmethod
+    def residual(z: object, z_hat: object) -> np.ndarray:
+        """Wrapped heading difference."""
+        return np.array([wrap(float(np.asarray(z)[0] - np.asarray(z_hat)[0]))])
