@@ -159,6 +159,150 @@ def _urdf(args: argparse.Namespace) -> int:
     return 0
 
 
+def _robots(args: argparse.Namespace) -> int:
+    from .models import erd
+    from .models.library import BUNDLED
+
+    print("bundled DH robots:")
+    for name, factory in BUNDLED.items():
+        dh = factory()
+        kind = "modified DH" if dh.mdh else "standard DH"
+        print(f"  {name:<12} {dh.n} joints ({dh.joint_types}), {kind}")
+    arms = erd.available()
+    print("example-robot-data arms (loaded offline from the installed data):")
+    print("  " + (", ".join(arms) if arms else "(example-robot-data is not installed)"))
+    return 0
+
+
+def _load(name: str):
+    from .robot import Robot
+
+    return Robot.load(name)
+
+
+def _show(args: argparse.Namespace) -> int:
+    robot = _load(args.name)
+    if robot.dh is not None:
+        print(robot.dh)
+    print(robot)
+    print(f"tool frame: {robot.tool_frame}")
+    return 0
+
+
+def _q_arg(robot, values: list[float], what: str = "q") -> np.ndarray:
+    from .errors import InvalidInput
+
+    if len(values) != robot.nq:
+        raise InvalidInput(
+            f"{robot.name} has {robot.nq} joints ({', '.join(robot.joint_names)}); "
+            f"got {len(values)} value(s) for {what}"
+        )
+    return np.array(values, dtype=float)
+
+
+def _pose_dict(T) -> dict:
+    xyz, rpy = T.as_xyz_rpy()
+    return {
+        "xyz": xyz.tolist(),
+        "rpy": rpy.tolist(),
+        "quaternion_wxyz": T.rotation.as_quaternion_wxyz().tolist(),
+        "matrix": T.as_matrix().tolist(),
+    }
+
+
+def _fk(args: argparse.Namespace) -> int:
+    import json
+
+    robot = _load(args.name)
+    q = _q_arg(robot, args.q)
+    T = robot.fk(q, args.frame)
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "robot": robot.name,
+                    "frame": args.frame or robot.tool_frame,
+                    "q": q.tolist(),
+                    **_pose_dict(T),
+                }
+            )
+        )
+        return 0
+    xyz, rpy = T.as_xyz_rpy()
+    print(f"{robot.name} frame {args.frame or robot.tool_frame!r} at q = {_fmt(q)}")
+    print(f"  xyz [m]   = {_fmt(xyz, 6)}")
+    print(f"  rpy [rad] = {_fmt(rpy, 6)}   (R = Rz(yaw) Ry(pitch) Rx(roll))")
+    print(T)
+    return 0
+
+
+def _ik(args: argparse.Namespace) -> int:
+    import json
+
+    from .spatial import SE3
+
+    robot = _load(args.name)
+    target = SE3.from_xyz_rpy(args.xyz, args.rpy or [0.0, 0.0, 0.0])
+    q0 = _q_arg(robot, args.q0, "--q0") if args.q0 else None
+    mask = "position" if args.rpy is None else None
+    res = robot.ik(target, q0, mask=mask, timeout=args.timeout)
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "robot": robot.name,
+                    "success": res.success,
+                    "reason": res.reason,
+                    "q": res.q.tolist(),
+                    "position_error": res.position_error,
+                    "rotation_error": res.rotation_error,
+                    "iterations": res.iterations,
+                    "restarts": res.restarts,
+                    "duration": res.duration,
+                }
+            )
+        )
+    else:
+        print(f"q          = {_fmt(res.q, 6)}")
+        print(f"success    = {res.success} ({res.reason})")
+        print(f"errors     = {res.position_error:.3g} m, {res.rotation_error:.3g} rad")
+        print(
+            f"iterations = {res.iterations}, restarts = {res.restarts}, {1e3 * res.duration:.2f} ms"
+        )
+    if not res.success:
+        print(f"armkit: the target was not reached: {res.reason}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _bench(args: argparse.Namespace) -> int:
+    import time
+    import timeit
+
+    from .spatial import SE3
+
+    print("quick benchmark (full tables: python benchmarks/*.py in the repository)")
+    print(f"{'robot':<10}{'fk [µs]':>9}{'jacobian [µs]':>15}{'ik mean [ms]':>14}{'ik success':>12}")
+    for name in args.robots:
+        robot = _load(name)
+        rng = np.random.default_rng(0)
+        q = robot.random_q(rng)
+        n = 5000
+        t_fk = min(timeit.repeat(lambda: robot.fk(q), number=n, repeat=5)) / n * 1e6
+        t_j = min(timeit.repeat(lambda: robot.jacobian(q), number=n, repeat=5)) / n * 1e6
+        targets = [robot.fk(robot.random_q(rng)) for _ in range(args.n)]
+        seeds = [robot.random_q(rng) for _ in range(args.n)]
+        robot.ik(targets[0], seeds[0])
+        ok, t0 = 0, time.perf_counter()
+        for k, (T, s) in enumerate(zip(targets, seeds, strict=True)):
+            r = robot.ik(T, s, rng=k, timeout=0.02)
+            ok += r.success and bool(np.linalg.norm((T.inverse() @ robot.fk(r.q)).log()) <= 1e-6)
+        t_ik = (time.perf_counter() - t0) / args.n * 1e3
+        print(f"{name:<10}{t_fk:>9.2f}{t_j:>15.2f}{t_ik:>14.3f}{100 * ok / args.n:>11.1f}%")
+    del SE3
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``armkit`` command."""
     parser = argparse.ArgumentParser(
@@ -183,6 +327,72 @@ def build_parser() -> argparse.ArgumentParser:
     )
     urdf.add_argument("--all", action="store_true", help="write every bundled robot into a folder")
     urdf.set_defaults(func=_urdf)
+
+    rb = sub.add_parser(
+        "robots",
+        help="list the robots armkit can load",
+        description="List the bundled and example-robot-data robots.",
+    )
+    rb.set_defaults(func=_robots)
+
+    sh = sub.add_parser(
+        "show",
+        help="print a robot's DH table, joints and limits",
+        description="Print a robot's DH table (if any), joints and limits.",
+    )
+    sh.add_argument("name", help="robot name (see `armkit robots`)")
+    sh.set_defaults(func=_show)
+
+    fk = sub.add_parser(
+        "fk",
+        help="forward kinematics at a configuration",
+        description="Pose of the tool (or --frame) at joint values q [rad, m].",
+    )
+    fk.add_argument("name", help="robot name")
+    fk.add_argument("q", nargs="*", type=float, help="one value per joint [rad or m]")
+    fk.add_argument("--frame", help="frame name (default: the tool frame)")
+    fk.add_argument("--json", action="store_true", help="print JSON")
+    fk.set_defaults(func=_fk)
+
+    ik = sub.add_parser(
+        "ik",
+        help="inverse kinematics of a target pose",
+        description="Joint values that put the tool at --xyz (and --rpy, if given; position only otherwise).",
+    )
+    ik.add_argument("name", help="robot name")
+    ik.add_argument(
+        "--xyz",
+        nargs=3,
+        type=float,
+        required=True,
+        metavar=("X", "Y", "Z"),
+        help="target position [m]",
+    )
+    ik.add_argument(
+        "--rpy",
+        nargs=3,
+        type=float,
+        metavar=("ROLL", "PITCH", "YAW"),
+        help="target roll, pitch, yaw [rad]",
+    )
+    ik.add_argument("--q0", nargs="*", type=float, help="start configuration (default: neutral)")
+    ik.add_argument("--timeout", type=float, default=0.1, help="time budget [s] (default 0.1)")
+    ik.add_argument("--json", action="store_true", help="print JSON")
+    ik.set_defaults(func=_ik)
+
+    bench = sub.add_parser(
+        "bench",
+        help="run the quick benchmark tables",
+        description="Time FK, Jacobians and IK on a few robots.",
+    )
+    bench.add_argument(
+        "robots",
+        nargs="*",
+        default=["puma560", "panda_mdh"],
+        help="robots (default: puma560 panda_mdh)",
+    )
+    bench.add_argument("-n", type=int, default=100, help="IK targets per robot (default 100)")
+    bench.set_defaults(func=_bench)
     return parser
 
 
