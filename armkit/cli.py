@@ -279,8 +279,6 @@ def _bench(args: argparse.Namespace) -> int:
     import time
     import timeit
 
-    from .spatial import SE3
-
     print("quick benchmark (full tables: python benchmarks/*.py in the repository)")
     print(f"{'robot':<10}{'fk [µs]':>9}{'jacobian [µs]':>15}{'ik mean [ms]':>14}{'ik success':>12}")
     for name in args.robots:
@@ -288,8 +286,9 @@ def _bench(args: argparse.Namespace) -> int:
         rng = np.random.default_rng(0)
         q = robot.random_q(rng)
         n = 5000
-        t_fk = min(timeit.repeat(lambda: robot.fk(q), number=n, repeat=5)) / n * 1e6
-        t_j = min(timeit.repeat(lambda: robot.jacobian(q), number=n, repeat=5)) / n * 1e6
+        fk, jac = robot.fk, robot.jacobian
+        t_fk = min(timeit.repeat(lambda fk=fk, q=q: fk(q), number=n, repeat=5)) / n * 1e6
+        t_j = min(timeit.repeat(lambda jac=jac, q=q: jac(q), number=n, repeat=5)) / n * 1e6
         targets = [robot.fk(robot.random_q(rng)) for _ in range(args.n)]
         seeds = [robot.random_q(rng) for _ in range(args.n)]
         robot.ik(targets[0], seeds[0])
@@ -299,7 +298,6 @@ def _bench(args: argparse.Namespace) -> int:
             ok += r.success and bool(np.linalg.norm((T.inverse() @ robot.fk(r.q)).log()) <= 1e-6)
         t_ik = (time.perf_counter() - t0) / args.n * 1e3
         print(f"{name:<10}{t_fk:>9.2f}{t_j:>15.2f}{t_ik:>14.3f}{100 * ok / args.n:>11.1f}%")
-    del SE3
     return 0
 
 
@@ -357,7 +355,8 @@ def build_parser() -> argparse.ArgumentParser:
     ik = sub.add_parser(
         "ik",
         help="inverse kinematics of a target pose",
-        description="Joint values that put the tool at --xyz (and --rpy, if given; position only otherwise).",
+        description="Joint values that put the tool at --xyz (and --rpy if given; "
+        "position only otherwise).",
     )
     ik.add_argument("name", help="robot name")
     ik.add_argument(
