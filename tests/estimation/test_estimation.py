@@ -186,6 +186,7 @@ def test_localization_consistency_monte_carlo():
 def test_slam_consistency_and_sparse_update():
     runs, T = 50, 60
     nees_v = np.zeros((runs, T))
+    nis_sum, nis_n = 0.0, 0
     for r in range(runs):
         rng = np.random.default_rng(200 + r)
         lm, sensor, steps = drive(T, rng, n_landmarks=12, max_readings=2)
@@ -194,9 +195,15 @@ def test_slam_consistency_and_sparse_update():
         for k, (x, odo, readings) in enumerate(steps):
             slam.step(odo, readings)
             nees_v[r, k] = nees(x, slam.x[:3], slam.P[:3, :3])
+            for _, nu, S in slam.history[-1].innovations:
+                nis_sum += float(nu @ np.linalg.solve(S, nu))
+                nis_n += 1
     lo, hi = chi2.ppf([0.025, 0.975], runs * 3) / runs
     m = nees_v.mean(axis=0)
     assert np.mean((m > lo) & (m < hi)) >= 0.85
+    assert lo < m.mean() < hi
+    lo2, hi2 = chi2.ppf([0.025, 0.975], nis_n * 2) / nis_n
+    assert lo2 < nis_sum / nis_n < hi2
     # P stays symmetric positive definite
     assert np.allclose(slam.P, slam.P.T) and np.min(np.linalg.eigvalsh(slam.P)) > 0
 
