@@ -47,6 +47,14 @@ class Run1D:
     K: list[np.ndarray]
 
 
+def _update(x: np.ndarray, P: np.ndarray, H: np.ndarray, nu: float, r: float):
+    """Scalar-measurement Kalman update (Joseph form): returns (x, P, S, K)."""
+    S = float(H @ P @ H) + r
+    K = P @ H / S
+    I_KH = np.eye(len(x)) - np.outer(K, H)
+    return x + K * nu, I_KH @ P @ I_KH.T + np.outer(K, K) * r, S, K
+
+
 def _pos(v: object, name: str) -> float:
     x = as_scalar(v, name)
     if x < 0:
@@ -132,11 +140,7 @@ def mapping_1d(
             H = np.zeros(len(x))
             H[k] = 1.0
             nu = z - (x[k] - xv)
-            S = float(H @ P @ H) + r
-            K = P @ H / S
-            x = x + K * nu
-            I_KH = np.eye(len(x)) - np.outer(K, H)
-            P = I_KH @ P @ I_KH.T + np.outer(K, K) * r
+            x, P, S, K = _update(x, P, H, nu, r)
             nus.append(nu)
             Ss.append(S)
             Ks.append(K)
@@ -184,11 +188,7 @@ def slam_1d(
             H = np.zeros(len(x))
             H[0], H[k] = -1.0, 1.0
             nu = z - (x[k] - x[0])
-            S = float(H @ P @ H) + r
-            K = P @ H / S
-            x = x + K * nu
-            I_KH = np.eye(len(x)) - np.outer(K, H)
-            P = I_KH @ P @ I_KH.T + np.outer(K, K) * r
+            x, P, S, K = _update(x, P, H, nu, r)
             nus.append(nu)
             Ss.append(S)
             Ks.append(K)

@@ -181,6 +181,37 @@ def solve_box_qp(
     return np.clip(x, lbq, ubq)
 
 
+def bounded_step(
+    H: np.ndarray,
+    g: np.ndarray,
+    q: np.ndarray,
+    lo: np.ndarray,
+    hi: np.ndarray,
+    solver: str = "daqp",
+) -> np.ndarray:
+    """``q + argmin(½ δᵀHδ + gᵀδ)`` subject to ``lo <= q + δ <= hi``.
+
+    The Newton step when it stays inside the limits (then it *is* the QP's solution), the
+    box-constrained QP otherwise.
+    """
+    _, dq, info = dposv(H, g)
+    if info != 0:  # cannot happen for a damped H; fall back to a general solve
+        dq = np.linalg.solve(H, g)
+    x = q - dq
+    xc = x.clip(lo, hi)
+    if (xc == x).all():
+        return xc
+    if solver == "daqp":
+        n = len(q)
+        lob, hib = np.maximum(lo, -_BIG), np.minimum(hi, _BIG)
+        sol, _, flag, _ = daqp.solve(H, g, _EMPTY[n], hib - q, lob - q, _SENSE[n])
+        if flag == 1:
+            return (q + sol).clip(lo, hi)
+        H = H.copy()  # ill-conditioned at tiny damping: retry better conditioned
+        H.flat[:: n + 1] += 1e-6 * (1.0 + float(H.trace()) / n)
+    return (q + solve_box_qp(H, g, lo - q, hi - q, solver)).clip(lo, hi)
+
+
 class _Empty(dict):
     def __missing__(self, n: int) -> np.ndarray:
         v = np.zeros((0, n))
@@ -381,10 +412,7 @@ class _Solver:
             pin.Jlog6,
         )
         one_dof = n == 1
-        daqp_direct = self.solver == "daqp"
-        daqp_solve = daqp.solve
-        empty, sense = _EMPTY[n], _SENSE[n]
-        lob, hib = np.maximum(lo, -_BIG), np.minimum(hi, _BIG)
+        step, solver = bounded_step, self.solver
         sqrt = math.sqrt
         perf = time.perf_counter
         wrap = self.any_cont
@@ -424,20 +452,7 @@ class _Solver:
             H = A.T @ A
             H.flat[:: n + 1] += (wbar + _DAMP_C * cost) * extra + 1e-12
             g = A.T @ e
-            _, dq, info = dposv(H, g)
-            if info != 0:
-                dq = np.linalg.solve(H, g)
-            x = q - dq
-            xc = x.clip(lo, hi)
-            if not (xc == x).all():
-                if daqp_direct:
-                    sol, _, flag, _ = daqp_solve(H, g, empty, hib - q, lob - q, sense)
-                    if flag != 1:  # ill-conditioned at tiny damping: retry better conditioned
-                        H.flat[:: n + 1] += 1e-6 * (1.0 + float(H.trace()) / n)
-                        sol = solve_box_qp(H, g, lo - q, hi - q, "daqp")  # raises with evidence
-                    xc = (q + sol).clip(lo, hi)
-                else:
-                    xc = (q + solve_box_qp(H, g, lo - q, hi - q, self.solver)).clip(lo, hi)
+            xc = step(H, g, q, lo, hi, solver)
             if wrap:
                 xc = self.wrap(xc)
             it += 1

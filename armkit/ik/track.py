@@ -13,15 +13,9 @@ import math
 
 import numpy as np
 import pinocchio as pin
-from scipy.linalg.lapack import dposv
 
 from ..models.model import KinematicModel
-from .numerical import _BIG, _EMPTY, _SENSE, solve_box_qp
-
-try:
-    import daqp
-except ImportError:  # pragma: no cover - a dependency
-    daqp = None
+from .numerical import bounded_step
 
 
 def track_poses(
@@ -47,7 +41,6 @@ def track_poses(
     model, data = km.model, km.data
     fid = km.frame_id(frame)
     lo, hi = km.lower, km.upper
-    lob, hib = np.maximum(lo, -_BIG), np.minimum(hi, _BIG)
     n = km.nv
     cjj, upd, gfj, log6, jlog6 = (
         pin.computeJointJacobians,
@@ -58,7 +51,6 @@ def track_poses(
     )
     LOCAL = pin.LOCAL
     sqrt = math.sqrt
-    empty, sense = _EMPTY[n], _SENSE[n]
     N = len(targets)
     Q = np.empty((N, km.nq))
     pe_out = np.empty(N)
@@ -108,20 +100,7 @@ def track_poses(
             H = A.T @ A
             H += D  # the errors here are tiny: a constant small damping suffices
             g = A.T @ e
-            _, dq, info = dposv(H, g)
-            if info != 0:
-                dq = np.linalg.solve(H, g)
-            x = q - dq
-            xc = x.clip(lo, hi)
-            if not (xc == x).all():
-                sol = None
-                if daqp is not None:
-                    sol, _, flag, _ = daqp.solve(H, g, empty, hib - q, lob - q, sense)
-                    if flag != 1:
-                        sol = None
-                if sol is None:
-                    sol = solve_box_qp(H, g, lo - q, hi - q, "daqp")
-                xc = (q + sol).clip(lo, hi)
+            xc = bounded_step(H, g, q, lo, hi)
             q = xc
             it += 1
             cjj(model, data, q)

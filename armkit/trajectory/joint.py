@@ -188,6 +188,17 @@ def _via_velocities(
 
 
 # ----------------------------------------------------------------------------- classic
+def _ends(
+    q_start: object, q_goal: object, duration: object
+) -> tuple[np.ndarray, np.ndarray, int, float]:
+    p0 = as_vector(q_start, None, "q_start")
+    p1 = as_vector(q_goal, len(p0), "q_goal")
+    T = as_scalar(duration, "duration")
+    if T <= 0:
+        raise InvalidInput(f"duration must be > 0 seconds, got {T}")
+    return p0, p1, len(p0), T
+
+
 def quintic(
     q_start: object,
     q_goal: object,
@@ -207,12 +218,7 @@ def quintic(
     Raises:
         InvalidInput: Non-positive duration or bad shapes.
     """
-    p0 = as_vector(q_start, None, "q_start")
-    n = len(p0)
-    p1 = as_vector(q_goal, n, "q_goal")
-    T = as_scalar(duration, "duration")
-    if T <= 0:
-        raise InvalidInput(f"duration must be > 0 seconds, got {T}")
+    p0, p1, n, T = _ends(q_start, q_goal, duration)
     v0, v1 = _state(v_start, n, "v_start"), _state(v_goal, n, "v_goal")
     a0, a1 = _state(a_start, n, "a_start"), _state(a_goal, n, "a_goal")
     M = np.array(
@@ -261,12 +267,7 @@ def trapezoidal(
     Raises:
         InvalidInput: A cruise speed outside the feasible range (the message gives it).
     """
-    p0 = as_vector(q_start, None, "q_start")
-    n = len(p0)
-    p1 = as_vector(q_goal, n, "q_goal")
-    T = as_scalar(duration, "duration")
-    if T <= 0:
-        raise InvalidInput(f"duration must be > 0 seconds, got {T}")
+    p0, p1, n, T = _ends(q_start, q_goal, duration)
     d = p1 - p0
     if velocity is None:
         V = 1.5 * np.abs(d) / T

@@ -302,22 +302,11 @@ class Viewer:
     ) -> None:
         """The ``confidence`` ellipse of a 2-D Gaussian (mean (2,), P (2, 2)) on the ground."""
         import meshcat.geometry as g
-        from scipy.stats import chi2
+
+        from ..estimation.plots import ellipse_points
 
         self._check_open()
-        m = as_vector(mean, 2, "mean")
-        C = as_matrix(P, (2, 2), "P")
-        c = as_scalar(confidence, "confidence")
-        if not 0 < c < 1:
-            raise InvalidInput(f"confidence must be in (0, 1), got {c}")
-        w, V = np.linalg.eigh(0.5 * (C + C.T))
-        if np.any(w < -1e-12):
-            raise InvalidInput("P must be positive semi-definite")
-        k = math.sqrt(chi2.ppf(c, 2))
-        a = np.linspace(0, 2 * math.pi, 64)
-        pts = (
-            V @ (np.sqrt(np.maximum(w, 0))[:, None] * np.vstack([np.cos(a), np.sin(a)])) * k
-        ).T + m
+        pts = ellipse_points(mean, P, confidence, n=64)
         P3 = np.c_[pts, np.full(len(pts), 0.005)]
         self._vis["armkit/mobile"][name].set_object(
             g.LineLoop(
