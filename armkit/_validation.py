@@ -21,7 +21,12 @@ def _describe(x: object) -> str:
 
 
 def as_array(x: object, name: str) -> np.ndarray:
-    """Return ``x`` as a float64 array, raising :class:`InvalidInput` if it is not numeric."""
+    """Return ``x`` as a float64 array, raising :class:`InvalidInput` if it is not numeric.
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
+    """
     try:
         arr = np.asarray(x, dtype=float)
     except (TypeError, ValueError) as e:
@@ -30,7 +35,12 @@ def as_array(x: object, name: str) -> np.ndarray:
 
 
 def check_finite(arr: np.ndarray, name: str) -> np.ndarray:
-    """Raise :class:`InvalidInput` if ``arr`` holds NaN or infinity."""
+    """Raise :class:`InvalidInput` if ``arr`` holds NaN or infinity.
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
+    """
     if not np.all(np.isfinite(arr)):
         bad = np.argwhere(~np.isfinite(arr))
         where = ", ".join(str(tuple(int(i) for i in b)) for b in bad[:5])
@@ -39,7 +49,12 @@ def check_finite(arr: np.ndarray, name: str) -> np.ndarray:
 
 
 def as_scalar(x: object, name: str) -> float:
-    """Return a finite Python float, raising :class:`InvalidInput` otherwise."""
+    """Return a finite Python float, raising :class:`InvalidInput` otherwise.
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
+    """
     if type(x) is float or type(x) is int:
         v = float(x)
     elif isinstance(x, numbers.Real) and not isinstance(x, bool):
@@ -62,6 +77,10 @@ def as_vector(x: object, dim: int | None, name: str, *, finite: bool = True) -> 
         dim: Required length, or None for any length.
         name: Argument name used in error messages.
         finite: Also reject NaN/inf.
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
     """
     arr = as_array(x, name)
     if arr.ndim != 1 or (dim is not None and arr.shape[0] != dim):
@@ -75,7 +94,12 @@ def as_vector(x: object, dim: int | None, name: str, *, finite: bool = True) -> 
 def as_matrix(
     x: object, shape: Sequence[int | None], name: str, *, finite: bool = True
 ) -> np.ndarray:
-    """Return ``x`` as a float array of the given shape (None = any size on that axis)."""
+    """Return ``x`` as a float array of the given shape (None = any size on that axis).
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
+    """
     arr = as_array(x, name)
     if arr.ndim != len(shape) or any(
         s is not None and a != s for a, s in zip(arr.shape, shape, strict=True)
@@ -88,7 +112,12 @@ def as_matrix(
 
 
 def as_points(x: object, dim: int, name: str) -> tuple[np.ndarray, bool]:
-    """Return (points as (N, dim), was_single) for a (dim,) point or an (N, dim) array."""
+    """Return (points as (N, dim), was_single) for a (dim,) point or an (N, dim) array.
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
+    """
     arr = as_array(x, name)
     if arr.ndim == 1 and arr.shape[0] == dim:
         check_finite(arr, name)
@@ -102,7 +131,12 @@ def as_points(x: object, dim: int, name: str) -> tuple[np.ndarray, bool]:
 
 
 def check_choice(value: object, allowed: Sequence[str], name: str) -> str:
-    """Return ``value`` if it is one of ``allowed`` strings, else raise :class:`InvalidInput`."""
+    """Return ``value`` if it is one of ``allowed`` strings, else raise :class:`InvalidInput`.
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
+    """
     if not isinstance(value, str) or value not in allowed:
         raise InvalidInput(f"{name} must be one of {list(allowed)}, got {value!r}")
     return value

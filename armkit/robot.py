@@ -65,7 +65,12 @@ class Robot:
     # ----------------------------------------------------------------- construction
     @classmethod
     def from_dh(cls, dh: DHRobot) -> Robot:
-        """The robot of a DH table, through its generated URDF; the tool frame is ``"tool"``."""
+        """The robot of a DH table, through its generated URDF; the tool frame is ``"tool"``.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         if not isinstance(dh, DHRobot):
             raise InvalidInput(f"from_dh takes a DHRobot, got {type(dh).__name__}")
         km = KinematicModel(dh.to_urdf(), tool_frame="tool")

@@ -30,7 +30,12 @@ def _sym(P: np.ndarray) -> np.ndarray:
 
 
 def check_covariance(P: object, n: int, name: str) -> np.ndarray:
-    """A symmetric positive semi-definite (n, n) covariance, or :class:`InvalidInput`."""
+    """A symmetric positive semi-definite (n, n) covariance, or :class:`InvalidInput`.
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
+    """
     M = as_matrix(P, (n, n), name)
     if not np.allclose(M, M.T, atol=1e-12, rtol=1e-9):
         raise InvalidInput(f"{name} must be symmetric")
@@ -140,7 +145,12 @@ class KalmanFilter:
         self.history: list[Step] = []
 
     def predict(self, u: object = None) -> tuple[np.ndarray, np.ndarray]:
-        """``x⁺ = F x + G u``, ``P⁺ = F P Fᵀ + V``; returns the new (x, P)."""
+        """``x⁺ = F x + G u``, ``P⁺ = F P Fᵀ + V``; returns the new (x, P).
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         uu = None
         if u is not None:
             if self.G is None:
@@ -212,7 +222,12 @@ class EKF:
 
 
 def uncertainty(P: object) -> float:
-    """The scalar uncertainty ``sqrt(det P)`` of the notes (proportional to the ellipse area)."""
+    """The scalar uncertainty ``sqrt(det P)`` of the notes (proportional to the ellipse area).
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
+    """
     M = np.asarray(P, dtype=float)
     if M.ndim != 2 or M.shape[0] != M.shape[1]:
         raise InvalidInput(f"P must be square, got shape {M.shape}")

@@ -145,7 +145,12 @@ class MapBuilding:
             self.history.append(Step(x0, P0, self.x, self.P, nu, S, K, {"landmark": int(i)}))
 
     def landmark(self, i: int) -> tuple[np.ndarray, np.ndarray]:
-        """(position, 2x2 covariance) of landmark id ``i``."""
+        """(position, 2x2 covariance) of landmark id ``i``.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         if i not in self.index:
             raise InvalidInput(f"landmark {i} has not been seen; seen: {sorted(self.index)}")
         k = self.index[i]
@@ -329,7 +334,12 @@ class EKFSLAM:
         self.update(readings)
 
     def landmark(self, i: int) -> tuple[np.ndarray, np.ndarray]:
-        """(position, 2x2 covariance) of landmark ``i``."""
+        """(position, 2x2 covariance) of landmark ``i``.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         if i not in self.index:
             raise InvalidInput(f"landmark {i} is not in the map; known: {sorted(self.index)}")
         k = self.index[i]

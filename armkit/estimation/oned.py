@@ -87,6 +87,10 @@ def localization_1d(
     """Localisation with one landmark at ``landmark``.
 
     Predict with each odometry, then update with that step's range (``None``: no reading).
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
     """
     if len(odometry) != len(ranges):
         raise InvalidInput("odometry and ranges must have one entry per step")
@@ -118,6 +122,10 @@ def mapping_1d(
     """Map building with the robot's position known exactly at every step.
 
     Returns the run and ``{landmark id: index in the state}``.
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
     """
     if len(robot_positions) != len(readings):
         raise InvalidInput("robot_positions and readings must have one entry per step")
@@ -157,7 +165,12 @@ def slam_1d(
     sigma_d: float,
     sigma_r: float,
 ) -> tuple[Run1D, dict[int, int]]:
-    """SLAM on a line: the state is ``[x_v, x_1, ..., x_M]``; landmarks enter by ``Y_z``."""
+    """SLAM on a line: the state is ``[x_v, x_1, ..., x_M]``; landmarks enter by ``Y_z``.
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
+    """
     if len(odometry) != len(readings):
         raise InvalidInput("odometry and readings must have one entry per step")
     q, r = _pos(sigma_d, "sigma_d") ** 2, _pos(sigma_r, "sigma_r") ** 2

@@ -12,7 +12,12 @@ from ..errors import InvalidInput
 
 
 def ellipse_points(mean: object, P: object, confidence: float = 0.95, n: int = 72) -> np.ndarray:
-    """(n, 2) points of the ``confidence`` ellipse of a 2-D Gaussian."""
+    """(n, 2) points of the ``confidence`` ellipse of a 2-D Gaussian.
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
+    """
     from scipy.stats import chi2
 
     m = as_vector(mean, 2, "mean")

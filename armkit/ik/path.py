@@ -90,6 +90,10 @@ def ik_batch(
 
     Returns:
         One :class:`IKResult` per target, in order.
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
     """
     Ts = _targets(targets, "targets")
     n = len(Ts)
@@ -153,6 +157,10 @@ def ik_path(
         q0: (nq,) configuration to start from (near the first pose).
         jump_threshold: Largest joint change between consecutive poses not reported [rad or m].
         **kwargs: Passed to :func:`solve_ik`.
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
     """
     Ts = _targets(poses, "poses")
     thr = as_scalar(jump_threshold, "jump_threshold")

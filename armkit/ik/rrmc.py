@@ -179,7 +179,12 @@ class ResolvedRateController:
         return RRMCStep(q_next, qd, pe, re, w, lam2, at_limit, False)
 
     def run(self, q0: object, max_steps: int = 2000) -> RRMCResult:
-        """Step from ``q0`` until arrival or ``max_steps``; the histories include the start."""
+        """Step from ``q0`` until arrival or ``max_steps``; the histories include the start.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         if not isinstance(max_steps, int) or max_steps < 1:
             raise InvalidInput(f"max_steps must be a positive integer, got {max_steps!r}")
         q = np.array(self.km.check_q(q0, "q0"))

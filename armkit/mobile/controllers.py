@@ -229,6 +229,10 @@ def simulate(
     The controller's ``(v, ω)`` becomes the vehicle's input, saturated explicitly with
     ``vehicle.limit`` (recorded in ``saturated``); the state advances by exact arc integration.
     Stops early when the controller reports arrival.
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
     """
     if not isinstance(vehicle, Vehicle) or not isinstance(controller, Controller):
         raise InvalidInput(

@@ -42,7 +42,12 @@ class LandmarkMap:
 
     @classmethod
     def random(cls, n: int, size: float = 10.0, rng: object = None) -> LandmarkMap:
-        """``n`` landmarks uniform in the square ``[-size, size]²`` (seeded)."""
+        """``n`` landmarks uniform in the square ``[-size, size]²`` (seeded).
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         if not isinstance(n, (int, np.integer)) or n < 1:
             raise InvalidInput(f"n must be a positive integer, got {n!r}")
         s = as_scalar(size, "size")
@@ -172,7 +177,12 @@ class RangeBearingSensor:
 
     # ---------------------------------------------------------------- readings
     def visible(self, x: object) -> list[int]:
-        """Ids of the map's landmarks inside the range and field of view from ``x``."""
+        """Ids of the map's landmarks inside the range and field of view from ``x``.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         if self.map is None:
             raise InvalidInput("visible() needs the sensor's map")
         s = as_state(x)

@@ -95,7 +95,12 @@ class Vehicle:
         raise NotImplementedError
 
     def check_input(self, u: object) -> np.ndarray:
-        """Validate a control input; raises if it is outside the vehicle's limits."""
+        """Validate a control input; raises if it is outside the vehicle's limits.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         uv = as_vector(u, 2, "u")
         _, was = self.limit(uv)
         if was:
@@ -123,6 +128,10 @@ class Vehicle:
         """State after ``dt`` seconds of constant input (same type as ``x``: SE2 or array).
 
         ``method="exact"`` follows the arc; ``"euler"`` is ``x + dt ẋ``.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
         """
         s = as_state(x)
         h = as_scalar(dt, "dt")
@@ -257,7 +266,12 @@ class Bicycle(Vehicle):
         return math.inf if g == 0 else self.L / math.tan(g)
 
     def icr(self, x: object, gamma: float) -> np.ndarray:
-        """The instantaneous centre of rotation (2,): on the rear-axle line, R to the left."""
+        """The instantaneous centre of rotation (2,): on the rear-axle line, R to the left.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         s = as_state(x)
         R = self.turning_radius(gamma)
         if math.isinf(R):

@@ -169,7 +169,12 @@ class KinematicModel:
 
     # ----------------------------------------------------------------- configurations
     def check_q(self, q: object, name: str = "q") -> np.ndarray:
-        """Return q as a finite float (nq,) array, or raise :class:`InvalidInput` (fast path)."""
+        """Return q as a finite float (nq,) array, or raise :class:`InvalidInput` (fast path).
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         if type(q) is _ndarray and q.dtype is _F64 and q.shape == self._shape:
             arr = q
         else:
@@ -190,7 +195,12 @@ class KinematicModel:
         return arr
 
     def check_Q(self, Q: object, name: str = "Q") -> np.ndarray:
-        """Return Q as a finite (N, nq) float array, or raise :class:`InvalidInput`."""
+        """Return Q as a finite (N, nq) float array, or raise :class:`InvalidInput`.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         try:
             arr = np.asarray(Q, dtype=float)
         except (TypeError, ValueError) as e:
@@ -209,7 +219,12 @@ class KinematicModel:
         return bool(np.all(q >= self.lower - tol) and np.all(q <= self.upper + tol))
 
     def random_q(self, rng: np.random.Generator) -> np.ndarray:
-        """A configuration uniform within the limits; continuous joints uniform in [-π, π)."""
+        """A configuration uniform within the limits; continuous joints uniform in [-π, π).
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         if not isinstance(rng, np.random.Generator):
             raise InvalidInput(
                 f"rng must be a numpy.random.Generator (np.random.default_rng(seed)), got "

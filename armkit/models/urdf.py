@@ -297,6 +297,9 @@ def check_structure(robot: Any) -> None:
     parent or child link does not exist, links with two parents, cycles and disconnected parts
     (exactly one root), zero or non-unit axes, non-rigid or non-finite origin matrices, and
     revolute/prismatic limits that are missing, non-finite or not ``lower < upper``.
+
+    Raises:
+        ModelError: The robot description is malformed (every problem found is listed).
     """
     problems: list[str] = []
     link_names = [lk.name for lk in robot.links]

@@ -191,7 +191,12 @@ class SE2:
 
     # ----------------------------------------------------------------- comparison, display
     def isclose(self, other: SE2, atol: float = 1e-9) -> bool:
-        """True if x, y agree to ``atol`` and the headings differ by at most ``atol`` (wrapped)."""
+        """True if x, y agree to ``atol`` and the headings differ by at most ``atol`` (wrapped).
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         if not isinstance(other, SE2):
             raise InvalidInput(f"other must be an SE2, got {type(other).__name__}")
         return (

@@ -115,7 +115,12 @@ class SE3:
 
     @classmethod
     def Trans(cls, x: float | object, y: float | None = None, z: float | None = None) -> SE3:
-        """Pure translation, ``SE3.Trans(x, y, z)`` or ``SE3.Trans([x, y, z])`` [m]."""
+        """Pure translation, ``SE3.Trans(x, y, z)`` or ``SE3.Trans([x, y, z])`` [m].
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         if y is None and z is None:
             t = as_vector(x, 3, "translation")
         elif y is None or z is None:
@@ -173,7 +178,12 @@ class SE3:
 
     @classmethod
     def from_pin(cls, M: Any) -> SE3:
-        """From a ``pinocchio.SE3``."""
+        """From a ``pinocchio.SE3``.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         try:
             T = np.array(M.homogeneous, dtype=float)
         except AttributeError as e:
@@ -254,6 +264,10 @@ class SE3:
 
         Translation moves on the straight line, rotation by slerp along the shortest arc
         (the geodesic of R³ × SO(3)); ``s = 0`` gives ``self``, ``s = 1`` gives ``other``.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
         """
         if not isinstance(other, SE3):
             raise InvalidInput(f"other must be an SE3, got {type(other).__name__}")
@@ -268,7 +282,12 @@ class SE3:
 
     # ----------------------------------------------------------------- comparison, display
     def isclose(self, other: SE3, atol: float = 1e-9) -> bool:
-        """True if the homogeneous matrices agree to ``atol`` element-wise."""
+        """True if the homogeneous matrices agree to ``atol`` element-wise.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         if not isinstance(other, SE3):
             raise InvalidInput(f"other must be an SE3, got {type(other).__name__}")
         return bool(np.allclose(self._T, other._T, rtol=0.0, atol=atol))

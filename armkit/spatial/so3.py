@@ -244,7 +244,12 @@ class SO3:
 
     @classmethod
     def sample_uniform(cls, rng: np.random.Generator) -> SO3:
-        """A rotation drawn uniformly (Haar measure) with the given numpy Generator."""
+        """A rotation drawn uniformly (Haar measure) with the given numpy Generator.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         if not isinstance(rng, np.random.Generator):
             raise InvalidInput(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
         q = rng.normal(size=4)
@@ -330,7 +335,12 @@ class SO3:
         return out[0] if single else out
 
     def interpolate(self, other: SO3, s: float) -> SO3:
-        """Slerp: the rotation a fraction ``s`` in [0, 1] along the shortest arc to ``other``."""
+        """Slerp: the rotation a fraction ``s`` in [0, 1] along the shortest arc to ``other``.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         if not isinstance(other, SO3):
             raise InvalidInput(f"other must be an SO3, got {type(other).__name__}")
         s = as_scalar(s, "s")
@@ -341,7 +351,12 @@ class SO3:
 
     # ----------------------------------------------------------------- comparison, display
     def isclose(self, other: SO3, atol: float = 1e-9) -> bool:
-        """True if the rotation matrices agree to ``atol`` element-wise."""
+        """True if the rotation matrices agree to ``atol`` element-wise.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         if not isinstance(other, SO3):
             raise InvalidInput(f"other must be an SO3, got {type(other).__name__}")
         return bool(np.allclose(self._R, other._R, rtol=0.0, atol=atol))

@@ -41,7 +41,12 @@ def time_grid(duration: float, dt: float) -> np.ndarray:
 
 
 def check_dt(dt: object) -> float:
-    """A positive, finite sampling period [s]."""
+    """A positive, finite sampling period [s].
+
+    Raises:
+        InvalidInput: An argument has the wrong shape, type or value (the message says which and
+            what is allowed).
+    """
     v = as_scalar(dt, "dt")
     if v <= 0:
         raise InvalidInput(f"dt must be > 0 seconds, got {v}")
@@ -124,7 +129,14 @@ class Trajectory:
     __call__ = sample
 
     def sample_many(self, t: object) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """``(q, qd, qdd, jerk)`` at each time of an array ``t``, each (len(t), n)."""
+        """``(q, qd, qdd, jerk)`` at each time of an array ``t``, each (len(t), n).
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+            TrajectoryError: The trajectory cannot be computed or sampled as asked (the message says
+                why).
+        """
         tv = np.asarray(t, dtype=float)
         if tv.ndim != 1 or not np.all(np.isfinite(tv)):
             raise InvalidInput("t must be a 1-D array of finite times")

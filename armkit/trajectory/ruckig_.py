@@ -85,7 +85,11 @@ def position_extrema(
 
 
 def evaluator(traj: ruckig.Trajectory) -> Evaluator:
-    """A vectorised exact evaluator built from the trajectory's piecewise-constant-jerk phases."""
+    """A vectorised exact evaluator built from the trajectory's piecewise-constant-jerk phases.
+
+    Raises:
+        SolverError: The numerical solver failed (the evidence is attached).
+    """
     section = traj.profiles[-1] if len(traj.profiles) == 1 else None
     if section is None:  # pragma: no cover - armkit never asks for multi-section trajectories
         raise SolverError("unexpected multi-section Ruckig trajectory", solver="ruckig")

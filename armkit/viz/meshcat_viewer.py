@@ -123,7 +123,12 @@ class Viewer:
 
     # ----------------------------------------------------------------- markers
     def frame(self, name: str, T: SE3, length: float = 0.1) -> None:
-        """A coordinate triad (x red, y green, z blue) of ``length`` [m] at pose ``T``."""
+        """A coordinate triad (x red, y green, z blue) of ``length`` [m] at pose ``T``.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         import meshcat.geometry as g
 
         self._check_open()
@@ -135,7 +140,12 @@ class Viewer:
         node.set_transform(T.as_matrix())
 
     def target(self, T: SE3, name: str | None = None, radius: float = 0.015) -> str:
-        """A target marker (sphere and triad) at pose ``T``; returns its name."""
+        """A target marker (sphere and triad) at pose ``T``; returns its name.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         import meshcat.geometry as g
 
         self._check_open()
@@ -178,7 +188,12 @@ class Viewer:
     def path(
         self, points: object, name: str = "path", color: Sequence[float] = (0.9, 0.2, 0.2)
     ) -> None:
-        """A polyline through (N, 3) points [m] (or (N, 2) points on the ground plane)."""
+        """A polyline through (N, 3) points [m] (or (N, 2) points on the ground plane).
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         import meshcat.geometry as g
 
         self._check_open()
@@ -212,6 +227,10 @@ class Viewer:
         """Animate a joint trajectory (or a CartesianTrajectory) on a scrubbable timeline.
 
         The animation is part of the scene, so :meth:`save_html` keeps it.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
         """
         from meshcat.animation import Animation
 
@@ -239,7 +258,12 @@ class Viewer:
 
     # ----------------------------------------------------------------- camera
     def camera(self, preset: str = "iso", target: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
-        """Move the camera to a preset ("iso", "front", "side", "back", "top") around ``target``."""
+        """Move the camera to a preset ("iso", "front", "side", "back", "top") around ``target``.
+
+        Raises:
+            InvalidInput: An argument has the wrong shape, type or value (the message says which and
+                what is allowed).
+        """
         self._check_open()
         if preset not in CAMERA_PRESETS:
             raise InvalidInput(
