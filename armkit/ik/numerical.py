@@ -66,7 +66,6 @@ _CLOSE = 1e-8  # cost below which slow but steady progress is not a stall
 _EXTRA_DOWN = 0.3  # Levenberg-Marquardt: damping factor after an accepted step ...
 _EXTRA_MIN = 1e-3  # ... down to this
 _MARGIN = 0.5  # attempts iterate to this fraction of the tolerances
-_STALL_NEEDS_LIMIT = False
 _LOCAL = pin.LOCAL
 #: Configurations in the restart bank of each model.
 SEED_BANK_SIZE = 1000
@@ -418,8 +417,6 @@ class _Solver:
         wrap = self.any_cont
 
         near = 4.0 * (tol_p * tol_p + tol_r * tol_r)  # below this cost, test the tolerances
-        span = 1e-3 * np.minimum(hi - lo, 1.0)
-        lo2, hi2 = lo + span, hi - span  # a joint outside [lo2, hi2] is "at its limit"
 
         def evaluate(x: np.ndarray):
             cjj(model, data, x)
@@ -470,9 +467,7 @@ class _Solver:
             if len(history) > _STALL_WINDOW and cost > _STALL_RATIO * history[-_STALL_WINDOW - 1]:
                 # too little progress over the window: a local minimum -- unless already close
                 # and still improving (linear convergence at a workspace-boundary target)
-                if (cost > _CLOSE or cost > 0.999 * history[-2]) and (
-                    not _STALL_NEEDS_LIMIT or not (q.clip(lo2, hi2) == q).all()
-                ):
+                if cost > _CLOSE or cost > 0.999 * history[-2]:
                     return q, cost, it, "stalled"
 
     def attempt(
