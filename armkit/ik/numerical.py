@@ -351,7 +351,7 @@ class _Solver:
 
     # -- one step ------------------------------------------------------------------------
     def step(self, q: np.ndarray, e: np.ndarray, A: np.ndarray, lam: float) -> np.ndarray:
-        """The damped, bounded step from q (the QP solution)."""
+        """The configuration after the damped, bounded step from q (the QP solution)."""
         H = A.T @ A
         g = A.T @ e
         n = self.n
@@ -370,22 +370,11 @@ class _Solver:
                 PN = Z @ Z.T
                 H += self.mu * PN
                 g = g - self.mu * (PN @ d)
-        _, dq, info = dposv(H, g)
-        if info != 0:  # cannot happen for lam > 0; fall back to a general solve
-            dq = np.linalg.solve(H, g)
-        dq = -dq
-        x = q + dq
-        if self.max_step is None:
-            if (x.clip(self.lo, self.hi) == x).all():
-                return dq
-        elif (x.clip(self.lo, self.hi) == x).all() and float(np.abs(dq).max()) <= self.max_step:
-            return dq
-        lb = self.lo - q
-        ub = self.hi - q
-        if self.max_step is not None:
-            np.maximum(lb, -self.max_step, out=lb)
-            np.minimum(ub, self.max_step, out=ub)
-        return solve_box_qp(H, g, lb, ub, self.solver)
+        lo, hi = self.lo, self.hi
+        if self.max_step is not None:  # the step bound narrows the box around q
+            lo = np.maximum(lo, q - self.max_step)
+            hi = np.minimum(hi, q + self.max_step)
+        return bounded_step(H, g, q, lo, hi, self.solver)
 
     def wrap(self, q: np.ndarray) -> np.ndarray:
         if self.any_cont:
@@ -483,7 +472,6 @@ class _Solver:
         it = 0
         posture = self.posture is not None
         history = [cost]
-        lo, hi = self.lo, self.hi
         perf = time.perf_counter
         tp, tr = _MARGIN * tol_p, _MARGIN * tol_r  # as in attempt_simple
         while True:
@@ -496,11 +484,10 @@ class _Solver:
             if deadline is not None and perf() > deadline:
                 return q, cost, it, "converged" if pe <= tol_p and re <= tol_r else "timeout"
             lam = (self.wbar + _DAMP_C * cost) * extra + 1e-12
-            dq = self.step(q, e, A, lam)
+            x = self.step(q, e, A, lam)
             it += 1
-            if on_target and float(np.abs(dq).max()) < 1e-7:
+            if on_target and float(np.abs(x - q).max()) < 1e-7:
                 return q, cost, it, "converged"  # posture: settled in the null space
-            x = (q + dq).clip(lo, hi)  # the step respects the bounds; this removes round-off
             if self.any_cont:
                 x = self.wrap(x)
             e2, A2, pe2, re2 = self.evaluate(x)
