@@ -158,12 +158,14 @@ def puma(dh: DHRobot, T: SE3) -> list[AnalyticSolution]:
         # M1 = Rz(-q1) R06, by rows
         m00, m01, m02 = c1 * r00 + s1 * r10, c1 * r01 + s1 * r11, c1 * r02 + s1 * r12
         m10, m12 = -s1 * r00 + c1 * r10, -s1 * r02 + c1 * r12
-        for elbow_name, q2, phi3 in _elbows(X, Y, a2, Lw):
+        # the arm plane is a two-link problem: link a2, then (a3, d4) turned by gamma
+        elbows = _two_link(X, Y, a2, Lw)
+        for _, q2, phi3 in elbows:
             q3 = _wrap(phi3 - gamma)
             # elbow above or below the shoulder-wrist line, in world terms
             ex, ey = a2 * cos(q2), a2 * sin(q2)
             up = (X * ey - Y * ex) * (1.0 if X >= 0 else -1.0) > 0
-            elbow = "up" if up or elbow_name == "single" else "down"
+            elbow = "up" if up or len(elbows) == 1 else "down"
             q23 = q2 + q3
             c23, s23 = cos(q23), sin(q23)
             # R03 = Rz(q1) Ry(-q23), so R36 = Ry(q23) Rz(-q1) R06 = Ry(q23) M1
@@ -193,22 +195,6 @@ def puma(dh: DHRobot, T: SE3) -> list[AnalyticSolution]:
                     np.array([q1w, q2w, q3, _wrap(phi + pi), theta, _wrap(psi + pi)]),
                 )
             )
-    return out
-
-
-def _elbows(X: float, Y: float, a2: float, Lw: float) -> list[tuple[str, float, float]]:
-    D = (X * X + Y * Y - a2 * a2 - Lw * Lw) / (2.0 * a2 * Lw)
-    if D > 1.0 + _TOL or D < -1.0 - _TOL:
-        return []
-    D = min(1.0, max(-1.0, D))
-    s = math.sqrt(1.0 - D * D)
-    out = []
-    for name, sp in (("a", s), ("b", -s)):
-        phi3 = math.atan2(sp, D)
-        q2 = math.atan2(Y, X) - math.atan2(Lw * sp, a2 + Lw * D)
-        out.append((name, q2, phi3))
-    if s == 0.0:
-        return [("single", out[0][1], out[0][2])]
     return out
 
 
