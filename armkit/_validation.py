@@ -140,3 +140,22 @@ def check_choice(value: object, allowed: Sequence[str], name: str) -> str:
     if not isinstance(value, str) or value not in allowed:
         raise InvalidInput(f"{name} must be one of {list(allowed)}, got {value!r}")
     return value
+
+
+def as_rng(rng: object) -> np.random.Generator:
+    """A numpy Generator from a seed (int), a Generator (used as is) or None (seed 0).
+
+    armkit never touches NumPy's global random state; None gives reproducible results.
+
+    Raises:
+        InvalidInput: Anything else.
+    """
+    if rng is None:
+        return np.random.default_rng(0)
+    if isinstance(rng, np.random.Generator):
+        return rng
+    if isinstance(rng, (int, np.integer)) and not isinstance(rng, (bool, np.bool_)):
+        return np.random.default_rng(int(rng))
+    raise InvalidInput(
+        f"rng must be a seed (int), a numpy Generator or None, got {type(rng).__name__}"
+    )

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.stats import chi2
 
-from .._validation import as_vector
+from .._validation import as_rng, as_vector
 from ..errors import InvalidInput
 from ..mobile.sensors import LandmarkMap, RangeBearingSensor
 from ..mobile.vehicles import Fv, Fx, f
@@ -380,11 +380,7 @@ class ParticleFilter:
         self.W = check_covariance(W, 2, "W")
         if not isinstance(n, int) or n < 10:
             raise InvalidInput("n must be an integer >= 10")
-        self.rng = (
-            np.random.default_rng(0 if rng is None else rng)
-            if not isinstance(rng, np.random.Generator)
-            else rng
-        )
+        self.rng = as_rng(rng)
         self.sensor = sensor or RangeBearingSensor(map, self.W)
         self.particles = self.rng.multivariate_normal(
             as_vector(x0, 3, "x0"), check_covariance(P0, 3, "P0"), n

@@ -40,7 +40,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.linalg.lapack import dposv
 
-from .._validation import as_scalar, as_vector
+from .._validation import as_rng, as_scalar, as_vector
 from ..errors import InvalidInput, SolverError
 from ..models.model import KinematicModel
 from ..spatial import SE3
@@ -99,18 +99,6 @@ def parse_mask(mask: object) -> np.ndarray:
     if not arr.any():
         raise InvalidInput("mask selects no task rows; keep at least one of [x, y, z, rx, ry, rz]")
     return arr
-
-
-def _as_rng(rng: object) -> np.random.Generator:
-    if rng is None:
-        return np.random.default_rng(0)
-    if isinstance(rng, np.random.Generator):
-        return rng
-    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
-        return np.random.default_rng(int(rng))
-    raise InvalidInput(
-        f"rng must be a seed (int), a numpy Generator or None, got {type(rng).__name__}"
-    )
 
 
 def _check_solver(solver: object) -> str:
@@ -614,7 +602,7 @@ def solve_ik(
         isinstance(rng, np.random.Generator)
         or (isinstance(rng, (int, np.integer)) and not isinstance(rng, bool))
     ):
-        _as_rng(rng)  # raises; the generator itself is made only when a restart needs it
+        as_rng(rng)  # raises; the generator itself is made only when a restart needs it
     gen: np.random.Generator | None = None
     if q0 is None:
         q = km.neutral()
@@ -675,7 +663,7 @@ def solve_ik(
                 q = s.wrap(np.array(_seed_bank(km, s.fid)[0][order[k]]))
             else:
                 if gen is None:
-                    gen = _as_rng(rng)
+                    gen = as_rng(rng)
                 q = s.wrap(km.random_q(gen))
         restarts += 1
 

@@ -16,18 +16,10 @@ import math
 
 import numpy as np
 
-from .._validation import as_matrix, as_scalar, as_vector
+from .._validation import as_matrix, as_rng, as_scalar, as_vector
 from ..errors import InvalidInput
 from ..spatial._math import wrap
 from .vehicles import as_state
-
-
-def _rng(rng: object) -> np.random.Generator:
-    if rng is None or isinstance(rng, (int, np.integer)):
-        return np.random.default_rng(0 if rng is None else int(rng))
-    if isinstance(rng, np.random.Generator):
-        return rng
-    raise InvalidInput(f"rng must be a seed or a numpy Generator, got {type(rng).__name__}")
 
 
 class LandmarkMap:
@@ -51,7 +43,7 @@ class LandmarkMap:
         if not isinstance(n, (int, np.integer)) or n < 1:
             raise InvalidInput(f"n must be a positive integer, got {n!r}")
         s = as_scalar(size, "size")
-        return cls(_rng(rng).uniform(-s, s, (int(n), 2)))
+        return cls(as_rng(rng).uniform(-s, s, (int(n), 2)))
 
     def __len__(self) -> int:
         return len(self.landmarks)
@@ -112,7 +104,7 @@ class RangeBearingSensor:
         self.angle = (-float(aa[0]), float(aa[0])) if aa.size == 1 else (float(aa[0]), float(aa[1]))
         if not self.range[0] < self.range[1] or not self.angle[0] < self.angle[1]:
             raise InvalidInput("range and angle limits must be increasing intervals")
-        self.rng = _rng(rng)
+        self.rng = as_rng(rng)
         if max_readings is not None and (not isinstance(max_readings, int) or max_readings < 1):
             raise InvalidInput("max_readings must be a positive integer or None")
         self.max_readings = max_readings
@@ -230,7 +222,7 @@ class CompassSensor:
         self.W = np.array([[as_scalar(W, "W")]])
         if self.W[0, 0] < 0:
             raise InvalidInput("W must be >= 0")
-        self.rng = _rng(rng)
+        self.rng = as_rng(rng)
 
     def h(self, x: object) -> np.ndarray:
         """Noise-free heading (1,)."""

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_matrix, as_scalar, as_vector
+from .._validation import as_matrix, as_rng, as_scalar, as_vector
 from ..errors import InvalidInput
 from ..spatial import SE2
 from ..spatial._math import wrap
@@ -75,12 +75,7 @@ class Vehicle:
             np.linalg.eigvalsh(0.5 * (self.V + self.V.T)) < -1e-15
         ):
             raise InvalidInput("V must be a symmetric positive semi-definite (2, 2) covariance")
-        if rng is None or isinstance(rng, (int, np.integer)):
-            self.rng = np.random.default_rng(0 if rng is None else int(rng))
-        elif isinstance(rng, np.random.Generator):
-            self.rng = rng
-        else:
-            raise InvalidInput(f"rng must be a seed or a numpy Generator, got {type(rng).__name__}")
+        self.rng = as_rng(rng)
         self.speed_max = float(speed_max)
         if not self.speed_max > 0:
             raise InvalidInput(f"speed_max must be > 0, got {speed_max}")
