@@ -33,6 +33,16 @@ def _vehicle_residual(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return d
 
 
+def _landmark_block(
+    x: np.ndarray, P: np.ndarray, index: dict[int, int], i: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """(position, 2x2 covariance) of landmark id ``i`` in a stacked state; raises if unseen."""
+    k = index.get(i)
+    if k is None:
+        raise InvalidInput(f"landmark {i} has not been seen; seen: {sorted(index)}")
+    return x[k : k + 2].copy(), P[k : k + 2, k : k + 2].copy()
+
+
 class DeadReckoning:
     """Odometry-only EKF: the uncertainty grows without bound.
 
@@ -151,10 +161,7 @@ class MapBuilding:
             InvalidInput: An argument has the wrong shape, type or value (the message says which and
                 what is allowed).
         """
-        if i not in self.index:
-            raise InvalidInput(f"landmark {i} has not been seen; seen: {sorted(self.index)}")
-        k = self.index[i]
-        return self.x[k : k + 2].copy(), self.P[k : k + 2, k : k + 2].copy()
+        return _landmark_block(self.x, self.P, self.index, i)
 
 
 @dataclass
@@ -340,10 +347,7 @@ class EKFSLAM:
             InvalidInput: An argument has the wrong shape, type or value (the message says which and
                 what is allowed).
         """
-        if i not in self.index:
-            raise InvalidInput(f"landmark {i} is not in the map; known: {sorted(self.index)}")
-        k = self.index[i]
-        return self.x[k : k + 2].copy(), self.P[k : k + 2, k : k + 2].copy()
+        return _landmark_block(self.x, self.P, self.index, i)
 
     @property
     def landmarks(self) -> np.ndarray:

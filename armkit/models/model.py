@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from .._validation import as_array
 from ..errors import FrameNotFound, InvalidInput, ModelError
 from .urdf import prepare_for_pinocchio
 
@@ -178,10 +179,7 @@ class KinematicModel:
         if type(q) is _ndarray and q.dtype is _F64 and q.shape == self._shape:
             arr = q
         else:
-            try:
-                arr = np.asarray(q, dtype=float)
-            except (TypeError, ValueError) as e:
-                raise InvalidInput(f"{name} must be numeric, got {type(q).__name__}") from e
+            arr = as_array(q, name)
             if arr.shape != (self.nq,):
                 raise InvalidInput(
                     f"{name} must have shape ({self.nq},) for {self.name!r} "
@@ -201,10 +199,7 @@ class KinematicModel:
             InvalidInput: An argument has the wrong shape, type or value (the message says which and
                 what is allowed).
         """
-        try:
-            arr = np.asarray(Q, dtype=float)
-        except (TypeError, ValueError) as e:
-            raise InvalidInput(f"{name} must be numeric, got {type(Q).__name__}") from e
+        arr = as_array(Q, name)
         if arr.ndim != 2 or arr.shape[1] != self.nq:
             raise InvalidInput(f"{name} must have shape (N, {self.nq}), got shape {arr.shape}")
         if not np.all(np.isfinite(arr)):
