@@ -282,49 +282,47 @@ class Robot:
     def ik(
         self, target: SE3, q0: object = None, frame: str | None = None, **options: Any
     ) -> IKResult:
-        """Numerical IK with hard joint limits; see :func:`armkit.ik.solve_ik` for the options.
+        """Inverse kinematics with hard joint limits; see :func:`armkit.ik.solve_ik` for options.
+
+        On robots with a closed form (see :meth:`ik_analytic`), a plain full-pose request on
+        the tool frame returns the closed-form solution nearest ``q0`` inside the limits,
+        checked by FK; pass ``method="numerical"`` to iterate from ``q0`` instead (the
+        closed-form solutions are then the first restart seeds).
 
         Returns an :class:`~armkit.ik.IKResult` (``q`` always inside the limits; ``success``
         from the FK error). An unreachable target does not raise: ``success`` is False and
         ``reason`` says why.
+
+        Raises:
+            InvalidInput: Bad target, q0 or options (see :func:`armkit.ik.solve_ik`).
         """
         from .ik import solve_ik
 
-        if (
-            "seeds" not in options
-            and frame is None
-            and options.get("mask") in (None, "full")
-            and self._analytic_solver() is not None
-            and isinstance(target, SE3)
-        ):
-            # closed-form solutions as restart seeds, nearest to q0 first (computed only if
-            # the attempt from q0 does not converge)
-            def closed_form_seeds() -> list[np.ndarray]:
-                sols = self.ik_analytic(target)
-                ref = self._km.neutral() if q0 is None else np.asarray(q0, dtype=float)
-                if ref.shape == (self.nq,):
-                    sols.sort(key=lambda s: float(np.abs(s.q - ref).sum()))
-                return [s.q for s in sols]
-
-            options["seeds"] = closed_form_seeds
+        options.setdefault("analytic", self._analytic_solver())
         return solve_ik(self._km, target, q0, frame, **options)
 
     def _analytic_solver(self):
-        """The closed-form solver of this robot, or None (cached)."""
-        if "_analytic" not in self.__dict__:
+        """The closed-form solver of this robot's tool frame, or None (cached per tool frame)."""
+        cache = self.__dict__.setdefault("_analytic", {})
+        key = self._km.tool_frame_id
+        if key not in cache:
             from .errors import NotSupported
             from .ik.analytic import solver_for
 
             try:
-                self._analytic = solver_for(self.dh)
+                cache[key] = solver_for(self.dh, self._km)
             except NotSupported:
-                self._analytic = None
-        return self._analytic
+                cache[key] = None
+        return cache[key]
 
     def ik_batch(self, targets: Sequence[SE3], q0: object = None, **options: Any) -> list[IKResult]:
-        """IK of many independent targets (``workers=`` processes, ``progress=True``)."""
+        """IK of many independent targets (``workers=`` processes, ``progress=True``).
+
+        Each target is solved as :meth:`ik` would (closed form first where the robot has one).
+        """
         from .ik.path import ik_batch
 
+        options.setdefault("analytic", self._analytic_solver())
         return ik_batch(self._km, targets, q0, **options)
 
     def ik_path(self, poses: Sequence[SE3], q0: object, **options: Any) -> IKPathResult:
@@ -336,7 +334,9 @@ class Robot:
     def ik_analytic(self, target: SE3, within_limits: bool = True) -> list[AnalyticSolution]:
         """Every closed-form solution (named) for ``target``, inside the limits by default.
 
-        Available for two- and three-link planar arms and Puma560-type arms (DH robots).
+        Available for two- and three-link planar arms, Puma560-type arms (DH robots) and 6R
+        arms of the Universal Robots type (joints 2-4 parallel, axes 5 and 6 meeting), from a
+        DH table or a URDF (see :mod:`armkit.ik.analytic`).
 
         Raises:
             NotSupported: This robot has no closed-form solver.
@@ -345,10 +345,10 @@ class Robot:
         if solver is None:
             from .ik.analytic import solver_for
 
-            solver_for(self.dh)  # raises NotSupported with the explanation
+            solver_for(self.dh, self._km)  # raises NotSupported with the explanation
         if not isinstance(target, SE3):
             raise InvalidInput(f"target must be an SE3, got {type(target).__name__}")
-        sols = solver(self.dh, target)  # type: ignore[arg-type]
+        sols = solver(target)
         if not within_limits:
             return sols
         lo, hi = self._km.lower, self._km.upper

@@ -13,6 +13,9 @@ Protocol (fixed; printed with the results):
     per axis of log6 (the solver is asked for norms <= 1e-5, which implies it); 5 ms budget.
     Its success column uses the per-axis 1e-5 criterion; "strict" repeats the 1e-6 one.
   * Times are wall-clock per solve over all queries, failures included (time.perf_counter).
+  * Rows: "armkit" is robot.ik as a user calls it (on robots with a closed form -- the UR5 and
+    the Puma560 here -- the closed-form solution nearest the seed, checked by FK); "numeric"
+    is armkit.ik.solve_ik, the QP/Levenberg-Marquardt iteration alone with no closed form.
   * Baseline: the damped-least-squares loop of Pinocchio's IK example (log6 error, Jlog6,
     full Newton steps, damping 1e-6, 200 iterations, limits checked at the end), with random
     restarts inside the same time budget.
@@ -24,11 +27,13 @@ from __future__ import annotations
 
 import sys
 import time
+from functools import partial
 
 import numpy as np
 import pinocchio as pin
 
 from armkit import Robot
+from armkit.ik import solve_ik
 
 
 def log6_error(km, q, T_target_inv):
@@ -70,11 +75,12 @@ def run_mode(robot, targets, seeds, mode, solver_name):
     for k, (T, q0) in enumerate(zip(targets, seeds, strict=True)):
         Tinv_pin = pin.SE3(T.as_matrix()).inverse()
         t = time.perf_counter()
-        if solver_name == "armkit":
+        if solver_name in ("armkit", "numeric"):
+            solve = robot.ik if solver_name == "armkit" else partial(solve_ik, km)
             if mode == "A":
-                res = robot.ik(T, q0, timeout=0.02, rng=k)
+                res = solve(T, q0, timeout=0.02, rng=k)
             else:
-                res = robot.ik(
+                res = solve(
                     T, q0, timeout=0.005, rng=k, position_tolerance=1e-5, rotation_tolerance=1e-5
                 )
             q, r = res.q, res.restarts
@@ -125,7 +131,7 @@ def main():
         seeds_b = [mid.copy() for _ in range(n)]
         robot.ik(targets[0], seeds_a[0])  # warm-up: imports, restart bank
         for mode, seeds in (("A", seeds_a), ("B", seeds_b)):
-            for solver_name in ("armkit", "dls"):
+            for solver_name in ("armkit", "numeric", "dls"):
                 r = run_mode(robot, targets, seeds, mode, solver_name)
                 print(
                     f"{name:<9}{mode:<5}{solver_name:<9}{r['success']:>10.2f}{r['strict']:>9.2f}"

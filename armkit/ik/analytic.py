@@ -12,17 +12,22 @@ r"""Closed-form IK for the arms that have one.
   The wrist centre fixes q₁ (shoulder ``left``/``right``) and q₂, q₃ (a two-link problem,
   elbow ``up``/``down``); :math:`R_{36} = R_z(q_4) R_y(-q_5) R_z(q_6)` gives the wrist
   (``noflip``/``flip``): eight configurations named like ``"right-up-noflip"``.
+* 6R arms with joints 2, 3, 4 parallel and axes 5, 6 meeting (the Universal Robots family),
+  from any URDF: :class:`ThreeParallelSolver` reads the geometry off the model and solves by
+  Paden-Kahan subproblems; eight configurations, named the same way.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from functools import partial
 
 import numpy as np
 
 from ..errors import InvalidInput, NotSupported
 from ..models.dh import DHRobot
+from ..models.model import KinematicModel
 from ..spatial import SE3
 from .result import AnalyticSolution
 
@@ -198,28 +203,247 @@ def puma(dh: DHRobot, T: SE3) -> list[AnalyticSolution]:
     return out
 
 
-def solver_for(dh: DHRobot | None) -> Callable[[DHRobot, SE3], list[AnalyticSolution]]:
-    """The closed-form solver matching a DH table.
+_PAR_TOL = 1e-9  # axes this close to parallel (|h_i x h_j|) count as parallel
+_MIN_ANGLE = 1e-6  # axes that must not be parallel must be at least this far from it
+
+
+# The UR-type solver works on 3-vectors as tuples of floats: for vectors this small, plain
+# Python arithmetic is several times faster than numpy's per-call overhead.
+_V3 = tuple[float, float, float]
+
+
+def _dot(a: _V3, b: _V3) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _cross(a: _V3, b: _V3) -> _V3:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _rotv(k: _V3, theta: float, v: _V3) -> _V3:
+    """``rot(k, θ) v`` for a unit axis k (Rodrigues)."""
+    c, s = math.cos(theta), math.sin(theta)
+    kv = (1.0 - c) * _dot(k, v)
+    x = _cross(k, v)
+    return (
+        c * v[0] + s * x[0] + kv * k[0],
+        c * v[1] + s * x[1] + kv * k[1],
+        c * v[2] + s * x[2] + kv * k[2],
+    )
+
+
+def _sp4(h: _V3, k: _V3, p: _V3, d: float) -> list[float]:
+    """Paden-Kahan subproblem 4: the angles θ with ``hᵀ rot(k, θ) p = d`` (k a unit vector).
+
+    ``rot(k, θ) p = p_k + cos θ p_⊥ + sin θ (k × p)``, so ``A cos θ + B sin θ = C``.
+    """
+    kp = _dot(k, p)
+    hk = _dot(h, k)
+    A = _dot(h, p) - hk * kp
+    B = _dot(h, _cross(k, p))
+    C = d - hk * kp
+    R = math.hypot(A, B)
+    if R < 1e-12:
+        return []
+    c = C / R
+    if c > 1.0 + _TOL or c < -1.0 - _TOL:
+        return []
+    phi = math.atan2(B, A)
+    if c >= 1.0:
+        return [phi]
+    if c <= -1.0:
+        return [phi + pi]
+    a = math.acos(c)
+    return [phi + a, phi - a]
+
+
+def _sp1(k: _V3, p: _V3, q: _V3) -> float:
+    """Paden-Kahan subproblem 1: the angle θ rotating p onto q about the unit axis k."""
+    kp, kq = _dot(k, p), _dot(k, q)
+    pp = (p[0] - kp * k[0], p[1] - kp * k[1], p[2] - kp * k[2])
+    qp = (q[0] - kq * k[0], q[1] - kq * k[1], q[2] - kq * k[2])
+    return math.atan2(_dot(k, _cross(pp, qp)), _dot(pp, qp))
+
+
+def _sub(a: _V3, b: _V3) -> _V3:
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def _matv(R: list[list[float]], v: _V3) -> _V3:
+    r0, r1, r2 = R
+    return (_dot(r0, v), _dot(r1, v), _dot(r2, v))  # type: ignore[arg-type]
+
+
+def _mattv(R: list[list[float]], v: _V3) -> _V3:
+    """``Rᵀ v``."""
+    (a, b, c), (d, e, f), (g, h, i) = R
+    x, y, z = v
+    return (a * x + d * y + g * z, b * x + e * y + h * z, c * x + f * y + i * z)
+
+
+class ThreeParallelSolver:
+    r"""Closed-form IK of 6R arms whose joints 2, 3, 4 are parallel and whose axes 5, 6 meet.
+
+    That is the Universal Robots family (UR3/UR5/UR10 and their e-series), whatever their
+    URDF's frames. The geometry is read off the model at ``q = 0`` as the product of
+    exponentials ``R_0T = rot(h₁, q₁) ⋯ rot(h₆, q₆) R_6T``, ``p_0T = p₀₁ + R₀₁ p₁₂ + ⋯ + R₀₆
+    p_6T`` (joint axes ``h_i`` and the vectors ``p`` between points on consecutive axes,
+    after Elias & Wen, "IK-Geo: unified robot inverse kinematics using subproblem
+    decomposition", 2022). With ``h`` the common direction of axes 2-4 and the point on axis
+    6 moved to where it meets axis 5:
+
+    1. ``hᵀ R₀₁ᵀ p₁₆`` does not depend on q₂…q₆: q₁ from subproblem 4 (shoulder ``right`` /
+       ``left``), with ``p₁₆ = p_0T - p₀₁ - R₀₆ p_6T``.
+    2. ``hᵀ R₀₁ᵀ R₀₆ h₆ = hᵀ rot(h₅, q₅) h₆``: q₅ (wrist ``noflip`` / ``flip``).
+    3. q₆ from subproblem 1, then ``q₂ + q₃ + q₄`` from the remaining rotation about h.
+    4. The arm plane is a two-link problem for q₃ (elbow ``up`` / ``down``), then q₂; q₄
+       closes the sum.
+
+    Eight solutions for a generic reachable pose, named like ``"right-up-noflip"``; angles
+    are wrapped to (-π, π].
+    """
+
+    def __init__(self, h: np.ndarray, o: np.ndarray, p_tool: np.ndarray, R_tool: np.ndarray):
+        def v3(x: np.ndarray) -> _V3:
+            return tuple(float(c) for c in x)  # type: ignore[return-value]
+
+        hp = h[1]
+        self.h1, self.h, self.h5, self.h6 = v3(h[0]), v3(hp), v3(h[4]), v3(h[5])
+        self.s3 = 1.0 if h[2].dot(hp) > 0 else -1.0
+        self.s4 = 1.0 if h[3].dot(hp) > 0 else -1.0
+        p12, p23, p34 = o[1] - o[0], o[2] - o[1], o[3] - o[2]
+        p4_6 = o[5] - o[3]  # p45 + p56, with o6 where axes 5 and 6 meet (on axis 5)
+        self.p01, self.p12, self.p4_6 = v3(o[0]), v3(p12), v3(p4_6)
+        self.p6T = v3(p_tool - o[5])
+        self.R6T_T = np.array(R_tool.T)
+        self.delta = float(hp.dot(p12 + p23 + p34 + p4_6))
+        a = p23 - hp.dot(p23) * hp
+        b = p34 - hp.dot(p34) * hp
+        self.a, self.b = v3(a), v3(b)
+        self.ab2 = float(a.dot(a) + b.dot(b))
+        v = np.cross(hp, (1.0, 0.0, 0.0))
+        if v.dot(v) < 0.1:
+            v = np.cross(hp, (0.0, 1.0, 0.0))
+        self.v = v3(v / math.sqrt(v.dot(v)))  # a unit vector normal to h
+
+    @classmethod
+    def from_model(cls, km: KinematicModel, fid: int) -> ThreeParallelSolver | None:
+        """The solver for frame ``fid`` of ``km``, or None if the arm is not of this type."""
+        import pinocchio as pin
+
+        model, data = km.model, km.data
+        if model.nq != 6 or model.nv != 6 or list(model.parents) != [0, 0, 1, 2, 3, 4, 5]:
+            return None
+        if model.frames[fid].parentJoint != 6:
+            return None
+        q = np.zeros(6)
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        h = np.empty((6, 3))
+        o = np.empty((6, 3))
+        scale = 1.0
+        for i in range(6):
+            col = pin.getJointJacobian(model, data, i + 1, pin.WORLD)[:, i]
+            w = col[3:]
+            o[i] = data.oMi[i + 1].translation
+            if abs(math.sqrt(w.dot(w)) - 1.0) > 1e-9:
+                return None  # not a revolute joint
+            if np.abs(col[:3] + np.cross(w, o[i])).max() > 1e-9 * (1.0 + np.abs(o[i]).max()):
+                return None  # the joint origin is not on its axis (not a plain revolute joint)
+            h[i] = w
+            scale = max(scale, float(np.abs(o[i]).max()))
+
+        def cross_norm(i: int, j: int) -> float:
+            return float(np.linalg.norm(np.cross(h[i], h[j])))
+
+        if cross_norm(1, 2) > _PAR_TOL or cross_norm(1, 3) > _PAR_TOL:
+            return None
+        if min(cross_norm(0, 1), cross_norm(4, 1), cross_norm(5, 4)) < _MIN_ANGLE:
+            return None
+        # where axes 5 and 6 meet: o5 + s h5 = o6 + t h6
+        n = np.cross(h[4], h[5])
+        w0 = o[5] - o[4]
+        if abs(w0.dot(n)) / np.linalg.norm(n) > 1e-9 * scale:
+            return None  # axes 5 and 6 do not intersect
+        s = np.cross(w0, h[5]).dot(n) / n.dot(n)
+        o[5] = o[4] + s * h[4]
+        T = data.oMf[fid]
+        return cls(h, o, np.array(T.translation), np.array(T.rotation))
+
+    def __call__(self, T: SE3) -> list[AnalyticSolution]:
+        """Every solution for the frame pose ``T`` (SE3), inside the limits or not."""
+        M = T._T
+        R06 = (M[:3, :3] @ self.R6T_T).tolist()
+        h, h1, h5, h6, v, a, b = self.h, self.h1, self.h5, self.h6, self.v, self.a, self.b
+        p16 = _sub(_sub(M[:3, 3].tolist(), self.p01), _matv(R06, self.p6T))  # type: ignore
+        h6w = _matv(R06, h6)
+        s3, s4 = self.s3, self.s4
+        out: list[AnalyticSolution] = []
+        for shoulder, q1 in zip(("right", "left"), _sp4(p16, h1, h, self.delta), strict=False):
+            h_w = _rotv(h1, q1, h)  # R01 h
+            d5 = _dot(h_w, h6w)
+            u = _mattv(R06, h_w)  # R06ᵀ R01 h
+            p1 = _sub(_rotv(h1, -q1, p16), self.p12)  # R01ᵀ p16 - p12
+            for wrist, q5 in zip(("noflip", "flip"), _sp4(h, h5, h6, d5), strict=False):
+                q6 = _sp1(h6, u, _rotv(h5, -q5, h))
+                # rot(h, q234) = R01ᵀ R06 rot(h6, -q6) rot(h5, -q5), applied to v (normal to h)
+                w = _rotv(h1, -q1, _matv(R06, _rotv(h6, -q6, _rotv(h5, -q5, v))))
+                q234 = _sp1(h, v, w)
+                d = _sub(p1, _rotv(h, q234, self.p4_6))
+                hd = _dot(h, d)
+                dp = (d[0] - hd * h[0], d[1] - hd * h[1], d[2] - hd * h[2])
+                c3 = 0.5 * (_dot(dp, dp) - self.ab2)
+                for elbow, t3 in zip(("up", "down"), _sp4(a, h, b, c3), strict=False):
+                    rb = _rotv(h, t3, b)
+                    t2 = _sp1(h, (a[0] + rb[0], a[1] + rb[1], a[2] + rb[2]), dp)
+                    q = (q1, t2, s3 * t3, s4 * (q234 - t2 - t3), q5, q6)
+                    out.append(
+                        AnalyticSolution(
+                            f"{shoulder}-{elbow}-{wrist}", np.array([_wrap(x) for x in q])
+                        )
+                    )
+        return out
+
+
+def solver_for(
+    dh: DHRobot | None, km: KinematicModel | None = None, frame: str | None = None
+) -> Callable[[SE3], list[AnalyticSolution]]:
+    """The closed-form solver of a robot: a function from a target pose to its solutions.
+
+    Args:
+        dh: The robot's DH table, if it has one (planar and Puma560-type solvers).
+        km: The robot's model (the UR-type solver reads its geometry from it).
+        frame: The frame to place on the target; None for the tool frame.
 
     Raises:
         NotSupported: The robot has no closed-form solver in armkit.
     """
-    if dh is not None:
+    fid = None if km is None else km.frame_id(frame)
+    if dh is not None and (km is None or fid == km.tool_frame_id):
         if _is_planar(dh, 2):
-            return planar2
+            return partial(planar2, dh)
         if _is_planar(dh, 3):
-            return planar3
+            return partial(planar3, dh)
         if _is_puma(dh):
-            return puma
+            return partial(puma, dh)
+    if km is not None and fid is not None:
+        solver = ThreeParallelSolver.from_model(km, fid)
+        if solver is not None:
+            return solver
     name = "a URDF robot" if dh is None else f"{dh.name!r}"
     raise NotSupported(
-        f"no closed-form IK for {name}; armkit has it for two- and three-link planar arms and "
-        "Puma560-type 6R arms with a spherical wrist (DH robots); use robot.ik(...) instead"
+        f"no closed-form IK for {name}; armkit has it for two- and three-link planar arms, "
+        "Puma560-type 6R arms with a spherical wrist (DH robots) and 6R arms with joints 2-4 "
+        "parallel and axes 5-6 meeting (Universal Robots type); use robot.ik(...) instead"
     )
 
 
 def solve_analytic(
-    dh: DHRobot | None, T: object, lower: np.ndarray, upper: np.ndarray, within_limits: bool = True
+    km: KinematicModel,
+    T: object,
+    dh: DHRobot | None = None,
+    within_limits: bool = True,
+    frame: str | None = None,
 ) -> list[AnalyticSolution]:
     """Every closed-form solution for ``T`` (SE3), optionally only those inside the limits.
 
@@ -227,10 +451,11 @@ def solve_analytic(
         NotSupported: No closed-form solver for this robot.
         InvalidInput: ``T`` is not an SE3.
     """
-    solver = solver_for(dh)
+    solver = solver_for(dh, km, frame)
     if not isinstance(T, SE3):
         raise InvalidInput(f"target must be an SE3, got {type(T).__name__}")
-    sols = solver(dh, T)  # type: ignore[arg-type]
+    sols = solver(T)
     if not within_limits:
         return sols
-    return [s for s in sols if np.all(s.q >= lower) and np.all(s.q <= upper)]
+    lo, hi = km.lower, km.upper
+    return [s for s in sols if (s.q.clip(lo, hi) == s.q).all()]

@@ -45,7 +45,7 @@ from ..errors import InvalidInput, SolverError
 from ..models.model import KinematicModel
 from ..spatial import SE3
 from ..spatial._math import TWO_PI
-from .result import IKResult
+from .result import AnalyticSolution, IKResult
 
 _MASKS = {
     "full": (True, True, True, True, True, True),
@@ -252,6 +252,29 @@ def _nearest_seeds(km: KinematicModel, fid: int, T: np.ndarray, k: int) -> np.nd
     k = min(k, len(d))
     idx = np.argpartition(d, k - 1)[:k]
     return idx[np.argsort(d[idx])]
+
+
+def nearest_copies(km: KinematicModel, Q: object, ref: np.ndarray) -> np.ndarray:
+    """Solutions ``Q`` (m, nq) as the copies nearest ``ref`` inside the limits, nearest first.
+
+    A revolute joint reaches the same pose at ``q + 2πk``: each joint of each row is moved by
+    the multiple of 2π that brings it nearest ``ref`` while inside the joint's limits (joints
+    with a range over 2π have several copies inside). Rows with a joint that has no copy
+    inside the limits are dropped; the rest are sorted by their distance to ``ref``.
+    Prismatic joints are left as they are.
+    """
+    S = np.asarray(Q, dtype=float).reshape(-1, km.nq)
+    lo, hi = km.lower, km.upper
+    rev = ~km.prismatic
+    C = S + np.where(rev, TWO_PI * np.round((ref - S) / TWO_PI), 0.0)  # nearest copy to ref
+    out = (C < lo) | (C > hi)
+    if out.any():  # the nearest copy is outside: the next one toward the inside, if inside
+        step = np.where(C < lo, TWO_PI, -TWO_PI)
+        C = np.where(out & rev, C + step, C)
+        keep = ((C >= lo) & (C <= hi)).all(axis=1)
+        C = C[keep]
+    d = C - ref
+    return C[np.argsort((d * d).sum(axis=1), kind="stable")]
 
 
 class _Solver:
@@ -546,6 +569,8 @@ def solve_ik(
     rng: int | np.random.Generator | None = None,
     allow_q0_outside_limits: bool = False,
     seeds: Sequence[object] | Callable[[], Sequence[object]] = (),
+    analytic: Callable[[SE3], Sequence[AnalyticSolution]] | None = None,
+    method: str = "auto",
 ) -> IKResult:
     """Inverse kinematics of one target pose, with hard joint limits.
 
@@ -577,7 +602,16 @@ def solve_ik(
         seeds: Extra start configurations (those inside the limits are used), tried in order
             as the first restarts; or a callable returning them, called only if a restart is
             needed. ``Robot.ik`` passes the closed-form solutions this way when the robot has
-            them.
+            them when asked for ``method="numerical"``.
+        analytic: The model's closed-form solver for its tool frame (a callable from a pose
+            to its :class:`AnalyticSolution` list; ``Robot.ik`` passes the robot's own). Used
+            only for full-pose requests on the tool frame.
+        method: With ``analytic``: ``"auto"`` (default) returns, for a request with no
+            posture, joint weights or step bound, the closed-form solution nearest ``q0``
+            inside the limits (see :func:`nearest_copies`), checked by FK, with zero
+            iterations; if it misses the tolerances the iteration starts there and the other
+            solutions are the first restarts. ``"numerical"`` iterates from ``q0`` and uses the
+            closed-form solutions only as the first restart seeds (so do other requests).
 
     The first request for a frame of a model builds its restart bank (``SEED_BANK_SIZE``
     FK evaluations, about 2 ms), before the clock of the request starts.
@@ -652,10 +686,45 @@ def solve_ik(
                     + " (pass allow_q0_outside_limits=True to start from its projection)"
                 )
             q = np.clip(q, km.lower, km.upper)
-    seed_source = seeds
+    seed_source: Sequence[object] | Callable[[], Sequence[object]] = seeds
     extra_seeds: list[np.ndarray] | None = None
     s = _Solver(km, target, frame, m, wq, post, mu, damp, max_step, solver)
     q = s.wrap(q)
+    if method not in ("auto", "numerical"):
+        raise InvalidInput(f"method must be 'auto' or 'numerical', got {method!r}")
+    if analytic is not None and s.full and s.fid == km.tool_frame_id:
+        q_ref = q.copy()
+
+        def closed_form() -> list[np.ndarray]:
+            Q = np.array([x.q for x in analytic(target)]).reshape(-1, km.nq)
+            if not np.isfinite(Q).all():  # cannot happen for an SE3 target; never pass NaN on
+                Q = Q[np.isfinite(Q).all(axis=1)]
+            return [s.wrap(x) for x in nearest_copies(km, Q, q_ref)]
+
+        sols = None
+        if method == "auto" and s.simple and max_step is None:
+            sols = closed_form()
+            if sols:
+                pe, re = s.errors(sols[0])
+                if pe <= tol_p and re <= tol_r:
+                    return IKResult(
+                        q=sols[0],
+                        success=True,
+                        position_error=pe,
+                        rotation_error=re,
+                        iterations=0,
+                        restarts=0,
+                        reason="converged",
+                        duration=time.perf_counter() - t_start,
+                    )
+                q = sols.pop(0)  # not quite on target (tolerances below round-off): iterate
+        user_seeds = seed_source
+
+        def with_closed_form() -> list[object]:  # closed-form solutions first, then the caller's
+            first = closed_form() if sols is None else sols
+            return first + list(user_seeds() if callable(user_seeds) else user_seeds)
+
+        seed_source = with_closed_form
 
     deadline = None if timeout is None else t_start + timeout
     best_q, best_cost = q.copy(), math.inf

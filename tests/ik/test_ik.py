@@ -63,7 +63,7 @@ def test_round_trip_planar_and_scara_with_masks():
 def test_result_record():
     robot = ROBOTS["puma560"]
     T = robot.fk(np.array([0.1, -0.5, 0.6, 0.2, 0.7, -0.3]))
-    res = robot.ik(T, np.zeros(6))
+    res = robot.ik(T, np.zeros(6), method="numerical")  # the iterative record
     assert isinstance(res, IKResult) and res.reason == "converged" and res.reason in REASONS
     pe, re = fk_error(robot, res.q, T)
     assert res.position_error == pytest.approx(pe, abs=1e-12)
@@ -371,3 +371,171 @@ def test_resolved_rate_damps_near_singularities():
     assert st.manipulability < 0.05
     with pytest.raises(InvalidInput):
         robot.resolved_rate(goal, gain=0)
+
+
+# ----------------------------------------------------------------------------- UR-type closed form
+def _distinct_numerical_solutions(robot, T, rng, n_starts):
+    """Every distinct solution the numerical solver finds from n_starts random starts."""
+    from armkit.ik import solve_ik
+
+    found = []
+    for _ in range(n_starts):
+        res = solve_ik(robot.model, T, robot.random_q(rng), max_restarts=0, timeout=None)
+        if res.success:
+            w = np.angle(np.exp(1j * res.q))
+            if not any(np.abs(np.angle(np.exp(1j * (w - f)))).max() < 1e-4 for f in found):
+                found.append(w)
+    return found
+
+
+def check_three_parallel_solutions(robot, rng, n_poses=40, n_complete=3):
+    """FK of every closed-form solution is on the target (DH product or Pinocchio), the
+    solutions are distinct, the generating configuration is among them, and every solution
+    the numerical solver finds from many starts is one of them (completeness)."""
+    from armkit.kinematics import fk
+
+    complete_checked = 0
+    for _ in range(n_poses):
+        q = robot.random_q(rng)
+        T = robot.fk(q)
+        sols = robot.ik_analytic(T, within_limits=False)
+        assert len(sols) in (2, 4, 6, 8)
+        assert len({s.name for s in sols}) == len(sols)
+        for s in sols:
+            if robot.dh is not None:
+                np.testing.assert_allclose(dh_fk_ref(robot.dh, s.q)[1], T.as_matrix(), atol=1e-9)
+            err = (T.inverse() @ fk(robot.model, s.q)).log()
+            assert np.abs(err).max() < 1e-9
+        d = [np.abs(np.angle(np.exp(1j * (s.q - q)))).max() for s in sols]
+        assert min(d) < 1e-7
+        W = np.array([s.q for s in sols])
+        for i in range(len(W)):
+            for j in range(i):
+                assert np.abs(np.angle(np.exp(1j * (W[i] - W[j])))).max() > 1e-6
+        if complete_checked < n_complete and abs(np.sin(q[4])) > 0.1:
+            complete_checked += 1
+            for f in _distinct_numerical_solutions(robot, T, rng, 60):
+                assert min(np.abs(np.angle(np.exp(1j * (W - f)))).max(axis=1)) < 1e-4
+
+
+def test_ur_type_closed_form_from_dh_table():
+    check_three_parallel_solutions(ROBOTS["ur5_dh"], np.random.default_rng(40))
+
+
+def test_ur_type_closed_form_with_base_tool_and_generic_geometry():
+    """A UR-type arm with unusual lengths, offsets, flipped joints, a base and a tool."""
+    from armkit.models.dh import DHLink, DHRobot
+
+    pi = np.pi
+    links = [
+        DHLink(d=0.2, a=0.0, alpha=pi / 2, offset=0.3),
+        DHLink(d=0.05, a=-0.5, alpha=0.0, flip=True),
+        DHLink(d=-0.03, a=-0.35, alpha=0.0, offset=-0.4),
+        DHLink(d=0.12, a=0.0, alpha=pi / 2),
+        DHLink(d=0.1, a=0.0, alpha=-pi / 2, flip=True),
+        DHLink(d=0.08, a=0.0, alpha=0.0, offset=1.0),
+    ]
+    dh = DHRobot(
+        links,
+        name="ur_like",
+        base=SE3.Trans(0.1, -0.2, 0.3) @ SE3.Rx(0.4),
+        tool=SE3.Trans(0.0, 0.02, 0.15) @ SE3.Ry(0.3),
+    )
+    robot = Robot.from_dh(dh)
+    check_three_parallel_solutions(robot, np.random.default_rng(41))
+
+
+def test_arm_that_is_not_ur_type_has_no_three_parallel_solver():
+    from armkit.ik.analytic import ThreeParallelSolver
+
+    for name in ("kr5", "stanford", "panda_mdh", "puma560", "planar3"):
+        km = ROBOTS[name].model
+        assert ThreeParallelSolver.from_model(km, km.tool_frame_id) is None
+
+
+def test_nearest_copies_against_brute_force():
+    from armkit.ik.numerical import nearest_copies
+
+    robot = ROBOTS["puma560"]  # q4, q6 have a range over 2π: several copies inside
+    km = robot.model
+    rng = np.random.default_rng(42)
+    for _ in range(100):
+        ref = robot.random_q(rng)
+        Q = rng.uniform(-np.pi, np.pi, (6, 6))
+        got = nearest_copies(km, Q, ref)
+        want = []
+        for row in Q:
+            best = []
+            for j in range(6):
+                cands = [row[j] + 2 * np.pi * k for k in range(-3, 4)]
+                cands = [c for c in cands if km.lower[j] <= c <= km.upper[j]]
+                best.append(min(cands, key=lambda c: abs(c - ref[j])) if cands else None)
+            if None not in best:
+                want.append(np.array(best))
+        want.sort(key=lambda w: float(((w - ref) ** 2).sum()))
+        assert len(got) == len(want)
+        for g, w in zip(got, want, strict=True):
+            np.testing.assert_allclose(g, w, atol=1e-12)
+            assert robot.within_limits(g)
+
+
+def test_ik_uses_the_closed_form_solution_nearest_q0():
+    for name in ("puma560", "ur5_dh"):
+        robot = ROBOTS[name]
+        rng = np.random.default_rng(43)
+        for _ in range(20):
+            T = robot.fk(robot.random_q(rng))
+            q0 = robot.random_q(rng)
+            res = robot.ik(T, q0)
+            assert res.success and res.iterations == 0 and res.reason == "converged"
+            assert robot.within_limits(res.q) and log6_norm(robot, res.q, T) < 1e-9
+            # brute force: every closed-form solution, every 2π copy inside the limits
+            best = np.inf
+            for s in robot.ik_analytic(T, within_limits=False):
+                qs = []
+                for j in range(robot.nq):
+                    c = [s.q[j] + 2 * np.pi * k for k in range(-3, 4)]
+                    c = [x for x in c if robot.qlim[0][j] <= x <= robot.qlim[1][j]]
+                    qs.append(min(c, key=lambda x: abs(x - q0[j])) if c else np.nan)
+                if not np.isnan(qs).any():
+                    best = min(best, float(((np.array(qs) - q0) ** 2).sum()))
+            assert float(((res.q - q0) ** 2).sum()) == pytest.approx(best, abs=1e-12)
+
+
+def test_ik_numerical_method_iterates_from_q0():
+    robot = ROBOTS["puma560"]
+    q = np.array([0.1, -0.5, 0.6, 0.2, 0.7, -0.3])
+    T = robot.fk(q)
+    res = robot.ik(T, q + 0.05, method="numerical")
+    assert res.success and res.iterations >= 1
+    np.testing.assert_allclose(res.q, q, atol=1e-6)  # the nearby solution, by iterating
+    with pytest.raises(InvalidInput, match="method"):
+        robot.ik(T, q, method="closed")
+    with pytest.raises(InvalidInput, match="outside the joint limits"):
+        robot.ik(T, np.full(6, 3.0))  # q0 is checked on the closed-form path too
+
+
+def test_ik_closed_form_path_only_for_plain_requests():
+    robot = ROBOTS["puma560"]
+    q = np.array([0.1, -0.5, 0.6, 0.2, 0.7, -0.3])
+    T = robot.fk(q)
+    for opts in ({"joint_weights": np.ones(6)}, {"max_step": 0.2}, {"posture": q}):
+        res = robot.ik(T, q + 0.05, **opts)
+        assert res.success and res.iterations >= 1
+    res = robot.ik(T, q + 0.05, mask="position")
+    assert res.success and res.iterations >= 1
+    # an unreachable target falls through to the numerical solver and reports it
+    res = robot.ik(SE3.Trans(3.0, 0, 0), q, timeout=0.05)
+    assert not res.success and res.reason != "converged" and robot.within_limits(res.q)
+
+
+def test_ik_batch_uses_the_closed_form_like_ik():
+    robot = ROBOTS["ur5_dh"]
+    rng = np.random.default_rng(44)
+    Ts = [robot.fk(robot.random_q(rng)) for _ in range(6)]
+    q0 = robot.neutral()
+    batch = robot.ik_batch(Ts, q0, workers=2)
+    for T, r in zip(Ts, batch, strict=True):
+        single = robot.ik(T, q0)
+        np.testing.assert_array_equal(single.q, r.q)
+        assert r.success and r.iterations == 0

@@ -78,6 +78,16 @@ def test_ik_round_trip(erd_robot):
     rng = np.random.default_rng(3)
     for k in range(30):
         T = erd_robot.fk(erd_robot.random_q(rng))
-        res = erd_robot.ik(T, erd_robot.random_q(rng), rng=k, timeout=0.2)
-        assert res.success and erd_robot.within_limits(res.q)
-        assert np.linalg.norm((T.inverse() @ erd_robot.fk(res.q)).log()) <= 1e-6
+        for method in ("auto", "numerical"):
+            res = erd_robot.ik(T, erd_robot.random_q(rng), rng=k, timeout=0.2, method=method)
+            assert res.success and erd_robot.within_limits(res.q)
+            assert np.linalg.norm((T.inverse() @ erd_robot.fk(res.q)).log()) <= 1e-6
+
+
+@pytest.mark.parametrize("name", ["ur5", "ur10"])
+def test_ur_closed_form_from_the_urdf(name):
+    from tests.ik.test_ik import check_three_parallel_solutions
+
+    robot = Robot.load(name)
+    check_three_parallel_solutions(robot, np.random.default_rng(5), n_poses=30)
+    assert not Robot.load("panda")._analytic_solver()
