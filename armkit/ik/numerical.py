@@ -60,17 +60,28 @@ _ALL3 = np.arange(3)
 _FULL = np.ones(6, dtype=bool)
 _FULL.flags.writeable = False
 _DAMP_C = 0.05  # damping = w̄ + _DAMP_C |e|² (Sugihara uses ½; smaller converges faster here)
-_STALL_WINDOW = 2  # an attempt stalls when the cost has not fallen by _STALL_RATIO in this many
-_STALL_RATIO = 0.5  # iterations (a restart is cheaper than waiting longer)
+# An attempt stalls when the cost has not fallen by _STALL_RATIO over a window of iterations.
+# The window starts short (a restart is cheaper than waiting) and widens as restarts fail: a
+# target that many short attempts miss (e.g. one with joints near their limits, where steps
+# are clipped) gets more patient ones.
+_STALL_WINDOWS = ((8, 2), (24, 4))  # (restarts below, window); after the last: _STALL_WINDOW
+_STALL_WINDOW = 8
+_STALL_RATIO = 0.5
 _CLOSE = 1e-8  # cost below which slow but steady progress is not a stall
 _EXTRA_DOWN = 0.3  # Levenberg-Marquardt: damping factor after an accepted step ...
 _EXTRA_MIN = 1e-3  # ... down to this
 _MARGIN = 0.5  # attempts iterate to this fraction of the tolerances
 _LOCAL = pin.LOCAL
-#: Configurations in the restart bank of each model.
-SEED_BANK_SIZE = 1000
+#: Configurations in the restart bank of each model (and frame).
+SEED_BANK_SIZE = 8000
 #: Restarts drawn from the bank (nearest first) before fresh random configurations.
 _BANK_RESTARTS = 32
+_BANK_CANDIDATES = 64  # bank configurations nearest the target position, ranked in full
+# The cost weighs position errors by _POSITION_WEIGHT / (RMS radius of the workspace), about
+# 2 /m for arms the size of a Panda or a UR5. Position errors weighed above rotation errors
+# widen the region an attempt converges from: 8 % fewer iterations per solve on the Panda and
+# the UR5, 25 % fewer on the Puma560, than with equal weights.
+_POSITION_WEIGHT = 1.3
 _ROT_WEIGHT = 0.1  # weight of orientation against position when picking restart seeds
 
 
@@ -218,40 +229,73 @@ _EMPTY = _Empty()
 _SENSE = _Sense()
 
 
-def _seed_bank(
-    km: KinematicModel, fid: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(Q, P, R, P²): bank configurations, their frame positions, flattened rotations and |P|²."""
+class _SeedBank:
+    """Random configurations of a model with their frame poses, for restarts.
+
+    Candidates are the ``_BANK_CANDIDATES`` configurations nearest the target position (a k-d
+    tree over the bank's positions), ranked by the full distance of :meth:`nearest`.
+    """
+
+    def __init__(self, km: KinematicModel, fid: int):
+        from scipy.spatial import cKDTree
+
+        lo = np.where(km.continuous, -math.pi, km.lower)
+        hi = np.where(km.continuous, math.pi, km.upper)
+        self.Q = Q = np.random.default_rng(12345).uniform(lo, hi, (SEED_BANK_SIZE, km.nq))
+        P = np.empty((len(Q), 3))
+        R = np.empty((len(Q), 9))
+        model, data = km.model, km.data
+        for i, qi in enumerate(Q):
+            pin.forwardKinematics(model, data, qi)
+            M = pin.updateFramePlacement(model, data, fid)
+            P[i] = M.translation
+            R[i] = M.rotation.ravel()
+        self.P, self.R = P, R
+        self.tree = cKDTree(P)
+        spread = math.sqrt(float(((P - P.mean(axis=0)) ** 2).sum(axis=1).mean()))
+        #: Weight of position errors [1/m] against rotation errors [rad] in the IK cost.
+        self.position_weight = w = _POSITION_WEIGHT / spread if spread > 1e-6 else 1.0
+        # The weighted problem is the plain one on the model with every length scaled by w:
+        # log6 scales its translation part by w, and so do the Jacobian's linear rows, so the
+        # common-case loop runs on this copy and pays nothing per iteration for the weight.
+        # Prismatic coordinates are lengths too: scaled by w on the way in, back on the way out.
+        ms = pin.Model(model)
+        for i in range(1, ms.njoints):
+            Mi = ms.jointPlacements[i]
+            ms.jointPlacements[i] = pin.SE3(Mi.rotation, w * Mi.translation)
+        for i in range(len(ms.frames)):
+            f = ms.frames[i]
+            f.placement = pin.SE3(f.placement.rotation, w * f.placement.translation)
+            ms.frames[i] = f
+        self.scaled_model, self.scaled_data = ms, ms.createData()
+        self.any_prismatic = bool(km.prismatic.any())
+        self.q_scale = np.where(km.prismatic, w, 1.0)
+        self.lo_s, self.hi_s = km.lower * self.q_scale, km.upper * self.q_scale
+        self.lob_s = np.maximum(self.lo_s, -_BIG)
+        self.hib_s = np.minimum(self.hi_s, _BIG)
+
+    def nearest(self, T: np.ndarray, k: int) -> np.ndarray:
+        """Indices of (up to) k bank configurations nearest to pose T, nearest first.
+
+        Distance: ``|p - p_t|² + _ROT_WEIGHT · ½ |R - R_t|²_F``, where ``½ |R - R_t|²_F =
+        2 (1 - cos θ)`` for the rotation angle θ between them, so a half turn weighs like
+        0.63 m. Position dominates because a seed near the target *position* converges far
+        more often than one near its orientation: with this weight, 20 % fewer iterations per
+        restart on the Panda and UR5 than with equal weights (1 m like a half turn).
+        """
+        dp, idx = self.tree.query(T[:3, 3], min(_BANK_CANDIDATES, len(self.Q)))
+        d = dp * dp + _ROT_WEIGHT * (3.0 - self.R[idx] @ T[:3, :3].ravel())
+        order = np.argsort(d, kind="stable")[:k]
+        return idx[order]
+
+
+def _seed_bank(km: KinematicModel, fid: int) -> _SeedBank:
+    """The restart bank of a frame of a model (built on first use, then cached)."""
     cache = km.__dict__.setdefault("_ik_seed_banks", {})
     bank = cache.get(fid)
     if bank is None:
-        gen = np.random.default_rng(12345)
-        Q = np.array([km.random_q(gen) for _ in range(SEED_BANK_SIZE)])
-        P = np.empty((len(Q), 3))
-        R = np.empty((len(Q), 9))
-        for i, qi in enumerate(Q):
-            pin.forwardKinematics(km.model, km.data, qi)
-            M = pin.updateFramePlacement(km.model, km.data, fid)
-            P[i] = M.translation
-            R[i] = M.rotation.ravel()
-        bank = cache[fid] = (Q, P, R, (P * P).sum(axis=1))
+        bank = cache[fid] = _SeedBank(km, fid)
     return bank
-
-
-def _nearest_seeds(km: KinematicModel, fid: int, T: np.ndarray, k: int) -> np.ndarray:
-    """Indices of the k bank configurations nearest to pose T, nearest first.
-
-    Distance: ``|p - p_t|² + _ROT_WEIGHT · ½ |R - R_t|²_F``, where ``½ |R - R_t|²_F = 2 (1 -
-    cos θ)`` for the rotation angle θ between them, so a half turn weighs like 0.63 m. Position
-    dominates because a seed near the target *position* converges far more often than one near
-    its orientation: with this weight, 20 % fewer iterations per restart on the Panda and UR5
-    than with equal weights (1 m like a half turn).
-    """
-    _, P, R, P2 = _seed_bank(km, fid)
-    d = P2 - 2.0 * (P @ T[:3, 3]) - R @ (_ROT_WEIGHT * T[:3, :3].ravel())
-    k = min(k, len(d))
-    idx = np.argpartition(d, k - 1)[:k]
-    return idx[np.argsort(d[idx])]
 
 
 def nearest_copies(km: KinematicModel, Q: object, ref: np.ndarray) -> np.ndarray:
@@ -322,6 +366,9 @@ class _Solver:
         self.solver = solver
         self.simple = self.full and posture is None and joint_weights is None
         self.target = target
+        self.bank = bank = _seed_bank(km, self.fid)
+        self.pw = pw = bank.position_weight
+        self.Mt_inv_scaled = pin.SE3(T[:3, :3], pw * T[:3, 3]).inverse()
 
     # -- error and its Jacobian ----------------------------------------------------------
     def evaluate(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, float]:
@@ -332,13 +379,17 @@ class _Solver:
         J = pin.getFrameJacobian(model, data, fid, _LOCAL)
         if J.ndim == 1:
             J = J.reshape(6, 1)
+        pw = self.pw
         if self.full:
             Me = self.Mt_inv * M
             e = pin.log6(Me).vector
-            A = pin.Jlog6(Me) @ J
+            Jl = pin.Jlog6(Me)
             t = Me.translation
             w = e[3:]
-            return e, A, math.sqrt(t.dot(t)), math.sqrt(w.dot(w))
+            pe, re = math.sqrt(t.dot(t)), math.sqrt(w.dot(w))
+            e[:3] *= pw
+            Jl[:3] *= pw
+            return e, Jl @ J, pe, re
         ER = self.Rt_T @ M.rotation
         e = np.empty(6)
         e[:3] = self.Rt_T @ (M.translation - self.pt)
@@ -347,7 +398,10 @@ class _Solver:
         A[:3] = ER @ J[:3]
         A[3:] = pin.Jlog3(ER) @ J[3:]
         ep, er = e[:3][self.pos_rows], e[3:][self.rot_rows]
-        return e[self.rows], A[self.rows], math.sqrt(ep.dot(ep)), math.sqrt(er.dot(er))
+        pe, re = math.sqrt(ep.dot(ep)), math.sqrt(er.dot(er))
+        e[:3] *= pw
+        A[:3] *= pw
+        return e[self.rows], A[self.rows], pe, re
 
     def errors(self, q: np.ndarray) -> tuple[float, float]:
         """(position error [m], rotation error [rad]) of q by a fresh FK (masked rows)."""
@@ -397,7 +451,13 @@ class _Solver:
 
     # -- one attempt ---------------------------------------------------------------------
     def attempt_simple(
-        self, q: np.ndarray, tol_p: float, tol_r: float, max_iterations: int, deadline: float | None
+        self,
+        q: np.ndarray,
+        tol_p: float,
+        tol_r: float,
+        max_iterations: int,
+        deadline: float | None,
+        window: int = 2,
     ) -> tuple[np.ndarray, float, int, str]:
         """:meth:`attempt` for the common case, with the kernels inlined.
 
@@ -406,8 +466,14 @@ class _Solver:
         equations are formed only at accepted points (a rejected step reuses them with more
         damping), and a step that crosses a limit goes straight to daqp.
         """
-        model, data, fid, Mt_inv = self.model, self.data, self.fid, self.Mt_inv
-        lo, hi, n, wbar = self.lo, self.hi, self.n, self.wbar
+        bank, fid, n, wbar = self.bank, self.fid, self.n, self.wbar
+        model, data = bank.scaled_model, bank.scaled_data  # lengths scaled by pw (see _SeedBank)
+        lo, hi, lob, hib = bank.lo_s, bank.hi_s, bank.lob_s, bank.hib_s
+        pw = self.pw
+        Mt_inv = self.Mt_inv_scaled
+        scaled_q = bank.any_prismatic
+        if scaled_q:
+            q = q * bank.q_scale
         cjj, upd, gfj, log6, jlog6 = (
             pin.computeJointJacobians,
             pin.updateFramePlacement,
@@ -418,16 +484,15 @@ class _Solver:
         one_dof = n == 1
         solver = self.solver
         use_daqp = solver == "daqp"
-        lob, hib = np.maximum(lo, -_BIG), np.minimum(hi, _BIG)
         empty, sense = _EMPTY[n], _SENSE[n]
-        nnz = np.count_nonzero
         sqrt = math.sqrt
         perf = time.perf_counter
         wrap = self.any_cont
-        near = 4.0 * (tol_p * tol_p + tol_r * tol_r)  # below this cost, test the tolerances
+        near = 4.0 * (pw * pw * tol_p * tol_p + tol_r * tol_r)  # below it, test the tolerances
         # iterate to half the tolerances: the last Gauss-Newton step usually lands far below
         # them anyway, and the margin keeps |log6| itself below the tolerance
-        tp, tr = _MARGIN * tol_p, _MARGIN * tol_r
+        tp, tr = _MARGIN * tol_p * pw, _MARGIN * tol_r  # tp: scaled translation
+        tol_ps = tol_p * pw
         H = np.empty((n, n))
         Hd = H.reshape(-1)[:: n + 1]  # a view of H's diagonal
         g = added = None
@@ -435,7 +500,7 @@ class _Solver:
         cjj(model, data, q)
         Me = Mt_inv * upd(model, data, fid)
         e = log6(Me).vector
-        cost = e.dot(e)
+        cost = float(e.dot(e))
         pe = re = math.inf
         if cost < near:  # |v| and |t| differ at second order, so test the true errors here
             t, w = Me.translation, e[3:]
@@ -443,13 +508,16 @@ class _Solver:
         extra = 1.0
         it = 0
         history = [cost]
+        outcome = "converged"
         while True:
             if pe <= tp and re <= tr:
-                return q, cost, it, "converged"
+                break
             if it >= max_iterations:
-                return q, cost, it, "converged" if pe <= tol_p and re <= tol_r else "max_iterations"
+                outcome = "converged" if pe <= tol_ps and re <= tol_r else "max_iterations"
+                break
             if deadline is not None and perf() > deadline:
-                return q, cost, it, "converged" if pe <= tol_p and re <= tol_r else "timeout"
+                outcome = "converged" if pe <= tol_ps and re <= tol_r else "timeout"
+                break
             if g is None:  # normal equations at the current (just accepted) q
                 J = gfj(model, data, fid, _LOCAL)
                 if one_dof:
@@ -464,7 +532,8 @@ class _Solver:
             added = lam
             _, dq, info = dposv(H, g)
             x = q - dq
-            if info or nnz(x < lo) or nnz(x > hi):  # a limit is active: the QP decides
+            xc = x.clip(lo, hi)
+            if info or xc.tobytes() != x.tobytes():  # a limit is active: the QP decides
                 sol = None
                 if use_daqp and not info:
                     sol, _, flag, _ = daqp.solve(H, g, empty, hib - q, lob - q, sense)
@@ -480,7 +549,7 @@ class _Solver:
             cjj(model, data, x)
             Mx = Mt_inv * upd(model, data, fid)
             ex = log6(Mx).vector
-            cx = ex.dot(ex)
+            cx = float(ex.dot(ex))
             if cx <= cost:
                 q, e, Me, cost = x, ex, Mx, cx
                 if cost < near:
@@ -489,20 +558,29 @@ class _Solver:
                 extra = max(extra * _EXTRA_DOWN, _EXTRA_MIN)
                 g = None
             else:
-                if pe <= tol_p and re <= tol_r:
-                    return q, cost, it, "converged"
+                if pe <= tol_ps and re <= tol_r:
+                    break
                 extra *= 10.0  # reject the step, damp harder (H and g stay those of q)
                 if extra > 1e6:
-                    return q, cost, it, "stalled"
+                    outcome = "stalled"
+                    break
             history.append(cost)
-            if len(history) > _STALL_WINDOW and cost > _STALL_RATIO * history[-_STALL_WINDOW - 1]:
+            if len(history) > window and cost > _STALL_RATIO * history[-window - 1]:
                 # too little progress over the window: a local minimum -- unless already close
                 # and still improving (linear convergence at a workspace-boundary target)
-                if cost > _CLOSE or cost > 0.999 * history[-2]:
-                    return q, cost, it, "stalled"
+                if cost > _CLOSE or cost > 0.999 * history[-window - 1]:
+                    outcome = "stalled"
+                    break
+        return (q / bank.q_scale if scaled_q else q), cost, it, outcome
 
     def attempt(
-        self, q: np.ndarray, tol_p: float, tol_r: float, max_iterations: int, deadline: float | None
+        self,
+        q: np.ndarray,
+        tol_p: float,
+        tol_r: float,
+        max_iterations: int,
+        deadline: float | None,
+        window: int = 2,
     ) -> tuple[np.ndarray, float, int, str]:
         """Iterate from q; returns (q, cost, iterations, outcome).
 
@@ -542,9 +620,9 @@ class _Solver:
                 if extra > 1e6:
                     return q, cost, it, "stalled"
             history.append(cost)
-            w = _STALL_WINDOW
+            w = window
             if len(history) > w and cost > _STALL_RATIO * history[-w - 1] and not on_target:
-                if cost > _CLOSE or cost > 0.999 * history[-2]:
+                if cost > _CLOSE or cost > 0.999 * history[-window - 1]:
                     return q, cost, it, "stalled"  # too little progress: a local minimum
 
 
@@ -614,7 +692,7 @@ def solve_ik(
             closed-form solutions only as the first restart seeds (so do other requests).
 
     The first request for a frame of a model builds its restart bank (``SEED_BANK_SIZE``
-    FK evaluations, about 2 ms), before the clock of the request starts.
+    FK evaluations, about 30 ms), before the clock of the request starts.
 
     Returns:
         An :class:`IKResult`; an unreachable target gives ``success=False`` with a reason.
@@ -734,7 +812,8 @@ def solve_ik(
     while True:
         attempts += 1
         run = s.attempt_simple if s.simple and max_step is None else s.attempt
-        q, cost, its, outcome = run(q, tol_p, tol_r, max_iterations, deadline)
+        window = next((w for r, w in _STALL_WINDOWS if restarts < r), _STALL_WINDOW)
+        q, cost, its, outcome = run(q, tol_p, tol_r, max_iterations, deadline, window)
         iterations += its
         if cost < best_cost or outcome == "converged":
             best_q, best_cost = q.copy(), cost
@@ -758,9 +837,9 @@ def solve_ik(
             q = s.wrap(np.array(extra_seeds[restarts]))
         else:
             if order is None:
-                order = _nearest_seeds(km, s.fid, target._T, _BANK_RESTARTS)
+                order = _seed_bank(km, s.fid).nearest(target._T, _BANK_RESTARTS)
             if k < len(order):
-                q = s.wrap(np.array(_seed_bank(km, s.fid)[0][order[k]]))
+                q = s.wrap(np.array(_seed_bank(km, s.fid).Q[order[k]]))
             else:
                 if gen is None:
                     gen = as_rng(rng)
