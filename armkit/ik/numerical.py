@@ -5,7 +5,10 @@ The error of a configuration ``q`` against the target ``T_t`` is the twist
 frame is on the target, and its Jacobian is :math:`A = J_{\log_6}(T_t^{-1}T)\, J^{local}(q)`
 (Pinocchio's ``Jlog6`` and the frame Jacobian in ``LOCAL``). With a task mask, the error is
 the decoupled :math:`[R_t^\top (p - p_t);\ \log(R_t^\top R)]` and only the kept rows are used
-(position only, orientation only, a free spin about the target z axis, or any subset).
+(position only, orientation only, a free spin about the target z axis, or any subset). The
+translational rows are weighed by ``w_p = 1.3 / r`` [1/m], ``r`` the RMS radius of the frame's
+workspace (about 2 /m for a Panda or a UR5): position errors dominate the cost, which widens
+the region an attempt converges from. The tolerances always apply to the unweighted errors.
 
 Each iteration solves
 
@@ -22,9 +25,11 @@ never pulls the frame off the target) and an optional step bound ``s``. The join
 hard bounds. When the unconstrained minimiser already satisfies the bounds it *is* the QP's
 solution, so the QP solver is only called when a bound is active.
 
-Restarts: after the first attempt (from ``q0``), each new attempt starts from one of a bank of
-random configurations (seeded, drawn once per model) whose tool pose is nearest the target,
-nearest first; when the bank is used up, from fresh random configurations.
+An attempt stops as *stalled* when its cost has not halved over a window of iterations (two
+at first, wider as restarts fail). Restarts: after the first attempt (from ``q0``), each new
+attempt starts from one of a bank of random configurations (seeded, drawn once per model and
+frame) whose pose is nearest the target, nearest first; when the bank is used up, from fresh
+random configurations. With a closed-form solver (``analytic``), its solutions come first.
 """
 
 from __future__ import annotations
@@ -59,7 +64,7 @@ _BIG = 1e10  # stands for an infinite bound inside the QP
 _ALL3 = np.arange(3)
 _FULL = np.ones(6, dtype=bool)
 _FULL.flags.writeable = False
-_DAMP_C = 0.05  # damping = w̄ + _DAMP_C |e|² (Sugihara uses ½; smaller converges faster here)
+_DAMP_C = 0.01  # damping = w̄ + _DAMP_C |e|² (Sugihara uses 1; smaller converges faster here)
 # An attempt stalls when the cost has not fallen by _STALL_RATIO over a window of iterations.
 # The window starts short (a restart is cheaper than waiting) and widens as restarts fail: a
 # target that many short attempts miss (e.g. one with joints near their limits, where steps
@@ -68,7 +73,7 @@ _STALL_WINDOWS = ((8, 2), (24, 4))  # (restarts below, window); after the last: 
 _STALL_WINDOW = 8
 _STALL_RATIO = 0.5
 _CLOSE = 1e-8  # cost below which slow but steady progress is not a stall
-_EXTRA_DOWN = 0.3  # Levenberg-Marquardt: damping factor after an accepted step ...
+_EXTRA_DOWN = 0.6  # Levenberg-Marquardt: damping factor after an accepted step ...
 _EXTRA_MIN = 1e-3  # ... down to this
 _MARGIN = 0.5  # attempts iterate to this fraction of the tolerances
 _LOCAL = pin.LOCAL
@@ -666,7 +671,7 @@ def solve_ik(
         max_restarts: Attempts after the first one (see the module docstring for the seeds).
         timeout: Time budget for the whole request [s]; None for no budget.
         damping: Minimum Levenberg-Marquardt damping ``w̄`` (the damping is
-            ``w̄ + ½|e|²``).
+            ``w̄ + c|e|²``, c = 0.01, times the Levenberg-Marquardt factor).
         max_step: Bound on each joint's change per iteration [rad or m]; None for no bound.
         joint_weights: (nv,) positive weights of each joint's motion (heavier moves less).
         posture: (nq,) preferred configuration, followed in the null space of the task only.
