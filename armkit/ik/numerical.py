@@ -69,8 +69,14 @@ _DAMP_C = 0.01  # damping = w̄ + _DAMP_C |e|² (Sugihara uses 1; smaller conver
 # The window starts short (a restart is cheaper than waiting) and widens as restarts fail: a
 # target that many short attempts miss (e.g. one with joints near their limits, where steps
 # are clipped) gets more patient ones.
-_STALL_WINDOWS = ((8, 2), (24, 4))  # (restarts below, window); after the last: _STALL_WINDOW
+_STALL_WINDOWS = ((1, 0), (8, 2), (24, 4))  # (restarts below, window); then _STALL_WINDOW
+# The first attempt (window 0 above) starts from the caller's q0: if that is near the target
+# (weighted cost below _NEAR_START_COST) it gets a long window, to keep the solution on q0's
+# branch; if not, a window of one, since a restart from the bank is then the better bet.
+_NEAR_START_COST = 2.0  # |weighted error| below 1.4: e.g. 1.4 rad, or 0.7 m on a Panda
+_NEAR_START_WINDOW = 4
 _STALL_WINDOW = 8
+_NEAR_WINDOW = 4  # below _CLOSE, an attempt stalls only without progress over this many
 _STALL_RATIO = 0.5
 _CLOSE = 1e-8  # cost below which slow but steady progress is not a stall
 _EXTRA_DOWN = 0.6  # Levenberg-Marquardt: damping factor after an accepted step ...
@@ -81,7 +87,7 @@ _LOCAL = pin.LOCAL
 SEED_BANK_SIZE = 8000
 #: Restarts drawn from the bank (nearest first) before fresh random configurations.
 _BANK_RESTARTS = 32
-_BANK_CANDIDATES = 64  # bank configurations nearest the target position, ranked in full
+_BANK_CANDIDATES = 128  # bank configurations nearest the target position, ranked in full
 # The cost weighs position errors by _POSITION_WEIGHT / (RMS radius of the workspace), about
 # 2 /m for arms the size of a Panda or a UR5. Position errors weighed above rotation errors
 # widen the region an attempt converges from: 8 % fewer iterations per solve on the Panda and
@@ -510,6 +516,8 @@ class _Solver:
         if cost < near:  # |v| and |t| differ at second order, so test the true errors here
             t, w = Me.translation, e[3:]
             pe, re = sqrt(t.dot(t)), sqrt(w.dot(w))
+        if window == 0:  # the caller's start: patient if it starts near the target
+            window = _NEAR_START_WINDOW if cost < _NEAR_START_COST else 1
         extra = 1.0
         it = 0
         history = [cost]
@@ -573,7 +581,9 @@ class _Solver:
             if len(history) > window and cost > _STALL_RATIO * history[-window - 1]:
                 # too little progress over the window: a local minimum -- unless already close
                 # and still improving (linear convergence at a workspace-boundary target)
-                if cost > _CLOSE or cost > 0.999 * history[-window - 1]:
+                if cost > _CLOSE or (
+                    len(history) > _NEAR_WINDOW and cost > 0.999 * history[-_NEAR_WINDOW - 1]
+                ):
                     outcome = "stalled"
                     break
         return (q / bank.q_scale if scaled_q else q), cost, it, outcome
@@ -593,6 +603,8 @@ class _Solver:
         """
         e, A, pe, re = self.evaluate(q)
         cost = float(e.dot(e))
+        if window == 0:  # as in attempt_simple
+            window = _NEAR_START_WINDOW if cost < _NEAR_START_COST else 1
         extra = 1.0
         it = 0
         posture = self.posture is not None
@@ -627,7 +639,9 @@ class _Solver:
             history.append(cost)
             w = window
             if len(history) > w and cost > _STALL_RATIO * history[-w - 1] and not on_target:
-                if cost > _CLOSE or cost > 0.999 * history[-window - 1]:
+                if cost > _CLOSE or (
+                    len(history) > _NEAR_WINDOW and cost > 0.999 * history[-_NEAR_WINDOW - 1]
+                ):
                     return q, cost, it, "stalled"  # too little progress: a local minimum
 
 
