@@ -12,7 +12,8 @@ Protocol (fixed; printed with the results):
   * Mode B (the TRAC-IK protocol): the seed is the middle of the joint ranges; 1e-5 tolerance
     per axis of log6 (the solver is asked for norms <= 1e-5, which implies it); 5 ms budget.
     Its success column uses the per-axis 1e-5 criterion; "strict" repeats the 1e-6 one.
-  * Times are wall-clock per solve over all queries, failures included (time.perf_counter).
+  * Times are wall-clock per solve over all queries, failures included (time.perf_counter),
+    after 2 s of warm-up solves per robot on other targets (the VM's CPU runs slower at first).
   * Rows: "armkit" is robot.ik as a user calls it (on robots with a closed form -- the UR5 and
     the Puma560 here -- the closed-form solution nearest the seed, checked by FK); "numeric"
     is armkit.ik.solve_ik, the QP/Levenberg-Marquardt iteration alone with no closed form.
@@ -112,6 +113,21 @@ def run_mode(robot, targets, seeds, mode, solver_name):
     )
 
 
+def warm_up(robot, seconds=2.0):
+    """Imports, the restart bank, and a CPU at full speed before anything is timed.
+
+    On this VM the first second or so of sustained work runs up to 2x slower (a busy loop
+    before the first timed pass removes the effect), so every robot starts with `seconds` of
+    solves on separate random targets (seeded apart from the timed ones).
+    """
+    rng = np.random.default_rng(424242)
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        T = robot.fk(robot.random_q(rng))
+        robot.ik(T, robot.random_q(rng), timeout=0.02)
+        solve_ik(robot.model, T, robot.random_q(rng), timeout=0.02)
+
+
 def main():
     args = sys.argv[1:]
     n = int(args[0]) if args and args[0].isdigit() else 2000
@@ -129,7 +145,7 @@ def main():
         lo, hi = robot.qlim
         mid = np.where(np.isfinite(lo) & np.isfinite(hi), 0.5 * (lo + hi), 0.0)
         seeds_b = [mid.copy() for _ in range(n)]
-        robot.ik(targets[0], seeds_a[0])  # warm-up: imports, restart bank
+        warm_up(robot)
         for mode, seeds in (("A", seeds_a), ("B", seeds_b)):
             for solver_name in ("armkit", "numeric", "dls"):
                 r = run_mode(robot, targets, seeds, mode, solver_name)
