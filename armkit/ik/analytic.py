@@ -378,7 +378,8 @@ class ThreeParallelSolver:
         p16 = _sub(_sub(M[:3, 3].tolist(), self.p01), _matv(R06, self.p6T))  # type: ignore
         h6w = _matv(R06, h6)
         s3, s4 = self.s3, self.s4
-        out: list[AnalyticSolution] = []
+        names: list[str] = []
+        rows: list[tuple[float, ...]] = []
         for shoulder, q1 in zip(("right", "left"), _sp4(p16, h1, h, self.delta), strict=False):
             h_w = _rotv(h1, q1, h)  # R01 h
             d5 = _dot(h_w, h6w)
@@ -396,13 +397,12 @@ class ThreeParallelSolver:
                 for elbow, t3 in zip(("up", "down"), _sp4(a, h, b, c3), strict=False):
                     rb = _rotv(h, t3, b)
                     t2 = _sp1(h, (a[0] + rb[0], a[1] + rb[1], a[2] + rb[2]), dp)
-                    q = (q1, t2, s3 * t3, s4 * (q234 - t2 - t3), q5, q6)
-                    out.append(
-                        AnalyticSolution(
-                            f"{shoulder}-{elbow}-{wrist}", np.array([_wrap(x) for x in q])
-                        )
-                    )
-        return out
+                    rows.append((q1, t2, s3 * t3, s4 * (q234 - t2 - t3), q5, q6))
+                    names.append(f"{shoulder}-{elbow}-{wrist}")
+        if not rows:
+            return []
+        Q = pi - (pi - np.array(rows)) % (2.0 * pi)  # wrapped to (-π, π]
+        return [AnalyticSolution(n, q) for n, q in zip(names, Q, strict=True)]
 
 
 def solver_for(
