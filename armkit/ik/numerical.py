@@ -96,6 +96,11 @@ _POSITION_WEIGHT = 1.3
 _ROT_WEIGHT = 0.1  # weight of orientation against position when picking restart seeds
 
 
+def _first_window(cost: float) -> int:
+    """Stall window of the first attempt (from the caller's q0), given its starting cost."""
+    return _NEAR_START_WINDOW if cost < _NEAR_START_COST else 1
+
+
 def parse_mask(mask: object) -> np.ndarray:
     """A task mask as a (6,) bool array over ``[x, y, z, rx, ry, rz]`` in target axes.
 
@@ -281,6 +286,8 @@ class _SeedBank:
         self.scaled_model, self.scaled_data = ms, ms.createData()
         self.any_prismatic = bool(km.prismatic.any())
         self.q_scale = np.where(km.prismatic, w, 1.0)
+        # damping λ|δq|² in scaled coordinates is λ δq_sᵀ diag(1/q_scale²) δq_s
+        self.damp_diag = 1.0 / self.q_scale**2 if self.any_prismatic else None
         self.lo_s, self.hi_s = km.lower * self.q_scale, km.upper * self.q_scale
         self.lob_s = np.maximum(self.lo_s, -_BIG)
         self.hib_s = np.minimum(self.hi_s, _BIG)
@@ -483,6 +490,7 @@ class _Solver:
         pw = self.pw
         Mt_inv = self.Mt_inv_scaled
         scaled_q = bank.any_prismatic
+        damp_diag = bank.damp_diag
         if scaled_q:
             q = q * bank.q_scale
         cjj, upd, gfj, log6, jlog6 = (
@@ -516,8 +524,7 @@ class _Solver:
         if cost < near:  # |v| and |t| differ at second order, so test the true errors here
             t, w = Me.translation, e[3:]
             pe, re = sqrt(t.dot(t)), sqrt(w.dot(w))
-        if window == 0:  # the caller's start: patient if it starts near the target
-            window = _NEAR_START_WINDOW if cost < _NEAR_START_COST else 1
+        window = window or _first_window(cost)
         extra = 1.0
         it = 0
         history = [cost]
@@ -541,7 +548,10 @@ class _Solver:
                 g = At @ e
                 added = 0.0
             lam = (wbar + _DAMP_C * cost) * extra + 1e-12
-            Hd += lam - added
+            if damp_diag is None:
+                Hd += lam - added
+            else:
+                Hd += (lam - added) * damp_diag
             added = lam
             _, dq, info = dposv(H, g)
             x = q - dq
@@ -603,8 +613,7 @@ class _Solver:
         """
         e, A, pe, re = self.evaluate(q)
         cost = float(e.dot(e))
-        if window == 0:  # as in attempt_simple
-            window = _NEAR_START_WINDOW if cost < _NEAR_START_COST else 1
+        window = window or _first_window(cost)
         extra = 1.0
         it = 0
         posture = self.posture is not None

@@ -539,3 +539,34 @@ def test_ik_batch_uses_the_closed_form_like_ik():
         single = robot.ik(T, q0)
         np.testing.assert_array_equal(single.q, r.q)
         assert r.success and r.iterations == 0
+
+
+# ----------------------------------------------------------------------------- solver internals
+@pytest.mark.parametrize("name", ["panda_mdh", "cobra600", "stanford"])
+def test_common_case_loop_matches_the_general_one(name):
+    """The common-case loop runs on a length-scaled copy of the model (prismatic coordinates
+    scaled too); the general loop weighs the error rows explicitly. Identity joint weights send
+    a request down the general loop without changing the problem, so both must agree."""
+    robot = ROBOTS[name]
+    rng = np.random.default_rng(45)
+    for k in range(15):
+        T = robot.fk(robot.random_q(rng))
+        q0 = robot.random_q(rng)
+        a = robot.ik(T, q0, rng=k, timeout=None, method="numerical")
+        b = robot.ik(T, q0, rng=k, timeout=None, joint_weights=np.ones(robot.nq))
+        assert a.success and b.success
+        assert a.iterations == b.iterations and a.restarts == b.restarts
+        np.testing.assert_allclose(a.q, b.q, atol=1e-8)
+
+
+def test_a_start_near_the_target_keeps_its_branch():
+    robot = ROBOTS["ur5_dh"]
+    rng = np.random.default_rng(46)
+    same = 0
+    for k in range(50):
+        q = robot.random_q(rng)
+        q0 = np.clip(q + rng.normal(0.0, 0.1, 6), *robot.qlim)
+        res = robot.ik(robot.fk(q), q0, rng=k, method="numerical")
+        assert res.success
+        same += np.abs(res.q - q).max() < 1e-4
+    assert same >= 47  # 98 % measured; a restart from the bank would land on another branch
