@@ -130,6 +130,15 @@ def run_mode(robot, targets, seeds, mode, solver_name, passes):
     return out
 
 
+def machine_speed():
+    """Time of a fixed pure-Python loop [ms]: how fast this VM runs right now (quiet: ~280)."""
+    t = time.perf_counter()
+    x = 0
+    for i in range(3_000_000):
+        x += i * i
+    return (time.perf_counter() - t) * 1e3
+
+
 def warm_up(robot, seconds=2.0):
     """Imports, the restart bank, and a CPU at full speed before anything is timed.
 
@@ -163,6 +172,7 @@ def main():
         mid = np.where(np.isfinite(lo) & np.isfinite(hi), 0.5 * (lo + hi), 0.0)
         seeds_b = [mid.copy() for _ in range(n)]
         warm_up(robot)
+        print(f"# {name}: machine speed {machine_speed():.0f} ms (pure-Python loop; quiet ~280)")
         for mode, seeds in (("A", seeds_a), ("B", seeds_b)):
             for solver_name in ("armkit", "numeric", "dls"):
                 passes = 1 if solver_name == "dls" else PASSES
