@@ -232,31 +232,6 @@ def _rotv(k: _V3, theta: float, v: _V3) -> _V3:
     )
 
 
-def _sp4(h: _V3, k: _V3, p: _V3, d: float) -> list[float]:
-    """Paden-Kahan subproblem 4: the angles θ with ``hᵀ rot(k, θ) p = d`` (k a unit vector).
-
-    ``rot(k, θ) p = p_k + cos θ p_⊥ + sin θ (k × p)``, so ``A cos θ + B sin θ = C``.
-    """
-    kp = _dot(k, p)
-    hk = _dot(h, k)
-    A = _dot(h, p) - hk * kp
-    B = _dot(h, _cross(k, p))
-    C = d - hk * kp
-    R = math.hypot(A, B)
-    if R < 1e-12:
-        return []
-    c = C / R
-    if c > 1.0 + _TOL or c < -1.0 - _TOL:
-        return []
-    phi = math.atan2(B, A)
-    if c >= 1.0:
-        return [phi]
-    if c <= -1.0:
-        return [phi + pi]
-    a = math.acos(c)
-    return [phi + a, phi - a]
-
-
 def _sp1(k: _V3, p: _V3, q: _V3) -> float:
     """Paden-Kahan subproblem 1: the angle θ rotating p onto q about the unit axis k."""
     kp, kq = _dot(k, p), _dot(k, q)
@@ -284,13 +259,14 @@ def _mattv(R: list[list[float]], v: _V3) -> _V3:
 class ThreeParallelSolver:
     r"""Closed-form IK of 6R arms whose joints 2, 3, 4 are parallel and whose axes 5, 6 meet.
 
-    That is the Universal Robots family (UR3/UR5/UR10 and their e-series), whatever their
-    URDF's frames. The geometry is read off the model at ``q = 0`` as the product of
-    exponentials ``R_0T = rot(h₁, q₁) ⋯ rot(h₆, q₆) R_6T``, ``p_0T = p₀₁ + R₀₁ p₁₂ + ⋯ + R₀₆
-    p_6T`` (joint axes ``h_i`` and the vectors ``p`` between points on consecutive axes,
-    after Elias & Wen, "IK-Geo: unified robot inverse kinematics using subproblem
-    decomposition", 2022). With ``h`` the common direction of axes 2-4 and the point on axis
-    6 moved to where it meets axis 5:
+    The first axis must be perpendicular to the parallel ones. That is the Universal Robots
+    family (UR3/UR5/UR10 and their e-series), whatever their URDF's frames. The geometry is
+    read off the model at ``q = 0`` as the product of exponentials
+    ``R_0T = rot(h₁, q₁) ⋯ rot(h₆, q₆) R_6T``, ``p_0T = p₀₁ + R₀₁ p₁₂ + ⋯ + R₀₆ p_6T`` (joint
+    axes ``h_i`` and the vectors ``p`` between points on consecutive axes, after Elias & Wen,
+    "IK-Geo: unified robot inverse kinematics using subproblem decomposition", 2022). With
+    ``h`` the common direction of axes 2-4 and the point on axis 6 moved to where it meets
+    axis 5:
 
     1. ``hᵀ R₀₁ᵀ p₁₆`` does not depend on q₂…q₆: q₁ from subproblem 4 (shoulder ``right`` /
        ``left``), with ``p₁₆ = p_0T - p₀₁ - R₀₆ p_6T``.
@@ -300,31 +276,42 @@ class ThreeParallelSolver:
        closes the sum.
 
     Eight solutions for a generic reachable pose, named like ``"right-up-noflip"``; angles
-    are wrapped to (-π, π].
+    are wrapped to (-π, π]. The computation runs in a frame whose y axis is h and z axis h₁,
+    where most subproblems reduce to ``A cos θ + B sin θ = C`` with precomputed A, B.
     """
 
     def __init__(self, h: np.ndarray, o: np.ndarray, p_tool: np.ndarray, R_tool: np.ndarray):
-        def v3(x: np.ndarray) -> _V3:
-            return tuple(float(c) for c in x)  # type: ignore[return-value]
-
+        # Work in a frame whose y axis is the parallel direction h and whose z axis is h1
+        # (perpendicular to h; from_model checks): rotations about them are then plane
+        # rotations, and most of the subproblems below reduce to a few scalar products.
         hp = h[1]
-        self.h1, self.h, self.h5, self.h6 = v3(h[0]), v3(hp), v3(h[4]), v3(h[5])
+        Rc = np.array([np.cross(hp, h[0]), hp, h[0]])
+
+        def v3(x: np.ndarray) -> _V3:
+            return tuple(float(c) for c in Rc @ x)  # type: ignore[return-value]
+
+        self.Rc = Rc
         self.s3 = 1.0 if h[2].dot(hp) > 0 else -1.0
         self.s4 = 1.0 if h[3].dot(hp) > 0 else -1.0
         p12, p23, p34 = o[1] - o[0], o[2] - o[1], o[3] - o[2]
         p4_6 = o[5] - o[3]  # p45 + p56, with o6 where axes 5 and 6 meet (on axis 5)
         self.p01, self.p12, self.p4_6 = v3(o[0]), v3(p12), v3(p4_6)
         self.p6T = v3(p_tool - o[5])
-        self.R6T_T = np.array(R_tool.T)
+        self.K = R_tool.T @ Rc.T  # R06 in this frame is Rc R0T K
         self.delta = float(hp.dot(p12 + p23 + p34 + p4_6))
-        a = p23 - hp.dot(p23) * hp
-        b = p34 - hp.dot(p34) * hp
-        self.a, self.b = v3(a), v3(b)
-        self.ab2 = float(a.dot(a) + b.dot(b))
-        v = np.cross(hp, (1.0, 0.0, 0.0))
-        if v.dot(v) < 0.1:
-            v = np.cross(hp, (0.0, 1.0, 0.0))
-        self.v = v3(v / math.sqrt(v.dot(v)))  # a unit vector normal to h
+        self.h5, self.h6 = h5, h6 = v3(h[4]), v3(h[5])
+        # q5: y·rot(h5, q5) h6 = d5 is A5 cos q5 + B5 sin q5 = d5 - C5 (subproblem 4)
+        kp = _dot(h5, h6)
+        self.A5 = h6[1] - h5[1] * kp
+        self.B5 = _cross(h5, h6)[1]
+        self.C5 = h5[1] * kp
+        # q3: a·rot(y, t3) b = c3, with a, b the in-plane parts of p23, p34
+        ax, _, az = v3(p23)
+        bx, _, bz = v3(p34)
+        self.a = (ax, az)
+        self.b = (bx, bz)
+        self.A3, self.B3 = ax * bx + az * bz, ax * bz - az * bx
+        self.ab2 = ax * ax + az * az + bx * bx + bz * bz
 
     @classmethod
     def from_model(cls, km: KinematicModel, fid: int) -> ThreeParallelSolver | None:
@@ -358,8 +345,10 @@ class ThreeParallelSolver:
 
         if cross_norm(1, 2) > _PAR_TOL or cross_norm(1, 3) > _PAR_TOL:
             return None
-        if min(cross_norm(0, 1), cross_norm(4, 1), cross_norm(5, 4)) < _MIN_ANGLE:
+        if min(cross_norm(4, 1), cross_norm(5, 4)) < _MIN_ANGLE:
             return None
+        if abs(h[0].dot(h[1])) > _PAR_TOL:
+            return None  # the shoulder axis must be perpendicular to the parallel axes
         # where axes 5 and 6 meet: o5 + s h5 = o6 + t h6
         n = np.cross(h[4], h[5])
         w0 = o[5] - o[4]
@@ -373,36 +362,65 @@ class ThreeParallelSolver:
     def __call__(self, T: SE3) -> list[AnalyticSolution]:
         """Every solution for the frame pose ``T`` (SE3), inside the limits or not."""
         M = T._T
-        R06 = (M[:3, :3] @ self.R6T_T).tolist()
-        h, h1, h5, h6, v, a, b = self.h, self.h1, self.h5, self.h6, self.v, self.a, self.b
-        p16 = _sub(_sub(M[:3, 3].tolist(), self.p01), _matv(R06, self.p6T))  # type: ignore
+        Rc = self.Rc
+        R06 = (Rc @ M[:3, :3] @ self.K).tolist()
+        p0T = (Rc @ M[:3, 3]).tolist()
+        h5, h6, p12, p4_6 = self.h5, self.h6, self.p12, self.p4_6
+        px, py, pz = _sub(_sub(p0T, self.p01), _matv(R06, self.p6T))  # type: ignore[arg-type]
         h6w = _matv(R06, h6)
         s3, s4 = self.s3, self.s4
+        ax, az = self.a
+        bx, bz = self.b
+        cos, sin, atan2 = math.cos, math.sin, math.atan2
         names: list[str] = []
         rows: list[tuple[float, ...]] = []
-        for shoulder, q1 in zip(("right", "left"), _sp4(p16, h1, h, self.delta), strict=False):
-            h_w = _rotv(h1, q1, h)  # R01 h
-            d5 = _dot(h_w, h6w)
-            u = _mattv(R06, h_w)  # R06ᵀ R01 h
-            p1 = _sub(_rotv(h1, -q1, p16), self.p12)  # R01ᵀ p16 - p12
-            for wrist, q5 in zip(("noflip", "flip"), _sp4(h, h5, h6, d5), strict=False):
-                q6 = _sp1(h6, u, _rotv(h5, -q5, h))
-                # rot(h, q234) = R01ᵀ R06 rot(h6, -q6) rot(h5, -q5), applied to v (normal to h)
-                w = _rotv(h1, -q1, _matv(R06, _rotv(h6, -q6, _rotv(h5, -q5, v))))
-                q234 = _sp1(h, v, w)
-                d = _sub(p1, _rotv(h, q234, self.p4_6))
-                hd = _dot(h, d)
-                dp = (d[0] - hd * h[0], d[1] - hd * h[1], d[2] - hd * h[2])
-                c3 = 0.5 * (_dot(dp, dp) - self.ab2)
-                for elbow, t3 in zip(("up", "down"), _sp4(a, h, b, c3), strict=False):
-                    rb = _rotv(h, t3, b)
-                    t2 = _sp1(h, (a[0] + rb[0], a[1] + rb[1], a[2] + rb[2]), dp)
+        # 1. p16 · rot(z, q1) y = δ:  -sin q1 px + cos q1 py = δ
+        for shoulder, q1 in zip(("right", "left"), _cos_sin(py, -px, self.delta), strict=False):
+            c1, s1 = cos(q1), sin(q1)
+            hw = (-s1, c1, 0.0)  # R01 y
+            # 2. y · rot(h5, q5) h6 = (R01 y) · (R06 h6)
+            d5 = _dot(hw, h6w) - self.C5
+            u = _mattv(R06, hw)  # R06ᵀ R01 y
+            # R01ᵀ p16 - p12
+            p1 = (c1 * px + s1 * py - p12[0], -s1 * px + c1 * py - p12[1], pz - p12[2])
+            for wrist, q5 in zip(("noflip", "flip"), _cos_sin(self.A5, self.B5, d5), strict=False):
+                # 3. rot(h6, q6) u = rot(h5, -q5) y
+                q6 = _sp1(h6, u, _rotv(h5, -q5, (0.0, 1.0, 0.0)))
+                # rot(y, q234) = R01ᵀ R06 rot(h6, -q6) rot(h5, -q5): its action on x
+                wx, wy, wz = _matv(R06, _rotv(h6, -q6, _rotv(h5, -q5, (1.0, 0.0, 0.0))))
+                q234 = atan2(-wz, c1 * wx + s1 * wy)  # after rot(z, -q1)
+                # 4. the arm plane: rot(y, t2) (a + rot(y, t3) b) = d, in the x-z plane
+                c, s = cos(q234), sin(q234)
+                dx = p1[0] - (c * p4_6[0] + s * p4_6[2])
+                dz = p1[2] - (-s * p4_6[0] + c * p4_6[2])
+                c3 = 0.5 * (dx * dx + dz * dz - self.ab2)
+                for elbow, t3 in zip(("up", "down"), _cos_sin(self.A3, self.B3, c3), strict=False):
+                    c, s = cos(t3), sin(t3)
+                    mx, mz = ax + c * bx + s * bz, az - s * bx + c * bz
+                    t2 = atan2(-dz, dx) - atan2(-mz, mx)
                     rows.append((q1, t2, s3 * t3, s4 * (q234 - t2 - t3), q5, q6))
                     names.append(f"{shoulder}-{elbow}-{wrist}")
         if not rows:
             return []
         Q = pi - (pi - np.array(rows)) % (2.0 * pi)  # wrapped to (-π, π]
         return [AnalyticSolution(n, q) for n, q in zip(names, Q, strict=True)]
+
+
+def _cos_sin(A: float, B: float, C: float) -> list[float]:
+    """The angles θ with ``A cos θ + B sin θ = C`` (none, one, or two)."""
+    R = math.hypot(A, B)
+    if R < 1e-12:
+        return []
+    c = C / R
+    if c > 1.0 + _TOL or c < -1.0 - _TOL:
+        return []
+    phi = math.atan2(B, A)
+    if c >= 1.0:
+        return [phi]
+    if c <= -1.0:
+        return [phi + pi]
+    a = math.acos(c)
+    return [phi + a, phi - a]
 
 
 def solver_for(
