@@ -131,7 +131,7 @@ def run_mode(robot, targets, seeds, mode, solver_name, passes):
 
 
 def machine_speed():
-    """Time of a fixed pure-Python loop [ms]: how fast this VM runs right now (quiet: ~280)."""
+    """Time of a fixed pure-Python loop [ms]: how fast this VM runs right now (130-200 ms seen)."""
     t = time.perf_counter()
     x = 0
     for i in range(3_000_000):
@@ -172,7 +172,9 @@ def main():
         mid = np.where(np.isfinite(lo) & np.isfinite(hi), 0.5 * (lo + hi), 0.0)
         seeds_b = [mid.copy() for _ in range(n)]
         warm_up(robot)
-        print(f"# {name}: machine speed {machine_speed():.0f} ms (pure-Python loop; quiet ~280)")
+        print(
+            f"# {name}: machine speed {machine_speed():.0f} ms (a fixed pure-Python loop; lower is faster)"
+        )
         for mode, seeds in (("A", seeds_a), ("B", seeds_b)):
             for solver_name in ("armkit", "numeric", "dls"):
                 passes = 1 if solver_name == "dls" else PASSES
