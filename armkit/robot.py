@@ -55,6 +55,8 @@ class Robot:
             )
         self._km = model
         self.dh = dh
+        if dh is not None:
+            model.dh = dh  # the model's closed-form IK solver (if any) needs the table
         self.source = source
         # The two hot paths (IK and trajectory loops call them per sample) are bound straight
         # to the kinematics functions, skipping one Python call; the class methods below
@@ -298,31 +300,24 @@ class Robot:
         """
         from .ik import solve_ik
 
-        options.setdefault("analytic", self._analytic_solver())
         return solve_ik(self._km, target, q0, frame, **options)
 
     def _analytic_solver(self):
-        """The closed-form solver of this robot's tool frame, or None (cached per tool frame)."""
-        cache = self.__dict__.setdefault("_analytic", {})
-        key = self._km.tool_frame_id
-        if key not in cache:
-            from .errors import NotSupported
-            from .ik.analytic import solver_for
+        """The closed-form solver of this robot's tool frame, or None (cached on the model)."""
+        from .ik.analytic import closed_form_solver
 
-            try:
-                cache[key] = solver_for(self.dh, self._km)
-            except NotSupported:
-                cache[key] = None
-        return cache[key]
+        return closed_form_solver(self._km)
 
     def ik_batch(self, targets: Sequence[SE3], q0: object = None, **options: Any) -> list[IKResult]:
         """IK of many independent targets (``workers=`` processes, ``progress=True``).
 
-        Each target is solved as :meth:`ik` would (closed form first where the robot has one).
+        Each target is solved as :meth:`ik` would (closed form first where the robot has one;
+        the solver is handed to worker processes, which rebuild the model from its URDF).
         """
         from .ik.path import ik_batch
 
-        options.setdefault("analytic", self._analytic_solver())
+        if options.get("analytic", True) is True:
+            options["analytic"] = self._analytic_solver() or False
         return ik_batch(self._km, targets, q0, **options)
 
     def ik_path(self, poses: Sequence[SE3], q0: object, **options: Any) -> IKPathResult:

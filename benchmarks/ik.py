@@ -18,8 +18,9 @@ Protocol (fixed; printed with the results):
     rows are the fastest of 3 passes over the same targets ("slowest" gives the slowest pass's
     mean); success columns are the worst pass's. The DLS baseline gets one pass.
   * Rows: "armkit" is robot.ik as a user calls it (on robots with a closed form -- the UR5 and
-    the Puma560 here -- the closed-form solution nearest the seed, checked by FK); "numeric"
-    is armkit.ik.solve_ik, the QP/Levenberg-Marquardt iteration alone with no closed form.
+    the Puma560 here -- the closed-form solution nearest the seed, checked by FK;
+    armkit.ik.solve_ik does the same); "numeric" is solve_ik(..., analytic=False), the
+    QP/Levenberg-Marquardt iteration alone with no closed form.
   * Baseline: the damped-least-squares loop of Pinocchio's IK example (log6 error, Jlog6,
     full Newton steps, damping 1e-6, 200 iterations, limits checked at the end), with random
     restarts inside the same time budget.
@@ -82,7 +83,7 @@ def one_pass(robot, targets, seeds, mode, solver_name):
         Tinv_pin = pin.SE3(T.as_matrix()).inverse()
         t = time.perf_counter()
         if solver_name in ("armkit", "numeric"):
-            solve = robot.ik if solver_name == "armkit" else partial(solve_ik, km)
+            solve = robot.ik if solver_name == "armkit" else partial(solve_ik, km, analytic=False)
             if mode == "A":
                 res = solve(T, q0, timeout=0.02, rng=k)
             else:
@@ -151,7 +152,7 @@ def warm_up(robot, seconds=2.0):
     while time.perf_counter() - t0 < seconds:
         T = robot.fk(robot.random_q(rng))
         robot.ik(T, robot.random_q(rng), timeout=0.02)
-        solve_ik(robot.model, T, robot.random_q(rng), timeout=0.02)
+        solve_ik(robot.model, T, robot.random_q(rng), timeout=0.02, analytic=False)
 
 
 def main():

@@ -456,6 +456,22 @@ def solver_for(
     )
 
 
+def closed_form_solver(km: KinematicModel) -> Callable[[SE3], list[AnalyticSolution]] | None:
+    """The closed-form solver of a model's tool frame, or None (cached on the model).
+
+    DH-based solvers use ``km.dh`` (set when the model came from a DH table); the UR-type
+    solver reads the geometry off the model itself.
+    """
+    cache = km.__dict__.setdefault("_closed_form", {})
+    key = km.tool_frame_id
+    if key not in cache:
+        try:
+            cache[key] = solver_for(km.dh, km)
+        except NotSupported:
+            cache[key] = None
+    return cache[key]
+
+
 def solve_analytic(
     km: KinematicModel,
     T: object,

@@ -50,6 +50,7 @@ from ..errors import InvalidInput, SolverError
 from ..models.model import KinematicModel
 from ..spatial import SE3
 from ..spatial._math import TWO_PI
+from .analytic import closed_form_solver
 from .result import AnalyticSolution, IKResult
 
 _MASKS = {
@@ -675,7 +676,7 @@ def solve_ik(
     rng: int | np.random.Generator | None = None,
     allow_q0_outside_limits: bool = False,
     seeds: Sequence[object] | Callable[[], Sequence[object]] = (),
-    analytic: Callable[[SE3], Sequence[AnalyticSolution]] | None = None,
+    analytic: Callable[[SE3], Sequence[AnalyticSolution]] | bool = True,
     method: str = "auto",
 ) -> IKResult:
     """Inverse kinematics of one target pose, with hard joint limits.
@@ -709,10 +710,11 @@ def solve_ik(
             as the first restarts; or a callable returning them, called only if a restart is
             needed. ``Robot.ik`` passes the closed-form solutions this way when the robot has
             them when asked for ``method="numerical"``.
-        analytic: The model's closed-form solver for its tool frame (a callable from a pose
-            to its :class:`AnalyticSolution` list; ``Robot.ik`` passes the robot's own). Used
-            only for full-pose requests on the tool frame.
-        method: With ``analytic``: ``"auto"`` (default) returns, for a request with no
+        analytic: Closed-form solutions: True (default) for the model's own closed-form solver
+            (:func:`armkit.ik.analytic.closed_form_solver`: planar and Puma560-type DH robots,
+            UR-type arms from any URDF), False for none, or a callable from a pose to its
+            :class:`AnalyticSolution` list. Used only for full-pose requests on the tool frame.
+        method: With closed-form solutions: ``"auto"`` (default) returns, for a request with no
             posture, joint weights or step bound, the closed-form solution nearest ``q0``
             inside the limits (see :func:`nearest_copies`), checked by FK, with zero
             iterations; if it misses the tolerances the iteration starts there and the other
@@ -798,7 +800,9 @@ def solve_ik(
     q = s.wrap(q)
     if method not in ("auto", "numerical"):
         raise InvalidInput(f"method must be 'auto' or 'numerical', got {method!r}")
-    if analytic is not None and s.full and s.fid == km.tool_frame_id:
+    if analytic is True:
+        analytic = closed_form_solver(km) or False
+    if analytic is not False and s.full and s.fid == km.tool_frame_id:
         q_ref = q.copy()
 
         def closed_form() -> list[np.ndarray]:

@@ -41,6 +41,7 @@ class KinematicModel:
         velocity_limit: Joint speed limits from the URDF, (nv,); inf where the URDF gives 0.
         continuous: (nq,) bool mask of continuous joints.
         tool_frame: Name of the default frame for FK/Jacobians/IK.
+        dh: The DH table the model was generated from (set by ``Robot.from_dh``), or None.
     """
 
     def __init__(
@@ -104,6 +105,7 @@ class KinematicModel:
         self.velocity_limit.flags.writeable = False
         self.continuous.flags.writeable = False
         self.prismatic.flags.writeable = False
+        self.dh: Any = None
         self._frame_ids: dict[str, int] = {}
         for i, f in enumerate(model.frames):
             self._frame_ids.setdefault(f.name, i)

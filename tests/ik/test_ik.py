@@ -380,7 +380,9 @@ def _distinct_numerical_solutions(robot, T, rng, n_starts):
 
     found = []
     for _ in range(n_starts):
-        res = solve_ik(robot.model, T, robot.random_q(rng), max_restarts=0, timeout=None)
+        res = solve_ik(
+            robot.model, T, robot.random_q(rng), max_restarts=0, timeout=None, analytic=False
+        )
         if res.success:
             w = np.angle(np.exp(1j * res.q))
             if not any(np.abs(np.angle(np.exp(1j * (w - f)))).max() < 1e-4 for f in found):
@@ -570,3 +572,18 @@ def test_a_start_near_the_target_keeps_its_branch():
         assert res.success
         same += np.abs(res.q - q).max() < 1e-4
     assert same >= 47  # 98 % measured; a restart from the bank would land on another branch
+
+
+def test_the_function_uses_the_models_closed_form_like_robot_ik():
+    from armkit.ik import solve_ik
+
+    robot = ROBOTS["puma560"]
+    q = np.array([0.1, -0.5, 0.6, 0.2, 0.7, -0.3])
+    T = robot.fk(q)
+    q0 = robot.neutral()
+    a = solve_ik(robot.model, T, q0)
+    b = robot.ik(T, q0)
+    assert a.iterations == 0 and b.iterations == 0
+    np.testing.assert_array_equal(a.q, b.q)
+    c = solve_ik(robot.model, T, q0, analytic=False, rng=1)
+    assert c.success and c.iterations >= 1
