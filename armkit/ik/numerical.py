@@ -582,11 +582,9 @@ class _Solver:
                 extra = max(extra * _EXTRA_DOWN, _EXTRA_MIN)
                 g = None
             else:
-                if pe <= tol_ps and re <= tol_r:
-                    break
                 extra *= 10.0  # reject the step, damp harder (H and g stay those of q)
                 if extra > 1e6:
-                    outcome = "stalled"
+                    outcome = "converged" if pe <= tol_ps and re <= tol_r else "stalled"
                     break
             history.append(cost)
             if len(history) > window and cost > _STALL_RATIO * history[-window - 1]:
@@ -594,8 +592,8 @@ class _Solver:
                 # and still improving (linear convergence at a workspace-boundary target)
                 if cost > _CLOSE or (
                     len(history) > _NEAR_WINDOW and cost > 0.999 * history[-_NEAR_WINDOW - 1]
-                ):
-                    outcome = "stalled"
+                ):  # (or as close as it gets, e.g. near a singularity: then within tolerance)
+                    outcome = "converged" if pe <= tol_ps and re <= tol_r else "stalled"
                     break
         return (q / bank.q_scale if scaled_q else q), cost, it, outcome
 
@@ -645,14 +643,16 @@ class _Solver:
             else:
                 extra *= 10.0  # reject the step, damp harder
                 if extra > 1e6:
-                    return q, cost, it, "stalled"
+                    done = not posture and pe <= tol_p and re <= tol_r
+                    return q, cost, it, "converged" if done else "stalled"
             history.append(cost)
             w = window
             if len(history) > w and cost > _STALL_RATIO * history[-w - 1] and not on_target:
                 if cost > _CLOSE or (
                     len(history) > _NEAR_WINDOW and cost > 0.999 * history[-_NEAR_WINDOW - 1]
-                ):
-                    return q, cost, it, "stalled"  # too little progress: a local minimum
+                ):  # too little progress: a local minimum (or as close as it gets)
+                    done = not posture and pe <= tol_p and re <= tol_r
+                    return q, cost, it, "converged" if done else "stalled"
 
 
 def solve_ik(

@@ -27,14 +27,16 @@ def log6_norm(robot, q, T):
 SIX_DOF_PLUS = ["puma560", "stanford", "ur5_dh", "kr5", "panda_mdh"]
 
 
+@pytest.mark.parametrize("method", ["auto", "numerical"])
 @pytest.mark.parametrize("name", SIX_DOF_PLUS)
-def test_fk_ik_round_trip(name):
+def test_fk_ik_round_trip(name, method):
     robot = ROBOTS[name]
     rng = np.random.default_rng(10)
     for k in range(25):
         q_true = robot.random_q(rng)
         T = robot.fk(q_true)
-        res = robot.ik(T, robot.random_q(rng), rng=k, timeout=0.2)
+        analytic = method == "auto"  # "numerical": the iteration alone, no closed-form seeds
+        res = robot.ik(T, robot.random_q(rng), rng=k, timeout=0.2, method=method, analytic=analytic)
         assert res.success, res
         assert robot.within_limits(res.q)
         assert log6_norm(robot, res.q, T) <= 1e-6
