@@ -21,16 +21,20 @@ class ERDArm:
     Attributes:
         tool_frame: Default frame for FK/IK.
         locked: Joints fixed at a value (e.g. the Panda's fingers), name -> position.
+        urdf_filename: The URDF file to read instead of the loader's own (see ``ur3``).
     """
 
     tool_frame: str | None = None
     locked: dict[str, float] = field(default_factory=dict)
+    urdf_filename: str | None = None
 
 
 #: The arms armkit knows how to present (others may still load by their ERD name).
 ARMS: dict[str, ERDArm] = {
     "panda": ERDArm("panda_hand_tcp", {"panda_finger_joint1": 0.0, "panda_finger_joint2": 0.0}),
-    "ur3": ERDArm("tool0"),
+    # example-robot-data-loaders 5.0.0 maps "ur3" to its UR5 loader; the UR3's own URDF is
+    # in the data next to the UR5's
+    "ur3": ERDArm("tool0", urdf_filename="ur3_robot.urdf"),
     "ur5": ERDArm("tool0"),
     "ur10": ERDArm("tool0"),
     "ur3_limited": ERDArm("tool0"),
@@ -80,7 +84,8 @@ def locate(name: str) -> tuple[str, str, ERDArm]:
         )
     from example_robot_data.robots_loader import getModelPath
 
-    rel = join(cls.path, cls.urdf_subpath, cls.urdf_filename)
+    arm = ARMS.get(name, ERDArm())
+    rel = join(cls.path, cls.urdf_subpath, arm.urdf_filename or cls.urdf_filename)
     try:
         model_path = cls.model_path or getModelPath(rel)
     except OSError as e:
@@ -89,4 +94,4 @@ def locate(name: str) -> tuple[str, str, ERDArm]:
     if not exists(urdf_path):
         raise ModelError(f"example-robot-data URDF for {name!r} not found at {urdf_path}")
     package_dir = join(model_path, "..", "..")
-    return urdf_path, package_dir, ARMS.get(name, ERDArm())
+    return urdf_path, package_dir, arm

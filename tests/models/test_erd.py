@@ -84,10 +84,23 @@ def test_ik_round_trip(erd_robot):
             assert np.linalg.norm((T.inverse() @ erd_robot.fk(res.q)).log()) <= 1e-6
 
 
-@pytest.mark.parametrize("name", ["ur5", "ur10"])
+@pytest.mark.parametrize("name", ["ur3", "ur5", "ur10"])
 def test_ur_closed_form_from_the_urdf(name):
     from tests.ik.test_ik import check_three_parallel_solutions
 
     robot = Robot.load(name)
     check_three_parallel_solutions(robot, np.random.default_rng(5), n_poses=30)
     assert not Robot.load("panda")._analytic_solver()
+
+
+def test_ur3_is_the_ur3():
+    """example-robot-data-loaders maps "ur3" to its UR5 loader; armkit reads the UR3's URDF.
+
+    At q = 0 the tool sits at (a2 + a3, d4 + d6, d1 - d5) of Universal Robots' published UR3
+    DH table (a2 = 0.24365, a3 = 0.21325, d1 = 0.1519, d4 = 0.11235, d5 = 0.08535,
+    d6 = 0.0819; signs as in the URDF's frames).
+    """
+    ur3 = Robot.load("ur3")
+    assert ur3.model.urdf_path.endswith("ur3_robot.urdf")
+    expected = [0.24365 + 0.21325, 0.11235 + 0.0819, 0.1519 - 0.08535]
+    np.testing.assert_allclose(ur3.fk(np.zeros(6)).translation, expected, atol=1e-9)
