@@ -6,6 +6,7 @@ everywhere: they name the argument, say what shape/value was expected and what w
 
 from __future__ import annotations
 
+import math
 import numbers
 from collections.abc import Sequence
 
@@ -64,7 +65,7 @@ def as_scalar(x: object, name: str) -> float:
         if arr.size != 1 or arr.ndim > 1:
             raise InvalidInput(f"{name} must be a scalar, got {_describe(x)}")
         v = float(arr.reshape(()))
-    if not np.isfinite(v):
+    if not math.isfinite(v):
         raise InvalidInput(f"{name} must be finite, got {v}")
     return v
 

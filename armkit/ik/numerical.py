@@ -97,6 +97,14 @@ _POSITION_WEIGHT = 1.3
 _ROT_WEIGHT = 0.1  # weight of orientation against position when picking restart seeds
 
 
+def _window(restarts: int) -> int:
+    """Stall window of an attempt after this many restarts (0: decided by _first_window)."""
+    for below, w in _STALL_WINDOWS:
+        if restarts < below:
+            return w
+    return _STALL_WINDOW
+
+
 def _first_window(cost: float) -> int:
     """Stall window of the first attempt (from the caller's q0), given its starting cost."""
     return _NEAR_START_WINDOW if cost < _NEAR_START_COST else 1
@@ -844,7 +852,7 @@ def solve_ik(
     while True:
         attempts += 1
         run = s.attempt_simple if s.simple and max_step is None else s.attempt
-        window = next((w for r, w in _STALL_WINDOWS if restarts < r), _STALL_WINDOW)
+        window = _window(restarts)
         q, cost, its, outcome = run(q, tol_p, tol_r, max_iterations, deadline, window)
         iterations += its
         if cost < best_cost or outcome == "converged":
