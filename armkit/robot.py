@@ -336,18 +336,9 @@ class Robot:
         Raises:
             NotSupported: This robot has no closed-form solver.
         """
-        solver = self._analytic_solver()
-        if solver is None:
-            from .ik.analytic import solver_for
+        from .ik.analytic import solve_analytic
 
-            solver_for(self.dh, self._km)  # raises NotSupported with the explanation
-        if not isinstance(target, SE3):
-            raise InvalidInput(f"target must be an SE3, got {type(target).__name__}")
-        sols = solver(target)
-        if not within_limits:
-            return sols
-        lo, hi = self._km.lower, self._km.upper
-        return [s for s in sols if (s.q.clip(lo, hi) == s.q).all()]
+        return solve_analytic(self._km, target, within_limits=within_limits)
 
     def resolved_rate(self, goal: SE3, **options: Any) -> ResolvedRateController:
         """A resolved-rate motion controller toward ``goal`` (see :mod:`armkit.ik.rrmc`)."""

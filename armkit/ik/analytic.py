@@ -481,11 +481,19 @@ def solve_analytic(
 ) -> list[AnalyticSolution]:
     """Every closed-form solution for ``T`` (SE3), optionally only those inside the limits.
 
+    ``dh`` defaults to the model's own table (``km.dh``); for the tool frame with that table,
+    the model's cached solver (:func:`closed_form_solver`) is used.
+
     Raises:
         NotSupported: No closed-form solver for this robot.
         InvalidInput: ``T`` is not an SE3.
     """
-    solver = solver_for(dh, km, frame)
+    dh = km.dh if dh is None else dh
+    solver = None
+    if dh is km.dh and km.frame_id(frame) == km.tool_frame_id:
+        solver = closed_form_solver(km)
+    if solver is None:
+        solver = solver_for(dh, km, frame)  # raises NotSupported if there is none
     if not isinstance(T, SE3):
         raise InvalidInput(f"target must be an SE3, got {type(T).__name__}")
     sols = solver(T)
