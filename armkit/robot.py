@@ -329,6 +329,9 @@ class Robot:
     def ik_analytic(self, target: SE3, within_limits: bool = True) -> list[AnalyticSolution]:
         """Every closed-form solution (named) for ``target``, inside the limits by default.
 
+        Inside the limits means every 2π copy of each solution that lies inside them, so a
+        joint whose range reaches past ±π (or spans more than a turn) is covered.
+
         Available for two- and three-link planar arms, Puma560-type arms (DH robots) and 6R
         arms of the Universal Robots type (joints 2-4 parallel, axes 5 and 6 meeting), from a
         DH table or a URDF (see :mod:`armkit.ik.analytic`).

@@ -1,7 +1,8 @@
 """Inverse kinematics: numerical (QP, hard limits), closed form, paths, resolved-rate control."""
 
 from .analytic import solve_analytic
-from .numerical import SOLVERS, nearest_copies, parse_mask, pose_error, solve_box_qp, solve_ik
+from .copies import copies_within_limits, nearest_copies
+from .numerical import SOLVERS, parse_mask, pose_error, solve_box_qp, solve_ik
 from .path import ik_batch, ik_path
 from .result import REASONS, AnalyticSolution, IKPathResult, IKResult
 from .rrmc import ResolvedRateController, RRMCResult, RRMCStep
@@ -17,6 +18,7 @@ __all__ = [
     "ResolvedRateController",
     "ik_batch",
     "ik_path",
+    "copies_within_limits",
     "nearest_copies",
     "parse_mask",
     "pose_error",

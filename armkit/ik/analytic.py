@@ -29,6 +29,7 @@ from ..errors import InvalidInput, NotSupported
 from ..models.dh import DHRobot
 from ..models.model import KinematicModel
 from ..spatial import SE3
+from .copies import copies_within_limits
 from .result import AnalyticSolution
 
 _TOL = 1e-9
@@ -136,9 +137,8 @@ def _is_puma(dh: DHRobot) -> bool:
 def puma(dh: DHRobot, T: SE3) -> list[AnalyticSolution]:
     """The (up to) eight solutions of a Puma560-type arm for pose ``T`` (see module docstring).
 
-    At a wrist singularity (q₅ = 0) only q₄ + q₆ is defined; q₄ is then 0. Joints whose range
-    exceeds ±π (the Puma's q₄ and q₆) also reach each solution shifted by 2π; those copies
-    are not listed.
+    At a wrist singularity (q₅ = 0) only q₄ + q₆ is defined; q₄ is then 0. Angles are wrapped
+    into one turn; :func:`solve_analytic` lists every 2π copy inside the joint limits.
     """
     L = dh.links
     d1, d3, d4, d6 = L[0].d, L[2].d, L[3].d, L[5].d
@@ -481,6 +481,12 @@ def solve_analytic(
 ) -> list[AnalyticSolution]:
     """Every closed-form solution for ``T`` (SE3), optionally only those inside the limits.
 
+    With ``within_limits`` (the default), each solution is given in joint coordinates inside
+    the limits: every 2π copy of it that lies inside them (joints whose range is wider than
+    one turn, or shifted past ±π, can give several; see
+    :func:`armkit.ik.copies.copies_within_limits`), and none when some joint has no copy
+    inside. Without it, the solver's own angles (wrapped into one turn) are returned.
+
     ``dh`` defaults to the model's own table (``km.dh``); for the tool frame with that table,
     the model's cached solver (:func:`closed_form_solver`) is used.
 
@@ -499,5 +505,6 @@ def solve_analytic(
     sols = solver(T)
     if not within_limits:
         return sols
-    lo, hi = km.lower, km.upper
-    return [s for s in sols if (s.q.clip(lo, hi) == s.q).all()]
+    return [
+        AnalyticSolution(s.name, q) for s in sols for q in copies_within_limits(km, s.q)
+    ]

@@ -51,6 +51,7 @@ from ..models.model import KinematicModel
 from ..spatial import SE3
 from ..spatial._math import TWO_PI
 from .analytic import closed_form_solver
+from .copies import nearest_copies
 from .result import AnalyticSolution, IKResult
 
 _MASKS = {
@@ -323,29 +324,6 @@ def _seed_bank(km: KinematicModel, fid: int) -> _SeedBank:
     if bank is None:
         bank = cache[fid] = _SeedBank(km, fid)
     return bank
-
-
-def nearest_copies(km: KinematicModel, Q: object, ref: np.ndarray) -> np.ndarray:
-    """Solutions ``Q`` (m, nq) as the copies nearest ``ref`` inside the limits, nearest first.
-
-    A revolute joint reaches the same pose at ``q + 2πk``: each joint of each row is moved by
-    the multiple of 2π that brings it nearest ``ref`` while inside the joint's limits (joints
-    with a range over 2π have several copies inside). Rows with a joint that has no copy
-    inside the limits are dropped; the rest are sorted by their distance to ``ref``.
-    Prismatic joints are left as they are.
-    """
-    S = np.asarray(Q, dtype=float).reshape(-1, km.nq)
-    lo, hi = km.lower, km.upper
-    rev = ~km.prismatic
-    C = S + np.where(rev, TWO_PI * np.round((ref - S) / TWO_PI), 0.0)  # nearest copy to ref
-    out = (C < lo) | (C > hi)
-    if out.any():  # the nearest copy is outside: the next one toward the inside, if inside
-        step = np.where(C < lo, TWO_PI, -TWO_PI)
-        C = np.where(out & rev, C + step, C)
-        keep = ((C >= lo) & (C <= hi)).all(axis=1)
-        C = C[keep]
-    d = C - ref
-    return C[np.argsort((d * d).sum(axis=1), kind="stable")]
 
 
 class _Solver:

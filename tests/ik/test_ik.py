@@ -284,7 +284,15 @@ def test_puma_eight_solutions():
         assert min(d) < 1e-8
         inside = robot.ik_analytic(T)
         assert all(robot.within_limits(s.q) for s in inside)
-        assert 1 <= len(inside) <= 8
+        # every 2π copy inside the limits is listed (q4, q6 span ±266°: up to two copies each)
+        lo, hi = robot.qlim
+        count = 0
+        for s in sols:
+            n = 1
+            for j in range(6):
+                n *= sum(lo[j] <= s.q[j] + 2 * np.pi * k <= hi[j] for k in range(-3, 4))
+            count += n
+        assert len(inside) == count >= 1
 
 
 def test_no_closed_form_raises():

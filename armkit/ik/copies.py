@@ -1,0 +1,71 @@
+"""The 2π copies of a revolute-joint solution that lie inside the joint limits.
+
+A revolute joint reaches the same pose at ``q + 2πk`` for every integer ``k``. Closed-form
+solvers return angles wrapped into one turn, but joint ranges need not be that turn: the Puma's
+textbook limits put q₂ in [-45°, 225°] and q₃ in [-225°, 45°], a UR joint spans ±2π. These two
+functions turn wrapped solutions into joint coordinates inside the limits.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+
+from ..models.model import KinematicModel
+from ..spatial._math import TWO_PI
+
+#: A solution this close outside a limit (round-off of the closed form) counts as on it.
+LIMIT_SLACK = 1e-12
+
+
+def nearest_copies(km: KinematicModel, Q: object, ref: np.ndarray) -> np.ndarray:
+    """Solutions ``Q`` (m, nq) as the copies nearest ``ref`` inside the limits, nearest first.
+
+    Each revolute joint of each row is moved by the multiple of 2π that brings it nearest
+    ``ref`` while inside the joint's limits (joints with a range over 2π have several copies
+    inside). Rows with a joint that has no copy inside the limits are dropped; the rest are
+    sorted by their distance to ``ref``. Prismatic joints are left as they are.
+    """
+    S = np.asarray(Q, dtype=float).reshape(-1, km.nq)
+    lo, hi = km.lower, km.upper
+    rev = ~km.prismatic
+    C = S + np.where(rev, TWO_PI * np.round((ref - S) / TWO_PI), 0.0)  # nearest copy to ref
+    out = (C < lo) | (C > hi)
+    if out.any():  # the nearest copy is outside: the next one toward the inside, if inside
+        step = np.where(C < lo, TWO_PI, -TWO_PI)
+        C = np.where(out & rev, C + step, C)
+        keep = ((C >= lo) & (C <= hi)).all(axis=1)
+        C = C[keep]
+    d = C - ref
+    return C[np.argsort((d * d).sum(axis=1), kind="stable")]
+
+
+def joint_copies(value: float, lower: float, upper: float, revolute: bool) -> list[float]:
+    """Every ``value + 2πk`` inside ``[lower, upper]``, ascending (revolute joints).
+
+    A continuous joint (infinite limits) keeps its one wrapped value; a prismatic joint keeps
+    ``value`` if it is inside. Values within ``LIMIT_SLACK`` outside a limit are put on it.
+    """
+    if not revolute or not (math.isfinite(lower) and math.isfinite(upper)):
+        if lower - LIMIT_SLACK <= value <= upper + LIMIT_SLACK:
+            return [min(max(value, lower), upper)]
+        return []
+    k0 = math.ceil((lower - LIMIT_SLACK - value) / TWO_PI)
+    k1 = math.floor((upper + LIMIT_SLACK - value) / TWO_PI)
+    return [min(max(value + TWO_PI * k, lower), upper) for k in range(k0, k1 + 1)]
+
+
+def copies_within_limits(km: KinematicModel, q: np.ndarray) -> list[np.ndarray]:
+    """Every configuration equal to ``q`` up to 2π per revolute joint and inside the limits.
+
+    The product over joints of :func:`joint_copies`: a joint with two copies inside its range
+    doubles the count. Empty when some joint has no copy inside.
+    """
+    rev = ~km.prismatic
+    per_joint = [
+        joint_copies(float(v), float(lo), float(hi), bool(r))
+        for v, lo, hi, r in zip(q, km.lower, km.upper, rev, strict=True)
+    ]
+    return [np.array(c) for c in itertools.product(*per_joint)]
