@@ -505,6 +505,4 @@ def solve_analytic(
     sols = solver(T)
     if not within_limits:
         return sols
-    return [
-        AnalyticSolution(s.name, q) for s in sols for q in copies_within_limits(km, s.q)
-    ]
+    return [AnalyticSolution(s.name, q) for s in sols for q in copies_within_limits(km, s.q)]
