@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
+import os
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
 
 from .._validation import as_scalar
-from ..errors import InvalidInput
+from ..errors import InvalidInput, SolverError
 from ..models.model import KinematicModel
 from ..spatial import SE3
 from .numerical import solve_ik
@@ -94,6 +96,8 @@ def ik_batch(
     Raises:
         InvalidInput: An argument has the wrong shape, type or value (the message says which and
             what is allowed).
+        SolverError: The worker processes could not start or died (e.g. a script without an
+            ``if __name__ == "__main__":`` guard); the call never hangs.
     """
     Ts = _targets(targets, "targets")
     n = len(Ts)
@@ -120,20 +124,76 @@ def ik_batch(
             out.append(solve_ik(km, T, s, rng=base + k, **kwargs))
             bar.update()
         return out
-    import multiprocessing as mp
-
     init = km.init_args()
     jobs = [
         (T.as_matrix(), s, {**kwargs, "rng": base + k})
         for k, (T, s) in enumerate(zip(Ts, starts, strict=True))
     ]
-    ctx = mp.get_context("spawn")
-    out = []
-    with ctx.Pool(workers, initializer=_worker_init, initargs=(init,)) as pool:
-        for res in pool.imap(_worker_solve, jobs, chunksize=max(1, n // (workers * 20))):
-            out.append(res)
-            bar.update()
+    return _run_in_processes(jobs, init, workers, bar)
+
+
+def _run_in_processes(
+    jobs: list[tuple[np.ndarray, Any, dict[str, Any]]],
+    init: dict[str, Any],
+    workers: int,
+    bar: _Progress,
+) -> list[IKResult]:
+    """Solve ``jobs`` in ``workers`` spawned processes, in order; a broken pool raises.
+
+    ``concurrent.futures`` (not ``multiprocessing.Pool``, which respawns dying workers forever)
+    reports a worker that cannot start as ``BrokenProcessPool``; that becomes a
+    :class:`~armkit.errors.SolverError` saying what to do.
+    """
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures.process import BrokenProcessPool
+
+    chunk = max(1, len(jobs) // (workers * 20))
+    out: list[IKResult] = []
+    try:
+        with ProcessPoolExecutor(
+            workers, mp_context=mp.get_context("spawn"), initializer=_worker_init, initargs=(init,)
+        ) as pool:
+            with _main_without_phantom_file():  # map submits every job, starting the workers
+                results = pool.map(_worker_solve, jobs, chunksize=chunk)
+            for res in results:
+                out.append(res)
+                bar.update()
+    except BrokenProcessPool as e:
+        raise SolverError(
+            "ik_batch: the worker processes died before finishing (a script that calls "
+            'ik_batch(workers>0) must do so under `if __name__ == "__main__":`, since '
+            "spawned workers import the script again); use workers=0 to solve in this process",
+            solver="ik_batch",
+            details=e,
+        ) from e
     return out
+
+
+@contextmanager
+def _main_without_phantom_file() -> Iterator[None]:
+    """Hide ``__main__.__file__`` while workers spawn when it names no file (``python - <``).
+
+    A spawned worker re-runs the parent's ``__main__`` from ``__main__.__file__``; for a script
+    read on standard input that is ``"<stdin>"``, which cannot be read, and every worker dies.
+    The workers need nothing from ``__main__`` (their functions live in armkit), and without a
+    ``__file__`` spawn does not try, as in an interactive session. Restored on exit.
+    """
+    main = sys.modules.get("__main__")
+    path = getattr(main, "__file__", None)
+    phantom = (
+        isinstance(path, str)
+        and getattr(main, "__spec__", None) is None
+        and not (os.path.isfile(path))
+    )
+    if not phantom:
+        yield
+        return
+    del main.__file__  # type: ignore[union-attr]
+    try:
+        yield
+    finally:
+        main.__file__ = path  # type: ignore[union-attr]
 
 
 def ik_path(
