@@ -120,7 +120,10 @@ class Robot:
         Bundled DH robots: ``puma560``, ``stanford``, ``ur5_dh``, ``kr5``, ``cobra600``,
         ``planar2``, ``planar3``, ``panda_mdh``. Example-robot-data arms (e.g. ``panda``,
         ``ur5``) are read from the installed data, offline; the Panda's fingers are locked so it
-        is the 7-DoF arm, with ``panda_hand_tcp`` as tool frame.
+        is the 7-DoF arm, with ``panda_hand_tcp`` as tool frame. The LeRobot SO-ARM arms
+        (``so100``, ``so101``) load as fixed-base 5-DoF arms with the jaw locked and the
+        gripper as tool; reach a position and a pointing direction with
+        ``robot.ik(target, q0, mask="pointing")``.
 
         Raises:
             RobotNotFound: The name is neither; the message lists what can be loaded.
@@ -146,6 +149,8 @@ class Robot:
             locked_joints=arm.locked or None,
         )
         robot.source = f"example-robot-data {key!r}"
+        if tool_frame is None:
+            robot._km.approach_axis = arm.approach_axis
         return robot
 
     @staticmethod

@@ -111,26 +111,37 @@ def _first_window(cost: float) -> int:
     return _NEAR_START_WINDOW if cost < _NEAR_START_COST else 1
 
 
-def parse_mask(mask: object) -> np.ndarray:
+def parse_mask(mask: object, approach_axis: int = 2) -> np.ndarray:
     """A task mask as a (6,) bool array over ``[x, y, z, rx, ry, rz]`` in target axes.
 
     Accepts ``None``/"full", "position", "orientation", "5dof" (free spin about the target's z
-    axis), or six booleans.
+    axis), "pointing" (position and the direction of the tool's approach axis, free spin about
+    it: ``approach_axis`` 0/1/2 for x/y/z; "5dof" when it is z), or six booleans. Keeping the
+    two rotation-vector rows across an axis fixes that axis' direction exactly: ``log(Rₜᵀ R)``
+    is ``θ u`` for a rotation by θ about u, so its other two rows vanish only when u is the
+    axis.
 
     Raises:
         InvalidInput: Anything else, or a mask that keeps no row.
     """
     if mask is None:
         return _FULL
+    if mask == "pointing":
+        keep = np.ones(6, dtype=bool)
+        keep[3 + approach_axis] = False
+        return keep
     if isinstance(mask, str):
         m = _MASKS.get(mask)
         if m is None:
-            raise InvalidInput(f"mask must be one of {list(_MASKS)} or six booleans, got {mask!r}")
+            raise InvalidInput(
+                f"mask must be one of {[*_MASKS, 'pointing']} or six booleans, got {mask!r}"
+            )
         return np.array(m, dtype=bool)
     arr = np.asarray(mask)
     if arr.shape != (6,) or not (arr.dtype == bool or np.all(np.isin(arr, (0, 1)))):
         raise InvalidInput(
-            f"mask must be one of {list(_MASKS)} or six booleans over [x, y, z, rx, ry, rz], "
+            f"mask must be one of {[*_MASKS, 'pointing']} or six booleans over "
+            "[x, y, z, rx, ry, rz], "
             f"got {mask!r}"
         )
     arr = arr.astype(bool)
@@ -673,8 +684,10 @@ def solve_ik(
         q0: (nq,) start configuration; None starts from the model's neutral configuration.
         frame: Frame to place on the target; None for the tool frame.
         mask: Task rows to satisfy: "full" (default), "position", "orientation", "5dof" (free
-            spin about the target z axis) or six booleans over ``[x, y, z, rx, ry, rz]`` in
-            target axes.
+            spin about the target z axis), "pointing" (position and the direction of the tool's
+            approach axis, ``km.approach_axis``: the way to reach a position and a pointing
+            direction with five joints, e.g. the SO-ARM) or six booleans over
+            ``[x, y, z, rx, ry, rz]`` in target axes.
         position_tolerance: Success threshold on the position error [m].
         rotation_tolerance: Success threshold on the rotation error [rad].
         max_iterations: Iteration cap of each attempt.
@@ -725,7 +738,7 @@ def solve_ik(
     t_start = time.perf_counter()
     if not isinstance(target, SE3):
         raise InvalidInput(f"target must be an SE3 (T_world_target), got {type(target).__name__}")
-    m = parse_mask(mask)
+    m = parse_mask(mask, km.approach_axis)
     tol_p = as_scalar(position_tolerance, "position_tolerance")
     tol_r = as_scalar(rotation_tolerance, "rotation_tolerance")
     if tol_p <= 0 or tol_r <= 0:

@@ -22,11 +22,17 @@ class ERDArm:
         tool_frame: Default frame for FK/IK.
         locked: Joints fixed at a value (e.g. the Panda's fingers), name -> position.
         urdf_filename: The URDF file to read instead of the loader's own (see ``ur3``).
+        fixed_base: Load as a fixed-base arm although the loader marks it free-flyer (the
+            SO-ARM desk arms: their URDFs are fixed-base).
+        approach_axis: The tool frame's approach (pointing) axis, 0/1/2 for x/y/z: the
+            rotation axis that :func:`pointing_mask` leaves free.
     """
 
     tool_frame: str | None = None
     locked: dict[str, float] = field(default_factory=dict)
     urdf_filename: str | None = None
+    fixed_base: bool = False
+    approach_axis: int = 2
 
 
 #: The arms armkit knows how to present (others may still load by their ERD name).
@@ -40,8 +46,15 @@ ARMS: dict[str, ERDArm] = {
     "ur3_limited": ERDArm("tool0"),
     "ur5_limited": ERDArm("tool0"),
     "ur10_limited": ERDArm("tool0"),
-    "kinova": ERDArm(),
-    "z1": ERDArm(),
+    # the end-effector frame between the two fingers, not a finger tip (the deepest leaf)
+    "kinova": ERDArm("j2s6s200_end_effector"),
+    # the gripper's fixed part; its jaw joint is locked (closed), so z1 is the 6-DoF arm
+    "z1": ERDArm("gripperStator", {"jointGripper": 0.0}),
+    # LeRobot's SO-ARM desk arms: 5-DoF, jaw locked closed. SO-101's gripper frame sits
+    # between the jaws with z along the approach; SO-100 has no such frame, so its tool is the
+    # gripper body, whose y axis is the wrist-roll (approach) axis.
+    "so101": ERDArm("gripper_frame_link", {"gripper": 0.0}, fixed_base=True),
+    "so100": ERDArm("gripper", {"gripper": 0.0}, fixed_base=True, approach_axis=1),
     "xarm7": ERDArm(),
     "double_pendulum": ERDArm(),
 }
@@ -77,14 +90,15 @@ def locate(name: str) -> tuple[str, str, ERDArm]:
     cls = loaders.get(name)
     if cls is None:
         raise RobotNotFound(name, loaders)
-    if getattr(cls, "free_flyer", False) or not getattr(cls, "urdf_filename", ""):
+    arm = ARMS.get(name, ERDArm())
+    floating = getattr(cls, "free_flyer", False) and not arm.fixed_base
+    if floating or not getattr(cls, "urdf_filename", ""):
         raise NotSupported(
             f"example-robot-data robot {name!r} has a floating base or no URDF; armkit loads "
             f"fixed-base arms such as {sorted(ARMS)}"
         )
     from example_robot_data.robots_loader import getModelPath
 
-    arm = ARMS.get(name, ERDArm())
     rel = join(cls.path, cls.urdf_subpath, arm.urdf_filename or cls.urdf_filename)
     try:
         model_path = cls.model_path or getModelPath(rel)

@@ -42,6 +42,8 @@ class KinematicModel:
         continuous: (nq,) bool mask of continuous joints.
         tool_frame: Name of the default frame for FK/Jacobians/IK.
         dh: The DH table the model was generated from (set by ``Robot.from_dh``), or None.
+        approach_axis: The tool frame's approach (pointing) axis, 0/1/2 for x/y/z (default z);
+            IK's ``mask="pointing"`` keeps the position and this axis' direction.
     """
 
     def __init__(
@@ -52,6 +54,7 @@ class KinematicModel:
         package_dirs: Sequence[str | Path] = (),
         locked_joints: dict[str, float] | None = None,
         urdf_path: str | None = None,
+        approach_axis: int = 2,
     ):
         import pinocchio as pin
 
@@ -63,6 +66,8 @@ class KinematicModel:
             "urdf_path": urdf_path,
         }
         prepared = prepare_for_pinocchio(urdf_text)
+        if locked_joints:
+            prepared.text, locked_joints = _rename_clashing_joints(prepared, locked_joints)
         try:
             model = pin.buildModelFromXML(prepared.text)
         except (ValueError, RuntimeError) as e:
@@ -106,6 +111,9 @@ class KinematicModel:
         self.continuous.flags.writeable = False
         self.prismatic.flags.writeable = False
         self.dh: Any = None
+        if approach_axis not in (0, 1, 2) or isinstance(approach_axis, bool):
+            raise InvalidInput(f"approach_axis must be 0, 1 or 2 (x, y, z), got {approach_axis!r}")
+        self.approach_axis = int(approach_axis)
         self._frame_ids: dict[str, int] = {}
         for i, f in enumerate(model.frames):
             self._frame_ids.setdefault(f.name, i)
@@ -121,6 +129,7 @@ class KinematicModel:
         """Keyword arguments that rebuild this model (e.g. in a worker process)."""
         args = dict(self._init_args)
         args["tool_frame"] = self.tool_frame
+        args["approach_axis"] = self.approach_axis
         return args
 
     # ----------------------------------------------------------------- construction helpers
@@ -271,3 +280,26 @@ class KinematicModel:
         return any(
             inert.mass > 0 or np.any(inert.inertia != 0) for inert in self.model.inertias[1:]
         )
+
+
+def _rename_clashing_joints(
+    prepared: Any, locked: dict[str, float]
+) -> tuple[str, dict[str, float]]:
+    """Rename locked joints that share a link's name (the SO-ARM's ``gripper``).
+
+    Pinocchio's ``buildReducedModel`` finds frames by name and refuses a name that is both a
+    joint and a link frame. A locked joint leaves the model, so renaming it (to
+    ``<name>__locked``) changes nothing a user sees; the map of locked positions follows.
+    """
+    clash = [j for j in locked if j in prepared.link_parent or j == prepared.root]
+    clash = [j for j in clash if j in prepared.joint_names]
+    if not clash:
+        return prepared.text, locked
+    import xml.etree.ElementTree as ET
+
+    root = ET.fromstring(prepared.text)
+    for el in root.iter("joint"):  # the joints, and references to them in <transmission>s
+        if el.get("name") in clash:
+            el.set("name", f"{el.get('name')}__locked")
+    renamed = {(f"{j}__locked" if j in clash else j): v for j, v in locked.items()}
+    return ET.tostring(root, encoding="unicode"), renamed

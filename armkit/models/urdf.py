@@ -456,6 +456,7 @@ class PreparedURDF:
         continuous: Names of continuous joints (loaded as revolute joints without limits).
         root: Name of the root link.
         link_parent: For each link, the joint that has it as its child (root: absent).
+        joint_names: Every joint's name, in document order.
     """
 
     text: str
@@ -463,6 +464,7 @@ class PreparedURDF:
     continuous: list[str]
     root: str
     link_parent: dict[str, str]
+    joint_names: tuple[str, ...] = ()
 
 
 def prepare_for_pinocchio(text: str) -> PreparedURDF:
@@ -580,4 +582,5 @@ def prepare_for_pinocchio(text: str) -> PreparedURDF:
         continuous=continuous,
         root=root_link,
         link_parent={e.child: e.name for e in edges},
+        joint_names=tuple(e.name for e in edges),
     )

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yourdfpy
 
-from armkit import Robot
+from armkit import SE3, Robot
 
 pytestmark = pytest.mark.erd
 
@@ -104,3 +104,68 @@ def test_ur3_is_the_ur3():
     assert ur3.model.urdf_path.endswith("ur3_robot.urdf")
     expected = [0.24365 + 0.21325, 0.11235 + 0.0819, 0.1519 - 0.08535]
     np.testing.assert_allclose(ur3.fk(np.zeros(6)).translation, expected, atol=1e-9)
+
+
+# ----------------------------------------------------------------------------- SO-ARM arms
+@pytest.mark.parametrize("name", ["so100", "so101"])
+def test_so_arm_loads_as_a_fixed_base_five_dof_arm(name):
+    robot = Robot.load(name)  # the loaders mark these desk arms free-flyer
+    assert robot.nq == 5
+    assert "gripper" not in robot.joint_names  # the jaw is locked
+    # FK agrees with yourdfpy's own (jaw at 0) on the fixed-base URDF
+    urdf = yourdfpy.URDF.load(
+        robot.model.urdf_path, load_meshes=False, build_collision_scene_graph=False
+    )
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        q = robot.random_q(rng)
+        cfg = dict(zip(robot.joint_names, q, strict=True))
+        cfg["gripper"] = 0.0
+        urdf.update_cfg(cfg)
+        T_ref = urdf.get_transform(robot.tool_frame, urdf.base_link)
+        np.testing.assert_allclose(robot.fk(q).as_matrix(), T_ref, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", ["so100", "so101"])
+def test_so_arm_approach_axis_is_the_wrist_roll_axis(name):
+    # turning the last joint (wrist roll) leaves the approach axis where it is (and SO-100's
+    # tool origin, which is on the roll axis; SO-101's gripper frame is 7.9 mm off it)
+    robot = Robot.load(name)
+    axis = robot.model.approach_axis
+    rng = np.random.default_rng(4)
+    for _ in range(10):
+        q = robot.random_q(rng)
+        q2 = q.copy()
+        q2[4] = np.clip(q[4] + 0.7, *robot.qlim[:, 4])
+        T1, T2 = robot.fk(q).as_matrix(), robot.fk(q2).as_matrix()
+        if name == "so100":
+            np.testing.assert_allclose(T1[:3, 3], T2[:3, 3], atol=1e-9)
+        # SO-101's URDF writes π as 3.14159: its gripper z is 2.7e-6 rad off the roll axis
+        np.testing.assert_allclose(
+            T1[:3, axis], T2[:3, axis], atol=1e-9 if name == "so100" else 1e-5
+        )
+
+
+@pytest.mark.parametrize("name", ["so100", "so101"])
+def test_so_arm_reaches_position_and_pointing_direction(name):
+    robot = Robot.load(name)
+    axis = robot.model.approach_axis
+    rng = np.random.default_rng(5)
+    n, ok = 1000 if name == "so101" else 200, 0
+    for k in range(n):
+        T = robot.fk(robot.random_q(rng)).as_matrix()  # reachable: position + approach axis
+        res = robot.ik(SE3(T), robot.neutral(), mask="pointing", rng=k)
+        M = robot.fk(res.q).as_matrix()
+        assert robot.within_limits(res.q)
+        dp = np.linalg.norm(M[:3, 3] - T[:3, 3])
+        angle = np.arccos(np.clip(M[:3, axis] @ T[:3, axis], -1, 1))
+        good = dp < 1e-6 and angle < 1e-5
+        assert good == res.success or not res.success, (dp, angle, res)
+        ok += good
+    assert ok / n >= 0.995
+
+
+def test_preset_tool_frames_are_end_effectors():
+    assert Robot.load("kinova").tool_frame == "j2s6s200_end_effector"  # not a finger tip
+    z1 = Robot.load("z1")
+    assert z1.nq == 6 and z1.tool_frame == "gripperStator"  # the jaw joint is locked
