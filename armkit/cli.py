@@ -114,7 +114,7 @@ def _demo(args: argparse.Namespace) -> int:
         viewer.target(target)
         viewer.frame("goal", target, 0.08)
         viewer.play(ct)
-        viewer.camera("iso", target=T.translation)
+        viewer.camera("iso")  # fitted to the robot's bounding box
         if args.html:
             path = viewer.save_html(args.html)
             out.write(f"static scene written to {path} (opens offline in any browser)\n")

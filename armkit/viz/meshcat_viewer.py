@@ -26,15 +26,45 @@ from ..spatial import SE2, SE3
 if TYPE_CHECKING:
     from ..robot import Robot
 
-#: Camera presets: (yaw of the viewpoint about the vertical [rad], distance [m], height [m]).
-CAMERA_PRESETS: dict[str, tuple[float, float, float]] = {
-    "iso": (-math.pi / 4, 1.6, 1.0),
-    "front": (0.0, 2.0, 0.5),
-    "side": (-math.pi / 2, 2.0, 0.5),
-    "back": (math.pi, 2.0, 0.5),
-    "top": (0.0, 0.01, 2.5),
+#: Camera presets: where the camera looks from, as (azimuth of the viewpoint about the
+#: vertical, measured from +x [rad], elevation above the horizontal [rad]).
+CAMERA_PRESETS: dict[str, tuple[float, float]] = {
+    "iso": (-math.pi / 4, math.atan2(1.0, 1.6)),
+    "front": (0.0, math.atan2(0.5, 2.0)),
+    "side": (-math.pi / 2, math.atan2(0.5, 2.0)),
+    "back": (math.pi, math.atan2(0.5, 2.0)),
+    "top": (0.0, math.pi / 2 - 1e-3),
 }
+#: Meshcat's perspective camera: vertical field of view [rad].
+_FOV = math.radians(75.0)
+#: The fitted view leaves this much room around the bounding box.
+_FIT_MARGIN = 1.1
+#: Scene nodes moved together to put the look-at point at Meshcat's origin (see ``camera``).
+_SCENE_ROOTS = ("armkit", "/Grid", "/Axes", "/Lights")
 _LOCAL_HOSTS = ("127.0.0.1", "localhost", "::1")
+
+
+def _fit_distance(
+    points: np.ndarray, center: np.ndarray, azimuth: float, elevation: float
+) -> float:
+    """Camera distance [m] from ``center`` at which all ``points`` (N, 3) are in view.
+
+    In camera axes (right u, up v, and w, the depth beyond the look-at point, seen from the
+    preset direction) a point appears at angle atan(|v| / (d + w)) off the axis; it is inside
+    a field of view φ when d ≥ |v| / tan(φ / 2) - w, and likewise for |u| (a landscape window
+    is at least as wide as it is tall). The nearest d that keeps every point inside, times a
+    small margin, frames them.
+    """
+    P = points - center
+    ce, se = math.cos(elevation), math.sin(elevation)
+    ca, sa = math.cos(azimuth), math.sin(azimuth)
+    back = np.array([ce * ca, ce * sa, se])  # from the look-at point toward the camera
+    right = np.array([-sa, ca, 0.0])
+    up = np.cross(back, right)
+    w = -(P @ back)
+    spread = np.maximum(np.abs(P @ right), np.abs(P @ up))
+    d = float(np.max(spread / math.tan(0.5 * _FOV) - w))
+    return _FIT_MARGIN * max(d, 0.1)
 
 
 def _hex(rgb: Sequence[float]) -> int:
@@ -93,12 +123,15 @@ class Viewer:
             viz.initViewer(viewer=self._vis)
             viz.loadViewerModel(rootNodeName="armkit/robot")
         self._viz = viz
-        viz.display(km.neutral())
+        self._q = km.neutral()
+        viz.display(self._q)
+        self.camera("iso")
 
     def show(self, q: object) -> None:
         """Draw the robot at configuration ``q``."""
         robot = self._need_robot()
-        self._viz.display(robot.model.check_q(q))
+        self._q = np.array(robot.model.check_q(q))
+        self._viz.display(self._q)
 
     def _need_robot(self) -> Robot:
         if self._closed:
@@ -254,27 +287,94 @@ class Viewer:
         if draw_path:
             self.path(np.array(tool), name="trajectory")
         self._vis.set_animation(anim, play=True, repetitions=int(repetitions))
-        self._viz.display(Q[-1])
+        self._q = np.array(Q[-1])
+        self._viz.display(self._q)
 
     # ----------------------------------------------------------------- camera
-    def camera(self, preset: str = "iso", target: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
-        """Move the camera to a preset ("iso", "front", "side", "back", "top") around ``target``.
+    def bounding_box(self, q: object = None) -> tuple[np.ndarray, np.ndarray]:
+        """World-axis bounding box (lower, upper corners, (3,) each [m]) of the robot's visuals.
+
+        At ``q``, or at the configuration last drawn. Each geometry's own box (coal's local
+        AABB, scaled by its mesh scale) is placed at its pose and its eight corners bound.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: This viewer has no robot, or a bad ``q``.
+        """
+        P = self._visual_corners(q)
+        return P.min(axis=0), P.max(axis=0)
+
+    def _visual_corners(self, q: object = None) -> np.ndarray:
+        """(8 G, 3): the corners of each visual geometry's box, in world axes, at q."""
+        import pinocchio as pin
+
+        robot = self._need_robot()
+        q = self._q if q is None else robot.model.check_q(q)
+        viz = self._viz
+        pin.forwardKinematics(viz.model, viz.data, q)
+        pin.updateGeometryPlacements(viz.model, viz.data, viz.visual_model, viz.visual_data)
+        corners = np.array([[i, j, k] for i in (0, 1) for j in (0, 1) for k in (0, 1)], float)
+        pts = []
+        for gid, obj in enumerate(viz.visual_model.geometryObjects):
+            geom = obj.geometry
+            geom.computeLocalAABB()
+            lo = np.asarray(geom.aabb_local.min_) * obj.meshScale
+            hi = np.asarray(geom.aabb_local.max_) * obj.meshScale
+            M = viz.visual_data.oMg[gid]
+            pts.append((lo + corners * (hi - lo)) @ M.rotation.T + M.translation)
+        if not pts:  # a robot without visual geometry: its joint origins
+            pts = [np.array([robot.fk(q, f).translation for f in robot.frames])]
+        return np.vstack(pts)
+
+    def camera(
+        self,
+        preset: str = "iso",
+        target: Sequence[float] | None = None,
+        distance: float | None = None,
+    ) -> None:
+        """Look at ``target`` from a preset direction ("iso", "front", "side", "back", "top").
+
+        With no ``target`` the camera looks at the centre of the robot's bounding box (see
+        :meth:`bounding_box`), and with no ``distance`` it backs off just far enough for the
+        box of every visual geometry to be inside Meshcat's 75° field of view, so the robot
+        fills the picture whatever its size. A viewer without a robot looks at the origin from
+        ``distance`` (default 2 m). Mouse orbiting then turns about the look-at point.
+
+        Meshcat 0.3's orbit controls always aim at the scene origin, so the look-at point is
+        brought there: every node armkit draws, the grid, the axes and the lights move
+        together by ``-target`` (what the picture shows is the same as moving the camera).
+
+        Raises:
+            InvalidInput: Unknown preset, a bad target, or a distance that is not > 0.
         """
         self._check_open()
         if preset not in CAMERA_PRESETS:
             raise InvalidInput(
                 f"camera preset must be one of {list(CAMERA_PRESETS)}, got {preset!r}"
             )
-        tgt = as_vector(target, 3, "target")
-        yaw, dist, height = CAMERA_PRESETS[preset]
-        # meshcat's camera rig: /Cameras/default (placed here: at the target, turned by the yaw)
-        # holds a y-up frame in which the camera sits at (distance, height, 0)
-        self._vis["/Cameras/default"].set_transform((SE3.Trans(tgt) @ SE3.Rz(yaw)).as_matrix())
-        self._vis["/Cameras/default/rotated/<object>"].set_property("position", [dist, height, 0.0])
+        corners = self._visual_corners() if self.robot is not None else None
+        if target is not None:
+            c = as_vector(target, 3, "target")
+        elif corners is not None:
+            c = 0.5 * (corners.min(axis=0) + corners.max(axis=0))
+        else:
+            c = np.zeros(3)
+        if distance is not None:
+            d = as_scalar(distance, "distance")
+            if d <= 0:
+                raise InvalidInput(f"distance must be > 0 [m], got {d}")
+        elif corners is not None:
+            d = _fit_distance(corners, c, *CAMERA_PRESETS[preset])
+        else:
+            d = 2.0
+        azimuth, elevation = CAMERA_PRESETS[preset]
+        offset = SE3.Trans(-c).as_matrix()
+        for root in _SCENE_ROOTS:
+            self._vis[root].set_transform(offset)
+        self._vis["/Cameras/default"].set_transform(np.eye(4))
+        # the camera object lives in Meshcat's y-up frame: (x, y, z)_z-up = (x, -z, y)_y-up
+        ce, se = math.cos(elevation), math.sin(elevation)
+        x, y, z = d * ce * math.cos(azimuth), d * ce * math.sin(azimuth), d * se
+        self._vis["/Cameras/default/rotated/<object>"].set_property("position", [x, z, -y])
 
     # ----------------------------------------------------------------- mobile robots (ground plane)
     def vehicle(

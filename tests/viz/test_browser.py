@@ -6,6 +6,7 @@ Run in CI (``.ci/run`` installs chromium); skipped elsewhere when no chromium is
 import os
 import shutil
 import subprocess
+import sys
 
 import matplotlib.image as mpimg
 import numpy as np
@@ -85,3 +86,39 @@ def test_empty_scene_has_no_robot(tmp_path):
         page = v.save_html(tmp_path / "empty.html")
     img = screenshot(page.as_uri(), tmp_path / "empty.png", tmp_path / "p3")
     assert robot_pixels(img) < 5
+
+
+def robot_share(img):
+    """Share of the picture that is not background: Meshcat's background is a vertical
+    gradient, so a pixel is foreground when it differs from its row's median colour."""
+    body = img[24:]  # below the "Open Controls" bar
+    bg = np.median(body, axis=1, keepdims=True)
+    return float(np.mean(np.abs(body - bg).max(axis=2) > 0.12))
+
+
+def test_demo_page_frames_its_robot(tmp_path):
+    # the Puma560 used to fill about 1 % of the demo's picture (0.6 % by this measure)
+    page = tmp_path / "demo.html"
+    out = subprocess.run(
+        [sys.executable, "-m", "armkit", "demo", "--no-viewer", "--html", str(page)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert out.returncode == 0, out.stderr
+    img = screenshot(page.as_uri(), tmp_path / "demo.png", tmp_path / "p4")
+    assert robot_share(img) > 0.05
+
+
+@pytest.mark.parametrize(
+    "name, preset",
+    [("puma560", "front"), ("puma560", "top"), pytest.param("panda", "iso", marks=pytest.mark.erd)],
+)
+def test_camera_presets_fit_the_robot(name, preset, tmp_path):
+    robot = Robot.load(name)
+    with Viewer(robot) as v:
+        v.show(robot.neutral())
+        v.camera(preset)
+        page = v.save_html(tmp_path / "fit.html")
+    img = screenshot(page.as_uri(), tmp_path / "fit.png", tmp_path / "p5")
+    assert robot_share(img) > 0.04

@@ -172,3 +172,43 @@ def test_meshes_of_example_robot_data_are_embedded(tmp_path):
         html = v.static_html()
     kinds = geometry_types(html_commands(html))
     assert kinds.count("_meshfile_object") >= 8  # the Panda's link meshes, read from disk
+
+
+def test_bounding_box_holds_every_link_frame(viewer):
+    viewer.show(Q)
+    lo, hi = viewer.bounding_box()
+    for j in range(PUMA.nq + 1):  # the DH frames carry geometry: each origin is inside the box
+        p = PUMA.fk(Q, f"link{j}").translation
+        assert np.all(p >= lo - 1e-9) and np.all(p <= hi + 1e-9)
+    with pytest.raises(InvalidInput):
+        Viewer().bounding_box()
+
+
+@pytest.mark.parametrize("preset", ["iso", "front", "side", "back", "top"])
+def test_fitted_camera_keeps_every_point_inside_the_field_of_view(preset):
+    from armkit.viz.meshcat_viewer import _FOV, CAMERA_PRESETS, _fit_distance
+
+    rng = np.random.default_rng(1)
+    P = rng.normal(size=(50, 3)) * [0.3, 0.5, 0.8] + [0.2, -0.1, 0.4]
+    c = P.mean(axis=0)
+    az, el = CAMERA_PRESETS[preset]
+    d = _fit_distance(P, c, az, el)
+    eye = c + d * np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
+    fwd = (c - eye) / np.linalg.norm(c - eye)
+    # every point is in front of the camera and within the half field of view, on both axes
+    right = (
+        np.cross(fwd, [0.0, 0.0, 1.0])
+        if abs(fwd[2]) < 0.99
+        else np.array([-np.sin(az), np.cos(az), 0.0])
+    )
+    right /= np.linalg.norm(right)
+    up = np.cross(right, fwd)
+    rel = P - eye
+    depth = rel @ fwd
+    assert np.all(depth > 0)
+    half = np.tan(_FOV / 2)
+    assert np.all(np.abs(rel @ up) / depth <= half + 1e-12)
+    assert np.all(np.abs(rel @ right) / depth <= half + 1e-12)
+    # and the view is tight: some point is near an edge (within the 10 % margin)
+    worst = np.max(np.maximum(np.abs(rel @ up), np.abs(rel @ right)) / depth)
+    assert worst > 0.8 * half
