@@ -39,6 +39,19 @@ def _read_urdf(path_or_string: str | Path) -> tuple[str, str | None]:
     return str(path_or_string), None
 
 
+def _matches_table(km: KinematicModel, dh: DHRobot) -> bool:
+    """True if the model's tool pose equals the DH product at two fixed configurations."""
+    if km.nq != dh.n:
+        return False
+    finite = ~km.continuous
+    lo, hi = np.where(finite, km.lower, -1.0), np.where(finite, km.upper, 1.0)
+    mid, span = 0.5 * (lo + hi), 0.4 * (hi - lo)
+    for q in (mid, mid + span * np.sin(np.arange(1, km.nq + 1))):
+        if not _kin.fk(km, q).isclose(dh.fk(q), atol=1e-12):
+            return False
+    return True
+
+
 class Robot:
     """A robot arm: a Pinocchio model plus the DH table it came from, if any.
 
@@ -133,7 +146,7 @@ class Robot:
         key = name.strip().lower()
         factory = BUNDLED.get(key)
         if factory is not None:
-            robot = cls.from_dh(factory())
+            robot = cls._from_bundled(key, factory())
             if tool_frame is not None:
                 robot._km.tool_frame = tool_frame
                 robot._km.tool_frame_id = robot._km.frame_id(tool_frame)
@@ -152,6 +165,23 @@ class Robot:
         if tool_frame is None:
             robot._km.approach_axis = arm.approach_axis
         return robot
+
+    @classmethod
+    def _from_bundled(cls, name: str, dh: DHRobot) -> Robot:
+        """A bundled DH robot from its checked-in URDF (no URDF writer, no yourdfpy import).
+
+        The file is the writer's own output for this table (``urdf/``, a test fails if they
+        drift); a cheap guard compares its FK with the table's own DH product at two
+        configurations, and a file that disagrees (edited, or stale) is written anew.
+        """
+        from .models.library import urdf_path
+
+        path = urdf_path(name)
+        if path.is_file():
+            km = KinematicModel(path.read_text(encoding="utf-8"), tool_frame="tool")
+            if _matches_table(km, dh):
+                return cls(km, dh=dh, source=f"DH table {dh.name!r}")
+        return cls.from_dh(dh)
 
     @staticmethod
     def available() -> list[str]:

@@ -38,15 +38,17 @@ import math
 import time
 import warnings
 from collections.abc import Callable, Sequence
+from functools import cached_property
 from typing import Any
 
 import daqp
+import eigenpy
 import numpy as np
 import pinocchio as pin
-from scipy.linalg.lapack import dposv
 
 from .._validation import as_rng, as_scalar, as_vector
 from ..errors import InvalidInput, SolverError
+from ..kinematics.batch import chain_placements
 from ..models.model import KinematicModel
 from ..spatial import SE3
 from ..spatial._math import TWO_PI
@@ -230,8 +232,10 @@ def bounded_step(
     The Newton step when it stays inside the limits (then it *is* the QP's solution), the
     box-constrained QP otherwise.
     """
-    _, dq, info = dposv(H, g)
-    if info != 0:  # cannot happen for a damped H; fall back to a general solve
+    llt = _llt(len(q))
+    llt.compute(H)
+    dq = llt.solve(g)
+    if not math.isfinite(float(dq.sum())):  # cannot happen for a damped H: a general solve
         dq = np.linalg.solve(H, g)
     x = q - dq
     xc = x.clip(lo, hi)
@@ -262,40 +266,48 @@ class _Sense(dict):
         return v
 
 
+class _LLTs(dict):
+    def __missing__(self, n: int) -> Any:
+        v = eigenpy.LLT(n)
+        self[n] = v
+        return v
+
+
 _EMPTY = _Empty()
 _SENSE = _Sense()
+# Cholesky solvers by size (Eigen's LLT through eigenpy, which comes with Pinocchio: 0.75 µs
+# for compute + solve at n = 7, below LAPACK's dposv through scipy, whose import alone costs
+# 0.2 s). One per size; like Pinocchio's Data, not for concurrent use from several threads.
+_LLT = _LLTs()
+_llt = _LLT.__getitem__
 
 
 class _SeedBank:
     """Random configurations of a model with their frame poses, for restarts.
 
-    Candidates are the ``_BANK_CANDIDATES`` configurations nearest the target position (a k-d
-    tree over the bank's positions), ranked by the full distance of :meth:`nearest`.
+    Candidates are the ``_BANK_CANDIDATES`` configurations nearest the target position, ranked
+    by the full distance of :meth:`nearest`. The bank's poses come from one vectorised FK of
+    all its configurations in float32 (:func:`armkit.kinematics.batch.chain_placements`,
+    about 3 ms for a Panda): seeds need no more than 1e-6 relative accuracy.
     """
 
     def __init__(self, km: KinematicModel, fid: int):
-        from scipy.spatial import cKDTree
-
         lo = np.where(km.continuous, -math.pi, km.lower)
         hi = np.where(km.continuous, math.pi, km.upper)
         self.Q = Q = np.random.default_rng(12345).uniform(lo, hi, (SEED_BANK_SIZE, km.nq))
-        P = np.empty((len(Q), 3))
-        R = np.empty((len(Q), 9))
-        model, data = km.model, km.data
-        for i, qi in enumerate(Q):
-            pin.forwardKinematics(model, data, qi)
-            M = pin.updateFramePlacement(model, data, fid)
-            P[i] = M.translation
-            R[i] = M.rotation.ravel()
-        self.P, self.R = P, R
-        self.tree = cKDTree(P)
-        spread = math.sqrt(float(((P - P.mean(axis=0)) ** 2).sum(axis=1).mean()))
+        R, P = chain_placements(km, Q, fid, np.float32)
+        self.P = P  # (N, 3) float32 positions
+        self.P2 = np.einsum("ij,ij->i", P, P)  # |P|², for |P - p|² = |P|² - 2 P·p + |p|²
+        self.R = R.reshape(len(Q), 9)
+        P64 = P.astype(float)
+        spread = math.sqrt(float(((P64 - P64.mean(axis=0)) ** 2).sum(axis=1).mean()))
         #: Weight of position errors [1/m] against rotation errors [rad] in the IK cost.
         self.position_weight = w = _POSITION_WEIGHT / spread if spread > 1e-6 else 1.0
         # The weighted problem is the plain one on the model with every length scaled by w:
         # log6 scales its translation part by w, and so do the Jacobian's linear rows, so the
         # common-case loop runs on this copy and pays nothing per iteration for the weight.
         # Prismatic coordinates are lengths too: scaled by w on the way in, back on the way out.
+        model = km.model
         ms = pin.Model(model)
         for i in range(1, ms.njoints):
             Mi = ms.jointPlacements[i]
@@ -320,11 +332,16 @@ class _SeedBank:
         2 (1 - cos θ)`` for the rotation angle θ between them, so a half turn weighs like
         0.63 m. Position dominates because a seed near the target *position* converges far
         more often than one near its orientation: with this weight, 20 % fewer iterations per
-        restart on the Panda and UR5 than with equal weights (1 m like a half turn).
+        restart on the Panda and UR5 than with equal weights (1 m like a half turn). The
+        candidates are the ``_BANK_CANDIDATES`` nearest by position (one float32
+        matrix-vector product and a partition: 19 µs for 8000, as fast as a k-d tree query).
         """
-        dp, idx = self.tree.query(T[:3, 3], min(_BANK_CANDIDATES, len(self.Q)))
-        d = dp * dp + _ROT_WEIGHT * (3.0 - self.R[idx] @ T[:3, :3].ravel())
-        order = np.argsort(d, kind="stable")[:k]
+        p = T[:3, 3].astype(np.float32)
+        d = self.P2 - self.P @ (2.0 * p)  # |P - p|² - |p|²
+        m = min(_BANK_CANDIDATES, len(d))
+        idx = np.argpartition(d, m - 1)[:m] if m < len(d) else np.arange(len(d))
+        full = d[idx] + _ROT_WEIGHT * (3.0 - self.R[idx] @ T[:3, :3].ravel())
+        order = np.argsort(full, kind="stable")[:k]
         return idx[order]
 
 
@@ -382,9 +399,21 @@ class _Solver:
         self.solver = solver
         self.simple = self.full and posture is None and joint_weights is None
         self.target = target
-        self.bank = bank = _seed_bank(km, self.fid)
-        self.pw = pw = bank.position_weight
-        self.Mt_inv_scaled = pin.SE3(T[:3, :3], pw * T[:3, 3]).inverse()
+
+    # The restart bank (and the position weight and scaled model that come with it) is built
+    # on the first request that iterates: a closed-form answer never needs it.
+    @cached_property
+    def bank(self) -> _SeedBank:
+        return _seed_bank(self.km, self.fid)
+
+    @cached_property
+    def pw(self) -> float:
+        return self.bank.position_weight
+
+    @cached_property
+    def Mt_inv_scaled(self) -> Any:
+        T = self.target._T
+        return pin.SE3(T[:3, :3], self.pw * T[:3, 3]).inverse()
 
     # -- error and its Jacobian ----------------------------------------------------------
     def evaluate(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, float]:
@@ -502,6 +531,7 @@ class _Solver:
         solver = self.solver
         use_daqp = solver == "daqp"
         empty, sense = _EMPTY[n], _SENSE[n]
+        llt = _llt(n)
         sqrt = math.sqrt
         perf = time.perf_counter
         wrap = self.any_cont
@@ -551,12 +581,12 @@ class _Solver:
             else:
                 Hd += (lam - added) * damp_diag
             added = lam
-            _, dq, info = dposv(H, g)
-            x = q - dq
+            llt.compute(H)  # no info() check (it costs as much as the solve): a failed
+            x = q - llt.solve(g)  # factorisation gives a step whose cost is rejected below
             xc = x.clip(lo, hi)
-            if info or xc.tobytes() != x.tobytes():  # a limit is active: the QP decides
+            if xc.tobytes() != x.tobytes():  # a limit is active: the QP decides
                 sol = None
-                if use_daqp and not info:
+                if use_daqp:
                     sol, _, flag, _ = daqp.solve(H, g, empty, hib - q, lob - q, sense)
                     if flag != 1:
                         sol = None

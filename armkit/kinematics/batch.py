@@ -1,0 +1,114 @@
+r"""Forward kinematics of many configurations at once, vectorised over the batch in NumPy.
+
+A serial chain of 1-DoF joints is a product of fixed placements and joint motions,
+:math:`{}^0T_j = {}^0T_{p(j)}\, M_j\, \exp(\hat\xi_j q_j)` (Pinocchio's ``oMi``, with ``M_j``
+the joint placement in its parent and :math:`\xi_j` the joint axis in the joint frame). For a
+revolute joint about the unit axis a, Rodrigues' formula gives
+:math:`R(q) = I + \sin q\, [a]_\times + (1 - \cos q)\, [a]_\times^2`; a prismatic joint moves
+by :math:`q\, a`. Written per joint over all N configurations, the batch costs a few NumPy
+operations on (N, 3, 3) arrays per joint instead of N Python calls into Pinocchio: about ten
+times faster for thousands of configurations (IK restart banks, workspace sampling).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..models.model import KinematicModel
+
+
+def _joint_axes(km: KinematicModel) -> list[tuple[str, np.ndarray]]:
+    """("R" or "P", unit axis in the joint frame) of every joint, cached on the model.
+
+    Read off each joint's motion subspace, the column of its LOCAL joint Jacobian (the same
+    at any q): ``[v; ω] = [0; a]`` for a revolute joint, ``[a; 0]`` for a prismatic one, so
+    every 1-DoF joint type Pinocchio builds (aligned, unaligned, unbounded) is covered.
+    """
+    cached = km.__dict__.get("_joint_axes")
+    if cached is not None:
+        return cached
+    import pinocchio as pin
+
+    model = km.model
+    data = model.createData()
+    pin.computeJointJacobians(model, data, pin.neutral(model))
+    out: list[tuple[str, np.ndarray]] = [("R", np.zeros(3))]  # the universe, unused
+    for j in range(1, model.njoints):
+        J = pin.getJointJacobian(model, data, j, pin.LOCAL).reshape(6, -1)  # (6,) when nv = 1
+        S = J[:, model.joints[j].idx_v]
+        v, w = S[:3], S[3:]
+        if float(w @ w) > 0.5:
+            out.append(("R", w / np.linalg.norm(w)))
+        else:
+            out.append(("P", v / np.linalg.norm(v)))
+    km._joint_axes = out
+    return out
+
+
+def _basis_to(a: np.ndarray) -> np.ndarray:
+    """A rotation B with B e_z = a (the identity for a = e_z), so Rot(a, q) = B Rz(q) Bᵀ."""
+    z = np.array([0.0, 0.0, 1.0])
+    v = np.cross(z, a)
+    s, c = float(np.linalg.norm(v)), float(a @ z)
+    if s < 1e-12:
+        return np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
+    K = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]]) / s
+    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
+
+
+def chain_placements(
+    km: KinematicModel, Q: np.ndarray, fid: int, dtype: type = np.float64
+) -> tuple[np.ndarray, np.ndarray]:
+    """World rotation (N, 3, 3) and position (N, 3) of frame ``fid`` for each row of ``Q``.
+
+    ``Q`` must already be a finite (N, nq) float array (no validation here). ``dtype``
+    float32 halves the cost where 1e-6 relative accuracy is enough (IK restart seeds).
+    Each joint turns about z of a basis B with B e_z = a, so its motion is a plane rotation
+    of two columns;
+    every product with a constant matrix is one BLAS call on the stacked (3N, 3) rotations
+    (NumPy's batched matmul of small matrices is slow).
+    """
+    model = km.model
+    N = Q.shape[0]
+    frame = model.frames[fid]
+    chain = []  # the joints from the root to the frame's parent joint
+    j = frame.parentJoint
+    while j > 0:
+        chain.append(j)
+        j = model.parents[j]
+    axes = _joint_axes(km)
+    R = np.tile(np.eye(3, dtype=dtype), (N, 1, 1))
+    p = np.zeros((N, 3), dtype=dtype)
+    for j in reversed(chain):
+        M = model.jointPlacements[j]
+        joint = model.joints[j]
+        kind, a = axes[j]
+        q = Q[:, joint.idx_q].astype(dtype)
+        Rs = R.reshape(3 * N, 3)
+        p += (Rs @ M.translation.astype(dtype)).reshape(N, 3)
+        if kind == "P":
+            R = (Rs @ M.rotation.astype(dtype)).reshape(N, 3, 3)
+            p += q[:, None] * (R.reshape(3 * N, 3) @ a.astype(dtype)).reshape(N, 3)
+            continue
+        B = _basis_to(a)
+        R = (Rs @ (M.rotation @ B).astype(dtype)).reshape(N, 3, 3)  # R M B, Rz(q), Bᵀ
+        c, s = np.cos(q)[:, None], np.sin(q)[:, None]
+        x, y = R[:, :, 0].copy(), R[:, :, 1]
+        R[:, :, 0] = c * x + s * y
+        R[:, :, 1] = c * y - s * x
+        if not np.array_equal(B, np.eye(3)):
+            R = (R.reshape(3 * N, 3) @ B.T.astype(dtype)).reshape(N, 3, 3)
+    F = frame.placement
+    Rs = R.reshape(3 * N, 3)
+    R_out = (Rs @ F.rotation.astype(dtype)).reshape(N, 3, 3)
+    return R_out, p + (Rs @ F.translation.astype(dtype)).reshape(N, 3)
+
+
+def fk_many(km: KinematicModel, Q: np.ndarray, fid: int) -> np.ndarray:
+    """(N, 4, 4) homogeneous matrices of frame ``fid`` for each row of a validated ``Q``."""
+    R, p = chain_placements(km, Q, fid)
+    out = np.zeros((Q.shape[0], 4, 4))
+    out[:, :3, :3] = R
+    out[:, :3, 3] = p
+    out[:, 3, 3] = 1.0
+    return out
