@@ -41,9 +41,9 @@ def _wrap(a: float) -> float:
     return (a + pi) % (2.0 * pi) - pi
 
 
-def _base_tool_free(dh: DHRobot, T: SE3) -> np.ndarray:
-    """``base⁻¹ T tool⁻¹`` as a 4x4 array."""
-    M = T._T
+def _base_tool_free(dh: DHRobot, T: SE3 | np.ndarray) -> np.ndarray:
+    """``base⁻¹ T tool⁻¹`` as a 4x4 array (T an SE3 or its 4x4 matrix)."""
+    M = T._T if isinstance(T, SE3) else T
     if not _is_identity(dh.base):
         M = dh.base.inverse()._T @ M
     if not _is_identity(dh.tool):
@@ -134,8 +134,10 @@ def _is_puma(dh: DHRobot) -> bool:
     )
 
 
-def puma(dh: DHRobot, T: SE3) -> list[AnalyticSolution]:
-    """The (up to) eight solutions of a Puma560-type arm for pose ``T`` (see module docstring).
+def puma_rows(dh: DHRobot, T: np.ndarray) -> tuple[list[str], list[tuple[float, ...]]]:
+    """Names and joint rows of the (up to) eight Puma560-type solutions for a 4x4 pose.
+
+    The method is in the module docstring; ``T`` is the 4x4 matrix of the target.
 
     At a wrist singularity (q₅ = 0) only q₄ + q₆ is defined; q₄ is then 0. Angles are wrapped
     into one turn; :func:`solve_analytic` lists every 2π copy inside the joint limits.
@@ -144,19 +146,20 @@ def puma(dh: DHRobot, T: SE3) -> list[AnalyticSolution]:
     d1, d3, d4, d6 = L[0].d, L[2].d, L[3].d, L[5].d
     a2, a3 = L[1].a, L[2].a
     M = _base_tool_free(dh, T)
+    names: list[str] = []
+    rows: list[tuple[float, ...]] = []
     (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = M.tolist()
     px -= d6 * r02
     py -= d6 * r12
     pz -= d6 * r22
     r2 = px * px + py * py - d3 * d3
     if r2 < -_TOL:
-        return []
+        return names, rows
     X0 = math.sqrt(max(r2, 0.0))
     Y = pz - d1
     Lw = math.hypot(a3, d4)
     gamma = math.atan2(d4, a3)
     atan2, cos, sin, hypot = math.atan2, math.cos, math.sin, math.hypot
-    out: list[AnalyticSolution] = []
     for shoulder, X in (("right", X0), ("left", -X0)):
         q1 = atan2(py, px) - atan2(-d3, X)
         c1, s1 = cos(q1), sin(q1)
@@ -188,19 +191,20 @@ def puma(dh: DHRobot, T: SE3) -> list[AnalyticSolution]:
                 R00, R10 = c23 * m00 + s23 * r20, m10
                 psi = atan2(R10, R00) if R22 > 0 else atan2(-R10, -R00)
             q1w, q2w = _wrap(q1), _wrap(q2)
-            out.append(
-                AnalyticSolution(
-                    f"{shoulder}-{elbow}-noflip",
-                    np.array([q1w, q2w, q3, _wrap(phi), -theta, _wrap(psi)]),
-                )
-            )
-            out.append(
-                AnalyticSolution(
-                    f"{shoulder}-{elbow}-flip",
-                    np.array([q1w, q2w, q3, _wrap(phi + pi), theta, _wrap(psi + pi)]),
-                )
-            )
-    return out
+            names.append(f"{shoulder}-{elbow}-noflip")
+            rows.append((q1w, q2w, q3, _wrap(phi), -theta, _wrap(psi)))
+            names.append(f"{shoulder}-{elbow}-flip")
+            rows.append((q1w, q2w, q3, _wrap(phi + pi), theta, _wrap(psi + pi)))
+    return names, rows
+
+
+def puma(dh: DHRobot, T: SE3) -> list[AnalyticSolution]:
+    """The (up to) eight solutions of a Puma560-type arm for pose ``T`` (see :func:`puma_rows`)."""
+    return _solutions(*puma_rows(dh, T._T))
+
+
+def _solutions(names: list[str], rows: list[tuple[float, ...]]) -> list[AnalyticSolution]:
+    return [AnalyticSolution(n, np.array(r)) for n, r in zip(names, rows, strict=True)]
 
 
 _PAR_TOL = 1e-9  # axes this close to parallel (|h_i x h_j|) count as parallel
@@ -220,40 +224,15 @@ def _cross(a: _V3, b: _V3) -> _V3:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-def _rotv(k: _V3, theta: float, v: _V3) -> _V3:
-    """``rot(k, θ) v`` for a unit axis k (Rodrigues)."""
-    c, s = math.cos(theta), math.sin(theta)
-    kv = (1.0 - c) * _dot(k, v)
-    x = _cross(k, v)
-    return (
-        c * v[0] + s * x[0] + kv * k[0],
-        c * v[1] + s * x[1] + kv * k[1],
-        c * v[2] + s * x[2] + kv * k[2],
-    )
-
-
-def _sp1(k: _V3, p: _V3, q: _V3) -> float:
-    """Paden-Kahan subproblem 1: the angle θ rotating p onto q about the unit axis k."""
-    kp, kq = _dot(k, p), _dot(k, q)
-    pp = (p[0] - kp * k[0], p[1] - kp * k[1], p[2] - kp * k[2])
-    qp = (q[0] - kq * k[0], q[1] - kq * k[1], q[2] - kq * k[2])
-    return math.atan2(_dot(k, _cross(pp, qp)), _dot(pp, qp))
+def _rodrigues_terms(k: _V3, v: _V3) -> tuple[_V3, _V3, _V3]:
+    """(v - (k·v) k, k × v, (k·v) k): ``rot(k, θ) v = cos θ · a + sin θ · b + e``."""
+    kv = _dot(k, v)
+    e = (kv * k[0], kv * k[1], kv * k[2])
+    return _sub(v, e), _cross(k, v), e
 
 
 def _sub(a: _V3, b: _V3) -> _V3:
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
-
-
-def _matv(R: list[list[float]], v: _V3) -> _V3:
-    r0, r1, r2 = R
-    return (_dot(r0, v), _dot(r1, v), _dot(r2, v))  # type: ignore[arg-type]
-
-
-def _mattv(R: list[list[float]], v: _V3) -> _V3:
-    """``Rᵀ v``."""
-    (a, b, c), (d, e, f), (g, h, i) = R
-    x, y, z = v
-    return (a * x + d * y + g * z, b * x + e * y + h * z, c * x + f * y + i * z)
 
 
 class ThreeParallelSolver:
@@ -300,6 +279,8 @@ class ThreeParallelSolver:
         self.K = R_tool.T @ Rc.T  # R06 in this frame is Rc R0T K
         self.delta = float(hp.dot(p12 + p23 + p34 + p4_6))
         self.h5, self.h6 = h5, h6 = v3(h[4]), v3(h[5])
+        self._rot5_y = _rodrigues_terms(h5, (0.0, 1.0, 0.0))
+        self._rot5_x = _rodrigues_terms(h5, (1.0, 0.0, 0.0))
         # q5: y·rot(h5, q5) h6 = d5 is A5 cos q5 + B5 sin q5 = d5 - C5 (subproblem 4)
         kp = _dot(h5, h6)
         self.A5 = h6[1] - h5[1] * kp
@@ -361,14 +342,38 @@ class ThreeParallelSolver:
 
     def __call__(self, T: SE3) -> list[AnalyticSolution]:
         """Every solution for the frame pose ``T`` (SE3), inside the limits or not."""
-        M = T._T
+        names, rows = self.solve_rows(T._T)
+        if not rows:
+            return []
+        Q = pi - (pi - np.array(rows)) % (2.0 * pi)  # wrapped to (-π, π]
+        return [AnalyticSolution(n, q) for n, q in zip(names, Q, strict=True)]
+
+    def solve_rows(self, M: np.ndarray) -> tuple[list[str], list[tuple[float, ...]]]:
+        """(names, joint rows) of every solution for the 4x4 pose ``M``; angles not wrapped.
+
+        The subproblems of the class docstring, with every vector operation written out on
+        floats (this runs in about 20 µs for all eight solutions). Rotations about the fixed
+        axis h₅ of the fixed vectors x and y use precomputed Rodrigues terms
+        ``rot(k, θ) v = cos θ (v - (k·v) k) + sin θ (k × v) + (k·v) k``, and subproblem 1
+        is ``atan2(k · (p × q), p · q - (k·p)(k·q))``.
+        """
         Rc = self.Rc
-        R06 = (Rc @ M[:3, :3] @ self.K).tolist()
-        p0T = (Rc @ M[:3, 3]).tolist()
-        h5, h6, p12, p4_6 = self.h5, self.h6, self.p12, self.p4_6
-        px, py, pz = _sub(_sub(p0T, self.p01), _matv(R06, self.p6T))  # type: ignore[arg-type]
-        h6w = _matv(R06, h6)
-        s3, s4 = self.s3, self.s4
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = (Rc @ M[:3, :3] @ self.K).tolist()
+        tx, ty, tz = (Rc @ M[:3, 3]).tolist()
+        o0, o1, o2 = self.p01
+        t0, t1, t2_ = self.p6T
+        px = tx - o0 - (r00 * t0 + r01 * t1 + r02 * t2_)
+        py = ty - o1 - (r10 * t0 + r11 * t1 + r12 * t2_)
+        pz = tz - o2 - (r20 * t0 + r21 * t1 + r22 * t2_)
+        k0, k1, k2 = self.h6
+        h6w0 = r00 * k0 + r01 * k1 + r02 * k2
+        h6w1 = r10 * k0 + r11 * k1 + r12 * k2
+        (ya0, ya1, ya2), (yb0, yb1, yb2), (ye0, ye1, ye2) = self._rot5_y
+        (xa0, xa1, xa2), (xb0, xb1, xb2), (xe0, xe1, xe2) = self._rot5_x
+        p120, _, p122 = self.p12
+        f0, f2 = self.p4_6[0], self.p4_6[2]
+        s3, s4, C5, A5, B5 = self.s3, self.s4, self.C5, self.A5, self.B5
+        A3, B3, ab2 = self.A3, self.B3, self.ab2
         ax, az = self.a
         bx, bz = self.b
         cos, sin, atan2 = math.cos, math.sin, math.atan2
@@ -377,33 +382,45 @@ class ThreeParallelSolver:
         # 1. p16 · rot(z, q1) y = δ:  -sin q1 px + cos q1 py = δ
         for shoulder, q1 in zip(("right", "left"), _cos_sin(py, -px, self.delta), strict=False):
             c1, s1 = cos(q1), sin(q1)
-            hw = (-s1, c1, 0.0)  # R01 y
-            # 2. y · rot(h5, q5) h6 = (R01 y) · (R06 h6)
-            d5 = _dot(hw, h6w) - self.C5
-            u = _mattv(R06, hw)  # R06ᵀ R01 y
-            # R01ᵀ p16 - p12
-            p1 = (c1 * px + s1 * py - p12[0], -s1 * px + c1 * py - p12[1], pz - p12[2])
-            for wrist, q5 in zip(("noflip", "flip"), _cos_sin(self.A5, self.B5, d5), strict=False):
-                # 3. rot(h6, q6) u = rot(h5, -q5) y
-                q6 = _sp1(h6, u, _rotv(h5, -q5, (0.0, 1.0, 0.0)))
+            # 2. y · rot(h5, q5) h6 = (R01 y) · (R06 h6), R01 y = (-s1, c1, 0)
+            d5 = -s1 * h6w0 + c1 * h6w1 - C5
+            u0, u1, u2 = -s1 * r00 + c1 * r10, -s1 * r01 + c1 * r11, -s1 * r02 + c1 * r12
+            p1x = c1 * px + s1 * py - p120
+            p1z = pz - p122
+            for wrist, q5 in zip(("noflip", "flip"), _cos_sin(A5, B5, d5), strict=False):
+                c5, s5 = cos(q5), -sin(q5)  # rotations by -q5
+                v0 = c5 * ya0 + s5 * yb0 + ye0  # rot(h5, -q5) y
+                v1 = c5 * ya1 + s5 * yb1 + ye1
+                v2 = c5 * ya2 + s5 * yb2 + ye2
+                # 3. rot(h6, q6) u = v: subproblem 1
+                ku, kv = k0 * u0 + k1 * u1 + k2 * u2, k0 * v0 + k1 * v1 + k2 * v2
+                num = k0 * (u1 * v2 - u2 * v1) + k1 * (u2 * v0 - u0 * v2) + k2 * (u0 * v1 - u1 * v0)
+                den = u0 * v0 + u1 * v1 + u2 * v2 - ku * kv
+                q6 = atan2(num, den)
                 # rot(y, q234) = R01ᵀ R06 rot(h6, -q6) rot(h5, -q5): its action on x
-                wx, wy, wz = _matv(R06, _rotv(h6, -q6, _rotv(h5, -q5, (1.0, 0.0, 0.0))))
+                x0 = c5 * xa0 + s5 * xb0 + xe0
+                x1 = c5 * xa1 + s5 * xb1 + xe1
+                x2 = c5 * xa2 + s5 * xb2 + xe2
+                c6, s6 = cos(q6), -sin(q6)
+                kx = (1.0 - c6) * (k0 * x0 + k1 * x1 + k2 * x2)
+                y0 = c6 * x0 + s6 * (k1 * x2 - k2 * x1) + kx * k0
+                y1 = c6 * x1 + s6 * (k2 * x0 - k0 * x2) + kx * k1
+                y2 = c6 * x2 + s6 * (k0 * x1 - k1 * x0) + kx * k2
+                wx = r00 * y0 + r01 * y1 + r02 * y2
+                wy = r10 * y0 + r11 * y1 + r12 * y2
+                wz = r20 * y0 + r21 * y1 + r22 * y2
                 q234 = atan2(-wz, c1 * wx + s1 * wy)  # after rot(z, -q1)
                 # 4. the arm plane: rot(y, t2) (a + rot(y, t3) b) = d, in the x-z plane
                 c, s = cos(q234), sin(q234)
-                dx = p1[0] - (c * p4_6[0] + s * p4_6[2])
-                dz = p1[2] - (-s * p4_6[0] + c * p4_6[2])
-                c3 = 0.5 * (dx * dx + dz * dz - self.ab2)
-                for elbow, t3 in zip(("up", "down"), _cos_sin(self.A3, self.B3, c3), strict=False):
+                dx = p1x - (c * f0 + s * f2)
+                dz = p1z - (-s * f0 + c * f2)
+                c3 = 0.5 * (dx * dx + dz * dz - ab2)
+                for elbow, t3 in zip(("up", "down"), _cos_sin(A3, B3, c3), strict=False):
                     c, s = cos(t3), sin(t3)
-                    mx, mz = ax + c * bx + s * bz, az - s * bx + c * bz
-                    t2 = atan2(-dz, dx) - atan2(-mz, mx)
+                    t2 = atan2(-dz, dx) - atan2(-(az - s * bx + c * bz), ax + c * bx + s * bz)
                     rows.append((q1, t2, s3 * t3, s4 * (q234 - t2 - t3), q5, q6))
                     names.append(f"{shoulder}-{elbow}-{wrist}")
-        if not rows:
-            return []
-        Q = pi - (pi - np.array(rows)) % (2.0 * pi)  # wrapped to (-π, π]
-        return [AnalyticSolution(n, q) for n, q in zip(names, Q, strict=True)]
+        return names, rows
 
 
 def _cos_sin(A: float, B: float, C: float) -> list[float]:
@@ -470,6 +487,38 @@ def closed_form_solver(km: KinematicModel) -> Callable[[SE3], list[AnalyticSolut
         except NotSupported:
             cache[key] = None
     return cache[key]
+
+
+#: A closed-form solver in its fast form: 4x4 pose -> (names, joint rows as float tuples).
+RowsSolver = Callable[[np.ndarray], tuple[list[str], list[tuple[float, ...]]]]
+
+
+def closed_form_rows(km: KinematicModel) -> RowsSolver | None:
+    """The fast form of :func:`closed_form_solver` (the rows, no wrapping), or None; cached.
+
+    ``solve_ik`` uses it: the UR-type and Puma solvers produce their rows directly, the planar
+    ones through their list form.
+    """
+    cache = km.__dict__.setdefault("_closed_form_rows", {})
+    key = km.tool_frame_id
+    if key not in cache:
+        solver = closed_form_solver(km)
+        if solver is None:
+            cache[key] = None
+        elif isinstance(solver, ThreeParallelSolver):
+            cache[key] = solver.solve_rows
+        elif isinstance(solver, partial) and solver.func is puma:
+            cache[key] = partial(puma_rows, solver.args[0])
+        else:
+            cache[key] = partial(_rows_of, solver)
+    return cache[key]
+
+
+def _rows_of(
+    solver: Callable[[SE3], list[AnalyticSolution]], M: np.ndarray
+) -> tuple[list[str], list[tuple[float, ...]]]:
+    sols = solver(SE3._trusted(M))
+    return [s.name for s in sols], [tuple(s.q.tolist()) for s in sols]
 
 
 def solve_analytic(
