@@ -503,15 +503,17 @@ def closed_form_rows(km: KinematicModel) -> RowsSolver | None:
     key = km.tool_frame_id
     if key not in cache:
         solver = closed_form_solver(km)
-        if solver is None:
-            cache[key] = None
-        elif isinstance(solver, ThreeParallelSolver):
-            cache[key] = solver.solve_rows
-        elif isinstance(solver, partial) and solver.func is puma:
-            cache[key] = partial(puma_rows, solver.args[0])
-        else:
-            cache[key] = partial(_rows_of, solver)
+        cache[key] = None if solver is None else rows_form(solver)
     return cache[key]
+
+
+def rows_form(solver: Callable[[SE3], list[AnalyticSolution]]) -> RowsSolver:
+    """The fast form of a closed-form solver (armkit's own, or any pose -> solutions)."""
+    if isinstance(solver, ThreeParallelSolver):
+        return solver.solve_rows
+    if isinstance(solver, partial) and solver.func is puma:
+        return partial(puma_rows, *solver.args)
+    return partial(_rows_of, solver)
 
 
 def _rows_of(

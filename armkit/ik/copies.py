@@ -27,19 +27,66 @@ def nearest_copies(km: KinematicModel, Q: object, ref: np.ndarray) -> np.ndarray
     ``ref`` while inside the joint's limits (joints with a range over 2π have several copies
     inside). Rows with a joint that has no copy inside the limits are dropped; the rest are
     sorted by their distance to ``ref``. Prismatic joints are left as they are.
+
+    Since ``ref`` is inside the limits, the copy nearest it is within π of it; when that copy
+    is outside a limit, the only candidate left is its neighbour toward the inside.
     """
     S = np.asarray(Q, dtype=float).reshape(-1, km.nq)
+    turn = _turns(km)  # 2π for revolute joints, 0 for prismatic ones
+    C = S + turn * np.round((ref - S) * _INV_TWO_PI)  # the copy nearest ref
     lo, hi = km.lower, km.upper
-    rev = ~km.prismatic
-    C = S + np.where(rev, TWO_PI * np.round((ref - S) / TWO_PI), 0.0)  # nearest copy to ref
-    out = (C < lo) | (C > hi)
-    if out.any():  # the nearest copy is outside: the next one toward the inside, if inside
-        step = np.where(C < lo, TWO_PI, -TWO_PI)
-        C = np.where(out & rev, C + step, C)
-        keep = ((C >= lo) & (C <= hi)).all(axis=1)
-        C = C[keep]
+    below, above = C < lo, C > hi
+    if below.any() or above.any():
+        C = C + turn * below - turn * above
+        C = C[((C >= lo) & (C <= hi)).all(axis=1)]
     d = C - ref
-    return C[np.argsort((d * d).sum(axis=1), kind="stable")]
+    return C[np.argsort(np.einsum("ij,ij->i", d, d), kind="stable")]
+
+
+_INV_TWO_PI = 1.0 / TWO_PI
+
+
+def nearest_row(
+    km: KinematicModel, rows: list[tuple[float, ...]], ref: np.ndarray
+) -> np.ndarray | None:
+    """The first row of :func:`nearest_copies` (the copy nearest ``ref``), or None.
+
+    The same rule written on floats, for a closed form's handful of rows: about half the cost
+    of the array version on eight rows of six joints, which matters on the hot path of
+    ``robot.ik``.
+    """
+    spec = km.__dict__.get("_copy_spec")
+    if spec is None:
+        spec = km._copy_spec = list(
+            zip(km.lower.tolist(), km.upper.tolist(), _turns(km).tolist(), strict=True)
+        )
+    refl = ref.tolist()
+    best, best_d = None, math.inf
+    for row in rows:
+        d = 0.0
+        out = []
+        for v, x, (lo, hi, turn) in zip(row, refl, spec):  # noqa: B905 (same length)
+            c = v + turn * round((x - v) * _INV_TWO_PI) if turn else v
+            if c < lo:
+                c += turn
+            elif c > hi:
+                c -= turn
+            if not lo <= c <= hi:  # also false for NaN
+                break
+            out.append(c)
+            e = c - x
+            d += e * e
+        else:
+            if d < best_d:
+                best, best_d = out, d
+    return None if best is None else np.array(best)
+
+
+def _turns(km: KinematicModel) -> np.ndarray:
+    turn = km.__dict__.get("_turns")
+    if turn is None:
+        turn = km._turns = np.where(km.prismatic, 0.0, TWO_PI)
+    return turn
 
 
 def joint_copies(value: float, lower: float, upper: float, revolute: bool) -> list[float]:

@@ -15,7 +15,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..models.model import KinematicModel
-from .numerical import bounded_step
+from .qp import bounded_step
 
 
 def track_poses(

@@ -465,6 +465,23 @@ def test_arm_that_is_not_ur_type_has_no_three_parallel_solver():
         assert ThreeParallelSolver.from_model(km, km.tool_frame_id) is None
 
 
+def test_nearest_row_is_the_first_of_nearest_copies():
+    from armkit.ik.copies import nearest_copies, nearest_row
+
+    robot = ROBOTS["puma560"]
+    km = robot.model
+    rng = np.random.default_rng(43)
+    for _ in range(200):
+        ref = robot.random_q(rng)
+        Q = rng.uniform(-2 * np.pi, 2 * np.pi, (int(rng.integers(1, 9)), 6))
+        want = nearest_copies(km, Q, ref)
+        got = nearest_row(km, [tuple(r) for r in Q], ref)
+        if len(want) == 0:
+            assert got is None
+        else:
+            np.testing.assert_allclose(got, want[0], atol=1e-12)
+
+
 def test_nearest_copies_against_brute_force():
     from armkit.ik.numerical import nearest_copies
 

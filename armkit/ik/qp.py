@@ -1,0 +1,158 @@
+"""Box-constrained QP steps and Cholesky solves: the linear algebra of one IK iteration.
+
+A damped Gauss-Newton step minimises ``½ δᵀHδ + gᵀδ``; when the unconstrained minimiser
+``-H⁻¹g`` stays inside the joint limits it *is* the box-constrained QP's solution, so the QP
+solver (daqp by default, osqp and others through qpsolvers) is only called when a bound is
+active.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from typing import Any
+
+import daqp
+import eigenpy
+import numpy as np
+
+from ..errors import InvalidInput, SolverError
+
+#: QP solvers armkit accepts by name (those installed are usable).
+SOLVERS = ("daqp", "osqp", "proxqp", "quadprog")
+BIG = 1e10  # stands for an infinite bound inside the QP
+
+
+def check_solver(solver: object) -> str:
+    """``solver`` if it is a QP solver armkit can call here.
+
+    Raises:
+        InvalidInput: Not one of ``SOLVERS``, or not installed.
+    """
+    if solver not in SOLVERS:
+        raise InvalidInput(f"solver must be one of {list(SOLVERS)}, got {solver!r}")
+    if solver != "daqp":
+        import qpsolvers
+
+        if solver not in qpsolvers.available_solvers:
+            raise InvalidInput(
+                f"QP solver {solver!r} is not installed; installed: "
+                f"{sorted(qpsolvers.available_solvers)}"
+            )
+    return str(solver)
+
+
+def solve_box_qp(
+    H: np.ndarray, g: np.ndarray, lb: np.ndarray, ub: np.ndarray, solver: str = "daqp"
+) -> np.ndarray:
+    """``argmin ½ xᵀHx + gᵀx`` subject to ``lb <= x <= ub`` (H positive definite).
+
+    daqp is called through its own Python API (qpsolvers' wrapper adds ~9 µs per call, more
+    than the solve itself); the other solvers go through qpsolvers. The answer is projected
+    onto the box, since solver tolerances (osqp's in particular) can leave it slightly outside.
+
+    Raises:
+        SolverError: The solver failed; ``details`` holds the problem and its answer.
+    """
+    lbq = np.maximum(lb, -BIG)
+    ubq = np.minimum(ub, BIG)
+    if solver == "daqp":
+        Hs = H
+        x, _, flag, info = daqp.solve(H, g, _EMPTY[len(g)], ubq, lbq, _SENSE[len(g)])
+        ok = flag == 1
+        details: dict[str, Any] = {"exitflag": flag, "info": info}
+    else:
+        import qpsolvers
+
+        Hs = 0.5 * (H + H.T)
+        kwargs: dict[str, Any] = {}
+        P: Any = Hs
+        if solver == "osqp":
+            import scipy.sparse as sp
+
+            P = sp.csc_matrix(Hs)
+            kwargs = {"eps_abs": 1e-10, "eps_rel": 1e-10, "max_iter": 20000}
+        try:
+            with warnings.catch_warnings():  # solver-version chatter, not the user's concern
+                warnings.simplefilter("ignore")
+                x = qpsolvers.solve_qp(P, g, lb=lbq, ub=ubq, solver=solver, **kwargs)
+        except Exception as e:
+            raise SolverError(
+                f"QP solver {solver!r} raised on the IK step: {e}",
+                solver=solver,
+                details={"P": Hs, "q": g, "lb": lbq, "ub": ubq, "exception": e},
+            ) from e
+        ok = x is not None
+        details = {}
+    if not ok or x is None or not np.all(np.isfinite(x)):
+        details.update({"P": Hs, "q": g, "lb": lbq, "ub": ubq, "x": x})
+        raise SolverError(
+            f"QP solver {solver!r} found no IK step for a box-constrained, strictly convex "
+            "problem (this should not happen; the problem is attached)",
+            solver=solver,
+            details=details,
+        )
+    return np.clip(x, lbq, ubq)
+
+
+def bounded_step(
+    H: np.ndarray,
+    g: np.ndarray,
+    q: np.ndarray,
+    lo: np.ndarray,
+    hi: np.ndarray,
+    solver: str = "daqp",
+) -> np.ndarray:
+    """``q + argmin(½ δᵀHδ + gᵀδ)`` subject to ``lo <= q + δ <= hi``.
+
+    The Newton step when it stays inside the limits (then it *is* the QP's solution), the
+    box-constrained QP otherwise.
+    """
+    llt = _llt(len(q))
+    llt.compute(H)
+    dq = llt.solve(g)
+    if not math.isfinite(float(dq.sum())):  # cannot happen for a damped H: a general solve
+        dq = np.linalg.solve(H, g)
+    x = q - dq
+    xc = x.clip(lo, hi)
+    if (xc == x).all():
+        return xc
+    if solver == "daqp":
+        n = len(q)
+        lob, hib = np.maximum(lo, -BIG), np.minimum(hi, BIG)
+        sol, _, flag, _ = daqp.solve(H, g, _EMPTY[n], hib - q, lob - q, _SENSE[n])
+        if flag == 1:
+            return (q + sol).clip(lo, hi)
+        H = H.copy()  # ill-conditioned at tiny damping: retry better conditioned
+        H.flat[:: n + 1] += 1e-6 * (1.0 + float(H.trace()) / n)
+    return (q + solve_box_qp(H, g, lo - q, hi - q, solver)).clip(lo, hi)
+
+
+class _Empty(dict):
+    def __missing__(self, n: int) -> np.ndarray:
+        v = np.zeros((0, n))
+        self[n] = v
+        return v
+
+
+class _Sense(dict):
+    def __missing__(self, n: int) -> np.ndarray:
+        v = np.zeros(n, dtype=np.int32)
+        self[n] = v
+        return v
+
+
+class _LLTs(dict):
+    def __missing__(self, n: int) -> Any:
+        v = eigenpy.LLT(n)
+        self[n] = v
+        return v
+
+
+_EMPTY = _Empty()
+_SENSE = _Sense()
+# Cholesky solvers by size (Eigen's LLT through eigenpy, which comes with Pinocchio: 0.75 µs
+# for compute + solve at n = 7, below LAPACK's dposv through scipy, whose import alone costs
+# 0.2 s). One per size; like Pinocchio's Data, not for concurrent use from several threads.
+_LLT = _LLTs()
+_llt = _LLT.__getitem__
