@@ -50,7 +50,7 @@ from .copies import nearest_copies, nearest_row
 from .qp import SOLVERS, bounded_step, check_solver, solve_box_qp
 from .result import AnalyticSolution, IKResult
 from .seeds import BANK_RESTARTS, SEED_BANK_SIZE
-from .solver import FULL, Problem, window_after
+from .solver import FULL, Problem, is_far, window_after
 
 __all__ = [
     "SEED_BANK_SIZE",
@@ -465,6 +465,24 @@ class _Starts:
         self.extra: list[np.ndarray] | None = None
         self.order: np.ndarray | None = None
         self.gen: np.random.Generator | None = None
+        self.skipped = 0  # restart seeds taken as the first start instead (see _attempts)
+
+    def instead_of_far(self, q: np.ndarray) -> np.ndarray:
+        """``q``, or the first restart seed when q is far from the target and the seed nearer.
+
+        From a start this far (weighted cost above 2: 0.7 m, or 1.4 rad, off on a Panda) the
+        first attempt would give up after one iteration and restart anyway; the nearest bank
+        configuration converges far more often (on the Panda from random starts, 16 % of first
+        attempts against about 75 %).
+        """
+        c0 = self.prob.start_cost(q)
+        if not is_far(c0):
+            return q
+        seed = self(0)
+        if self.prob.start_cost(seed) < c0:
+            self.skipped = 1
+            return seed
+        return q
 
     def __call__(self, restart: int) -> np.ndarray:
         """The start of restart number ``restart`` (0-based)."""
@@ -473,6 +491,7 @@ class _Starts:
             raw = self.source() if callable(self.source) else self.source
             checked = [km.check_q(x, "seeds[k]") for x in raw]
             self.extra = [x for x in checked if km.within_limits(x)]
+        restart += self.skipped
         k = restart - len(self.extra)
         if k < 0:
             return prob.wrap(np.array(self.extra[restart]))
@@ -514,9 +533,12 @@ def _iterate(
 def _attempts(
     prob: Problem, st: Settings, q: np.ndarray, starts: _Starts, deadline: float | None
 ) -> _Tally:
+    simple = prob.simple and st.max_step is None
+    if st.max_restarts > 0 and prob.full:  # (a masked cost is not start_cost's full pose)
+        q = starts.instead_of_far(q)
     best_q, best_cost = q.copy(), math.inf
     iterations = restarts = attempts = stalled = 0
-    run = prob.attempt_simple if prob.simple and st.max_step is None else prob.attempt
+    run = prob.attempt_simple if simple else prob.attempt
     while True:
         attempts += 1
         q, cost, its, outcome = run(

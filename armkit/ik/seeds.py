@@ -87,7 +87,8 @@ class SeedBank:
         d = self.P2 - self.P @ (2.0 * p)  # |P - p|² - |p|²
         m = min(_BANK_CANDIDATES, len(d))
         idx = np.argpartition(d, m - 1)[:m] if m < len(d) else np.arange(len(d))
-        full = d[idx] + _ROT_WEIGHT * (3.0 - self.R[idx] @ T[:3, :3].ravel())
+        Rt = T[:3, :3].ravel().astype(np.float32)
+        full = d[idx] + _ROT_WEIGHT * (3.0 - self.R.take(idx, axis=0) @ Rt)
         order = np.argsort(full, kind="stable")[:k]
         return idx[order]
 

@@ -53,6 +53,11 @@ def window_after(restarts: int) -> int:
     return _STALL_WINDOW
 
 
+def is_far(cost: float) -> bool:
+    """True if a start this costly is not worth iterating from before a nearer seed."""
+    return cost >= _NEAR_START_COST
+
+
 def _first_window(cost: float) -> int:
     """Stall window of the first attempt (from the caller's q0), given its starting cost."""
     return _NEAR_START_WINDOW if cost < _NEAR_START_COST else 1
@@ -184,6 +189,14 @@ class Problem:
             lo = np.maximum(lo, q - self.max_step)
             hi = np.minimum(hi, q + self.max_step)
         return bounded_step(H, g, q, lo, hi, self.solver)
+
+    def start_cost(self, q: np.ndarray) -> float:
+        """The weighted cost ``|e|²`` at q, as the common-case attempt measures it (one FK)."""
+        bank = self.bank
+        model, data = bank.scaled_model, bank.scaled_data
+        pin.forwardKinematics(model, data, q * bank.q_scale if bank.any_prismatic else q)
+        e = pin.log6(self.Mt_inv_scaled * pin.updateFramePlacement(model, data, self.fid)).vector
+        return float(e.dot(e))
 
     def wrap(self, q: np.ndarray) -> np.ndarray:
         """Continuous joints of q wrapped into [-π, π), in place; returns q."""
