@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
@@ -21,18 +22,46 @@ def _describe(x: object) -> str:
     return f"{type(x).__name__} {x!r}"[:200]
 
 
+_REAL_KINDS = frozenset("biuf")  # bool, signed and unsigned integers, floats
+_ComplexWarning = getattr(getattr(np, "exceptions", np), "ComplexWarning", Warning)
+
+
 def as_array(x: object, name: str) -> np.ndarray:
-    """Return ``x`` as a float64 array, raising :class:`InvalidInput` if it is not numeric.
+    """Return ``x`` as a float64 array, raising :class:`InvalidInput` if it is not real numbers.
+
+    Accepted: real numbers and (nested sequences or arrays of) bools, integers and floats;
+    ``True``/``False`` count as 1 and 0, as in Python. Refused: strings and bytes (even
+    ``"1.5"``, which NumPy would parse), complex numbers (NumPy would drop the imaginary part
+    with only a warning), None, dicts and other objects, ragged nesting.
 
     Raises:
         InvalidInput: An argument has the wrong shape, type or value (the message says which and
             what is allowed).
     """
+    if isinstance(x, (str, bytes, bytearray)):
+        raise InvalidInput(f"{name} must be numeric (real numbers), got {_describe(x)}")
     try:
-        arr = np.asarray(x, dtype=float)
+        arr = x if type(x) is np.ndarray else np.asarray(x)
     except (TypeError, ValueError) as e:
-        raise InvalidInput(f"{name} must be numeric, got {_describe(x)}") from e
-    return arr
+        raise InvalidInput(f"{name} must be numeric (real numbers), got {_describe(x)}") from e
+    kind = arr.dtype.kind
+    if kind == "f" and arr.dtype.itemsize == 8:
+        return arr
+    if kind in _REAL_KINDS:
+        return arr.astype(float)
+    if kind == "O" and all(
+        isinstance(v, numbers.Real) and not isinstance(v, np.ndarray) for v in arr.flat
+    ):  # e.g. a list mixing ints, floats and Fractions
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", _ComplexWarning)
+            try:
+                return arr.astype(float)
+            except (TypeError, ValueError, OverflowError, _ComplexWarning) as e:
+                raise InvalidInput(
+                    f"{name} must be numeric (real numbers), got {_describe(x)}"
+                ) from e
+    what = "complex numbers" if kind == "c" else _describe(x)
+    raise InvalidInput(f"{name} must be numeric (real numbers), got {what}")
 
 
 def check_finite(arr: np.ndarray, name: str) -> np.ndarray:

@@ -155,3 +155,92 @@ def euler_from_quat_intrinsic(q_wxyz: np.ndarray, seq: str) -> np.ndarray:
     # intrinsic order: (k, j, i) angles = (theta3, theta2, theta1)
     # the middle angle is already in [0, π] (proper) or [-π/2, π/2] (Cardan)
     return np.array([wrap(theta3), theta2, wrap(theta1)])
+
+
+# --------------------------------------------------------------------------- float kernels
+# The pose types' hot calls (from_matrix, log, transforming a point) on plain Python floats:
+# for 3x3 and 4x4 matrices, scalar arithmetic costs less than NumPy's per-call overhead.
+
+
+def is_rigid(T: np.ndarray, tol: float) -> int:
+    """Whether a (4, 4) float64 array is a rigid transform: 0 no, 1 yes, 2 yes (bottom row).
+
+    2 means rigid but with a bottom row only within ``tol`` of [0, 0, 0, 1], not exactly it
+    (the caller sets it). Rigid means: finite; bottom row within ``tol`` of [0, 0, 0, 1];
+    ``max|RᵀR - I| <= tol`` (the six distinct entries of the symmetric RᵀR) and
+    ``|det R - 1| <= tol``. 0 says only "not accepted here": the caller's array path then
+    decides and words the error.
+    """
+    (r00, r01, r02, t0), (r10, r11, r12, t1), (r20, r21, r22, t2), (b0, b1, b2, b3) = T.tolist()
+    # every test is written "within tol", which NaN fails: no separate finiteness pass
+    if not (
+        math.isfinite(t0 + t1 + t2)
+        and abs(b0) <= tol
+        and abs(b1) <= tol
+        and abs(b2) <= tol
+        and abs(b3 - 1.0) <= tol
+        and abs(r00 * r00 + r10 * r10 + r20 * r20 - 1.0) <= tol
+        and abs(r01 * r01 + r11 * r11 + r21 * r21 - 1.0) <= tol
+        and abs(r02 * r02 + r12 * r12 + r22 * r22 - 1.0) <= tol
+        and abs(r00 * r01 + r10 * r11 + r20 * r21) <= tol
+        and abs(r00 * r02 + r10 * r12 + r20 * r22) <= tol
+        and abs(r01 * r02 + r11 * r12 + r21 * r22) <= tol
+    ):
+        return 0
+    det = (
+        r00 * (r11 * r22 - r12 * r21)
+        - r01 * (r10 * r22 - r12 * r20)
+        + r02 * (r10 * r21 - r11 * r20)
+    )
+    if not abs(det - 1.0) <= tol:
+        return 0
+    return 1 if b0 == 0.0 and b1 == 0.0 and b2 == 0.0 and b3 == 1.0 else 2
+
+
+def se3_log_floats(T: np.ndarray) -> list[float]:
+    """``[v; ω]`` of a rigid 4x4 transform, on floats (see ``SE3.log`` for the formulas).
+
+    ω from the unit quaternion (Shepperd's method, w >= 0), accurate near 0 and near π;
+    ``v = V⁻¹ t = t - ½ ω × t + D ω × (ω × t)`` with ``D = (1 - (θ/2) cot(θ/2)) / θ²``.
+    """
+    (r00, r01, r02, tx), (r10, r11, r12, ty), (r20, r21, r22, tz), _ = T.tolist()
+    tr = r00 + r11 + r22
+    sqrt = math.sqrt
+    if tr >= r00 and tr >= r11 and tr >= r22:
+        s = 2.0 * sqrt(max(1.0 + tr, 0.0))
+        qw, qx, qy, qz = 0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s
+    elif r00 >= r11 and r00 >= r22:
+        s = 2.0 * sqrt(max(1.0 + r00 - r11 - r22, 0.0))
+        qw, qx, qy, qz = (r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s
+    elif r11 >= r22:
+        s = 2.0 * sqrt(max(1.0 + r11 - r00 - r22, 0.0))
+        qw, qx, qy, qz = (r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s
+    else:
+        s = 2.0 * sqrt(max(1.0 + r22 - r00 - r11, 0.0))
+        qw, qx, qy, qz = (r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s
+    norm = sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
+    if qw < 0.0 or (qw == 0.0 and (qx or qy or qz) < 0.0):  # canonical sign, as SO3's
+        norm = -norm
+    qw, qx, qy, qz = qw / norm, qx / norm, qy / norm, qz / norm
+    n = sqrt(qx * qx + qy * qy + qz * qz)
+    if n < 1e-8:
+        f = (2.0 / qw) * (1.0 - n * n / (3.0 * qw * qw))
+    else:
+        f = 2.0 * math.atan2(n, qw) / n
+    wx, wy, wz = f * qx, f * qy, f * qz
+    theta2 = wx * wx + wy * wy + wz * wz
+    if theta2 < 1e-4:
+        D = 1.0 / 12.0 + theta2 / 720.0 + theta2 * theta2 / 30240.0
+    else:
+        half = 0.5 * sqrt(theta2)
+        D = (1.0 - half * math.cos(half) / math.sin(half)) / theta2
+    cx, cy, cz = wy * tz - wz * ty, wz * tx - wx * tz, wx * ty - wy * tx  # ω × t
+    ccx, ccy, ccz = wy * cz - wz * cy, wz * cx - wx * cz, wx * cy - wy * cx  # ω × (ω × t)
+    return [
+        tx - 0.5 * cx + D * ccx,
+        ty - 0.5 * cy + D * ccy,
+        tz - 0.5 * cz + D * ccz,
+        wx,
+        wy,
+        wz,
+    ]

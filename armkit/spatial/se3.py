@@ -53,7 +53,7 @@ class SE3:
         if matrix is None:
             T = np.eye(4)
         else:
-            T = _check_homogeneous(as_matrix(matrix, (4, 4), "homogeneous matrix"), normalize)
+            T = _validated(matrix, normalize)
         T.flags.writeable = False
         object.__setattr__(self, "_T", T)
 
@@ -101,7 +101,11 @@ class SE3:
             InvalidInput: Wrong shape, NaN/inf, bottom row not ``[0, 0, 0, 1]``, or a rotation
                 block that is not a rotation.
         """
-        return cls(T, normalize=normalize)
+        obj = _new(SE3)
+        M = _validated(T, normalize)
+        M.flags.writeable = False
+        _set_T(obj, M)
+        return obj
 
     @classmethod
     def from_rotation_translation(cls, rotation: object = None, translation: object = None) -> SE3:
@@ -218,8 +222,17 @@ class SE3:
     # ----------------------------------------------------------------- group operations
     def inverse(self) -> SE3:
         """The inverse transform ``[[Rᵀ, -Rᵀ t], [0, 1]]``."""
-        Rt = self._T[:3, :3].T
-        return SE3._trusted_rt(Rt, -(Rt @ self._T[:3, 3]))
+        (r00, r01, r02, x), (r10, r11, r12, y), (r20, r21, r22, z), _ = self._T.tolist()
+        return SE3._trusted(
+            np.array(
+                [
+                    [r00, r10, r20, -(r00 * x + r10 * y + r20 * z)],
+                    [r01, r11, r21, -(r01 * x + r11 * y + r21 * z)],
+                    [r02, r12, r22, -(r02 * x + r12 * y + r22 * z)],
+                    [0.0, 0.0, 0.0, 1.0],
+                ]
+            )
+        )
 
     @overload
     def __matmul__(self, other: SE3) -> SE3: ...
@@ -227,28 +240,41 @@ class SE3:
     def __matmul__(self, other: np.ndarray) -> np.ndarray: ...
     def __matmul__(self, other):
         """Compose with an SE3 (or SO3), or transform a (3,) point / an (N, 3) array of points."""
+        if other.__class__ is SE3:
+            return SE3._trusted(self._T @ other._T)
+        if other.__class__ is _ndarray and other.shape == (3,) and other.dtype is _F64:
+            x, y, z = other.tolist()
+            if math.isfinite(x + y + z):  # (else the array path says what is wrong)
+                (r00, r01, r02, tx), (r10, r11, r12, ty), (r20, r21, r22, tz), _ = self._T.tolist()
+                out = [
+                    r00 * x + r01 * y + r02 * z + tx,
+                    r10 * x + r11 * y + r12 * z + ty,
+                    r20 * x + r21 * y + r22 * z + tz,
+                ]
+                if math.isfinite(out[0] + out[1] + out[2]):
+                    return np.array(out)
         if isinstance(other, SE3):
             return SE3._trusted(self._T @ other._T)
         if isinstance(other, SO3):
             return SE3._trusted_rt(self._T[:3, :3] @ other._R, self._T[:3, 3])
         pts, single = as_points(other, 3, "points")
-        out = pts @ self._T[:3, :3].T + self._T[:3, 3]
+        with np.errstate(over="ignore", invalid="ignore"):  # checked just below
+            out = pts @ self._T[:3, :3].T + self._T[:3, 3]
+        if not np.isfinite(out).all():
+            raise InvalidInput(
+                "the transformed points overflow (values near 1e308); points must be finite "
+                "and small enough for their image to be finite too"
+            )
         return out[0] if single else out
 
     def log(self) -> np.ndarray:
-        """Logarithm map: the twist ``[v; ω]`` (6,); ``SE3.exp(T.log()) == T``, |ω| in [0, π]."""
-        R = self._T[:3, :3]
-        w = _math.so3_log(R)
-        theta2 = float(w @ w)
-        K = _math.skew(w)
-        # V⁻¹ = I - ½[ω]x + D [ω]x², D = (1 - (θ/2) cot(θ/2)) / θ²
-        if theta2 < 1e-4:
-            D = 1.0 / 12.0 + theta2 / 720.0 + theta2 * theta2 / 30240.0
-        else:
-            half = 0.5 * math.sqrt(theta2)
-            D = (1.0 - half * math.cos(half) / math.sin(half)) / theta2
-        Vinv = np.eye(3) - 0.5 * K + D * (K @ K)
-        return np.concatenate([Vinv @ self._T[:3, 3], w])
+        """Logarithm map: the twist ``[v; ω]`` (6,); ``SE3.exp(T.log()) == T``, |ω| in [0, π].
+
+        ``ω`` is the rotation vector of R (through its unit quaternion), ``v = V⁻¹ t`` with
+        ``V⁻¹ = I - ½[ω]x + D [ω]x²``, ``D = (1 - (θ/2) cot(θ/2)) / θ²`` (series below
+        θ = 0.01), computed on floats (:func:`armkit.spatial._math.se3_log_floats`).
+        """
+        return np.array(_math.se3_log_floats(self._T))
 
     def adjoint(self) -> np.ndarray:
         """The 6x6 adjoint ``[[R, [t]x R], [0, R]]``, mapping twists ``[v; ω]`` from b to a."""
@@ -312,6 +338,28 @@ class SE3:
 
 _new = object.__new__
 _set_T = SE3._T.__set__  # type: ignore[attr-defined]  # the slot's descriptor: fastest setter
+_ndarray = np.ndarray
+_F64 = np.dtype(np.float64)
+
+
+def _validated(matrix: object, normalize: bool) -> np.ndarray:
+    """An owned, checked 4x4 homogeneous matrix from user input (see ``from_matrix``).
+
+    A float64 (4, 4) array that is rigid within ``ORTHONORMAL_TOL`` is accepted by the float
+    kernel :func:`armkit.spatial._math.is_rigid` (the same criteria as the array path,
+    about 1 µs); anything else goes through the array path, which repairs (``normalize``) or
+    raises with the measured errors.
+    """
+    if matrix.__class__ is _ndarray and matrix.shape == (4, 4) and matrix.dtype is _F64:
+        rigid = _math.is_rigid(matrix, ORTHONORMAL_TOL)  # type: ignore[arg-type]
+        if rigid:
+            out = matrix.copy()  # type: ignore[union-attr]
+            if rigid == 2:
+                out[3] = _BOTTOM
+            return out
+    if matrix is None:
+        raise InvalidInput("homogeneous matrix must be a 4x4 array, got None")
+    return _check_homogeneous(as_matrix(matrix, (4, 4), "homogeneous matrix"), normalize)
 
 
 def _check_homogeneous(T: np.ndarray, normalize: bool) -> np.ndarray:

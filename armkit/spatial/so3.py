@@ -29,8 +29,11 @@ EULER_SEQUENCES = _PROPER + _CARDAN
 
 def _check_rotation(R: np.ndarray, name: str, normalize: bool) -> np.ndarray:
     """Validate (and optionally project) a 3x3 rotation matrix; returns a fresh array."""
-    err_orth = float(np.max(np.abs(R.T @ R - np.eye(3))))
-    det = float(np.linalg.det(R))
+    with np.errstate(over="ignore", invalid="ignore"):  # huge entries: inf errors, refused
+        err_orth = float(np.max(np.abs(R.T @ R - np.eye(3))))
+        det = float(np.linalg.det(R))
+    if not (math.isfinite(err_orth) and math.isfinite(det)):
+        err_orth, det = math.inf, math.nan
     if err_orth <= ORTHONORMAL_TOL and abs(det - 1.0) <= ORTHONORMAL_TOL:
         return np.array(R, dtype=float)
     if normalize:
