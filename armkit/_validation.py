@@ -99,6 +99,20 @@ def as_scalar(x: object, name: str) -> float:
     return v
 
 
+def as_limit(x: object, name: str) -> float:
+    """A positive limit: a number > 0, or ``math.inf`` for none.
+
+    Raises:
+        InvalidInput: Not a number, NaN, or not > 0.
+    """
+    if type(x) is float and x == math.inf:
+        return x
+    arr = as_array(x, name)
+    if arr.ndim != 0 or not (float(arr) > 0.0):  # NaN fails the comparison
+        raise InvalidInput(f"{name} must be a number > 0 (inf for no limit), got {_describe(x)}")
+    return float(arr)
+
+
 def as_vector(x: object, dim: int | None, name: str, *, finite: bool = True) -> np.ndarray:
     """Return ``x`` as a (dim,) float array (a copy), or raise :class:`InvalidInput`.
 
@@ -185,6 +199,8 @@ def as_rng(rng: object) -> np.random.Generator:
     if isinstance(rng, np.random.Generator):
         return rng
     if isinstance(rng, (int, np.integer)) and not isinstance(rng, (bool, np.bool_)):
+        if rng < 0:
+            raise InvalidInput(f"rng seed must be an integer >= 0, got {rng}")
         return np.random.default_rng(int(rng))
     raise InvalidInput(
         f"rng must be a seed (int), a numpy Generator or None, got {type(rng).__name__}"

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import kinematics as _kin
+from ._validation import as_scalar
 from .errors import InvalidInput, RobotNotFound
 from .kinematics.manipulability import Ellipsoid
 from .models import erd as _erd
@@ -28,6 +29,11 @@ if TYPE_CHECKING:
 
 
 def _read_urdf(path_or_string: str | Path) -> tuple[str, str | None]:
+    if not isinstance(path_or_string, (str, Path)):
+        raise InvalidInput(
+            "from_urdf takes a path to a .urdf file (str or pathlib.Path) or the URDF text, got "
+            f"{type(path_or_string).__name__}"
+        )
     if isinstance(path_or_string, Path) or not str(path_or_string).lstrip().startswith("<"):
         path = Path(path_or_string)
         if not path.is_file():
@@ -253,8 +259,15 @@ class Robot:
         return self._km.neutral()
 
     def within_limits(self, q: object, tol: float = 0.0) -> bool:
-        """True if ``q`` is inside the joint limits (widened by ``tol``)."""
-        return self._km.within_limits(self._km.check_q(q), tol)
+        """True if ``q`` is inside the joint limits (widened by ``tol`` >= 0).
+
+        Raises:
+            InvalidInput: Bad ``q`` or ``tol``.
+        """
+        t = as_scalar(tol, "tol")
+        if t < 0:
+            raise InvalidInput(f"tol must be >= 0, got {t}")
+        return self._km.within_limits(self._km.check_q(q), t)
 
     # ----------------------------------------------------------------- kinematics
     def fk(self, q: object, frame: str | None = None) -> SE3:

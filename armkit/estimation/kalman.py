@@ -13,6 +13,7 @@ Linear model: :math:`x^+ = F x + G u + v`, :math:`z = H x + w`. Predict:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -20,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from .._validation import as_matrix, as_vector
-from ..errors import InvalidInput
+from ..errors import InvalidInput, SingularityError
 
 Residual = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
@@ -29,14 +30,26 @@ def _sym(P: np.ndarray) -> np.ndarray:
     return 0.5 * (P + P.T)
 
 
-def check_covariance(P: object, n: int, name: str) -> np.ndarray:
+#: Largest covariance entry accepted [unit²]: products of two of them stay finite.
+MAX_COVARIANCE = 1e150
+
+
+def check_covariance(P: object, n: int, name: str = "P") -> np.ndarray:
     """A symmetric positive semi-definite (n, n) covariance, or :class:`InvalidInput`.
 
     Raises:
         InvalidInput: An argument has the wrong shape, type or value (the message says which and
             what is allowed).
     """
+    if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or n < 1:
+        raise InvalidInput(f"n must be a positive integer, got {n!r}")
+    if not isinstance(name, str):
+        raise InvalidInput(f"name must be a string, got {type(name).__name__}")
     M = as_matrix(P, (n, n), name)
+    if float(np.abs(M).max()) > MAX_COVARIANCE:
+        raise InvalidInput(
+            f"{name} has entries above {MAX_COVARIANCE:g}; a covariance that large is not a belief"
+        )
     if not np.allclose(M, M.T, atol=1e-12, rtol=1e-9):
         raise InvalidInput(f"{name} must be symmetric")
     if np.min(np.linalg.eigvalsh(_sym(M))) < -1e-12 * max(1.0, float(np.abs(M).max())):
@@ -44,27 +57,118 @@ def check_covariance(P: object, n: int, name: str) -> np.ndarray:
     return _sym(M)
 
 
+def _finite(*arrays: np.ndarray) -> None:
+    for a in arrays:
+        if not np.all(np.isfinite(a)):
+            raise InvalidInput(
+                "the step overflows (inputs too large for finite results); scale the problem"
+            )
+
+
 def kf_predict(
-    x: np.ndarray,
-    P: np.ndarray,
-    F: np.ndarray,
-    V: np.ndarray,
-    G: np.ndarray | None = None,
-    u: np.ndarray | None = None,
+    x: object,
+    P: object,
+    F: object,
+    V: object,
+    G: object = None,
+    u: object = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Linear prediction ``(F x + G u, F P Fᵀ + V)``."""
+    """Linear prediction ``(F x + G u, F P Fᵀ + V)``: x (n,), P, F, V (n, n), G (n, m), u (m,).
+
+    Raises:
+        InvalidInput: Wrong shapes, non-finite values, P or V not a covariance.
+    """
+    xv = as_vector(x, None, "x")
+    n = len(xv)
+    Pm, Vm = check_covariance(P, n, "P"), check_covariance(V, n, "V")
+    Fm = as_matrix(F, (n, n), "F")
+    Gm = uv = None
+    if G is not None or u is not None:
+        uv = as_vector(u, None, "u")
+        Gm = as_matrix(G, (n, len(uv)), "G")
+    with np.errstate(all="ignore"):
+        xp, Pp = _kf_predict(xv, Pm, Fm, Vm, Gm, uv)
+    _finite(xp, Pp)
+    return xp, Pp
+
+
+def _kf_predict(x, P, F, V, G=None, u=None):  # the kernel, on validated arrays
     xp = F @ x if G is None or u is None else F @ x + G @ u
     return xp, _sym(F @ P @ F.T + V)
 
 
 def ekf_predict(
-    x: np.ndarray, P: np.ndarray, fx: np.ndarray, Fx: np.ndarray, Fv: np.ndarray, V: np.ndarray
+    x: object, P: object, fx: object, Fx: object, Fv: object, V: object
 ) -> tuple[np.ndarray, np.ndarray]:
-    """EKF prediction: the new mean ``fx = f(x, u)`` and ``Fx P Fxᵀ + Fv V Fvᵀ``."""
+    """EKF prediction: the new mean ``fx = f(x, u)`` and ``Fx P Fxᵀ + Fv V Fvᵀ``.
+
+    Shapes: x, fx (n,), P, Fx (n, n), Fv (n, m), V (m, m).
+
+    Raises:
+        InvalidInput: Wrong shapes, non-finite values, P or V not a covariance.
+    """
+    xv = as_vector(x, None, "x")
+    n = len(xv)
+    Pm = check_covariance(P, n, "P")
+    Vm = as_matrix(V, (None, None), "V")
+    Vm = check_covariance(Vm, len(Vm), "V")
+    Fxm = as_matrix(Fx, (n, n), "Fx")
+    Fvm = as_matrix(Fv, (n, len(Vm)), "Fv")
+    with np.errstate(all="ignore"):
+        xp, Pp = _ekf_predict(xv, Pm, as_vector(fx, n, "fx"), Fxm, Fvm, Vm)
+    _finite(Pp)
+    return xp, Pp
+
+
+def _ekf_predict(x, P, fx, Fx, Fv, V):  # the kernel, on validated arrays
     return np.asarray(fx, float), _sym(Fx @ P @ Fx.T + Fv @ V @ Fv.T)
 
 
 def ekf_update(
+    x: object,
+    P: object,
+    z: object,
+    z_hat: object,
+    H: object,
+    W: object,
+    Hw: object = None,
+    residual: Residual = np.subtract,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """EKF (or KF) update with the Joseph form; see :func:`_ekf_update` for the arguments.
+
+    Shapes: x (n,), P (n, n), z, z_hat (p,), H (p, n), W (r, r), Hw (p, r) (r = p if None).
+
+    Raises:
+        InvalidInput: Wrong shapes, non-finite values, P or W not a covariance, a residual
+            that does not return p finite numbers.
+        SingularityError: The innovation covariance S is singular (no noise and no
+            uncertainty along a measured direction).
+    """
+    xv = as_vector(x, None, "x")
+    n = len(xv)
+    Pm = check_covariance(P, n, "P")
+    zv = as_vector(z, None, "z")
+    p = len(zv)
+    zh = as_vector(z_hat, p, "z_hat")
+    Hm = as_matrix(H, (p, n), "H")
+    Wm = as_matrix(W, (None, None), "W")
+    Wm = check_covariance(Wm, len(Wm), "W")
+    Hwm = None if Hw is None else as_matrix(Hw, (p, len(Wm)), "Hw")
+    if Hwm is None and len(Wm) != p:
+        raise InvalidInput(f"W must be ({p}, {p}) without Hw, got {Wm.shape}")
+    if not callable(residual):
+        raise InvalidInput(f"residual must be a function (z, z_hat) -> (p,), got {residual!r}")
+    nu = as_vector(residual(zv, zh), p, "residual(z, z_hat)")
+    with np.errstate(all="ignore"):
+        try:
+            out = _ekf_update(xv, Pm, zv, zh, Hm, Wm, Hwm, lambda a, b: nu)
+        except np.linalg.LinAlgError as e:
+            raise SingularityError(f"the innovation covariance S is singular: {e}") from e
+    _finite(*out)
+    return out
+
+
+def _ekf_update(
     x: np.ndarray,
     P: np.ndarray,
     z: np.ndarray,
@@ -157,7 +261,7 @@ class KalmanFilter:
                 raise InvalidInput("this filter has no input matrix G; call predict() without u")
             uu = as_vector(u, self.G.shape[1], "u")
         x0, P0 = self.x, self.P
-        self.x, self.P = kf_predict(self.x, self.P, self.F, self.V, self.G, uu)
+        self.x, self.P = _kf_predict(self.x, self.P, self.F, self.V, self.G, uu)
         self.history.append(Step(x0, P0, self.x, self.P))
         return self.x, self.P
 
@@ -187,14 +291,7 @@ class EKF:
     def predict(self, fx: object, Fx: object, Fv: object, V: object) -> None:
         """Prediction with the new mean ``f(x, u)`` and its Jacobians."""
         x0, P0 = self.x, self.P
-        self.x, self.P = ekf_predict(
-            self.x,
-            self.P,
-            as_vector(fx, len(self.x), "f(x)"),
-            np.asarray(Fx, float),
-            np.asarray(Fv, float),
-            np.asarray(V, float),
-        )
+        self.x, self.P = ekf_predict(self.x, self.P, fx, Fx, Fv, V)
         self.history.append(Step(x0, P0, self.x, self.P))
 
     def update(
@@ -209,14 +306,7 @@ class EKF:
         """Correction with a measurement and its model evaluated at the current mean."""
         x0, P0 = self.x, self.P
         self.x, self.P, nu, S, K = ekf_update(
-            self.x,
-            self.P,
-            np.asarray(z, float),
-            np.asarray(z_hat, float),
-            np.asarray(H, float),
-            np.asarray(W, float),
-            None if Hw is None else np.asarray(Hw, float),
-            residual or self.residual,
+            self.x, self.P, z, z_hat, H, W, Hw, residual or self.residual
         )
         self.history.append(Step(x0, P0, self.x, self.P, nu, S, K))
 
@@ -228,7 +318,10 @@ def uncertainty(P: object) -> float:
         InvalidInput: An argument has the wrong shape, type or value (the message says which and
             what is allowed).
     """
-    M = np.asarray(P, dtype=float)
-    if M.ndim != 2 or M.shape[0] != M.shape[1]:
-        raise InvalidInput(f"P must be square, got shape {M.shape}")
-    return float(np.sqrt(max(np.linalg.det(M), 0.0)))
+    M = as_matrix(P, (None, None), "P")
+    M = check_covariance(M, max(len(M), 1), "P")
+    with np.errstate(all="ignore"):
+        d = float(np.linalg.det(M))
+    if not math.isfinite(d):
+        raise InvalidInput("det P overflows; the covariance is too large")
+    return math.sqrt(max(d, 0.0))

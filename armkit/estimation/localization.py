@@ -19,12 +19,42 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.stats import chi2
 
-from .._validation import as_rng, as_vector
-from ..errors import InvalidInput
+from .._validation import as_rng, as_scalar, as_vector
+from ..errors import InvalidInput, SingularityError
 from ..mobile.sensors import LandmarkMap, RangeBearingSensor
-from ..mobile.vehicles import Fv, Fx, f
+from ..mobile.vehicles import Fv, Fx, check_odometry, f
 from ..spatial._math import wrap
-from .kalman import Step, check_covariance, ekf_predict, ekf_update
+from .kalman import Step, check_covariance
+from .kalman import _ekf_predict as ekf_predict
+from .kalman import _ekf_update as ekf_update
+
+
+def _check_sensor(sensor: object) -> RangeBearingSensor:
+    if not isinstance(sensor, RangeBearingSensor):
+        raise InvalidInput(f"sensor must be a RangeBearingSensor, got {type(sensor).__name__}")
+    return sensor
+
+
+def check_readings(readings: object) -> list[tuple[int, np.ndarray]]:
+    """A time step's readings as ``[(landmark id, (2,) (range, bearing))]``.
+
+    Raises:
+        InvalidInput: Not a list of (id, (range, bearing)) pairs with finite values.
+    """
+    if isinstance(readings, (str, bytes)) or not isinstance(readings, (list, tuple)):
+        raise InvalidInput(
+            "readings must be a list of (landmark id, (range, bearing)) pairs, as "
+            f"RangeBearingSensor.reading returns, got {type(readings).__name__}"
+        )
+    out = []
+    for k, r in enumerate(readings):
+        if not isinstance(r, (list, tuple)) or len(r) != 2:
+            raise InvalidInput(f"readings[{k}] must be a pair (id, (range, bearing)), got {r!r}")
+        i, z = r
+        if not isinstance(i, (int, np.integer)) or isinstance(i, bool):
+            raise InvalidInput(f"readings[{k}]: the landmark id must be an integer, got {i!r}")
+        out.append((int(i), as_vector(z, 2, f"readings[{k}] (range, bearing)")))
+    return out
 
 
 def _vehicle_residual(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -59,7 +89,7 @@ class DeadReckoning:
 
     def predict(self, odo: object) -> None:
         """Propagate with one odometry reading ``(δd, δθ)``."""
-        o = as_vector(odo, 2, "odometry")
+        o = check_odometry(odo)
         x0, P0 = self.x, self.P
         self.x, self.P = ekf_predict(
             self.x, self.P, f(self.x, o), Fx(self.x, o), Fv(self.x, o), self.V
@@ -84,13 +114,14 @@ class MapLocalization(DeadReckoning):
         self, V: object, sensor: RangeBearingSensor, x0: object, P0: object, W: object = None
     ):
         super().__init__(V, x0, P0)
-        if sensor.map is None:
+        if _check_sensor(sensor).map is None:
             raise InvalidInput("map-based localisation needs a sensor with a LandmarkMap")
         self.sensor = sensor
         self.W = sensor.W if W is None else check_covariance(W, 2, "W")
 
     def update(self, readings: list[tuple[int, np.ndarray]]) -> None:
         """Correct with ``[(id, z), ...]`` (known data association)."""
+        readings = check_readings(readings)
         for i, z in readings:
             s = self.sensor
             x0, P0 = self.x, self.P
@@ -121,7 +152,7 @@ class MapBuilding:
     """
 
     def __init__(self, sensor: RangeBearingSensor, W: object = None):
-        self.sensor = sensor
+        self.sensor = _check_sensor(sensor)
         self.W = sensor.W if W is None else check_covariance(W, 2, "W")
         self.x = np.zeros(0)
         self.P = np.zeros((0, 0))
@@ -130,6 +161,7 @@ class MapBuilding:
 
     def update(self, x_vehicle: object, readings: list[tuple[int, np.ndarray]]) -> None:
         """Add new landmarks and correct the known ones, with the vehicle at ``x_vehicle``."""
+        readings = check_readings(readings)
         xv = as_vector(x_vehicle, 3, "x_vehicle")
         s = self.sensor
         for i, z in readings:
@@ -201,15 +233,18 @@ class EKFSLAM:
         new_gate: float = 0.99999,
     ):
         self.V = check_covariance(V, 2, "V")
-        self.sensor = sensor
+        self.sensor = _check_sensor(sensor)
         self.W = sensor.W if W is None else check_covariance(W, 2, "W")
         self.x = as_vector(x0, 3, "x0")
         self.P = check_covariance(P0, 3, "P0")
-        if association not in ("known", "nearest"):
+        if not isinstance(association, str) or association not in ("known", "nearest"):
             raise InvalidInput(f"association must be 'known' or 'nearest', got {association!r}")
         self.association = association
-        self.gate = float(chi2.ppf(gate, 2))
-        self.new_gate = float(chi2.ppf(new_gate, 2))
+        g, ng = as_scalar(gate, "gate"), as_scalar(new_gate, "new_gate")
+        if not 0.0 < g <= ng < 1.0:
+            raise InvalidInput(f"gates must satisfy 0 < gate <= new_gate < 1, got {g}, {ng}")
+        self.gate = float(chi2.ppf(g, 2))
+        self.new_gate = float(chi2.ppf(ng, 2))
         self.dropped = 0
         self.index: dict[int, int] = {}
         self._next_id = 0
@@ -222,7 +257,7 @@ class EKFSLAM:
 
     def predict(self, odo: object) -> None:
         """Vehicle prediction; only the vehicle rows and columns of P change (O(n))."""
-        d, dth = as_vector(odo, 2, "odometry")
+        d, dth = check_odometry(odo)
         th = float(self.x[2])
         c, sn = math.cos(th), math.sin(th)
         A = np.array([[1.0, 0.0, -d * sn], [0.0, 1.0, d * c], [0.0, 0.0, 1.0]])  # Fx
@@ -291,6 +326,7 @@ class EKFSLAM:
 
     def update(self, readings: list[tuple[int, np.ndarray]]) -> None:
         """Process ``[(id, z), ...]``; ids are ignored with nearest-neighbour association."""
+        readings = check_readings(readings)
         log = SLAMStep(self.x[:3].copy(), self.P[:3, :3].copy())
         for i, z in readings:
             zz = np.asarray(z, float)
@@ -382,10 +418,14 @@ class ParticleFilter:
     ):
         self.V = check_covariance(V, 2, "V")
         self.W = check_covariance(W, 2, "W")
-        if not isinstance(n, int) or n < 10:
-            raise InvalidInput("n must be an integer >= 10")
+        if np.linalg.eigvalsh(self.W)[0] <= 0:
+            raise InvalidInput("W must be positive definite: the particle weights need its inverse")
+        if not isinstance(n, int) or isinstance(n, bool) or not 10 <= n <= 10**7:
+            raise InvalidInput(f"n must be an integer in [10, 1e7], got {n!r}")
+        if not isinstance(map, LandmarkMap):
+            raise InvalidInput(f"map must be a LandmarkMap, got {type(map).__name__}")
         self.rng = as_rng(rng)
-        self.sensor = sensor or RangeBearingSensor(map, self.W)
+        self.sensor = RangeBearingSensor(map, self.W) if sensor is None else _check_sensor(sensor)
         self.particles = self.rng.multivariate_normal(
             as_vector(x0, 3, "x0"), check_covariance(P0, 3, "P0"), n
         )
@@ -394,7 +434,7 @@ class ParticleFilter:
 
     def predict(self, odo: object) -> None:
         """Move every particle by the odometry plus sampled noise."""
-        o = as_vector(odo, 2, "odometry")
+        o = check_odometry(odo)
         noise = self.rng.multivariate_normal(np.zeros(2), self.V, len(self.particles))
         d = o[0] + noise[:, 0]
         th = self.particles[:, 2]
@@ -404,6 +444,7 @@ class ParticleFilter:
 
     def update(self, readings: list[tuple[int, np.ndarray]]) -> None:
         """Weight particles by the readings' likelihood; resample when the weights degenerate."""
+        readings = check_readings(readings)
         if not readings:
             return
         logw = np.log(np.maximum(self.weights, 1e-300))
@@ -454,8 +495,24 @@ class ParticleFilter:
 
 
 def nees(x_true: object, x_est: object, P: object, angle_index: int | None = 2) -> float:
-    """Normalised estimation error squared ``eᵀ P⁻¹ e`` (heading error wrapped)."""
-    e = np.asarray(x_true, float) - np.asarray(x_est, float)
+    """Normalised estimation error squared ``eᵀ P⁻¹ e`` (heading error wrapped).
+
+    Raises:
+        InvalidInput: Shapes that do not match, non-finite values, P not a covariance or an
+            ``angle_index`` outside the state.
+        SingularityError: P is singular.
+    """
+    xt = as_vector(x_true, None, "x_true")
+    e = xt - as_vector(x_est, len(xt), "x_est")
+    Pm = check_covariance(P, len(xt), "P")
     if angle_index is not None:
+        if not isinstance(angle_index, (int, np.integer)) or not 0 <= angle_index < len(e):
+            raise InvalidInput(f"angle_index must be None or in [0, {len(e)}), got {angle_index!r}")
         e[angle_index] = wrap(float(e[angle_index]))
-    return float(e @ np.linalg.solve(np.asarray(P, float), e))
+    try:
+        out = float(e @ np.linalg.solve(Pm, e))
+    except np.linalg.LinAlgError as err:
+        raise SingularityError(f"P is singular: {err}") from err
+    if not math.isfinite(out):
+        raise InvalidInput("the NEES overflows; the error is too large for this covariance")
+    return out

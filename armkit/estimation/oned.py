@@ -19,6 +19,7 @@ Each function runs the Kalman equations on a sequence and returns every step's e
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -46,6 +47,19 @@ class Run1D:
     S: list[float]
     K: list[np.ndarray]
 
+    def __post_init__(self) -> None:
+        with np.errstate(all="ignore"):
+            finite = all(
+                np.all(np.isfinite(np.asarray(v, dtype=float)))
+                for seq in (self.x, self.P, self.nu, self.S, self.K)
+                for v in seq
+            )
+        if not finite:
+            raise InvalidInput(
+                "the run overflows (positions, odometry or variances too large for finite "
+                "estimates); scale the problem"
+            )
+
 
 def _update(x: np.ndarray, P: np.ndarray, H: np.ndarray, nu: float, r: float):
     """Scalar-measurement Kalman update (Joseph form): returns (x, P, S, K)."""
@@ -57,24 +71,73 @@ def _update(x: np.ndarray, P: np.ndarray, H: np.ndarray, nu: float, r: float):
 
 def _pos(v: object, name: str) -> float:
     x = as_scalar(v, name)
-    if x < 0:
-        raise InvalidInput(f"{name} must be >= 0, got {x}")
+    if not 0.0 <= x <= 1e100:
+        raise InvalidInput(f"{name} must be in [0, 1e100], got {x}")
     return x
 
 
+def _quiet(fn):
+    """Run under ``np.errstate(all="ignore")``: an overflow is then reported by Run1D."""
+
+    @functools.wraps(fn)
+    def run(*args, **kwargs):
+        with np.errstate(all="ignore"):
+            return fn(*args, **kwargs)
+
+    return run
+
+
+def _positive(v: object, name: str) -> float:
+    x = _pos(v, name)
+    if x <= 0:
+        raise InvalidInput(f"{name} must be > 0 (a range sensor has noise), got {x}")
+    return x
+
+
+def _seq(v: object, name: str) -> list:
+    if (
+        isinstance(v, (str, bytes, dict))
+        or not hasattr(v, "__len__")
+        or (isinstance(v, np.ndarray) and v.ndim != 1)
+    ):
+        raise InvalidInput(
+            f"{name} must be a sequence (one entry per step), got {type(v).__name__}"
+        )
+    return list(v)
+
+
+def _obs(obs: object, k: int) -> list[tuple[int, float]]:
+    """Step k's readings: [(landmark id, measured offset)]."""
+    if (
+        isinstance(obs, (str, bytes, dict))
+        or not hasattr(obs, "__iter__")
+        or (isinstance(obs, np.ndarray) and obs.ndim == 0)
+    ):
+        raise InvalidInput(f"readings[{k}] must be a list of (landmark id, value) pairs")
+    out = []
+    for r in obs:
+        if not isinstance(r, (tuple, list)) or len(r) != 2 or not isinstance(r[0], int):
+            raise InvalidInput(f"readings[{k}] must hold (landmark id, value) pairs, got {r!r}")
+        out.append((r[0], as_scalar(r[1], f"readings[{k}] value")))
+    return out
+
+
+@_quiet
 def dead_reckoning_1d(x0: float, P0: float, odometry: Sequence[float], sigma_d: float) -> Run1D:
     """Dead reckoning on a line: ``x += δd``, ``P += σ_d²`` per step."""
     x, P = np.array([as_scalar(x0, "x0")]), np.array([[_pos(P0, "P0")]])
     q = _pos(sigma_d, "sigma_d") ** 2
     xs, Ps = [x.copy()], [P.copy()]
-    for d in odometry:
-        x = x + as_scalar(d, "odometry")
+    for d in _seq(odometry, "odometry"):
+        with np.errstate(all="ignore"):  # an overflow is reported by Run1D
+            x = x + as_scalar(d, "odometry")
         P = P + q
         xs.append(x.copy())
         Ps.append(P.copy())
     return Run1D(xs, Ps, [], [], [])
 
 
+@_quiet
 def localization_1d(
     x0: float,
     P0: float,
@@ -92,10 +155,11 @@ def localization_1d(
         InvalidInput: An argument has the wrong shape, type or value (the message says which and
             what is allowed).
     """
+    odometry, ranges = _seq(odometry, "odometry"), _seq(ranges, "ranges")
     if len(odometry) != len(ranges):
         raise InvalidInput("odometry and ranges must have one entry per step")
     x, P = as_scalar(x0, "x0"), _pos(P0, "P0")
-    q, r = _pos(sigma_d, "sigma_d") ** 2, _pos(sigma_r, "sigma_r") ** 2
+    q, r = _pos(sigma_d, "sigma_d") ** 2, _positive(sigma_r, "sigma_r") ** 2
     xi = as_scalar(landmark, "landmark")
     xs, Ps, nus, Ss, Ks = [np.array([x])], [np.array([[P]])], [], [], []
     for d, z in zip(odometry, ranges, strict=True):
@@ -114,6 +178,7 @@ def localization_1d(
     return Run1D(xs, Ps, nus, Ss, Ks)
 
 
+@_quiet
 def mapping_1d(
     robot_positions: Sequence[float],
     readings: Sequence[Sequence[tuple[int, float]]],
@@ -127,14 +192,16 @@ def mapping_1d(
         InvalidInput: An argument has the wrong shape, type or value (the message says which and
             what is allowed).
     """
+    robot_positions, readings = _seq(robot_positions, "robot_positions"), _seq(readings, "readings")
     if len(robot_positions) != len(readings):
         raise InvalidInput("robot_positions and readings must have one entry per step")
-    r = _pos(sigma_r, "sigma_r") ** 2
+    r = _positive(sigma_r, "sigma_r") ** 2
     x, P = np.zeros(0), np.zeros((0, 0))
     index: dict[int, int] = {}
     xs, Ps, nus, Ss, Ks = [x.copy()], [P.copy()], [], [], []
-    for xv, obs in zip(robot_positions, readings, strict=True):
-        for i, z in obs:
+    for k, (xv, obs) in enumerate(zip(robot_positions, readings, strict=True)):
+        xv = as_scalar(xv, "robot_positions")
+        for i, z in _obs(obs, k):
             if i not in index:
                 index[i] = len(x)
                 x = np.r_[x, xv + z]
@@ -157,6 +224,7 @@ def mapping_1d(
     return Run1D(xs, Ps, nus, Ss, Ks), index
 
 
+@_quiet
 def slam_1d(
     x0: float,
     P0: float,
@@ -171,19 +239,20 @@ def slam_1d(
         InvalidInput: An argument has the wrong shape, type or value (the message says which and
             what is allowed).
     """
+    odometry, readings = _seq(odometry, "odometry"), _seq(readings, "readings")
     if len(odometry) != len(readings):
         raise InvalidInput("odometry and readings must have one entry per step")
-    q, r = _pos(sigma_d, "sigma_d") ** 2, _pos(sigma_r, "sigma_r") ** 2
+    q, r = _pos(sigma_d, "sigma_d") ** 2, _positive(sigma_r, "sigma_r") ** 2
     x = np.array([as_scalar(x0, "x0")])
     P = np.array([[_pos(P0, "P0")]])
     index: dict[int, int] = {}
     xs, Ps, nus, Ss, Ks = [x.copy()], [P.copy()], [], [], []
-    for d, obs in zip(odometry, readings, strict=True):
+    for k, (d, obs) in enumerate(zip(odometry, readings, strict=True)):
         x = x.copy()
         x[0] += as_scalar(d, "odometry")
         P = P.copy()
         P[0, 0] += q
-        for i, z in obs:
+        for i, z in _obs(obs, k):
             if i not in index:
                 n = len(x)
                 index[i] = n

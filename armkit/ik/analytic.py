@@ -27,7 +27,7 @@ import numpy as np
 
 from ..errors import InvalidInput, NotSupported
 from ..models.dh import DHRobot
-from ..models.model import KinematicModel
+from ..models.model import KinematicModel, as_model
 from ..spatial import SE3
 from .copies import copies_within_limits
 from .result import AnalyticSolution
@@ -545,6 +545,9 @@ def solve_analytic(
         NotSupported: No closed-form solver for this robot.
         InvalidInput: ``T`` is not an SE3.
     """
+    km = as_model(km)
+    if dh is not None and not isinstance(dh, DHRobot):
+        raise InvalidInput(f"dh must be a DHRobot or None, got {type(dh).__name__}")
     dh = km.dh if dh is None else dh
     solver = None
     if dh is km.dh and km.frame_id(frame) == km.tool_frame_id:

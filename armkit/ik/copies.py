@@ -13,7 +13,9 @@ import math
 
 import numpy as np
 
-from ..models.model import KinematicModel
+from .._validation import as_array
+from ..errors import InvalidInput
+from ..models.model import KinematicModel, as_model
 from ..spatial._math import TWO_PI
 
 #: A solution this close outside a limit (round-off of the closed form) counts as on it.
@@ -31,7 +33,12 @@ def nearest_copies(km: KinematicModel, Q: object, ref: np.ndarray) -> np.ndarray
     Since ``ref`` is inside the limits, the copy nearest it is within π of it; when that copy
     is outside a limit, the only candidate left is its neighbour toward the inside.
     """
-    S = np.asarray(Q, dtype=float).reshape(-1, km.nq)
+    km = as_model(km)
+    S = as_array(Q, "Q")
+    if S.ndim not in (1, 2) or S.shape[-1] != km.nq or not np.isfinite(S).all():
+        raise InvalidInput(f"Q must be finite rows of {km.nq} joint coordinates, got {S.shape}")
+    S = S.reshape(-1, km.nq)
+    ref = km.check_q(ref, "ref")
     turn = _turns(km)  # 2π for revolute joints, 0 for prismatic ones
     C = S + turn * np.round((ref - S) * _INV_TWO_PI)  # the copy nearest ref
     lo, hi = km.lower, km.upper
@@ -110,6 +117,8 @@ def copies_within_limits(km: KinematicModel, q: np.ndarray) -> list[np.ndarray]:
     The product over joints of :func:`joint_copies`: a joint with two copies inside its range
     doubles the count. Empty when some joint has no copy inside.
     """
+    km = as_model(km)
+    q = km.check_q(q)
     rev = ~km.prismatic
     per_joint = [
         joint_copies(float(v), float(lo), float(hi), bool(r))

@@ -43,7 +43,7 @@ import numpy as np
 
 from .._validation import as_rng, as_scalar, as_vector
 from ..errors import InvalidInput
-from ..models.model import KinematicModel
+from ..models.model import KinematicModel, as_model
 from ..spatial import SE3
 from .analytic import RowsSolver, closed_form_rows, closed_form_solver, rows_form
 from .copies import nearest_copies, nearest_row
@@ -87,7 +87,7 @@ def parse_mask(mask: object, approach_axis: int = 2) -> np.ndarray:
     """
     if mask is None:
         return FULL
-    if mask == "pointing":
+    if isinstance(mask, str) and mask == "pointing":
         keep = np.ones(6, dtype=bool)
         keep[3 + approach_axis] = False
         return keep
@@ -98,8 +98,13 @@ def parse_mask(mask: object, approach_axis: int = 2) -> np.ndarray:
                 f"mask must be one of {[*_MASKS, 'pointing']} or six booleans, got {mask!r}"
             )
         return np.array(m, dtype=bool)
-    arr = np.asarray(mask)
-    if arr.shape != (6,) or not (arr.dtype == bool or np.all(np.isin(arr, (0, 1)))):
+    try:
+        arr = np.asarray(mask)
+    except (TypeError, ValueError):
+        arr = np.zeros(0)
+    if arr.shape != (6,) or not (
+        arr.dtype == bool or (arr.dtype.kind in "iuf" and np.all(np.isin(arr, (0, 1))))
+    ):
         raise InvalidInput(
             f"mask must be one of {[*_MASKS, 'pointing']} or six booleans over "
             "[x, y, z, rx, ry, rz], "
@@ -342,6 +347,8 @@ def solve_ik(
         SolverError: The QP solver failed on a step (the problem is attached).
     """
     t_start = time.perf_counter()
+    if km.__class__ is not KinematicModel:
+        km = as_model(km)
     if not isinstance(target, SE3):
         raise InvalidInput(f"target must be an SE3 (T_world_target), got {type(target).__name__}")
     st = check_settings(
@@ -360,7 +367,7 @@ def solve_ik(
         solver=solver,
         rng=rng,
     )
-    if method not in ("auto", "numerical"):
+    if not isinstance(method, str) or method not in ("auto", "numerical"):
         raise InvalidInput(f"method must be 'auto' or 'numerical', got {method!r}")
     prob = Problem(km, target, frame, st)
     q = prob.wrap(start_configuration(km, q0, allow_q0_outside_limits))
@@ -593,4 +600,6 @@ def pose_error(km: KinematicModel, q: object, target: SE3, frame: str | None = N
     """``log6(T_target⁻¹ T(q))`` (6,), ``[v; ω]``: the error measure of the IK benchmark."""
     from ..kinematics import fk
 
+    if not isinstance(target, SE3):
+        raise InvalidInput(f"target must be an SE3, got {type(target).__name__}")
     return (target.inverse() @ fk(km, q, frame)).log()

@@ -11,9 +11,9 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_scalar
+from .._validation import as_array, as_scalar
 from ..errors import InvalidInput, SolverError
-from ..models.model import KinematicModel
+from ..models.model import KinematicModel, as_model
 from ..spatial import SE3
 from .numerical import solve_ik
 from .result import IKPathResult, IKResult
@@ -99,19 +99,20 @@ def ik_batch(
         SolverError: The worker processes could not start or died (e.g. a script without an
             ``if __name__ == "__main__":`` guard); the call never hangs.
     """
+    km = as_model(km)
     Ts = _targets(targets, "targets")
     n = len(Ts)
     if q0 is None:
         starts: list[Any] = [None] * n
     else:
-        arr = np.asarray(q0, dtype=float)
+        arr = as_array(q0, "q0")
         if arr.ndim == 1:
             starts = [km.check_q(arr, "q0")] * n
         elif arr.shape == (n, km.nq):
             starts = [km.check_q(a, f"q0[{k}]") for k, a in enumerate(arr)]
         else:
             raise InvalidInput(f"q0 must be ({km.nq},) or ({n}, {km.nq}), got shape {arr.shape}")
-    if not isinstance(workers, int) or workers < 0:
+    if not isinstance(workers, int) or isinstance(workers, bool) or workers < 0:
         raise InvalidInput(f"workers must be an integer >= 0, got {workers!r}")
     seed = kwargs.pop("rng", None)
     if seed is not None and not isinstance(seed, (int, np.integer)):
@@ -222,6 +223,7 @@ def ik_path(
         InvalidInput: An argument has the wrong shape, type or value (the message says which and
             what is allowed).
     """
+    km = as_model(km)
     Ts = _targets(poses, "poses")
     thr = as_scalar(jump_threshold, "jump_threshold")
     if thr <= 0:

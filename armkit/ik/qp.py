@@ -16,6 +16,7 @@ import daqp
 import eigenpy
 import numpy as np
 
+from .._validation import as_matrix, as_vector
 from ..errors import InvalidInput, SolverError
 
 #: QP solvers armkit accepts by name (those installed are usable).
@@ -52,8 +53,20 @@ def solve_box_qp(
     onto the box, since solver tolerances (osqp's in particular) can leave it slightly outside.
 
     Raises:
+        InvalidInput: H not a symmetric positive definite (n, n) matrix, or g, lb, ub not
+            finite (n,) vectors (±inf bounds allowed), or lb > ub.
         SolverError: The solver failed; ``details`` holds the problem and its answer.
     """
+    g = as_vector(g, None, "g")
+    n = len(g)
+    H = as_matrix(H, (n, n), "H")
+    lb = as_vector(lb, n, "lb", finite=False)
+    ub = as_vector(ub, n, "ub", finite=False)
+    if np.isnan(lb).any() or np.isnan(ub).any() or (lb > ub).any():
+        raise InvalidInput("bounds lb, ub must be numbers with lb <= ub (±inf allowed)")
+    if not np.allclose(H, H.T, rtol=1e-9, atol=1e-12) or np.linalg.eigvalsh(H)[0] <= 0.0:
+        raise InvalidInput("H must be symmetric positive definite")
+    solver = check_solver(solver)
     lbq = np.maximum(lb, -BIG)
     ubq = np.minimum(ub, BIG)
     if solver == "daqp":

@@ -22,7 +22,7 @@ import pinocchio as pin
 
 from .._validation import as_scalar
 from ..errors import InvalidInput
-from ..models.model import KinematicModel
+from ..models.model import KinematicModel, as_model
 from ..spatial import SE3
 
 
@@ -120,20 +120,21 @@ class ResolvedRateController:
             "position_tolerance": position_tolerance,
             "rotation_tolerance": rotation_tolerance,
         }
-        for k, v in vals.items():
-            if as_scalar(v, k) <= 0:
-                raise InvalidInput(f"{k} must be > 0, got {v}")
-        if as_scalar(manipulability_threshold, "manipulability_threshold") < 0:
-            raise InvalidInput("manipulability_threshold must be >= 0")
-        if as_scalar(max_damping, "max_damping") < 0:
-            raise InvalidInput("max_damping must be >= 0")
-        self.km = km
+        v = {k: as_scalar(x, k) for k, x in vals.items()}
+        for k, x in v.items():
+            if x <= 0:
+                raise InvalidInput(f"{k} must be > 0, got {x}")
+        w0 = as_scalar(manipulability_threshold, "manipulability_threshold")
+        lmax = as_scalar(max_damping, "max_damping")
+        if w0 < 0 or lmax < 0:
+            raise InvalidInput("manipulability_threshold and max_damping must be >= 0")
+        self.km = km = as_model(km)
         self.goal = goal
         self.fid = km.frame_id(frame)
-        self.gain, self.dt = float(gain), float(dt)
-        self.vmax, self.wmax = float(max_linear_speed), float(max_angular_speed)
-        self.tol_p, self.tol_r = float(position_tolerance), float(rotation_tolerance)
-        self.w0, self.lmax = float(manipulability_threshold), float(max_damping)
+        self.gain, self.dt = v["gain"], v["dt"]
+        self.vmax, self.wmax = v["max_linear_speed"], v["max_angular_speed"]
+        self.tol_p, self.tol_r = v["position_tolerance"], v["rotation_tolerance"]
+        self.w0, self.lmax = w0, lmax
 
     def step(self, q: object) -> RRMCStep:
         """One control step from ``q``."""

@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from ..models.model import KinematicModel
+from ..errors import InvalidInput
+from ..models.model import KinematicModel, as_model
 from ..spatial import SE3
 from ..spatial.se3 import _new, _set_T
 
@@ -35,6 +36,8 @@ def fk(km: KinematicModel, q: object, frame: str | None = None) -> SE3:
     """
     # The common case (a float64 array of the right shape, all finite) is checked inline: this
     # function is the hot path of IK and trajectory loops.
+    if km.__class__ is not KinematicModel:
+        km = as_model(km)
     if not (
         q.__class__ is _ndarray
         and q.dtype is _F64
@@ -52,8 +55,16 @@ def fk(km: KinematicModel, q: object, frame: str | None = None) -> SE3:
 
 
 def fk_frames(km: KinematicModel, q: object, frames: list[str]) -> dict[str, SE3]:
-    """Poses of several frames from one FK pass, as ``{name: T_world_frame}``."""
+    """Poses of several frames from one FK pass, as ``{name: T_world_frame}``.
+
+    Raises:
+        InvalidInput: Bad ``q``, or ``frames`` not a list of names.
+        FrameNotFound: Unknown frame.
+    """
+    km = as_model(km)
     qv = km.check_q(q)
+    if isinstance(frames, (str, bytes)) or not isinstance(frames, (list, tuple)):
+        raise InvalidInput(f"frames must be a list of frame names, got {type(frames).__name__}")
     ids = [km.frame_id(f) for f in frames]
     model, data = km.model, km.data
     pin.forwardKinematics(model, data, qv)
@@ -67,7 +78,12 @@ def fk_batch(km: KinematicModel, Q: object, frame: str | None = None) -> np.ndar
     """``T_world_frame`` for each row of ``Q`` (N, nq), as an (N, 4, 4) array.
 
     One validation for the whole batch, then a tight loop over Pinocchio calls.
+
+    Raises:
+        InvalidInput: Bad ``Q``.
+        FrameNotFound: Unknown frame.
     """
+    km = as_model(km)
     Qv = km.check_Q(Q)
     fid = km.frame_id(frame)
     model, data = km.model, km.data

@@ -25,9 +25,9 @@ from typing import Literal
 import numpy as np
 import pinocchio as pin
 
-from .._validation import check_choice
+from .._validation import as_scalar, check_choice
 from ..errors import SingularityError
-from ..models.model import KinematicModel
+from ..models.model import KinematicModel, as_model
 from ..spatial import SO3
 from ..spatial._math import skew, so3_log
 
@@ -61,6 +61,8 @@ def jacobian(
         InvalidInput: Bad ``q`` or ``reference``.
         FrameNotFound: Unknown frame.
     """
+    if km.__class__ is not KinematicModel:
+        km = as_model(km)
     if not (
         q.__class__ is _ndarray
         and q.dtype is _F64
@@ -68,11 +70,8 @@ def jacobian(
         and _isfinite(sum(q.tolist()))  # type: ignore[attr-defined]
     ):
         q = km.check_q(q)
-    if reference == "world":
-        rf = _LWA
-    elif reference == "local":
-        rf = _LOCAL
-    else:
+    rf = _REFS.get(reference) if reference.__class__ is str else None
+    if rf is None:
         rf = _ref(reference)
     fid = km.tool_frame_id if frame is None else km.frame_id(frame)
     J = _frame_jacobian(km.model, km.data, q, fid, rf)
@@ -84,7 +83,13 @@ def jacobian(
 def jacobian_batch(
     km: KinematicModel, Q: object, frame: str | None = None, reference: Reference = "world"
 ) -> np.ndarray:
-    """Geometric Jacobians for each row of ``Q`` (N, nq), as an (N, 6, nv) array."""
+    """Geometric Jacobians for each row of ``Q`` (N, nq), as an (N, 6, nv) array.
+
+    Raises:
+        InvalidInput: Bad ``Q`` or ``reference``.
+        FrameNotFound: Unknown frame.
+    """
+    km = as_model(km)
     Qv = km.check_Q(Q)
     rf = _ref(reference)
     fid = km.frame_id(frame)
@@ -101,8 +106,11 @@ def rate_matrix(R: np.ndarray, representation: str, tol: float = SINGULARITY_TOL
 
     Raises:
         SingularityError: ``R`` is within ``tol`` of the representation's singularity.
-        InvalidInput: Unknown representation.
+        InvalidInput: Unknown representation, or ``R`` not a rotation matrix.
     """
+    check_choice(representation, ["rpy", "euler", "exp"], "representation")
+    R = SO3.from_matrix(R).as_matrix() if not isinstance(R, SO3) else R.as_matrix()
+    tol = as_scalar(tol, "tol")
     if representation == "rpy":
         _, p, y = SO3._trusted(R).as_rpy()
         cp, sp, cy, sy = math.cos(p), math.sin(p), math.cos(y), math.sin(y)
@@ -161,9 +169,9 @@ def jacobian_analytical(
         InvalidInput: Bad ``q`` or representation.
         FrameNotFound: Unknown frame.
     """
+    km = as_model(km)
     qv = km.check_q(q)
-    if representation not in ("rpy", "euler", "exp"):
-        check_choice(representation, ["rpy", "euler", "exp"], "representation")
+    check_choice(representation, ["rpy", "euler", "exp"], "representation")
     fid = km.frame_id(frame)
     J = pin.computeFrameJacobian(km.model, km.data, qv, fid, pin.LOCAL_WORLD_ALIGNED).reshape(6, -1)
     R = km.data.oMf[fid].rotation
@@ -184,6 +192,7 @@ def jacobian_dot(
         InvalidInput: Bad ``q``, ``qd`` or ``reference``.
         FrameNotFound: Unknown frame.
     """
+    km = as_model(km)
     qv = km.check_q(q)
     vd = km.check_q(qd, "qd")
     rf = _ref(reference)

@@ -12,9 +12,9 @@ from typing import Literal, NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from .._validation import check_choice
+from .._validation import as_array, check_choice
 from ..errors import InvalidInput, NotSupported
-from ..models.model import KinematicModel
+from ..models.model import KinematicModel, as_model
 from .jacobian import jacobian
 
 Method = Literal["yoshikawa", "invcondition", "minsingular", "asada"]
@@ -44,8 +44,9 @@ def _rows(axes: object) -> slice | list[int]:
             check_choice(axes, list(_ROWS), "axes")
         return sl
     try:
-        idx = [int(i) for i in axes]  # type: ignore[union-attr]
-    except (TypeError, ValueError):
+        arr = as_array(axes, "axes")
+        idx = [int(i) for i in arr.ravel()] if arr.ndim == 1 and (arr == arr.round()).all() else []
+    except (InvalidInput, OverflowError, ValueError):
         idx = []
     if not idx or len(set(idx)) != len(idx) or not all(0 <= i < 6 for i in idx):
         raise InvalidInput(
@@ -74,8 +75,8 @@ def manipulability(
         InvalidInput: Unknown method or axes, bad ``q``.
         NotSupported: ``asada`` on a model without inertial parameters.
     """
-    if method not in METHODS:
-        check_choice(method, METHODS, "method")
+    km = as_model(km)
+    check_choice(method, METHODS, "method")
     sl = _rows(axes)
     qv = km.check_q(q)
     J = jacobian(km, qv, frame, "world")[sl]
@@ -114,8 +115,8 @@ def velocity_ellipsoid(
     Raises:
         InvalidInput: ``axes`` not "trans" or "rot", bad ``q``.
     """
-    if axes not in ("trans", "rot"):
-        check_choice(axes, ["trans", "rot"], "axes")
+    km = as_model(km)
+    check_choice(axes, ["trans", "rot"], "axes")
     qv = km.check_q(q)
     fid = km.frame_id(frame)
     J = jacobian(km, qv, frame, "world")[_ROWS[axes]]

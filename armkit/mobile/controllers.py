@@ -37,6 +37,7 @@ class Controller:
 
     def done(self, x: np.ndarray) -> bool:
         """True when the goal is reached (never, for path followers)."""
+        x = as_state(x)
         return False
 
 
@@ -52,11 +53,13 @@ class MoveToPoint(Controller):
 
     def command(self, x: np.ndarray) -> tuple[float, float]:
         """The ``(v, ω)`` command for state ``x``."""
+        x = as_state(x)
         d = self.goal - x[:2]
         return self.Kv * math.hypot(*d), self.Kh * wrap(math.atan2(d[1], d[0]) - x[2])
 
     def done(self, x: np.ndarray) -> bool:
         """True when the goal is reached."""
+        x = as_state(x)
         return math.hypot(*(self.goal - x[:2])) <= self.tolerance
 
 
@@ -110,6 +113,11 @@ class MoveToPose(Controller):
 
     def polar(self, x: np.ndarray, direction: int = 1) -> tuple[float, float, float]:
         """(ρ, α, β) of state ``x`` relative to the goal (from the rear when direction = -1)."""
+        x = as_state(x)
+        if direction not in (1, -1) or isinstance(direction, bool):
+            raise InvalidInput(
+                f"direction must be 1 (forwards) or -1 (backwards), got {direction!r}"
+            )
         flip = 0.0 if direction > 0 else math.pi
         g = SE2(self.goal[0], self.goal[1], self.goal[2] + flip)
         r = g.inverse() @ SE2(x[0], x[1], x[2] + flip)  # the robot in the goal's frame
@@ -120,6 +128,7 @@ class MoveToPose(Controller):
 
     def command(self, x: np.ndarray) -> tuple[float, float]:
         """The ``(v, ω)`` command for state ``x``."""
+        x = as_state(x)
         if self.direction is None:  # decided once: forwards if the goal is in front
             _, alpha, _ = self.polar(x, 1)
             self.direction = 1 if -math.pi / 2 < alpha <= math.pi / 2 else -1
@@ -128,6 +137,7 @@ class MoveToPose(Controller):
 
     def done(self, x: np.ndarray) -> bool:
         """True when the goal is reached."""
+        x = as_state(x)
         return (
             math.hypot(x[0] - self.goal[0], x[1] - self.goal[1]) <= self.tolerance
             and abs(wrap(x[2] - self.goal[2])) <= self.heading_tolerance
@@ -145,11 +155,13 @@ class FollowLine(Controller):
 
     def distance(self, x: np.ndarray) -> float:
         """Signed distance of the vehicle from the line [m]."""
+        x = as_state(x)
         a, b, c = self.line
         return (a * x[0] + b * x[1] + c) / math.hypot(a, b)
 
     def command(self, x: np.ndarray) -> tuple[float, float]:
         """The ``(v, ω)`` command for state ``x``."""
+        x = as_state(x)
         a, b, _ = self.line
         heading = math.atan2(-a, b)
         return self.v, -self.Kd * self.distance(x) + self.Kh * wrap(heading - x[2])
@@ -181,6 +193,7 @@ class PurePursuit(Controller):
 
     def command(self, x: np.ndarray) -> tuple[float, float]:
         """The ``(v, ω)`` command for state ``x``."""
+        x = as_state(x)
         # progress: the closest path point ahead of the last one
         d = np.hypot(*(self.path - x[:2]).T)
         k = int(np.argmin(d))
@@ -194,6 +207,7 @@ class PurePursuit(Controller):
 
     def done(self, x: np.ndarray) -> bool:
         """True when the goal is reached."""
+        x = as_state(x)
         return bool(np.hypot(*(self.path[-1] - x[:2])) <= self.tolerance)
 
 
@@ -221,6 +235,10 @@ class SimulationResult:
         return [SE2.from_vector(s) for s in self.x]
 
 
+#: The most steps one simulate() call runs (10⁷).
+_MAX_STEPS = 10_000_000
+
+
 def simulate(
     vehicle: Vehicle, controller: Controller, x0: object, duration: float, dt: float = 0.05
 ) -> SimulationResult:
@@ -243,6 +261,11 @@ def simulate(
     h = as_scalar(dt, "dt")
     if T <= 0 or h <= 0:
         raise InvalidInput("duration and dt must be > 0")
+    if T / h > _MAX_STEPS:
+        raise InvalidInput(
+            f"duration {T:g} s at dt = {h:g} s is {T / h:.3g} steps, more than {_MAX_STEPS:g}; "
+            "use a larger dt or a shorter duration"
+        )
     xs, us, sats = [x], [], []
     arrived = controller.done(x)
     n = round(T / h)

@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from .._validation import as_matrix, as_rng, as_scalar, as_vector
+from .._validation import as_array, as_matrix, as_rng, as_scalar, as_vector
 from ..errors import InvalidInput
 from ..spatial._math import wrap
 from .vehicles import as_state
@@ -40,9 +40,11 @@ class LandmarkMap:
             InvalidInput: An argument has the wrong shape, type or value (the message says which and
                 what is allowed).
         """
-        if not isinstance(n, (int, np.integer)) or n < 1:
-            raise InvalidInput(f"n must be a positive integer, got {n!r}")
+        if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or not 1 <= n <= 10**7:
+            raise InvalidInput(f"n must be an integer in [1, 1e7], got {n!r}")
         s = as_scalar(size, "size")
+        if not 0.0 < s <= 1e12:
+            raise InvalidInput(f"size must be in (0, 1e12] m, got {s}")
         return cls(as_rng(rng).uniform(-s, s, (int(n), 2)))
 
     def __len__(self) -> int:
@@ -94,18 +96,31 @@ class RangeBearingSensor:
     ):
         self.map = map
         self.W = np.zeros((2, 2)) if W is None else as_matrix(W, (2, 2), "W")
+        if float(np.abs(self.W).max()) > 1e150:
+            raise InvalidInput("W has entries above 1e150; that is not a noise covariance")
         if not np.allclose(self.W, self.W.T) or np.any(
             np.linalg.eigvalsh(0.5 * (self.W + self.W.T)) < -1e-15
         ):
             raise InvalidInput("W must be a symmetric positive semi-definite (2, 2) covariance")
-        rr = np.atleast_1d(np.asarray(range, dtype=float))
+        rr = np.atleast_1d(as_array(range, "range"))
+        aa = np.atleast_1d(as_array(angle, "angle"))
+        if rr.shape not in ((1,), (2,)) or aa.shape not in ((1,), (2,)) or np.isnan(rr).any():
+            raise InvalidInput(
+                "range must be a maximum or a (min, max) pair [m] and angle a half-width or a "
+                f"(min, max) pair [rad], got range {range!r}, angle {angle!r}"
+            )
+        if not np.all(np.isfinite(aa)):
+            raise InvalidInput(f"angle limits must be finite [rad], got {angle!r}")
         self.range = (0.0, float(rr[0])) if rr.size == 1 else (float(rr[0]), float(rr[1]))
-        aa = np.atleast_1d(np.asarray(angle, dtype=float))
         self.angle = (-float(aa[0]), float(aa[0])) if aa.size == 1 else (float(aa[0]), float(aa[1]))
-        if not self.range[0] < self.range[1] or not self.angle[0] < self.angle[1]:
-            raise InvalidInput("range and angle limits must be increasing intervals")
+        if not (0.0 <= self.range[0] < self.range[1]) or not self.angle[0] < self.angle[1]:
+            raise InvalidInput("range and angle limits must be increasing intervals (range >= 0)")
         self.rng = as_rng(rng)
-        if max_readings is not None and (not isinstance(max_readings, int) or max_readings < 1):
+        if map is not None and not isinstance(map, LandmarkMap):
+            raise InvalidInput(f"map must be a LandmarkMap or None, got {type(map).__name__}")
+        if max_readings is not None and (
+            not isinstance(max_readings, int) or isinstance(max_readings, bool) or max_readings < 1
+        ):
             raise InvalidInput("max_readings must be a positive integer or None")
         self.max_readings = max_readings
 
@@ -206,7 +221,7 @@ class RangeBearingSensor:
     @staticmethod
     def residual(z: object, z_hat: object) -> np.ndarray:
         """``z - ẑ`` with the bearing difference wrapped into [-π, π)."""
-        a, b = np.asarray(z, float), np.asarray(z_hat, float)
+        a, b = as_vector(z, 2, "z"), as_vector(z_hat, 2, "z_hat")
         return np.array([a[0] - b[0], wrap(a[1] - b[1])])
 
 
@@ -240,4 +255,5 @@ class CompassSensor:
     @staticmethod
     def residual(z: object, z_hat: object) -> np.ndarray:
         """Wrapped heading difference."""
-        return np.array([wrap(float(np.asarray(z)[0] - np.asarray(z_hat)[0]))])
+        a, b = as_vector(z, 1, "z"), as_vector(z_hat, 1, "z_hat")
+        return np.array([wrap(float(a[0] - b[0]))])

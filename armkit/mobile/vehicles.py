@@ -20,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_matrix, as_rng, as_scalar, as_vector
-from ..errors import InvalidInput
+from .._validation import as_limit, as_matrix, as_rng, as_scalar, as_vector
+from ..errors import InvalidInput, SingularityError
 from ..spatial import SE2
 from ..spatial._math import wrap
 
@@ -37,17 +37,35 @@ def _like(template: object, v: np.ndarray) -> Any:
     return SE2.from_vector(v) if isinstance(template, SE2) else v
 
 
+#: Largest odometry increment accepted per step [m and rad].
+MAX_ODOMETRY = 1e6
+
+
+def check_odometry(odo: object) -> np.ndarray:
+    """An odometry increment ``(δd, δθ)`` within ±``MAX_ODOMETRY``, or InvalidInput.
+
+    Raises:
+        InvalidInput: Not two finite numbers within the bound.
+    """
+    v = as_vector(odo, 2, "odometry (delta_d, delta_theta)")
+    if abs(v[0]) > MAX_ODOMETRY or abs(v[1]) > MAX_ODOMETRY:
+        raise InvalidInput(
+            f"odometry increments must be within ±{MAX_ODOMETRY:g} per step, got {v.tolist()}"
+        )
+    return v
+
+
 def f(x: object, odo: object) -> np.ndarray:
     """Odometry motion model: ``(x + δd cos θ, y + δd sin θ, θ + δθ)`` with θ wrapped."""
     s = as_state(x)
-    d, dth = as_vector(odo, 2, "odometry (delta_d, delta_theta)")
+    d, dth = check_odometry(odo)
     return np.array([s[0] + d * math.cos(s[2]), s[1] + d * math.sin(s[2]), wrap(s[2] + dth)])
 
 
 def Fx(x: object, odo: object) -> np.ndarray:
     """Jacobian of :func:`f` with respect to the state, (3, 3)."""
     s = as_state(x)
-    d, _ = as_vector(odo, 2, "odometry")
+    d, _ = check_odometry(odo)
     return np.array(
         [[1.0, 0.0, -d * math.sin(s[2])], [0.0, 1.0, d * math.cos(s[2])], [0.0, 0.0, 1.0]]
     )
@@ -56,7 +74,7 @@ def Fx(x: object, odo: object) -> np.ndarray:
 def Fv(x: object, odo: object) -> np.ndarray:
     """Jacobian of :func:`f` with respect to odometry noise ``(v_d, v_θ)``, (3, 2)."""
     s = as_state(x)
-    as_vector(odo, 2, "odometry")
+    check_odometry(odo)
     return np.array([[math.cos(s[2]), 0.0], [math.sin(s[2]), 0.0], [0.0, 1.0]])
 
 
@@ -71,14 +89,14 @@ class Vehicle:
 
     def __init__(self, V: object = None, rng: object = None, speed_max: float = math.inf):
         self.V = np.zeros((2, 2)) if V is None else as_matrix(V, (2, 2), "V")
+        if float(np.abs(self.V).max()) > 1e150:
+            raise InvalidInput("V has entries above 1e150; that is not a noise covariance")
         if not np.allclose(self.V, self.V.T) or np.any(
             np.linalg.eigvalsh(0.5 * (self.V + self.V.T)) < -1e-15
         ):
             raise InvalidInput("V must be a symmetric positive semi-definite (2, 2) covariance")
         self.rng = as_rng(rng)
-        self.speed_max = float(speed_max)
-        if not self.speed_max > 0:
-            raise InvalidInput(f"speed_max must be > 0, got {speed_max}")
+        self.speed_max = as_limit(speed_max, "speed_max")
 
     # --- to be provided by subclasses: u -> (v, ω) and back
     def to_unicycle(self, u: np.ndarray) -> tuple[float, float]:  # pragma: no cover
@@ -180,7 +198,7 @@ class Unicycle(Vehicle):
         rng: object = None,
     ):
         super().__init__(V, rng, speed_max)
-        self.turn_rate_max = float(turn_rate_max)
+        self.turn_rate_max = as_limit(turn_rate_max, "turn_rate_max")
 
     def to_unicycle(self, u: np.ndarray) -> tuple[float, float]:
         """Speed and turn rate ``(v, ω)`` produced by input ``u``."""
@@ -256,9 +274,21 @@ class Bicycle(Vehicle):
         return f"|v| <= {self.speed_max}, |gamma| <= {self.steer_max}"
 
     def turning_radius(self, gamma: float) -> float:
-        """``R = L / tan γ`` [m] (inf when driving straight)."""
+        """``R = L / tan γ`` [m] for a steering angle γ ≠ 0 (signed: positive turns left).
+
+        Raises:
+            SingularityError: γ = 0 (driving straight: the radius is infinite).
+            InvalidInput: γ not a number within ±steer_max.
+        """
         g = as_scalar(gamma, "gamma")
-        return math.inf if g == 0 else self.L / math.tan(g)
+        if abs(g) > self.steer_max:
+            raise InvalidInput(f"gamma must be within ±steer_max = {self.steer_max}, got {g}")
+        R = self.L / math.tan(g) if g != 0 else math.inf
+        if not math.isfinite(R):
+            raise SingularityError(
+                f"gamma = {g} drives straight: the turning radius is infinite", value=g
+            )
+        return R
 
     def icr(self, x: object, gamma: float) -> np.ndarray:
         """The instantaneous centre of rotation (2,): on the rear-axle line, R to the left.

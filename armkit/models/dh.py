@@ -218,7 +218,16 @@ class DHRobot:
         base: SE3 | None = None,
         tool: SE3 | None = None,
     ):
-        links = tuple(links)
+        if isinstance(links, (str, bytes, DHLink)) or not hasattr(links, "__iter__"):
+            raise InvalidInput(
+                f"DHRobot takes a sequence of DHLink rows, got {type(links).__name__}"
+            )
+        try:
+            links = tuple(links)
+        except TypeError as e:
+            raise InvalidInput(
+                f"DHRobot takes a sequence of DHLink rows, got {type(links).__name__}"
+            ) from e
         if not links:
             raise InvalidInput("DHRobot needs at least one DHLink")
         for i, link in enumerate(links):

@@ -58,6 +58,11 @@ class KinematicModel:
     ):
         import pinocchio as pin
 
+        if not isinstance(urdf_text, str):
+            raise InvalidInput(
+                f"KinematicModel takes the URDF text (str), got {type(urdf_text).__name__}; "
+                "use Robot.from_urdf for a file"
+            )
         self._init_args = {
             "urdf_text": urdf_text,
             "tool_frame": tool_frame,
@@ -280,6 +285,25 @@ class KinematicModel:
         return any(
             inert.mass > 0 or np.any(inert.inertia != 0) for inert in self.model.inertias[1:]
         )
+
+
+def as_model(km: object) -> KinematicModel:
+    """``km`` if it is a :class:`KinematicModel`, a Robot's model, or raise InvalidInput.
+
+    Raises:
+        InvalidInput: Anything else (the functions of :mod:`armkit.kinematics` and
+            :mod:`armkit.ik` take ``robot.model``, or the Robot itself).
+    """
+    if km.__class__ is KinematicModel:
+        return km  # type: ignore[return-value]
+    inner = getattr(km, "_km", None)
+    if isinstance(inner, KinematicModel):
+        return inner
+    if isinstance(km, KinematicModel):
+        return km
+    raise InvalidInput(
+        f"expected a KinematicModel (robot.model) or a Robot, got {type(km).__name__}"
+    )
 
 
 def _rename_clashing_joints(

@@ -16,7 +16,15 @@ def skew(v: np.ndarray) -> np.ndarray:
 
 
 def so3_exp(w: np.ndarray) -> np.ndarray:
-    """Rodrigues' formula ``exp([w]x)``, with Taylor series near zero."""
+    """Rodrigues' formula ``exp([w]x)``, with Taylor series near zero.
+
+    An angle beyond 1e6 rad (where the rotation is fixed only to about 1e-10 rad by the
+    float) is first reduced modulo 2π, so that |w|² cannot overflow.
+    """
+    x, y, z = float(w[0]), float(w[1]), float(w[2])
+    theta = math.hypot(x, y, z)
+    if theta > 1e6:
+        w = np.array([x, y, z]) * (math.remainder(theta, TWO_PI) / theta)
     theta2 = float(w @ w)
     theta = math.sqrt(theta2)
     K = skew(w)

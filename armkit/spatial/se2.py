@@ -7,7 +7,7 @@ from typing import overload
 
 import numpy as np
 
-from .._validation import as_matrix, as_points, as_scalar, as_vector
+from .._validation import as_array, as_matrix, as_points, as_scalar, as_vector
 from ..errors import InvalidInput
 from . import _math
 
@@ -25,7 +25,7 @@ def wrap_angle(a: float | np.ndarray) -> float | np.ndarray:
         if not math.isfinite(v):
             raise InvalidInput(f"angle must be finite, got {v}")
         return _math.wrap(v)
-    arr = np.asarray(a, dtype=float) if not isinstance(a, np.ndarray) else a.astype(float)
+    arr = np.array(as_array(a, "angle"))
     if not np.all(np.isfinite(arr)):
         raise InvalidInput("angles must be finite; got NaN/inf")
     r = np.mod(arr + math.pi, _math.TWO_PI) - math.pi
@@ -92,8 +92,11 @@ class SE2:
         """
         M = as_matrix(T, (3, 3), "SE2 matrix")
         R = M[:2, :2]
-        err = float(np.max(np.abs(R.T @ R - np.eye(2))))
-        det = float(np.linalg.det(R))
+        with np.errstate(over="ignore", invalid="ignore"):  # huge entries: refused below
+            err = float(np.max(np.abs(R.T @ R - np.eye(2))))
+            det = float(np.linalg.det(R))
+        if not (math.isfinite(err) and math.isfinite(det)):
+            err, det = math.inf, math.nan
         if err > 1e-9 or abs(det - 1.0) > 1e-9 or float(np.max(np.abs(M[2] - [0, 0, 1]))) > 1e-9:
             raise InvalidInput(
                 f"not an SE2 matrix: max|RᵀR - I| = {err:.3g}, det = {det:.12g}, bottom row "
@@ -199,6 +202,9 @@ class SE2:
         """
         if not isinstance(other, SE2):
             raise InvalidInput(f"other must be an SE2, got {type(other).__name__}")
+        atol = as_scalar(atol, "atol")
+        if atol < 0:
+            raise InvalidInput(f"atol must be >= 0, got {atol}")
         return (
             abs(self._x - other._x) <= atol
             and abs(self._y - other._y) <= atol

@@ -167,6 +167,10 @@ class SE3:
         """
         x = as_vector(xi, 6, "twist")
         v, w = x[:3], x[3:]
+        if max(abs(float(c)) for c in x) > 1e150:  # |ω|², V v would overflow
+            raise InvalidInput(
+                f"twist components must be below 1e150 in magnitude, got {x.tolist()}"
+            )
         A, B, C = _left_jacobian_terms(float(w @ w))
         K = _math.skew(w)
         K2 = K @ K
@@ -176,7 +180,16 @@ class SE3:
 
     @classmethod
     def sample_uniform(cls, rng: np.random.Generator, translation_scale: float = 1.0) -> SE3:
-        """Uniform rotation, translation uniform in ``[-scale, scale]³`` [m]."""
+        """Uniform rotation, translation uniform in ``[-scale, scale]³`` [m].
+
+        Raises:
+            InvalidInput: ``rng`` not a numpy Generator, or a scale not in [0, 1e150].
+        """
+        translation_scale = as_scalar(translation_scale, "translation_scale")
+        if not 0.0 <= translation_scale <= 1e150:
+            raise InvalidInput(
+                f"translation_scale must be in [0, 1e150] m, got {translation_scale}"
+            )
         R = SO3.sample_uniform(rng)._R
         return cls._trusted_rt(R, rng.uniform(-translation_scale, translation_scale, 3))
 
@@ -316,7 +329,7 @@ class SE3:
         """
         if not isinstance(other, SE3):
             raise InvalidInput(f"other must be an SE3, got {type(other).__name__}")
-        return bool(np.allclose(self._T, other._T, rtol=0.0, atol=atol))
+        return bool(np.allclose(self._T, other._T, rtol=0.0, atol=_tolerance(atol)))
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, SE3):
@@ -340,6 +353,13 @@ _new = object.__new__
 _set_T = SE3._T.__set__  # type: ignore[attr-defined]  # the slot's descriptor: fastest setter
 _ndarray = np.ndarray
 _F64 = np.dtype(np.float64)
+
+
+def _tolerance(atol: object) -> float:
+    a = as_scalar(atol, "atol")
+    if a < 0:
+        raise InvalidInput(f"atol must be >= 0, got {a}")
+    return a
 
 
 def _validated(matrix: object, normalize: bool) -> np.ndarray:

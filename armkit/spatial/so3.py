@@ -137,6 +137,8 @@ class SO3:
             InvalidInput: Wrong shape, NaN/inf, or not a rotation (the measured ``max|RᵀR - I|``
                 and det are in the message).
         """
+        if R is None:
+            raise InvalidInput("R must be a 3x3 rotation matrix, got None")
         return cls(R, normalize=normalize)
 
     @classmethod
@@ -233,11 +235,12 @@ class SO3:
         Raises:
             InvalidInput: NaN, wrong shape or a zero axis.
         """
-        th = as_scalar(theta, "theta")
+        th = math.remainder(as_scalar(theta, "theta"), _math.TWO_PI)
         ax = as_vector(axis, 3, "axis")
-        n = float(np.linalg.norm(ax))
-        if n < 1e-12:
-            raise InvalidInput("axis must be a non-zero (3,) vector, got a zero vector")
+        with np.errstate(over="ignore"):
+            n = float(np.linalg.norm(ax))
+        if n < 1e-12 or not math.isfinite(n):
+            raise InvalidInput(f"axis must be a non-zero finite (3,) vector, got {ax.tolist()}")
         return cls._trusted(_math.so3_exp(ax * (th / n)))
 
     @classmethod
@@ -362,7 +365,10 @@ class SO3:
         """
         if not isinstance(other, SO3):
             raise InvalidInput(f"other must be an SO3, got {type(other).__name__}")
-        return bool(np.allclose(self._R, other._R, rtol=0.0, atol=atol))
+        a = as_scalar(atol, "atol")
+        if a < 0:
+            raise InvalidInput(f"atol must be >= 0, got {a}")
+        return bool(np.allclose(self._R, other._R, rtol=0.0, atol=a))
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, SO3):

@@ -134,6 +134,10 @@ def cartesian(
         TrajectoryError: IK fails at some sample (the pose leaves the workspace or the limits
             block it), or joint speed limits cannot be met after ``max_retime`` slow-downs.
     """
+    from ..robot import Robot
+
+    if not isinstance(robot, Robot):
+        raise InvalidInput(f"robot must be a Robot, got {type(robot).__name__}")
     km = robot.model
     q0 = np.array(km.check_q(q_start, "q_start"))
     if not km.within_limits(q0):

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_scalar
+from .._validation import as_array, as_scalar
 from ..errors import InvalidInput, TrajectoryError
 
 #: (tau: (M,) times from the piece's start) -> (q, qd, qdd, jerk), each (M, n)
@@ -26,11 +26,45 @@ class Piece:
     evaluate: Evaluator
 
 
+#: The most samples a trajectory (or a simulation) may have: 10⁷, 80 MB per joint column.
+MAX_SAMPLES = 10_000_000
+#: The longest duration armkit times [s] (Ruckig advises durations below 7e3 s).
+MAX_DURATION = 1e6
+#: The shortest duration of a classic profile [s].
+MIN_DURATION = 1e-6
+
+
+def check_duration(duration: object, name: str = "duration") -> float:
+    """A duration in (0, MAX_DURATION] seconds.
+
+    Raises:
+        InvalidInput: Not a number, not > 0, or longer than ``MAX_DURATION``.
+    """
+    T = as_scalar(duration, name)
+    if not MIN_DURATION <= T <= MAX_DURATION:
+        raise InvalidInput(
+            f"{name} must be in [{MIN_DURATION:g}, {MAX_DURATION:g}] seconds, got {T}"
+        )
+    return T
+
+
 def time_grid(duration: float, dt: float) -> np.ndarray:
     """``0, dt, 2 dt, ...`` up to ``duration``, with ``duration`` itself as the last sample.
 
     The k-th sample is at exactly ``k * dt`` seconds (no drift from accumulated sums).
+
+    Raises:
+        InvalidInput: ``duration`` < 0, a bad ``dt``, or more than ``MAX_SAMPLES`` samples.
     """
+    duration = as_scalar(duration, "duration")
+    dt = check_dt(dt)
+    if duration < 0:
+        raise InvalidInput(f"duration must be >= 0 seconds, got {duration}")
+    if duration / dt > MAX_SAMPLES:
+        raise InvalidInput(
+            f"duration {duration:g} s at dt = {dt:g} s gives {duration / dt:.3g} samples, more "
+            f"than {MAX_SAMPLES:g}; use a larger dt"
+        )
     n = int(np.floor(duration / dt + 1e-9))
     t = np.arange(n + 1) * dt
     if duration - t[-1] > 1e-9 * max(1.0, duration):
@@ -99,6 +133,8 @@ class Trajectory:
         return int(self.q.shape[1])
 
     def _eval(self, t: np.ndarray) -> tuple[np.ndarray, ...]:
+        if len(t) == 0:  # no times: four (0, n) arrays
+            return tuple(np.empty((0, self.n)) for _ in range(4))
         idx = np.clip(np.searchsorted(self._starts, t, side="right") - 1, 0, len(self._pieces) - 1)
         out = None
         for i in np.unique(idx):
@@ -137,7 +173,7 @@ class Trajectory:
             TrajectoryError: The trajectory cannot be computed or sampled as asked (the message says
                 why).
         """
-        tv = np.asarray(t, dtype=float)
+        tv = as_array(t, "t")
         if tv.ndim != 1 or not np.all(np.isfinite(tv)):
             raise InvalidInput("t must be a 1-D array of finite times")
         if tv.size and (tv.min() < -_T_EPS or tv.max() > self.duration + _T_EPS):
@@ -207,6 +243,10 @@ def concatenate(trajectories: Sequence[Trajectory], tol: float = 1e-9) -> Trajec
         TrajectoryError: A junction jumps in position or velocity by more than ``tol``, or the
             joint counts differ.
     """
+    if isinstance(trajectories, Trajectory) or not isinstance(trajectories, (list, tuple)):
+        raise InvalidInput(
+            f"concatenate takes a list of Trajectory objects, got {type(trajectories).__name__}"
+        )
     trajs = list(trajectories)
     if not trajs:
         raise InvalidInput("concatenate needs at least one trajectory")

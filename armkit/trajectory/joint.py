@@ -6,17 +6,17 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .._validation import as_matrix, as_scalar, as_vector
+from .._validation import as_array, as_matrix, as_vector
 from ..errors import InvalidInput, TrajectoryError
 from . import ruckig_
-from .core import Piece, Trajectory, check_dt
+from .core import Piece, Trajectory, check_dt, check_duration
 
 if TYPE_CHECKING:
     from ..robot import Robot
 
 
 def _limit(x: object, n: int, name: str) -> np.ndarray:
-    arr = np.asarray(x, dtype=float)
+    arr = as_array(x, name)
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
     arr = as_vector(arr, n, name)
@@ -75,6 +75,11 @@ def joint(
             or the motion leaves the robot's joint position limits (the violations are listed
             in ``details``).
     """
+    if robot is not None:
+        from ..robot import Robot
+
+        if not isinstance(robot, Robot):
+            raise InvalidInput(f"robot must be a Robot or None, got {type(robot).__name__}")
     p0 = as_vector(q_start, None, "q_start")
     n = len(p0)
     p1 = as_vector(q_goal, n, "q_goal")
@@ -193,10 +198,9 @@ def _ends(
 ) -> tuple[np.ndarray, np.ndarray, int, float]:
     p0 = as_vector(q_start, None, "q_start")
     p1 = as_vector(q_goal, len(p0), "q_goal")
-    T = as_scalar(duration, "duration")
-    if T <= 0:
-        raise InvalidInput(f"duration must be > 0 seconds, got {T}")
-    return p0, p1, len(p0), T
+    if max(np.abs(p0).max(initial=0.0), np.abs(p1).max(initial=0.0)) > 1e100:
+        raise InvalidInput("positions must be within ±1e100 (rad or m)")
+    return p0, p1, len(p0), check_duration(duration)
 
 
 def quintic(
