@@ -211,19 +211,21 @@ def urdf_path(name: str):
     """Path of the checked-in / shipped URDF of a bundled robot (``urdf/NAME.urdf``).
 
     In an installed wheel the files live in ``armkit/urdf/``; in a source checkout (editable
-    install) in the repository's ``urdf/`` folder.
+    install) in the repository's ``urdf/`` folder. Both are found from this file's location
+    (wheels install unpacked; ``importlib.resources`` would cost 15 ms of imports on a cold
+    start).
 
     Raises:
         RobotNotFound: ``name`` is not a bundled robot.
     """
-    from importlib.resources import files
     from pathlib import Path
 
     from ..errors import RobotNotFound
 
     if name not in BUNDLED:
         raise RobotNotFound(name, BUNDLED)
-    shipped = Path(str(files("armkit"))) / "urdf" / f"{name}.urdf"
+    here = Path(__file__).resolve().parents[1]  # the armkit package
+    shipped = here / "urdf" / f"{name}.urdf"
     if shipped.is_file():
         return shipped
-    return Path(__file__).resolve().parents[2] / "urdf" / f"{name}.urdf"
+    return here.parent / "urdf" / f"{name}.urdf"

@@ -484,6 +484,7 @@ def prepare_for_pinocchio(text: str) -> PreparedURDF:
         raise ModelError(f"not a valid URDF (XML parse error: {e})") from e
     if root.tag != "robot":
         raise ModelError(f"not a URDF: the root element is <{root.tag}>, expected <robot>")
+    changed = False  # the text is written anew only if something was rewritten
     problems: list[str] = []
     link_els = root.findall("link")
     link_names = [el.get("name", "") for el in link_els]
@@ -525,6 +526,7 @@ def prepare_for_pinocchio(text: str) -> PreparedURDF:
                     )
                 elif abs(nrm - 1.0) > 1e-15:
                     axis = axis / nrm
+                    changed = True
                     if ax_el is None:
                         ax_el = ET.SubElement(el, "axis")
                     ax_el.set("xyz", " ".join(repr(float(v)) for v in axis))
@@ -541,6 +543,7 @@ def prepare_for_pinocchio(text: str) -> PreparedURDF:
                 )
             if jtype == "continuous":
                 continuous.append(name)
+                changed = True
                 el.set("type", "revolute")
                 if lim is None:
                     lim = ET.SubElement(el, "limit")
@@ -548,7 +551,8 @@ def prepare_for_pinocchio(text: str) -> PreparedURDF:
                 lim.set("upper", "3.141592653589793")
                 lim.set("effort", lim.get("effort", "0"))
                 lim.set("velocity", lim.get("velocity", "0"))
-            elif lim is not None:
+            elif lim is not None and (lim.get("effort") is None or lim.get("velocity") is None):
+                changed = True
                 lim.set("effort", lim.get("effort", "0"))
                 lim.set("velocity", lim.get("velocity", "0"))
         elif jtype not in ("fixed",):
@@ -577,7 +581,7 @@ def prepare_for_pinocchio(text: str) -> PreparedURDF:
     parents = {e.child for e in edges}
     root_link = next(lk for lk in link_names if lk not in parents)
     return PreparedURDF(
-        text=ET.tostring(root, encoding="unicode"),
+        text=ET.tostring(root, encoding="unicode") if changed else text,
         name=root.get("name", "robot"),
         continuous=continuous,
         root=root_link,
