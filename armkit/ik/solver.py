@@ -72,14 +72,14 @@ class Problem:
         self.data = km.data
         self.fid = km.frame_id(frame)
         T = target._T
-        self.Rt_T = T[:3, :3].T
-        self.pt = T[:3, 3]
         self.Mt_inv = pin.SE3(T).inverse()
         self.mask = mask = settings.mask
         self.full = mask is FULL or bool(mask.all())
         if self.full:
             self.rows = self.pos_rows = self.rot_rows = _ALL3
         else:
+            self.Rt_T = T[:3, :3].T
+            self.pt = T[:3, 3]
             self.rows = np.flatnonzero(mask)
             self.pos_rows = np.flatnonzero(mask[:3])
             self.rot_rows = np.flatnonzero(mask[3:])

@@ -112,6 +112,7 @@ class KinematicModel:
         )
         self.lower.flags.writeable = False
         self.upper.flags.writeable = False
+        self._lower_list, self._upper_list = self.lower.tolist(), self.upper.tolist()
         self.velocity_limit.flags.writeable = False
         self.continuous.flags.writeable = False
         self.prismatic.flags.writeable = False
@@ -225,8 +226,11 @@ class KinematicModel:
 
     def within_limits(self, q: np.ndarray, tol: float = 0.0) -> bool:
         """True if ``lower - tol <= q <= upper + tol`` for every joint."""
-        if tol == 0.0:
-            return bool((q.clip(self.lower, self.upper) == q).all())
+        if tol == 0.0:  # on floats: for a handful of joints, cheaper than two array passes
+            for v, lo, hi in zip(q.tolist(), self._lower_list, self._upper_list):  # noqa: B905
+                if not lo <= v <= hi:  # (NaN fails too)
+                    return False
+            return True
         return bool(np.all(q >= self.lower - tol) and np.all(q <= self.upper + tol))
 
     def random_q(self, rng: np.random.Generator) -> np.ndarray:
