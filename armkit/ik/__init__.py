@@ -31,6 +31,7 @@ def __getattr__(name: str) -> Any:
     globals()[name] = value
     return value
 
+
 __all__ = [
     "REASONS",
     "SOLVERS",
