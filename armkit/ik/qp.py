@@ -13,7 +13,6 @@ import warnings
 from typing import Any
 
 import daqp
-import eigenpy
 import numpy as np
 
 from .._validation import as_matrix, as_vector
@@ -157,6 +156,8 @@ class _Sense(dict):
 
 class _LLTs(dict):
     def __missing__(self, n: int) -> Any:
+        import eigenpy  # 4 ms to import: only when an IK request first iterates
+
         v = eigenpy.LLT(n)
         self[n] = v
         return v
