@@ -59,6 +59,13 @@
       <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_joint"/>
     </visual>
+    <visual name="rotor3_boom">
+      <geometry>
+        <cylinder radius="0.018975" length="0.21"/>
+      </geometry>
+      <origin xyz="0.0 0.0 -0.105" rpy="0.0 -0.0 0.0"/>
+      <material name="armkit_link"/>
+    </visual>
   </link>
   <link name="link3"/>
   <link name="rotor4">

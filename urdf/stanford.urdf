@@ -52,6 +52,13 @@
       <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_joint"/>
     </visual>
+    <visual name="rotor3_boom">
+      <geometry>
+        <cylinder radius="0.011275" length="1.2191999999999998"/>
+      </geometry>
+      <origin xyz="0.0 0.0 -0.6095999999999999" rpy="0.0 -0.0 0.0"/>
+      <material name="armkit_link"/>
+    </visual>
     <visual name="rotor3_bone1">
       <geometry>
         <cylinder radius="0.0164" length="0.0203"/>

@@ -62,6 +62,9 @@ class _Body:
     next_origin: np.ndarray  # (3,) next joint (or tool) origin in this body's frame
     prismatic: bool = False
     extra: list[Any] = field(default_factory=list)
+    # prismatic bodies: the z range, in the body's frame, where the previous joint's frame can
+    # be over the joint's travel (a boom drawn over it bridges the gap at any q)
+    travel: tuple[float, float] = (0.0, 0.0)
 
 
 def _segment_visual(yd: Any, name: str, p0: np.ndarray, p1: np.ndarray, radius: float, rgba) -> Any:
@@ -196,7 +199,13 @@ def dh_to_urdf(dh: DHRobot) -> str:
             T_next = joint_origin(i + 1) if i + 1 < n else dh.tool.as_matrix()
         else:
             T_next = after_joint(i) @ (joint_origin(i + 1) if i + 1 < n else dh.tool.as_matrix())
-        bodies.append(_Body(child, T_next[:3, 3], prismatic=lk.joint == "P"))
+        travel = (0.0, 0.0)
+        if lk.joint == "P":
+            lo, hi = lk.qlim or (0.0, 0.0)
+            s = -1.0 if lk.flip else 1.0
+            ends = (lk.offset + s * lo, lk.offset + s * hi)  # the body moves this far along z
+            travel = (-max(*ends, 0.0), -min(*ends, 0.0))
+        bodies.append(_Body(child, T_next[:3, 3], prismatic=lk.joint == "P", travel=travel))
     add_link("tool")
     add_fixed("tool_fixed", f"link{n}", "tool", dh.tool.as_matrix())
 
@@ -244,6 +253,18 @@ def dh_to_urdf(dh: DHRobot) -> str:
                 material=yd.Material(name=_material_name(_JOINT_RGBA)),
             )
         )
+        if body.prismatic:  # the sliding boom, from the previous frame to the body
+            z0, z1 = body.travel
+            boom = _segment_visual(
+                yd,
+                f"{body.name}_boom",
+                np.array([0.0, 0.0, z0]),
+                np.array([0.0, 0.0, z1]),
+                0.55 * radius,
+                _LINK_RGBA,
+            )
+            if boom is not None:
+                vis.append(boom)
         p = body.next_origin
         foot = np.array([0.0, 0.0, p[2]])
         for k, (a, b) in enumerate(((np.zeros(3), foot), (foot, p))):

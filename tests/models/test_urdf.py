@@ -272,3 +272,30 @@ def test_shipped_urdf_loads_like_the_table(name):
     rng = np.random.default_rng(3)
     q = random_q_ref(dh, rng)
     np.testing.assert_allclose(robot.fk(q).as_matrix(), dh_fk_ref(dh, q)[1], atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["stanford", "cobra600"])
+def test_prismatic_boom_bridges_the_joint_at_any_travel(name):
+    """The generated boom of a sliding joint reaches back to the previous DH frame at any q."""
+    import xml.etree.ElementTree as ET
+
+    from armkit import Robot
+
+    robot = Robot.load(name)
+    root = ET.fromstring(robot.urdf)
+    rng = np.random.default_rng(8)
+    for j, lk in enumerate(robot.dh.links, start=1):
+        if lk.joint != "P":
+            continue
+        vis = [v for v in root.iter("visual") if v.get("name") == f"rotor{j}_boom"]
+        assert len(vis) == 1
+        xyz = np.array([float(c) for c in vis[0].find("origin").get("xyz").split()])
+        length = float(vis[0].find("geometry/cylinder").get("length"))
+        z0, z1 = xyz[2] - length / 2, xyz[2] + length / 2
+        for _ in range(20):
+            q = robot.random_q(rng)
+            T_prev = robot.fk(q, f"link{j - 1}")
+            T_body = robot.fk(q, f"rotor{j}")
+            p = (T_body.inverse() @ T_prev).translation  # previous origin in the body frame
+            np.testing.assert_allclose(p[:2], 0.0, atol=1e-9)
+            assert z0 - 1e-6 <= p[2] <= z1 + 1e-6
