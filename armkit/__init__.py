@@ -64,7 +64,16 @@ __all__ = [
 
 
 def __getattr__(name: str) -> Any:
-    if name in ("trajectory", "mobile", "estimation", "viz", "ik", "kinematics", "models"):
+    if name in (
+        "trajectory",
+        "mobile",
+        "estimation",
+        "viz",
+        "ik",
+        "kinematics",
+        "models",
+        "collision",
+    ):
         value = importlib.import_module(f".{name}", __name__)
         globals()[name] = value
         return value

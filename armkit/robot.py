@@ -24,6 +24,7 @@ from .models.model import KinematicModel
 from .spatial import SE3
 
 if TYPE_CHECKING:
+    from .collision import CollisionModel
     from .ik import AnalyticSolution, IKPathResult, IKResult
     from .ik.rrmc import ResolvedRateController
 
@@ -77,6 +78,8 @@ class Robot:
         if dh is not None:
             model.dh = dh  # the model's closed-form IK solver (if any) needs the table
         self.source = source
+        #: The SRDF whose disabled collision pairs :attr:`collision` honours (None: none).
+        self.srdf_path: str | None = None
         # The two hot paths (IK and trajectory loops call them per sample) are bound straight
         # to the kinematics functions, skipping one Python call; the class methods below
         # document them and behave the same.
@@ -170,6 +173,7 @@ class Robot:
         robot.source = f"example-robot-data {key!r}"
         if tool_frame is None:
             robot._km.approach_axis = arm.approach_axis
+        robot.srdf_path = arm.srdf_path
         return robot
 
     @classmethod
@@ -327,6 +331,47 @@ class Robot:
     ) -> Ellipsoid:
         """Radii, principal axes and centre of the velocity ellipsoid at ``q``."""
         return _kin.velocity_ellipsoid(self._km, q, axes, frame)  # type: ignore[arg-type]
+
+    # ----------------------------------------------------------------- collision
+    @property
+    def collision(self) -> CollisionModel:
+        """The self-collision model on the URDF's collision geometry (built on first use).
+
+        Pairs an SRDF disables are not checked (example-robot-data's, found by
+        :meth:`load`). A DH robot's generated geometry has joint housings that overlap by
+        construction (a spherical wrist's three hubs share a point): for those robots the pairs
+        that always or never collide in 500 seeded random configurations are disabled when
+        the model is built (:meth:`~armkit.collision.CollisionModel.disable_pairs_by_sampling`
+        does the same for any robot on request).
+
+        Raises:
+            ModelError: The URDF has no collision geometry, or its meshes cannot be read.
+        """
+        cm = self.__dict__.get("_collision")
+        if cm is None:
+            from .collision import CollisionModel
+
+            cm = CollisionModel(self._km, srdf=self.srdf_path)
+            if self.dh is not None:
+                cm.sampled = cm.disable_pairs_by_sampling(500, rng=0)
+            self._collision = cm
+        return cm
+
+    def in_collision(self, q: object) -> bool:
+        """True if the robot collides with itself at ``q`` (see :attr:`collision`).
+
+        Raises:
+            InvalidInput: Bad ``q``.
+        """
+        return self.collision.in_collision(q)
+
+    def collisions(self, q: object) -> list[tuple[str, str]]:
+        """The link pairs in collision at ``q`` (see :attr:`collision`).
+
+        Raises:
+            InvalidInput: Bad ``q``.
+        """
+        return self.collision.collisions(q)
 
     # ----------------------------------------------------------------- inverse kinematics
     def ik(

@@ -28,13 +28,24 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import armkit
+import armkit.collision
 from armkit import SE2, SE3, SO3, ArmkitError, DHLink, DHRobot, Robot, ik
 from armkit import estimation as es
 from armkit import kinematics as kin
 from armkit import mobile as mo
 from armkit import trajectory as tj
 
-SUBPACKAGES = ("spatial", "models", "kinematics", "ik", "trajectory", "viz", "mobile", "estimation")
+SUBPACKAGES = (
+    "spatial",
+    "models",
+    "kinematics",
+    "ik",
+    "trajectory",
+    "viz",
+    "mobile",
+    "estimation",
+    "collision",
+)
 
 PUMA = Robot.load("puma560")
 P2 = Robot.load("planar2")
@@ -179,6 +190,17 @@ CASES = [
     C("ResolvedRateController", ik.ResolvedRateController, KM, T_NEAR, dt=0.01),
     C("ResolvedRateController.run", PUMA.resolved_rate(T_NEAR).run, Q, 50),
     C("ResolvedRateController.step", PUMA.resolved_rate(T_NEAR).step, Q),
+    # ---------------------------------------------------------------- collision
+    C("CollisionModel", armkit.collision.CollisionModel, P2.model),
+    C("robot.in_collision", P2.in_collision, np.array([0.1, 0.2])),
+    C("robot.collisions", P2.collisions, np.array([0.1, 0.2])),
+    C(
+        "CollisionModel.disable_pairs_by_sampling",
+        lambda n, rng: armkit.collision.CollisionModel(P2.model).disable_pairs_by_sampling(n, rng),
+        20,
+        1,
+        covers=("disable_pairs_by_sampling",),
+    ),
     # ---------------------------------------------------------------- trajectories
     C(
         "trajectory.joint",
@@ -365,6 +387,7 @@ NOT_FUZZED = {
     "Controller",
     "Vehicle",
     "Viewer",
+    "PairsRemoved",
     "Ellipsoid",
     "AnalyticSolution",
 }

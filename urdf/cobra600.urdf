@@ -9,6 +9,12 @@
       <origin xyz="0.0 0.0 -0.0345" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_base"/>
     </visual>
+    <collision name="pedestal">
+      <geometry>
+        <cylinder radius="0.069" length="0.069"/>
+      </geometry>
+      <origin xyz="0.0 0.0 -0.0345" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="rotor1">
     <visual name="rotor1_hub">
@@ -32,6 +38,18 @@
       <origin xyz="0.1625 0.0 0.387" rpy="-0.0 1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor1_bone0">
+      <geometry>
+        <cylinder radius="0.0276" length="0.387"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.1935" rpy="0.0 -0.0 0.0"/>
+    </collision>
+    <collision name="rotor1_bone1">
+      <geometry>
+        <cylinder radius="0.0276" length="0.325"/>
+      </geometry>
+      <origin xyz="0.1625 0.0 0.387" rpy="-0.0 1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link1"/>
   <link name="rotor2">
@@ -49,6 +67,12 @@
       <origin xyz="0.1375 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor2_bone1">
+      <geometry>
+        <cylinder radius="0.0276" length="0.275"/>
+      </geometry>
+      <origin xyz="0.1375 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link2"/>
   <link name="rotor3">
@@ -66,6 +90,12 @@
       <origin xyz="0.0 0.0 -0.105" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor3_boom">
+      <geometry>
+        <cylinder radius="0.018975" length="0.21"/>
+      </geometry>
+      <origin xyz="0.0 0.0 -0.105" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="link3"/>
   <link name="rotor4">

@@ -9,6 +9,12 @@
       <origin xyz="0.0 0.0 -0.05" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_base"/>
     </visual>
+    <collision name="pedestal">
+      <geometry>
+        <cylinder radius="0.1" length="0.1"/>
+      </geometry>
+      <origin xyz="0.0 0.0 -0.05" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="rotor1">
     <visual name="rotor1_hub">
@@ -32,6 +38,18 @@
       <origin xyz="0.09 0.0 0.4" rpy="-0.0 1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor1_bone0">
+      <geometry>
+        <cylinder radius="0.04" length="0.4"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.2" rpy="0.0 -0.0 0.0"/>
+    </collision>
+    <collision name="rotor1_bone1">
+      <geometry>
+        <cylinder radius="0.04" length="0.18"/>
+      </geometry>
+      <origin xyz="0.09 0.0 0.4" rpy="-0.0 1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link1"/>
   <link name="rotor2">
@@ -49,6 +67,12 @@
       <origin xyz="0.3 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor2_bone1">
+      <geometry>
+        <cylinder radius="0.04" length="0.6"/>
+      </geometry>
+      <origin xyz="0.3 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link2"/>
   <link name="rotor3">
@@ -66,6 +90,12 @@
       <origin xyz="0.06 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor3_bone1">
+      <geometry>
+        <cylinder radius="0.04" length="0.12"/>
+      </geometry>
+      <origin xyz="0.06 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link3"/>
   <link name="rotor4">
@@ -83,6 +113,12 @@
       <origin xyz="0.0 0.0 -0.31" rpy="3.141592653589793 -0.0 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor4_bone0">
+      <geometry>
+        <cylinder radius="0.04" length="0.62"/>
+      </geometry>
+      <origin xyz="0.0 0.0 -0.31" rpy="3.141592653589793 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="link4"/>
   <link name="rotor5">
@@ -110,6 +146,12 @@
       <origin xyz="0.0 0.0 -0.0575" rpy="3.141592653589793 -0.0 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor6_bone0">
+      <geometry>
+        <cylinder radius="0.04" length="0.115"/>
+      </geometry>
+      <origin xyz="0.0 0.0 -0.0575" rpy="3.141592653589793 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="link6"/>
   <link name="tool">

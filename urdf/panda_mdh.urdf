@@ -9,6 +9,12 @@
       <origin xyz="0.0 0.0 -0.0488" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_base"/>
     </visual>
+    <collision name="pedestal">
+      <geometry>
+        <cylinder radius="0.0976" length="0.0976"/>
+      </geometry>
+      <origin xyz="0.0 0.0 -0.0488" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="link1">
     <visual name="link1_hub">
@@ -34,6 +40,12 @@
       <origin xyz="0.0 -0.158 1.934941942652818e-17" rpy="1.5707963267948966 -0.0 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="link2_bone1">
+      <geometry>
+        <cylinder radius="0.03904" length="0.316"/>
+      </geometry>
+      <origin xyz="0.0 -0.158 1.934941942652818e-17" rpy="1.5707963267948966 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="link3">
     <visual name="link3_hub">
@@ -50,6 +62,12 @@
       <origin xyz="0.04125 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="link3_bone1">
+      <geometry>
+        <cylinder radius="0.03904" length="0.0825"/>
+      </geometry>
+      <origin xyz="0.04125 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link4">
     <visual name="link4_hub">
@@ -66,6 +84,12 @@
       <origin xyz="-0.04125 0.192 2.3513218543629182e-17" rpy="-1.5707963267948968 -0.21162680876562978 0.21162680876562984"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="link4_bone1">
+      <geometry>
+        <cylinder radius="0.03904" length="0.39276233271534583"/>
+      </geometry>
+      <origin xyz="-0.04125 0.192 2.3513218543629182e-17" rpy="-1.5707963267948968 -0.21162680876562978 0.21162680876562984"/>
+    </collision>
   </link>
   <link name="link5">
     <visual name="link5_hub">
@@ -91,6 +115,12 @@
       <origin xyz="0.044 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="link6_bone1">
+      <geometry>
+        <cylinder radius="0.03904" length="0.088"/>
+      </geometry>
+      <origin xyz="0.044 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link7">
     <visual name="link7_hub">
@@ -107,6 +137,12 @@
       <origin xyz="0.0 0.0 0.0535" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="link7_bone0">
+      <geometry>
+        <cylinder radius="0.03904" length="0.107"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.0535" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="tool">
     <visual name="tool_tip">

@@ -9,6 +9,12 @@
       <origin xyz="0.0 0.0 -0.05" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_base"/>
     </visual>
+    <collision name="pedestal">
+      <geometry>
+        <cylinder radius="0.1" length="0.1"/>
+      </geometry>
+      <origin xyz="0.0 0.0 -0.05" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="rotor1">
     <visual name="rotor1_hub">
@@ -25,6 +31,12 @@
       <origin xyz="0.5 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor1_bone1">
+      <geometry>
+        <cylinder radius="0.04" length="1.0"/>
+      </geometry>
+      <origin xyz="0.5 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link1"/>
   <link name="rotor2">
@@ -42,6 +54,12 @@
       <origin xyz="0.5 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor2_bone1">
+      <geometry>
+        <cylinder radius="0.04" length="1.0"/>
+      </geometry>
+      <origin xyz="0.5 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link2"/>
   <link name="rotor3">
@@ -59,6 +77,12 @@
       <origin xyz="0.5 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor3_bone1">
+      <geometry>
+        <cylinder radius="0.04" length="1.0"/>
+      </geometry>
+      <origin xyz="0.5 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link3"/>
   <link name="tool">

@@ -9,6 +9,12 @@
       <origin xyz="0.0 0.0 -0.0362" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_base"/>
     </visual>
+    <collision name="pedestal">
+      <geometry>
+        <cylinder radius="0.0724" length="0.0724"/>
+      </geometry>
+      <origin xyz="0.0 0.0 -0.0362" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="rotor1">
     <visual name="rotor1_hub">
@@ -41,6 +47,12 @@
       <origin xyz="0.2159 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor2_bone1">
+      <geometry>
+        <cylinder radius="0.02896" length="0.4318"/>
+      </geometry>
+      <origin xyz="0.2159 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link2">
     <inertial>
@@ -71,6 +83,18 @@
       <origin xyz="0.01015 0.0 0.15005" rpy="-0.0 1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor3_bone0">
+      <geometry>
+        <cylinder radius="0.02896" length="0.15005"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.075025" rpy="0.0 -0.0 0.0"/>
+    </collision>
+    <collision name="rotor3_bone1">
+      <geometry>
+        <cylinder radius="0.02896" length="0.0203"/>
+      </geometry>
+      <origin xyz="0.01015 0.0 0.15005" rpy="-0.0 1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link3">
     <inertial>
@@ -94,6 +118,12 @@
       <origin xyz="0.0 0.0 0.2159" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor4_bone0">
+      <geometry>
+        <cylinder radius="0.02896" length="0.4318"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.2159" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="link4">
     <inertial>

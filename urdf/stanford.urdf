@@ -9,6 +9,12 @@
       <origin xyz="0.0 0.0 -0.0205" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_base"/>
     </visual>
+    <collision name="pedestal">
+      <geometry>
+        <cylinder radius="0.041" length="0.041"/>
+      </geometry>
+      <origin xyz="0.0 0.0 -0.0205" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="rotor1">
     <visual name="rotor1_hub">
@@ -25,6 +31,12 @@
       <origin xyz="0.0 0.0 0.206" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor1_bone0">
+      <geometry>
+        <cylinder radius="0.0164" length="0.412"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.206" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="link1"/>
   <link name="rotor2">
@@ -42,6 +54,12 @@
       <origin xyz="0.0 0.0 0.077" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor2_bone0">
+      <geometry>
+        <cylinder radius="0.0164" length="0.154"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.077" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="link2"/>
   <link name="rotor3">
@@ -66,6 +84,18 @@
       <origin xyz="0.01015 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor3_boom">
+      <geometry>
+        <cylinder radius="0.011275" length="1.2191999999999998"/>
+      </geometry>
+      <origin xyz="0.0 0.0 -0.6095999999999999" rpy="0.0 -0.0 0.0"/>
+    </collision>
+    <collision name="rotor3_bone1">
+      <geometry>
+        <cylinder radius="0.0164" length="0.0203"/>
+      </geometry>
+      <origin xyz="0.01015 0.0 0.0" rpy="-0.0 1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link3"/>
   <link name="rotor4">

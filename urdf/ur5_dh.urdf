@@ -9,6 +9,12 @@
       <origin xyz="0.0 0.0 -0.0417" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_base"/>
     </visual>
+    <collision name="pedestal">
+      <geometry>
+        <cylinder radius="0.0834" length="0.0834"/>
+      </geometry>
+      <origin xyz="0.0 0.0 -0.0417" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="rotor1">
     <visual name="rotor1_hub">
@@ -25,6 +31,12 @@
       <origin xyz="0.0 0.0 0.0445795" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor1_bone0">
+      <geometry>
+        <cylinder radius="0.03336" length="0.089159"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.0445795" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="link1"/>
   <link name="rotor2">
@@ -42,6 +54,12 @@
       <origin xyz="-0.2125 0.0 0.0" rpy="-0.0 -1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor2_bone1">
+      <geometry>
+        <cylinder radius="0.03336" length="0.425"/>
+      </geometry>
+      <origin xyz="-0.2125 0.0 0.0" rpy="-0.0 -1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link2"/>
   <link name="rotor3">
@@ -59,6 +77,12 @@
       <origin xyz="-0.196125 0.0 0.0" rpy="-0.0 -1.5707963267948966 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor3_bone1">
+      <geometry>
+        <cylinder radius="0.03336" length="0.39225"/>
+      </geometry>
+      <origin xyz="-0.196125 0.0 0.0" rpy="-0.0 -1.5707963267948966 0.0"/>
+    </collision>
   </link>
   <link name="link3"/>
   <link name="rotor4">
@@ -76,6 +100,12 @@
       <origin xyz="0.0 0.0 0.054575" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor4_bone0">
+      <geometry>
+        <cylinder radius="0.03336" length="0.10915"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.054575" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="link4"/>
   <link name="rotor5">
@@ -93,6 +123,12 @@
       <origin xyz="0.0 0.0 0.047325" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor5_bone0">
+      <geometry>
+        <cylinder radius="0.03336" length="0.09465"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.047325" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="link5"/>
   <link name="rotor6">
@@ -110,6 +146,12 @@
       <origin xyz="0.0 0.0 0.04115" rpy="0.0 -0.0 0.0"/>
       <material name="armkit_link"/>
     </visual>
+    <collision name="rotor6_bone0">
+      <geometry>
+        <cylinder radius="0.03336" length="0.0823"/>
+      </geometry>
+      <origin xyz="0.0 0.0 0.04115" rpy="0.0 -0.0 0.0"/>
+    </collision>
   </link>
   <link name="link6"/>
   <link name="tool">

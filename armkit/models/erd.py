@@ -7,7 +7,7 @@ so meshes resolve offline through the package directory.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from os.path import exists, join
 from typing import Any
 
@@ -25,7 +25,8 @@ class ERDArm:
         fixed_base: Load as a fixed-base arm although the loader marks it free-flyer (the
             SO-ARM desk arms: their URDFs are fixed-base).
         approach_axis: The tool frame's approach (pointing) axis, 0/1/2 for x/y/z: the
-            rotation axis that :func:`pointing_mask` leaves free.
+            rotation axis that IK's ``mask="pointing"`` leaves free.
+        srdf_path: The SRDF shipped with the robot (its disabled collision pairs), if any.
     """
 
     tool_frame: str | None = None
@@ -33,6 +34,7 @@ class ERDArm:
     urdf_filename: str | None = None
     fixed_base: bool = False
     approach_axis: int = 2
+    srdf_path: str | None = None
 
 
 #: The arms armkit knows how to present (others may still load by their ERD name).
@@ -108,4 +110,8 @@ def locate(name: str) -> tuple[str, str, ERDArm]:
     if not exists(urdf_path):
         raise ModelError(f"example-robot-data URDF for {name!r} not found at {urdf_path}")
     package_dir = join(model_path, "..", "..")
+    srdf = getattr(cls, "srdf_filename", "") or ""
+    if srdf:
+        srdf_file = join(model_path, cls.path, cls.srdf_subpath, srdf)
+        arm = replace(arm, srdf_path=srdf_file if exists(srdf_file) else None)
     return urdf_path, package_dir, arm

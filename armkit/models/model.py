@@ -265,23 +265,34 @@ class KinematicModel:
             ModelError: Pinocchio cannot read the visual geometry (e.g. a missing mesh file).
         """
         cached = self.__dict__.get("_visual")
-        if cached is not None:
-            return cached
+        if cached is None:
+            cached = self._visual = self._geometry("visual")
+        return cached
+
+    def collision_geometry(self) -> Any:
+        """A new ``pinocchio.GeometryModel`` of the URDF's ``<collision>`` geometry.
+
+        Meshes resolve through ``package_dirs`` (offline); locked joints are folded in, as for
+        the kinematic model. Each call builds a fresh one (a collision model owns its pairs).
+
+        Raises:
+            ModelError: Pinocchio cannot read the collision geometry (e.g. a missing mesh).
+        """
+        return self._geometry("collision")
+
+    def _geometry(self, kind: str) -> Any:
         import pinocchio as pin
 
+        gtype = pin.GeometryType.VISUAL if kind == "visual" else pin.GeometryType.COLLISION
         try:
             geom = pin.buildGeomFromUrdfString(
-                self._full_model,
-                self.urdf,
-                pin.GeometryType.VISUAL,
-                package_dirs=list(self.package_dirs),
+                self._full_model, self.urdf, gtype, package_dirs=list(self.package_dirs)
             )
         except (ValueError, RuntimeError, OSError) as e:
-            raise ModelError(f"cannot load the visual geometry of {self.name!r}: {e}") from e
+            raise ModelError(f"cannot load the {kind} geometry of {self.name!r}: {e}") from e
         if self._locked is not None:
             ids, q_ref = self._locked
             _, geom = pin.buildReducedModel(self._full_model, geom, ids, q_ref)
-        self._visual = geom
         return geom
 
     def has_inertia(self) -> bool:

@@ -6,7 +6,9 @@ axes or non-rigid origin matrices (it silently writes the Euler angles of whatev
 given), so :func:`check_structure` checks these before writing and :func:`prepare_for_pinocchio`
 checks URDF text before it is loaded.
 
-The URDF of a DH robot has one link per DH frame (``link0`` … ``linkN``), plus, for standard DH,
+Every link's ``<collision>`` elements repeat its drawn links (bones, booms, pedestal; not
+the joint housings). The URDF of a DH robot
+has one link per DH frame (``link0`` … ``linkN``), plus, for standard DH,
 one moving body per joint (``rotorJ``: frame j-1 turned by the joint) because the joint motion
 ``Rz(θ)`` comes first in ``A_j``; modified DH joint frames are the DH frames themselves. The root
 link is ``base_link``; ``base`` and ``tool`` are fixed joints to ``link0`` and ``tool``.
@@ -279,6 +281,16 @@ def dh_to_urdf(dh: DHRobot) -> str:
             material=yd.Material(name=_material_name(_TOOL_RGBA)),
         )
     )
+
+    # collision geometry: the links as drawn (bones, booms, pedestal), without the joint
+    # housings: the hubs of neighbouring and co-located joints (a spherical wrist's three)
+    # overlap by construction, while the links themselves only meet where the arm folds
+    for link in ylinks.values():
+        link.collisions = [
+            yd.Collision(name=v.name, origin=v.origin, geometry=v.geometry)
+            for v in link.visuals
+            if "_bone" in v.name or "_boom" in v.name or v.name == "pedestal"
+        ]
 
     materials = [
         yd.Material(name=_material_name(rgba), color=yd.Color(rgba=np.array(rgba)))

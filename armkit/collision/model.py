@@ -1,0 +1,204 @@
+"""The collision model of a robot: its URDF ``<collision>`` geometry and the pairs to check.
+
+The geometry is Pinocchio's ``GeometryModel`` of the URDF's collision elements (meshes of the
+example-robot-data arms resolved offline; cylinders and boxes that match the viewer's drawing
+for the DH robots), with locked joints folded in. It is the truth: a configuration is in
+collision when a checked pair of these geometries intersects (coal's narrow phase, through
+``pinocchio.computeCollisions``).
+
+Pairs to check (as MoveIt's setup assistant does): every pair of geometries on different
+bodies, minus bodies joined by one joint (adjacent links always touch at the joint), minus the
+pairs an SRDF disables (example-robot-data ships one for the Panda, UR and other arms), minus
+the pairs :meth:`CollisionModel.disable_pairs_by_sampling` finds always or never colliding.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from .._validation import as_rng, as_scalar
+from ..errors import InvalidInput, ModelError
+from ..models.model import KinematicModel, as_model
+
+
+@dataclass(frozen=True)
+class PairsRemoved:
+    """What :meth:`CollisionModel.disable_pairs_by_sampling` removed.
+
+    Attributes:
+        always: Pairs in collision in (almost) every sampled configuration (e.g. overlapping
+            joint housings of a spherical wrist).
+        never: Pairs in collision in none of them.
+        samples: Configurations sampled.
+        remaining: Pairs still checked.
+    """
+
+    always: tuple[tuple[str, str], ...]
+    never: tuple[tuple[str, str], ...]
+    samples: int
+    remaining: int
+
+    def __str__(self) -> str:
+        return (
+            f"{len(self.always)} pairs (almost) always and {len(self.never)} never in collision in "
+            f"{self.samples} random configurations were disabled; {self.remaining} remain"
+        )
+
+
+class CollisionModel:
+    """Self-collision checking of one robot on its URDF collision geometry.
+
+    Args:
+        km: The kinematic model (``robot.model``).
+        srdf: Path of an SRDF whose ``<disable_collisions>`` pairs are not checked.
+
+    Raises:
+        ModelError: The URDF has no ``<collision>`` geometry, or it cannot be loaded.
+    """
+
+    def __init__(self, km: KinematicModel, srdf: str | None = None):
+        km = as_model(km)
+        self.km = km
+        geom = km.collision_geometry()
+        if not len(geom.geometryObjects):
+            raise ModelError(
+                f"{km.name!r} has no <collision> geometry in its URDF; add <collision> elements "
+                "to check collisions"
+            )
+        self.geometry = geom
+        model = km.model
+        self._link = [model.frames[o.parentFrame].name for o in geom.geometryObjects]
+        self._joint = [int(o.parentJoint) for o in geom.geometryObjects]
+        pairs = [
+            (i, j)
+            for i in range(len(self._link))
+            for j in range(i + 1, len(self._link))
+            if not _adjacent(model, self._joint[i], self._joint[j])
+        ]
+        self.srdf = srdf
+        disabled = _srdf_disabled(srdf) if srdf else set()
+        pairs = [
+            (i, j) for i, j in pairs if frozenset((self._link[i], self._link[j])) not in disabled
+        ]
+        self._set_pairs(pairs)
+
+    # ----------------------------------------------------------------- pairs
+    def _set_pairs(self, pairs: list[tuple[int, int]]) -> None:
+        geom = self.geometry
+        geom.removeAllCollisionPairs()
+        for i, j in pairs:
+            geom.addCollisionPair(pin.CollisionPair(i, j))
+        self._pairs = pairs
+        self.data = geom.createData()
+        self._model_data = self.km.model.createData()
+
+    @property
+    def pairs(self) -> list[tuple[str, str]]:
+        """The checked pairs, as (link, link) names (a link with several geometries repeats)."""
+        return [(self._link[i], self._link[j]) for i, j in self._pairs]
+
+    @property
+    def geometry_names(self) -> list[str]:
+        """Names of the collision geometries, in Pinocchio's order."""
+        return [o.name for o in self.geometry.geometryObjects]
+
+    def disable_pairs_by_sampling(
+        self, n: int = 1000, rng: object = None, always: float = 0.95
+    ) -> PairsRemoved:
+        """Stop checking pairs that collide (almost) always or never in ``n`` random configurations.
+
+        The MoveIt setup assistant's method and default: a pair in collision in at least
+        ``always`` (95 %) of the samples is built that way (overlapping housings); one in
+        collision in none is out of reach of itself. With a few hundred samples a rarely
+        colliding pair can be mistaken for "never"; more samples make that less likely.
+
+        Raises:
+            InvalidInput: ``n`` not an integer in [10, 1e6], ``always`` not in (0, 1], or a bad
+                ``rng``.
+        """
+        if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or not 10 <= n <= 10**6:
+            raise InvalidInput(f"n must be an integer in [10, 1e6], got {n!r}")
+        frac = as_scalar(always, "always")
+        if not 0.0 < frac <= 1.0:
+            raise InvalidInput(f"always must be a fraction in (0, 1], got {frac}")
+        gen = as_rng(rng)
+        hits = np.zeros(len(self._pairs), dtype=int)
+        for _ in range(int(n)):
+            hits += self._pair_hits(self.km.random_q(gen))
+        limit = frac * n
+        always_ = [p for p, h in zip(self._pairs, hits, strict=True) if h >= limit]
+        never = [p for p, h in zip(self._pairs, hits, strict=True) if h == 0]
+        keep = [p for p, h in zip(self._pairs, hits, strict=True) if 0 < h < limit]
+        self._set_pairs(keep)
+
+        def names(ps: list[tuple[int, int]]) -> tuple[tuple[str, str], ...]:
+            return tuple((self._link[i], self._link[j]) for i, j in ps)
+
+        return PairsRemoved(names(always_), names(never), int(n), len(keep))
+
+    # ----------------------------------------------------------------- queries
+    def _pair_hits(self, q: np.ndarray) -> np.ndarray:
+        pin.computeCollisions(self.km.model, self._model_data, self.geometry, self.data, q, False)
+        return np.array([r.isCollision() for r in self.data.collisionResults], dtype=int)
+
+    def in_collision(self, q: object) -> bool:
+        """True if any checked pair intersects at ``q`` (stops at the first one found).
+
+        Raises:
+            InvalidInput: Bad ``q``.
+        """
+        qv = self.km.check_q(q)
+        if not self._pairs:
+            return False
+        return bool(
+            pin.computeCollisions(
+                self.km.model, self._model_data, self.geometry, self.data, qv, True
+            )
+        )
+
+    def collisions(self, q: object) -> list[tuple[str, str]]:
+        """Every checked pair in collision at ``q``, as (link, link) names.
+
+        Raises:
+            InvalidInput: Bad ``q``.
+        """
+        qv = self.km.check_q(q)
+        if not self._pairs:
+            return []
+        hits = self._pair_hits(qv)
+        return [
+            (self._link[i], self._link[j]) for (i, j), h in zip(self._pairs, hits, strict=True) if h
+        ]
+
+    def __repr__(self) -> str:
+        return (
+            f"CollisionModel({self.km.name!r}, {len(self._link)} geometries, "
+            f"{len(self._pairs)} pairs checked)"
+        )
+
+
+def _adjacent(model: Any, a: int, b: int) -> bool:
+    """Bodies on the same joint, or joined by one joint (parent and child)."""
+    return a == b or model.parents[a] == b or model.parents[b] == a
+
+
+def _srdf_disabled(path: str) -> set[frozenset[str]]:
+    """The link pairs of an SRDF's ``<disable_collisions link1= link2=>`` elements.
+
+    Raises:
+        ModelError: The file cannot be read or parsed.
+    """
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as e:
+        raise ModelError(f"cannot read the SRDF {path!r}: {e}") from e
+    return {
+        frozenset((el.get("link1", ""), el.get("link2", "")))
+        for el in root.iter("disable_collisions")
+    }

@@ -1,0 +1,115 @@
+"""The robot's self-collision model: pairs (adjacency, SRDF, sampling) and queries."""
+
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from armkit import InvalidInput, ModelError, Robot
+from armkit.collision import CollisionModel
+from armkit.models.library import BUNDLED
+
+
+def adjacent_links(robot):
+    """Link pairs joined by one joint, read from the URDF text (independent of Pinocchio)."""
+    root = ET.fromstring(robot.urdf)
+    return {
+        frozenset((j.find("parent").get("link"), j.find("child").get("link")))
+        for j in root.iter("joint")
+        if j.find("parent") is not None
+    }
+
+
+@pytest.mark.erd
+def test_panda_pairs_honour_the_srdf_and_skip_adjacent_links():
+    robot = Robot.load("panda")
+    assert robot.srdf_path
+    disabled = {
+        frozenset((e.get("link1"), e.get("link2")))
+        for e in ET.parse(robot.srdf_path).getroot().iter("disable_collisions")
+    }
+    pairs = {frozenset(p) for p in robot.collision.pairs}
+    assert pairs and not pairs & disabled
+    assert not pairs & adjacent_links(robot)
+    assert all(len(p) == 2 for p in pairs)  # no link against itself
+
+
+@pytest.mark.erd
+def test_panda_neutral_is_free_and_a_folded_arm_collides():
+    robot = Robot.load("panda")
+    assert not robot.in_collision(robot.neutral())
+    assert robot.collisions(robot.neutral()) == []
+    rng = np.random.default_rng(3)
+    hits = 0
+    for _ in range(200):
+        q = robot.random_q(rng)
+        found = robot.collisions(q)
+        assert bool(found) == robot.in_collision(q)
+        assert set(map(frozenset, found)) <= set(map(frozenset, robot.collision.pairs))
+        hits += bool(found)
+    assert 0 < hits < 200  # some random configurations fold the arm into itself
+
+
+@pytest.mark.erd
+def test_queries_agree_with_a_plain_pinocchio_check_of_the_same_pairs():
+    robot = Robot.load("ur5")
+    cm = robot.collision
+    model, geom = robot.model.model, robot.model.collision_geometry()
+    names = cm.geometry_names
+    geom.removeAllCollisionPairs()
+    link = {o.name: model.frames[o.parentFrame].name for o in geom.geometryObjects}
+    for a, b in cm.pairs:
+        ia = [k for k, n in enumerate(names) if link[n] == a]
+        ib = [k for k, n in enumerate(names) if link[n] == b]
+        for i in ia:
+            for j in ib:
+                geom.addCollisionPair(pin.CollisionPair(min(i, j), max(i, j)))
+    data, gdata = model.createData(), geom.createData()
+    rng = np.random.default_rng(4)
+    for _ in range(100):
+        q = robot.random_q(rng)
+        ref = pin.computeCollisions(model, data, geom, gdata, q, False)
+        assert cm.in_collision(q) == bool(ref)
+
+
+def test_sampling_removes_always_and_never_colliding_pairs_reproducibly():
+    robot = Robot.load("ur5_dh")
+    a = CollisionModel(robot.model)
+    b = CollisionModel(robot.model)
+    n0 = len(a.pairs)
+    ra = a.disable_pairs_by_sampling(200, rng=5)
+    rb = b.disable_pairs_by_sampling(200, rng=5)
+    assert ra == rb and a.pairs == b.pairs
+    assert ra.remaining == len(a.pairs) == n0 - len(ra.always) - len(ra.never)
+    removed = set(map(frozenset, ra.always + ra.never))
+    assert not removed & set(map(frozenset, a.pairs))
+    assert "disabled" in str(ra)
+    with pytest.raises(InvalidInput):
+        a.disable_pairs_by_sampling(3)
+    with pytest.raises(InvalidInput):
+        a.disable_pairs_by_sampling(100, always=1.5)
+
+
+@pytest.mark.parametrize("name", sorted(BUNDLED))
+def test_bundled_dh_robots_have_collision_geometry_and_a_free_neutral(name):
+    robot = Robot.load(name)
+    assert ET.fromstring(robot.urdf).find(".//collision") is not None
+    cm = robot.collision
+    assert cm.sampled.samples == 500
+    if name != "panda_mdh":  # its mid-range q4 folds the stick model's links 4 and 7
+        assert not robot.in_collision(robot.neutral())
+
+
+def test_bad_queries_and_models_raise():
+    robot = Robot.load("planar3")
+    for bad in (None, "q", [0.0, 0.0], np.full(3, np.nan), np.zeros(3, dtype=complex)):
+        with pytest.raises(InvalidInput):
+            robot.in_collision(bad)
+        with pytest.raises(InvalidInput):
+            robot.collisions(bad)
+    with pytest.raises(InvalidInput):
+        CollisionModel("not a model")
+    no_collision = robot.urdf.replace("<collision", "<!--c").replace("</collision>", "-->")
+    with pytest.raises(ModelError, match="no <collision>"):
+        _ = Robot.from_urdf(no_collision).collision
