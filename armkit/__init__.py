@@ -38,6 +38,7 @@ _LAZY: dict[str, str] = {
     "IKResult": ".ik",
     "Trajectory": ".trajectory",
     "Viewer": ".viz",
+    "Scene": ".collision",
 }
 
 __all__ = [
@@ -54,6 +55,7 @@ __all__ = [
     "NotSupported",
     "Robot",
     "RobotNotFound",
+    "Scene",
     "SingularityError",
     "SolverError",
     "TrajectoryError",

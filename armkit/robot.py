@@ -24,7 +24,7 @@ from .models.model import KinematicModel
 from .spatial import SE3
 
 if TYPE_CHECKING:
-    from .collision import CollisionModel
+    from .collision import CollisionModel, Scene
     from .ik import AnalyticSolution, IKPathResult, IKResult
     from .ik.rrmc import ResolvedRateController
 
@@ -357,21 +357,54 @@ class Robot:
             self._collision = cm
         return cm
 
-    def in_collision(self, q: object) -> bool:
-        """True if the robot collides with itself at ``q`` (see :attr:`collision`).
+    def in_collision(self, q: object, scene: Scene | None = None) -> bool:
+        """True if the robot collides with itself, or with ``scene``, at ``q``.
+
+        See :attr:`collision` for the geometry and the pairs checked.
 
         Raises:
-            InvalidInput: Bad ``q``.
+            InvalidInput: Bad ``q`` or scene.
         """
-        return self.collision.in_collision(q)
+        return self.collision.in_collision(q, scene)
 
-    def collisions(self, q: object) -> list[tuple[str, str]]:
-        """The link pairs in collision at ``q`` (see :attr:`collision`).
+    def collisions(self, q: object, scene: Scene | None = None) -> list[tuple[str, str]]:
+        """The pairs in collision at ``q``, by link and object name.
 
         Raises:
-            InvalidInput: Bad ``q``.
+            InvalidInput: Bad ``q`` or scene.
         """
-        return self.collision.collisions(q)
+        return self.collision.collisions(q, scene)
+
+    def in_collision_batch(self, Q: object, scene: Scene | None = None) -> np.ndarray:
+        """:meth:`in_collision` for each row of ``Q`` (N, nq): an (N,) bool array.
+
+        Raises:
+            InvalidInput: Bad ``Q`` or scene.
+        """
+        return self.collision.in_collision_batch(Q, scene)
+
+    def attach(
+        self, scene: Scene, name: str, q: object, link: str | None = None, touch_links=()
+    ) -> None:
+        """Attach scene object ``name`` to ``link`` (the tool frame) where it is at ``q``.
+
+        The object keeps its world pose at ``q`` and moves with the link from then on (a
+        grasped part): ``T_link_object = T_world_link(q)⁻¹ T_world_object``.
+
+        Raises:
+            InvalidInput: Bad arguments, or an object that is already attached.
+            FrameNotFound: Unknown link.
+        """
+        from .collision import Scene as _Scene
+
+        if not isinstance(scene, _Scene):
+            raise InvalidInput(f"scene must be an armkit Scene, got {type(scene).__name__}")
+        obj = scene[name]
+        if obj.attached_to is not None:
+            raise InvalidInput(f"object {name!r} is already attached to {obj.attached_to!r}")
+        link = self.tool_frame if link is None else link
+        T_world_link = self.fk(q, link)
+        scene.attach(name, link, T_world_link.inverse() @ obj.pose, tuple(touch_links))
 
     # ----------------------------------------------------------------- inverse kinematics
     def ik(

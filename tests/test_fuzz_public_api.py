@@ -62,6 +62,8 @@ P3 = np.eye(3) * 0.01
 V2 = np.diag([0.02, 0.01]) ** 2
 READINGS = SENSOR.reading(X3)
 R_ROT = SO3.from_rpy(0.1, 0.2, 0.3)
+SCENE = armkit.collision.Scene()
+SCENE.add_box("box", (0.2, 0.2, 0.2), SE3.Trans(1.0, 1.0, 0.0))
 
 
 @dataclasses.dataclass
@@ -77,6 +79,12 @@ class Case:
 
 def C(label, fn, *args, covers=(), **kwargs):
     return Case(label, fn, args, kwargs, covers)
+
+
+def _held_scene():
+    s = armkit.collision.Scene()
+    s.add_sphere("p", 0.02, SE3.Trans(1.5, 0.0, 0.0))
+    return s
 
 
 def new_ekf():
@@ -194,6 +202,52 @@ CASES = [
     C("CollisionModel", armkit.collision.CollisionModel, P2.model),
     C("robot.in_collision", P2.in_collision, np.array([0.1, 0.2])),
     C("robot.collisions", P2.collisions, np.array([0.1, 0.2])),
+    C("Scene", armkit.collision.Scene),
+    C(
+        "Scene.add_box",
+        lambda *a: armkit.collision.Scene().add_box(*a),
+        "b",
+        (0.1, 0.2, 0.3),
+        np.eye(4),
+        covers=("add_box",),
+    ),
+    C(
+        "Scene.add_sphere",
+        lambda *a: armkit.collision.Scene().add_sphere(*a),
+        "s",
+        0.1,
+        np.eye(4),
+        covers=("add_sphere",),
+    ),
+    C(
+        "Scene.add_cylinder",
+        lambda *a: armkit.collision.Scene().add_cylinder(*a),
+        "c",
+        0.1,
+        0.3,
+        np.eye(4),
+        covers=("add_cylinder",),
+    ),
+    C(
+        "Scene.from_dict",
+        armkit.collision.Scene.from_dict,
+        {"objects": [{"name": "b", "shape": "box", "size": [0.1, 0.2, 0.3]}]},
+    ),
+    C(
+        "Scene.from_moveit_yaml",
+        armkit.collision.Scene.from_moveit_yaml,
+        "world:\n  collision_objects: []\n",
+    ),
+    C("robot.in_collision scene", P2.in_collision, np.array([0.1, 0.2]), SCENE),
+    C("robot.in_collision_batch", P2.in_collision_batch, np.zeros((2, 2)), SCENE),
+    C(
+        "robot.attach",
+        lambda n, q, link: P2.attach(_held_scene(), n, q, link),
+        "p",
+        np.array([0.1, 0.2]),
+        "tool",
+        covers=("attach",),
+    ),
     C(
         "CollisionModel.disable_pairs_by_sampling",
         lambda n, rng: armkit.collision.CollisionModel(P2.model).disable_pairs_by_sampling(n, rng),
@@ -388,6 +442,7 @@ NOT_FUZZED = {
     "Vehicle",
     "Viewer",
     "PairsRemoved",
+    "SceneObject",
     "Ellipsoid",
     "AnalyticSolution",
 }

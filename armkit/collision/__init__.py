@@ -1,10 +1,11 @@
 """Collision checking on the robot's URDF collision geometry (coal, through Pinocchio).
 
 The only package that uses coal's collision queries. Part 1 of issue 13: the robot's
-self-collision model (:class:`CollisionModel`, ``robot.collision``); scenes, distances, a
-sphere model and planning build on it.
+self-collision model (:class:`CollisionModel`, ``robot.collision``) and scenes of obstacles
+(:class:`Scene`); distances, a sphere model and planning build on them.
 """
 
 from .model import CollisionModel, PairsRemoved
+from .scene import Scene, SceneObject
 
-__all__ = ["CollisionModel", "PairsRemoved"]
+__all__ = ["CollisionModel", "PairsRemoved", "Scene", "SceneObject"]

@@ -23,6 +23,7 @@ import pinocchio as pin
 from .._validation import as_rng, as_scalar
 from ..errors import InvalidInput, ModelError
 from ..models.model import KinematicModel, as_model
+from .scene import Scene, SceneObject
 
 
 @dataclass(frozen=True)
@@ -84,6 +85,7 @@ class CollisionModel:
         pairs = [
             (i, j) for i, j in pairs if frozenset((self._link[i], self._link[j])) not in disabled
         ]
+        self._scenes: dict[tuple[int, int], tuple[Any, Any, list[tuple[str, str]]]] = {}
         self._set_pairs(pairs)
 
     # ----------------------------------------------------------------- pairs
@@ -95,6 +97,7 @@ class CollisionModel:
         self._pairs = pairs
         self.data = geom.createData()
         self._model_data = self.km.model.createData()
+        self._scenes = {}
 
     @property
     def pairs(self) -> list[tuple[str, str]]:
@@ -145,34 +148,62 @@ class CollisionModel:
         pin.computeCollisions(self.km.model, self._model_data, self.geometry, self.data, q, False)
         return np.array([r.isCollision() for r in self.data.collisionResults], dtype=int)
 
-    def in_collision(self, q: object) -> bool:
-        """True if any checked pair intersects at ``q`` (stops at the first one found).
+    def _checker(self, scene: Scene | None) -> tuple[Any, Any, list[tuple[str, str]]]:
+        """(GeometryModel, GeometryData, pair names) for the robot alone or with a scene."""
+        if scene is None:
+            return self.geometry, self.data, self.pairs
+        if not isinstance(scene, Scene):
+            raise InvalidInput(f"scene must be an armkit Scene or None, got {type(scene).__name__}")
+        key = (id(scene), scene._version)
+        cached = self._scenes.get(key)
+        if cached is None:
+            if len(self._scenes) > 8:
+                self._scenes.clear()
+            cached = self._scenes[key] = _with_scene(self, scene)
+        return cached
+
+    def in_collision(self, q: object, scene: Scene | None = None) -> bool:
+        """True if the robot collides with itself (or the scene) at ``q``; stops at the first.
 
         Raises:
-            InvalidInput: Bad ``q``.
+            InvalidInput: Bad ``q``, a scene that is not a :class:`Scene`, or an object
+                attached to a link the robot does not have.
         """
         qv = self.km.check_q(q)
-        if not self._pairs:
+        geom, data, names = self._checker(scene)
+        if not names:
             return False
-        return bool(
-            pin.computeCollisions(
-                self.km.model, self._model_data, self.geometry, self.data, qv, True
-            )
-        )
+        return bool(pin.computeCollisions(self.km.model, self._model_data, geom, data, qv, True))
 
-    def collisions(self, q: object) -> list[tuple[str, str]]:
-        """Every checked pair in collision at ``q``, as (link, link) names.
+    def collisions(self, q: object, scene: Scene | None = None) -> list[tuple[str, str]]:
+        """Every checked pair in collision at ``q``, as (link or object, link or object) names.
 
         Raises:
-            InvalidInput: Bad ``q``.
+            InvalidInput: Bad ``q`` or scene (see :meth:`in_collision`).
         """
         qv = self.km.check_q(q)
-        if not self._pairs:
+        geom, data, names = self._checker(scene)
+        if not names:
             return []
-        hits = self._pair_hits(qv)
-        return [
-            (self._link[i], self._link[j]) for (i, j), h in zip(self._pairs, hits, strict=True) if h
-        ]
+        pin.computeCollisions(self.km.model, self._model_data, geom, data, qv, False)
+        hit = [n for n, r in zip(names, data.collisionResults, strict=True) if r.isCollision()]
+        return list(dict.fromkeys(hit))  # once per pair of names (a link may have several)
+
+    def in_collision_batch(self, Q: object, scene: Scene | None = None) -> np.ndarray:
+        """:meth:`in_collision` for each row of ``Q`` (N, nq), as an (N,) bool array.
+
+        Raises:
+            InvalidInput: Bad ``Q`` or scene.
+        """
+        Qv = self.km.check_Q(Q)
+        geom, data, names = self._checker(scene)
+        out = np.zeros(len(Qv), dtype=bool)
+        if not names:
+            return out
+        model, mdata, cc = self.km.model, self._model_data, pin.computeCollisions
+        for i, q in enumerate(Qv):
+            out[i] = cc(model, mdata, geom, data, q, True)
+        return out
 
     def __repr__(self) -> str:
         return (
@@ -202,3 +233,57 @@ def _srdf_disabled(path: str) -> set[frozenset[str]]:
         frozenset((el.get("link1", ""), el.get("link2", "")))
         for el in root.iter("disable_collisions")
     }
+
+
+def _coal_shape(obj: SceneObject) -> Any:
+    import coal
+
+    if obj.shape == "box":
+        return coal.Box(*obj.size)
+    if obj.shape == "sphere":
+        return coal.Sphere(obj.size[0])
+    if obj.shape == "cylinder":
+        return coal.Cylinder(obj.size[0], obj.size[1])
+    try:
+        return coal.MeshLoader().load(obj.path, np.full(3, obj.size[0]))
+    except Exception as e:  # coal raises its own error types for unreadable meshes
+        raise ModelError(f"cannot read the mesh of {obj.name!r} ({obj.path}): {e}") from e
+
+
+def _with_scene(cm: CollisionModel, scene: Scene) -> tuple[Any, Any, list[tuple[str, str]]]:
+    """The robot's geometry plus the scene's objects, with the pairs to check.
+
+    Free objects sit on the universe joint at ``T_world_object``; an attached object on its
+    link's parent joint, at the link's placement times ``T_link_object``. Checked: the robot's
+    own pairs, every robot geometry against every free object, and every attached object
+    against the robot (except its link, the links rigidly attached to that link -- a gripper's
+    fingers when they are locked -- and its touch links) and against the free objects.
+    """
+    model = cm.km.model
+    geom = pin.GeometryModel()
+    for o in cm.geometry.geometryObjects:
+        geom.addGeometryObject(o)
+    n_robot = len(cm._link)
+    names = list(cm._link)
+    free, held = [], []
+    for obj in scene:
+        if obj.attached_to is None:
+            go = pin.GeometryObject(obj.name, 0, 0, obj.pose.to_pin(), _coal_shape(obj))
+            free.append(geom.addGeometryObject(go))
+        else:
+            fid = cm.km.frame_id(obj.attached_to)
+            frame = model.frames[fid]
+            placement = frame.placement * obj.pose.to_pin()
+            go = pin.GeometryObject(obj.name, frame.parentJoint, fid, placement, _coal_shape(obj))
+            # it may touch its link, the links rigid with it (a gripper's), and touch_links
+            rigid = {cm._link[i] for i in range(n_robot) if cm._joint[i] == frame.parentJoint}
+            held.append((geom.addGeometryObject(go), {obj.attached_to, *obj.touch_links, *rigid}))
+        names.append(obj.name)
+    pairs = list(cm._pairs)
+    pairs += [(i, k) for k in free for i in range(n_robot)]
+    for k, allowed in held:
+        pairs += [(i, k) for i in range(n_robot) if cm._link[i] not in allowed]
+        pairs += [(min(k, f), max(k, f)) for f in free]
+    for i, j in pairs:
+        geom.addCollisionPair(pin.CollisionPair(i, j))
+    return geom, geom.createData(), [(names[i], names[j]) for i, j in pairs]
