@@ -408,7 +408,14 @@ class Robot:
 
     # ----------------------------------------------------------------- inverse kinematics
     def ik(
-        self, target: SE3, q0: object = None, frame: str | None = None, **options: Any
+        self,
+        target: SE3,
+        q0: object = None,
+        frame: str | None = None,
+        *,
+        scene: Scene | None = None,
+        collision_free: bool = False,
+        **options: Any,
     ) -> IKResult:
         """Inverse kinematics with hard joint limits; see :func:`armkit.ik.solve_ik` for options.
 
@@ -417,16 +424,34 @@ class Robot:
         checked by FK; pass ``method="numerical"`` to iterate from ``q0`` instead (the
         closed-form solutions are then the first restart seeds).
 
+        With ``scene`` (or ``collision_free=True`` for self-collision alone) only solutions
+        free of self- and scene collision count (see :attr:`collision`): closed-form solutions
+        in collision are skipped, iterations restart; when every solution found collides,
+        ``reason`` is "in collision" and ``collisions`` names the pairs.
+
         Returns an :class:`~armkit.ik.IKResult` (``q`` always inside the limits; ``success``
         from the FK error). An unreachable target does not raise: ``success`` is False and
         ``reason`` says why.
 
         Raises:
-            InvalidInput: Bad target, q0 or options (see :func:`armkit.ik.solve_ik`).
+            InvalidInput: Bad target, q0, scene or options (see :func:`armkit.ik.solve_ik`).
         """
         from .ik import solve_ik
 
-        return solve_ik(self._km, target, q0, frame, **options)
+        if scene is None and not collision_free:
+            return solve_ik(self._km, target, q0, frame, **options)
+        cm = self.collision
+        cm._checker(scene)  # validates the scene before the solve
+
+        def free(q: np.ndarray) -> bool:
+            return not cm.in_collision(q, scene)
+
+        res = solve_ik(self._km, target, q0, frame, feasible=free, **options)
+        if res.reason == "in collision":
+            import dataclasses
+
+            res = dataclasses.replace(res, collisions=tuple(cm.collisions(res.q, scene)))
+        return res
 
     def _analytic_solver(self):
         """The closed-form solver of this robot's tool frame, or None (cached on the model)."""

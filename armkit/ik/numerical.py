@@ -288,6 +288,7 @@ def solve_ik(
     seeds: Sequence[object] | Callable[[], Sequence[object]] = (),
     analytic: Callable[[SE3], Sequence[AnalyticSolution]] | bool = True,
     method: str = "auto",
+    feasible: Callable[[np.ndarray], bool] | None = None,
 ) -> IKResult:
     """Inverse kinematics of one target pose, with hard joint limits.
 
@@ -332,6 +333,12 @@ def solve_ik(
             iterations; if it misses the tolerances the iteration starts there and the other
             solutions are the first restarts. ``"numerical"`` iterates from ``q0`` and uses the
             closed-form solutions only as the first restart seeds (so do other requests).
+        feasible: A test a solution must also pass, e.g. ``lambda q: not
+            robot.in_collision(q, scene)`` (``Robot.ik(..., scene=...)`` passes that one).
+            Closed-form solutions that fail it are skipped (the nearest feasible one is
+            returned); an attempt that converges to an infeasible configuration counts as a
+            failed attempt and the restarts go on. If only infeasible solutions are found the
+            reason is "in collision".
 
     The first request for a frame of a model that iterates builds its restart bank
     (``SEED_BANK_SIZE`` configurations, one vectorised FK: about 4 ms for a Panda); the time
@@ -369,14 +376,17 @@ def solve_ik(
     )
     if not isinstance(method, str) or method not in ("auto", "numerical"):
         raise InvalidInput(f"method must be 'auto' or 'numerical', got {method!r}")
+    if feasible is not None and not callable(feasible):
+        raise InvalidInput(f"feasible must be a function of q or None, got {feasible!r}")
     prob = Problem(km, target, frame, st)
+    prob.feasible = feasible
     q = prob.wrap(start_configuration(km, q0, allow_q0_outside_limits))
     seed_source: Sequence[object] | Callable[[], Sequence[object]] = seeds
     rows = _closed_form_of(km, prob, analytic)
     if rows is not None:
         q_ref = q.copy()
         starts = None
-        if method == "auto" and prob.simple and st.max_step is None:
+        if method == "auto" and prob.simple and st.max_step is None and feasible is None:
             _, R = rows(target._T)
             best = nearest_row(km, R, q_ref)
             if best is not None:
@@ -385,6 +395,14 @@ def solve_ik(
                     return answer
                 starts = _closed_form_starts(km, prob, rows, q_ref)
                 q = starts.pop(0)  # not quite on target (tolerances below round-off): iterate
+        elif method == "auto" and prob.simple and st.max_step is None:
+            starts = [x for x in _closed_form_starts(km, prob, rows, q_ref) if feasible(x)]
+            for x in starts:  # nearest feasible first
+                answer = _closed_form_answer(prob, x, st, t_start)
+                if answer is not None:
+                    return answer
+            if starts:
+                q = starts.pop(0)
         seed_source = _closed_form_first(km, prob, rows, q_ref, starts, seeds)
     return _iterate(km, prob, st, q, seed_source, rng, t_start)
 
@@ -546,13 +564,18 @@ def _attempts(
     best_q, best_cost = q.copy(), math.inf
     iterations = restarts = attempts = stalled = 0
     run = prob.attempt_simple if simple else prob.attempt
+    feasible = prob.feasible
+    infeasible_q = None
     while True:
         attempts += 1
         q, cost, its, outcome = run(
             q, st.tol_p, st.tol_r, st.max_iterations, deadline, window_after(restarts)
         )
         iterations += its
-        if cost < best_cost or outcome == "converged":
+        if outcome == "converged" and feasible is not None and not feasible(q):
+            infeasible_q = infeasible_q if infeasible_q is not None else q.copy()
+            outcome = "in collision"  # on target but not allowed: keep looking
+        elif cost < best_cost or outcome == "converged":
             best_q, best_cost = q.copy(), cost
         if outcome in ("converged", "timeout"):
             break
@@ -565,6 +588,8 @@ def _attempts(
             break
         q = starts(restarts)
         restarts += 1
+    if outcome != "converged" and infeasible_q is not None:
+        best_q, outcome = infeasible_q, "in collision"  # the target was reached, not allowed
     return _Tally(best_q, iterations, restarts, attempts, stalled, outcome)
 
 
@@ -576,8 +601,12 @@ def _result(
     pe, re = prob.errors(q_final)
     success = pe <= st.tol_p and re <= st.tol_r and km.within_limits(q_final)
     outcome = tally.outcome
+    if success and prob.feasible is not None and not prob.feasible(q_final):
+        success, outcome = False, "in collision"
     if success:
         reason = "converged"
+    elif outcome == "in collision":
+        reason = outcome
     elif tally.attempts >= 2 and tally.stalled == tally.attempts - (outcome == "timeout"):
         reason = "unreachable-looking"
     elif outcome in ("max_iterations", "max_restarts", "timeout"):

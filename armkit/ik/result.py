@@ -13,6 +13,10 @@ REASONS: dict[str, str] = {
     "max_iterations": "the iteration cap was reached without converging",
     "max_restarts": "every allowed restart was used without converging",
     "timeout": "the time budget ran out before convergence",
+    "in collision": (
+        "every configuration found on the target is in collision (the request's feasibility "
+        "test, e.g. robot.ik(..., scene=...)); ``collisions`` lists the pairs at q"
+    ),
     "unreachable-looking": (
         "every attempt stalled at a non-zero error (a local minimum): the target is probably "
         "outside the workspace or behind the joint limits"
@@ -38,6 +42,8 @@ class IKResult:
         restarts: Attempts started from a new random configuration.
         reason: One of ``REASONS`` (e.g. "converged", "timeout", "unreachable-looking").
         duration: Wall time of the solve [s].
+        collisions: With ``reason == "in collision"``: the colliding pairs at ``q`` (link or
+            object names), when the caller's check names them.
     """
 
     q: np.ndarray
@@ -48,6 +54,7 @@ class IKResult:
     restarts: int
     reason: str
     duration: float
+    collisions: tuple[tuple[str, str], ...] = ()
 
     def __post_init__(self) -> None:
         self.q.flags.writeable = False

@@ -97,6 +97,7 @@ class Problem:
         self.solver = settings.solver
         self.simple = self.full and self.posture is None and wq is None
         self.target = target
+        self.feasible: Any = None  # solve_ik's extra test of a solution (e.g. collision-free)
 
     # The restart bank (and the position weight and scaled model that come with it) is built
     # on the first request that iterates: a closed-form answer never needs it.
