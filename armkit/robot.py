@@ -24,7 +24,7 @@ from .models.model import KinematicModel
 from .spatial import SE3
 
 if TYPE_CHECKING:
-    from .collision import CollisionModel, Scene
+    from .collision import CollisionModel, MotionCheck, Scene
     from .ik import AnalyticSolution, IKPathResult, IKResult
     from .ik.rrmc import ResolvedRateController
 
@@ -382,6 +382,19 @@ class Robot:
             InvalidInput: Bad ``Q`` or scene.
         """
         return self.collision.in_collision_batch(Q, scene)
+
+    def check_motion(
+        self, q_start: object, q_goal: object, scene: Scene | None = None, resolution: float = 0.01
+    ) -> MotionCheck:
+        """Is the straight joint-space motion from ``q_start`` to ``q_goal`` collision-free?
+
+        No point of the robot moves more than ``resolution`` [m] between two checked states
+        (see :meth:`armkit.collision.CollisionModel.check_motion`).
+
+        Raises:
+            InvalidInput: Bad configurations, scene or resolution.
+        """
+        return self.collision.check_motion(q_start, q_goal, scene, resolution)
 
     def attach(
         self, scene: Scene, name: str, q: object, link: str | None = None, touch_links=()

@@ -202,6 +202,14 @@ CASES = [
     C("CollisionModel", armkit.collision.CollisionModel, P2.model),
     C("robot.in_collision", P2.in_collision, np.array([0.1, 0.2])),
     C("robot.collisions", P2.collisions, np.array([0.1, 0.2])),
+    C(
+        "robot.check_motion",
+        P2.check_motion,
+        np.array([0.1, 0.2]),
+        np.array([0.3, 0.1]),
+        SCENE,
+        0.01,
+    ),
     C("Scene", armkit.collision.Scene),
     C(
         "Scene.add_box",
@@ -443,6 +451,7 @@ NOT_FUZZED = {
     "Viewer",
     "PairsRemoved",
     "SceneObject",
+    "MotionCheck",
     "Ellipsoid",
     "AnalyticSolution",
 }

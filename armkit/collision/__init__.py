@@ -6,6 +6,7 @@ self-collision model (:class:`CollisionModel`, ``robot.collision``) and scenes o
 """
 
 from .model import CollisionModel, PairsRemoved
+from .motion import MotionCheck
 from .scene import Scene, SceneObject
 
-__all__ = ["CollisionModel", "PairsRemoved", "Scene", "SceneObject"]
+__all__ = ["CollisionModel", "MotionCheck", "PairsRemoved", "Scene", "SceneObject"]

@@ -23,6 +23,7 @@ import pinocchio as pin
 from .._validation import as_rng, as_scalar
 from ..errors import InvalidInput, ModelError
 from ..models.model import KinematicModel, as_model
+from .motion import MotionCheck, check_motion, joint_reach
 from .scene import Scene, SceneObject
 
 
@@ -86,6 +87,7 @@ class CollisionModel:
             (i, j) for i, j in pairs if frozenset((self._link[i], self._link[j])) not in disabled
         ]
         self._scenes: dict[tuple[int, int], tuple[Any, Any, list[tuple[str, str]]]] = {}
+        self._reaches: dict[int, np.ndarray] = {}
         self._set_pairs(pairs)
 
     # ----------------------------------------------------------------- pairs
@@ -98,6 +100,7 @@ class CollisionModel:
         self.data = geom.createData()
         self._model_data = self.km.model.createData()
         self._scenes = {}
+        self._reaches: dict[int, np.ndarray] = {}
 
     @property
     def pairs(self) -> list[tuple[str, str]]:
@@ -188,6 +191,26 @@ class CollisionModel:
         pin.computeCollisions(self.km.model, self._model_data, geom, data, qv, False)
         hit = [n for n, r in zip(names, data.collisionResults, strict=True) if r.isCollision()]
         return list(dict.fromkeys(hit))  # once per pair of names (a link may have several)
+
+    def check_motion(
+        self, q_start: object, q_goal: object, scene: Scene | None = None, resolution: float = 0.01
+    ) -> MotionCheck:
+        """Is the straight joint-space segment from ``q_start`` to ``q_goal`` free?
+
+        Checked at states close enough that no point of the robot (or a held part) moves
+        more than ``resolution`` [m] between two of them (see :mod:`armkit.collision.motion`).
+
+        Raises:
+            InvalidInput: Bad configurations, scene or resolution.
+        """
+        return check_motion(self, q_start, q_goal, scene, resolution)
+
+    def _reach(self, geom: Any) -> np.ndarray:
+        key = id(geom)
+        got = self._reaches.get(key)
+        if got is None:
+            got = self._reaches[key] = joint_reach(self.km.model, geom)
+        return got
 
     def in_collision_batch(self, Q: object, scene: Scene | None = None) -> np.ndarray:
         """:meth:`in_collision` for each row of ``Q`` (N, nq), as an (N,) bool array.
