@@ -29,6 +29,7 @@ from hypothesis import strategies as st
 
 import armkit
 import armkit.collision
+import armkit.planning
 from armkit import SE2, SE3, SO3, ArmkitError, DHLink, DHRobot, Robot, ik
 from armkit import estimation as es
 from armkit import kinematics as kin
@@ -45,6 +46,7 @@ SUBPACKAGES = (
     "mobile",
     "estimation",
     "collision",
+    "planning",
 )
 
 PUMA = Robot.load("puma560")
@@ -209,6 +211,16 @@ CASES = [
         np.array([0.3, 0.1]),
         SCENE,
         0.01,
+    ),
+    C(
+        "plan",
+        armkit.planning.plan,
+        P2,
+        np.array([-2.0, 0.5]),
+        np.array([2.0, -0.5]),
+        SCENE,
+        timeout=0.5,
+        rng=1,
     ),
     C("Scene", armkit.collision.Scene),
     C(
@@ -452,6 +464,7 @@ NOT_FUZZED = {
     "PairsRemoved",
     "SceneObject",
     "MotionCheck",
+    "PlanResult",
     "Ellipsoid",
     "AnalyticSolution",
 }

@@ -1,0 +1,311 @@
+r"""Sampling-based motion planning in joint space with OMPL, timed by Ruckig.
+
+``plan`` builds OMPL's problem from armkit's pieces, in function scope (the nanobind bindings
+keep references to Python objects; nothing of OMPL outlives the call):
+
+* the state space: the joint box (continuous joints on [-π, π]);
+* state validity: :meth:`armkit.collision.CollisionModel.in_collision` against the scene;
+* motion validity: :func:`armkit.collision.motion.check_motion`, so no point of the robot
+  moves more than ``resolution`` metres between two checked states of an edge (OMPL's own
+  validator steps by a fraction of the space's extent instead). Only the two-state
+  ``checkMotion`` is provided: the bindings never fill the ``lastValid`` of the other one.
+
+The planner (by name: RRT-Connect, RRT, RRT*, PRM, BIT*, ...) is seeded through OMPL's seed
+generator before any of its objects exist, so equal seeds give equal plans. The waypoints are
+shortcut and smoothed by OMPL's simplifier, re-checked edge by edge, and timed by Ruckig
+through them (:func:`armkit.trajectory.joint`). The timed trajectory is checked densely as
+well: a jerk-limited blend through a waypoint leaves the straight segments, so where it would
+collide the motion is re-timed to stop at every waypoint, following the checked segments
+exactly; the result says so.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .._validation import as_array, as_rng, as_scalar
+from ..errors import InvalidInput
+from ..spatial import SE3
+
+#: Planners by name (OMPL's geometric planners).
+PLANNERS = {
+    "rrtconnect": "RRTConnect",
+    "rrt": "RRT",
+    "rrtstar": "RRTstar",
+    "prm": "PRM",
+    "bitstar": "BITstar",
+    "kpiece": "KPIECE1",
+    "lazyprm": "LazyPRM",
+}
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """The outcome of :func:`plan`.
+
+    Attributes:
+        success: A collision-free path and trajectory were found.
+        reason: "planned", "start in collision", "goal in collision", "no valid goal",
+            "timeout", with the colliding pair when there is one.
+        path: (K, nq) waypoints from start to goal (empty on failure).
+        trajectory: The Ruckig-timed :class:`~armkit.trajectory.Trajectory`, or None.
+        planning_time: Wall time of the OMPL solve and simplification [s].
+        checks: Collision checks made (states, including those of edges).
+        planner: The planner's name.
+        retimed: True if the blended trajectory collided and was re-timed to stop at every
+            waypoint.
+    """
+
+    success: bool
+    reason: str
+    path: np.ndarray
+    trajectory: Any
+    planning_time: float
+    checks: int
+    planner: str
+    retimed: bool = False
+
+
+def _goal_states(robot: Any, goal: object, scene: Any, rng: np.random.Generator) -> list:
+    """Goal configurations: the given one(s), or collision-free IK solutions of an SE3."""
+    if isinstance(goal, SE3):
+        found = []
+        for k in range(8):
+            res = robot.ik(goal, robot.random_q(rng) if k else None, scene=scene, rng=k)
+            if res.success and not any(np.allclose(res.q, f, atol=1e-6) for f in found):
+                found.append(np.array(res.q))
+        return found
+    arr = as_array(goal, "goal")
+    if arr.ndim not in (1, 2) or arr.size == 0:
+        raise InvalidInput(
+            "goal must be a configuration, a non-empty list of configurations or an SE3, got "
+            f"an array of shape {arr.shape}"
+        )
+    rows = arr if arr.ndim == 2 else arr[None]
+    return [robot.model.check_q(r, "goal") for r in rows]
+
+
+def plan(
+    robot: Any,
+    q_start: object,
+    goal: object,
+    scene: Any = None,
+    *,
+    planner: str = "rrtconnect",
+    timeout: float = 1.0,
+    rng: object = None,
+    simplify: bool = True,
+    resolution: float = 0.01,
+    max_velocity: object = None,
+    max_acceleration: object = 3.0,
+    max_jerk: object = 30.0,
+) -> PlanResult:
+    """A collision-free, timed motion from ``q_start`` to ``goal`` (see the module docstring).
+
+    Args:
+        robot: The :class:`~armkit.Robot`.
+        q_start: (nq,) start configuration.
+        goal: (nq,) goal configuration, a list of them (any one will do), or an SE3 (then
+            several collision-free IK solutions become goal states).
+        scene: Obstacles (:class:`~armkit.Scene`), or None for self-collision only.
+        planner: One of ``PLANNERS``.
+        timeout: Planning time budget [s].
+        rng: Seed (int) or Generator: equal seeds give equal plans.
+        simplify: Shortcut and smooth the path (OMPL's simplifier).
+        resolution: Motion-check resolution [m] (see :func:`armkit.collision.motion`).
+        max_velocity: Joint speed limits for the timing (default: the URDF's).
+        max_acceleration: Joint acceleration limits [rad/s²] for the timing.
+        max_jerk: Joint jerk limits [rad/s³] for the timing.
+
+    Returns:
+        A :class:`PlanResult`; failures (start or goal in collision, no plan in time) give
+        ``success=False`` and a reason, never an exception and never a path through an obstacle.
+
+    Raises:
+        InvalidInput: Bad arguments (unknown planner, malformed configurations, ...).
+    """
+    from ..robot import Robot
+
+    if not isinstance(robot, Robot):
+        raise InvalidInput(f"robot must be an armkit Robot, got {type(robot).__name__}")
+    if not isinstance(planner, str) or planner.lower() not in PLANNERS:
+        raise InvalidInput(f"planner must be one of {sorted(PLANNERS)}, got {planner!r}")
+    budget = as_scalar(timeout, "timeout")
+    if not 0.0 < budget <= 3600.0:
+        raise InvalidInput(f"timeout must be in (0, 3600] s, got {budget}")
+    gen = as_rng(rng)
+    cm = robot.collision
+    cm._checker(scene)  # validates the scene
+    qs = robot.model.check_q(q_start, "q_start")
+    empty = np.zeros((0, robot.nq))
+    hit = cm.collisions(qs, scene)
+    if hit or not robot.within_limits(qs):
+        why = f"start in collision: {hit[0]}" if hit else "start outside the joint limits"
+        return PlanResult(False, why, empty, None, 0.0, 1, planner)
+    goals = _goal_states(robot, goal, scene, gen)
+    free_goals = [g for g in goals if robot.within_limits(g) and not cm.in_collision(g, scene)]
+    if not free_goals:
+        if goals:
+            pair = cm.collisions(goals[0], scene)
+            why = f"goal in collision: {pair[0]}" if pair else "goal outside the joint limits"
+        else:
+            why = "no valid goal: no collision-free IK solution of the target pose"
+        return PlanResult(False, why, empty, None, 0.0, 1 + len(goals), planner)
+    t0 = time.perf_counter()
+    path, checks, solved = _solve(
+        robot,
+        cm,
+        scene,
+        qs,
+        free_goals,
+        planner.lower(),
+        budget,
+        int(gen.integers(1, 2**31 - 1)),
+        simplify,
+        resolution,
+    )
+    elapsed = time.perf_counter() - t0
+    if not solved:
+        return PlanResult(
+            False, f"timeout: no plan in {budget:g} s", empty, None, elapsed, checks, planner
+        )
+    for a, b in itertools.pairwise(path):  # every edge once more, at resolution
+        if not cm.check_motion(a, b, scene, resolution).free:
+            return PlanResult(
+                False,
+                "the planner's path failed the motion check",
+                empty,
+                None,
+                elapsed,
+                checks,
+                planner,
+            )
+    traj, retimed = _timed(
+        robot, cm, scene, path, resolution, max_velocity, max_acceleration, max_jerk
+    )
+    return PlanResult(True, "planned", path, traj, elapsed, checks, planner, retimed)
+
+
+def _solve(robot, cm, scene, qs, goals, name, budget, seed, simplify, resolution):
+    """OMPL's solve, everything in this scope; returns (path (K, nq), checks, solved)."""
+    from ompl import base as ob
+    from ompl import geometric as og
+    from ompl import util as ou
+
+    n = robot.nq
+    level = ou.getLogLevel()
+    ou.setLogLevel(ou.LogLevel.LOG_NONE)
+    try:
+        ou.RNG.setSeed(seed)  # before any of this plan's OMPL objects (and their RNGs) exist
+        space = ob.RealVectorStateSpace(n)
+        bounds = ob.RealVectorBounds(n)
+        lo = np.where(robot.continuous, -np.pi, robot.qlim[0])
+        hi = np.where(robot.continuous, np.pi, robot.qlim[1])
+        for i in range(n):
+            bounds.setLow(i, float(lo[i]))
+            bounds.setHigh(i, float(hi[i]))
+        space.setBounds(bounds)
+        ss = og.SimpleSetup(space)
+        si = ss.getSpaceInformation()
+        count = [0]
+
+        def as_q(s: Any) -> np.ndarray:
+            return np.array([s[i] for i in range(n)])
+
+        def valid(s: Any) -> bool:
+            count[0] += 1
+            return not cm.in_collision(as_q(s), scene)
+
+        class Motion(ob.MotionValidator):
+            def checkMotion(self, s1: Any, s2: Any) -> bool:
+                check = cm.check_motion(as_q(s1), as_q(s2), scene, resolution)
+                count[0] += check.states
+                return check.free
+
+        ss.setStateValidityChecker(valid)
+        motion = Motion(si)
+        si.setMotionValidator(motion)
+        start = space.allocState()
+        for i in range(n):
+            start[i] = float(qs[i])
+        goal_states = ob.GoalStates(si)
+        kept = []
+        for g in goals:
+            st = space.allocState()
+            for i in range(n):
+                st[i] = float(g[i])
+            goal_states.addState(st)
+            kept.append(st)
+        ss.setStartState(start)
+        ss.setGoal(goal_states)
+        ss.setPlanner(getattr(og, PLANNERS[name])(si))
+        ss.solve(budget)
+        if not ss.haveExactSolutionPath():
+            return np.zeros((0, n)), count[0], False
+        if simplify:
+            ss.simplifySolution()  # to completion: a time limit would make it run-dependent
+        sol = ss.getSolutionPath()
+        path = np.array([as_q(sol.getState(i)) for i in range(sol.getStateCount())])
+        ss.clear()
+        del motion, kept
+        return path, count[0], True
+    finally:
+        ou.setLogLevel(level)
+
+
+def _timed(robot, cm, scene, path, resolution, vmax, amax, jmax):
+    """Ruckig through the waypoints; re-timed to stop at each if the blend collides."""
+    from .. import trajectory as tj
+
+    kwargs = dict(max_acceleration=amax, max_jerk=jmax, robot=robot, dt=0.01)
+    if vmax is not None or not np.all(np.isfinite(robot.velocity_limit)):
+        kwargs["max_velocity"] = 1.0 if vmax is None else vmax
+    via = path[1:-1] if len(path) > 2 else None
+    traj = tj.joint(path[0], path[-1], waypoints=via, **kwargs)
+    if _trajectory_free(cm, scene, traj, resolution):
+        return traj, False
+    return _straight(robot, path, vmax, amax, jmax), True
+
+
+def _straight(robot, path, vmax, amax, jmax):
+    """Rest-to-rest quintic segments: the same s(t) for every joint, so exactly the segments.
+
+    Each lasts the shortest T meeting the limits: a quintic over D peaks at 15 D / (8 T) in
+    velocity, 10 √3 D / (3 T²) in acceleration and 60 D / T³ in jerk.
+    """
+    from .. import trajectory as tj
+
+    n = robot.nq
+    v = np.broadcast_to(
+        np.asarray(
+            1.0
+            if vmax is None and not np.all(np.isfinite(robot.velocity_limit))
+            else (robot.velocity_limit if vmax is None else vmax),
+            dtype=float,
+        ),
+        (n,),
+    )
+    a = np.broadcast_to(np.asarray(amax, dtype=float), (n,))
+    j = np.broadcast_to(np.asarray(jmax, dtype=float), (n,))
+    pieces = []
+    for q0, q1 in itertools.pairwise(path):
+        D = np.abs(q1 - q0)
+        T = max(
+            float(np.max(15.0 * D / (8.0 * v))),
+            float(np.max(np.sqrt(10.0 * np.sqrt(3.0) * D / (3.0 * a)))),
+            float(np.max(np.cbrt(60.0 * D / j))),
+            1e-3,
+        )
+        pieces.append(tj.quintic(q0, q1, T, dt=0.01))
+    return tj.concatenate(pieces)
+
+
+def _trajectory_free(cm, scene, traj, resolution) -> bool:
+    """Every sample of the trajectory, and the motion between samples, is collision-free."""
+    Q = traj.q
+    return all(cm.check_motion(a, b, scene, resolution).free for a, b in itertools.pairwise(Q))

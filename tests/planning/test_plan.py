@@ -1,0 +1,94 @@
+"""Planning: paths and trajectories re-checked independently, reproducible, honest failures."""
+
+import numpy as np
+import pytest
+
+from armkit import SE3, InvalidInput, Robot, Scene
+from armkit.planning import PLANNERS, plan
+
+ROBOT = Robot.load("planar2")
+START, GOAL = np.array([-2.0, 0.5]), np.array([2.0, -0.5])
+
+
+def obstacle_scene():
+    s = Scene()
+    s.add_sphere("post", 0.25, SE3.Trans(1.2, 0.9, 0.0))  # in the way of a direct swing
+    return s
+
+
+def assert_really_free(robot, res, scene, resolution=0.01):
+    """Every edge at a four times finer resolution, and every trajectory sample."""
+    assert res.success, res.reason
+    P = res.path
+    np.testing.assert_allclose(P[0], START, atol=1e-9)
+    assert not robot.in_collision(P[-1], scene)
+    for a, b in zip(P[:-1], P[1:], strict=True):
+        assert robot.check_motion(a, b, scene, resolution / 4).free
+    Q = res.trajectory.q
+    assert not robot.in_collision_batch(Q, scene).any()
+    np.testing.assert_allclose(Q[0], P[0], atol=1e-9)
+    np.testing.assert_allclose(Q[-1], P[-1], atol=1e-9)
+
+
+def test_the_straight_swing_collides_and_the_plan_goes_around():
+    scene = obstacle_scene()
+    assert not ROBOT.check_motion(START, GOAL, scene).free
+    res = plan(ROBOT, START, GOAL, scene, rng=3, timeout=2.0)
+    assert_really_free(ROBOT, res, scene)
+    np.testing.assert_allclose(res.path[-1], GOAL, atol=1e-9)
+    assert res.checks > 0 and res.planning_time > 0
+
+
+def test_equal_seeds_give_equal_plans():
+    scene = obstacle_scene()
+    a = plan(ROBOT, START, GOAL, scene, rng=5, timeout=2.0)
+    b = plan(ROBOT, START, GOAL, scene, rng=5, timeout=2.0)
+    assert a.success and b.success
+    np.testing.assert_array_equal(a.path, b.path)
+
+
+@pytest.mark.parametrize("planner", ["rrt", "prm", "bitstar"])
+def test_other_planners(planner):
+    scene = obstacle_scene()
+    res = plan(ROBOT, START, GOAL, scene, planner=planner, rng=1, timeout=1.0)
+    assert_really_free(ROBOT, res, scene)
+
+
+def test_a_pose_goal_becomes_collision_free_ik_goals():
+    robot = Robot.load("planar3")
+    scene = Scene()
+    scene.add_sphere("post", 0.3, SE3.Trans(0.0, 1.6, 0.0))
+    goal_q = np.array([0.3, 0.4, -0.2])
+    res = plan(robot, np.array([-1.5, 0.5, 0.2]), robot.fk(goal_q), scene, rng=2, timeout=2.0)
+    assert res.success, res.reason
+    assert robot.fk(res.path[-1]).isclose(robot.fk(goal_q), atol=1e-6)
+
+
+def test_failures_are_results_with_reasons():
+    scene = Scene()
+    scene.add_sphere("on_link1", 0.1, SE3.Trans(0.5, 0.0, 0.0))
+    bad = plan(ROBOT, np.array([0.0, 0.0]), GOAL, scene, rng=1)
+    assert not bad.success and bad.reason.startswith("start in collision")
+    assert "on_link1" in bad.reason and bad.path.shape == (0, 2) and bad.trajectory is None
+    bad = plan(ROBOT, GOAL, np.array([0.0, 0.0]), scene, rng=1)
+    assert not bad.success and bad.reason.startswith("goal in collision")
+    # link 1 boxed in on both sides: nothing can move joint 1, so no plan exists
+    cage = Scene()
+    cage.add_box("above", (0.8, 0.05, 0.5), SE3.Trans(0.6, 0.12, 0.0))
+    cage.add_box("below", (0.8, 0.05, 0.5), SE3.Trans(0.6, -0.12, 0.0))
+    q0 = np.array([0.0, 0.0])
+    assert not ROBOT.in_collision(q0, cage)
+    res = plan(ROBOT, q0, np.array([1.5, 0.0]), cage, rng=1, timeout=0.3)
+    assert not res.success and res.reason.startswith("timeout")
+
+
+def test_bad_requests_raise():
+    with pytest.raises(InvalidInput, match="planner"):
+        plan(ROBOT, START, GOAL, planner="astar")
+    with pytest.raises(InvalidInput):
+        plan(ROBOT, START, GOAL, timeout=0)
+    with pytest.raises(InvalidInput):
+        plan("robot", START, GOAL)
+    with pytest.raises(InvalidInput):
+        plan(ROBOT, START, "goal")
+    assert "rrtconnect" in PLANNERS
