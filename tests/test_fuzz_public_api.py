@@ -465,6 +465,7 @@ NOT_FUZZED = {
     "SceneObject",
     "MotionCheck",
     "PlanResult",
+    "SphereModel",
     "Ellipsoid",
     "AnalyticSolution",
 }

@@ -25,6 +25,7 @@ from ..errors import InvalidInput, ModelError
 from ..models.model import KinematicModel, as_model
 from .motion import MotionCheck, check_motion, joint_reach
 from .scene import Scene, SceneObject
+from .spheres import SphereModel, obstacles
 
 
 @dataclass(frozen=True)
@@ -97,6 +98,7 @@ class CollisionModel:
         for i, j in pairs:
             geom.addCollisionPair(pin.CollisionPair(i, j))
         self._pairs = pairs
+        self._version = getattr(self, "_version", 0) + 1
         self.data = geom.createData()
         self._model_data = self.km.model.createData()
         self._scenes = {}
@@ -204,6 +206,30 @@ class CollisionModel:
             InvalidInput: Bad configurations, scene or resolution.
         """
         return check_motion(self, q_start, q_goal, scene, resolution)
+
+    @property
+    def spheres(self) -> SphereModel:
+        """The sphere model of the robot's geometry (see :mod:`armkit.collision.spheres`).
+
+        Built on first use, and again after the checked pairs change.
+        """
+        sm = self.__dict__.get("_spheres")
+        if sm is None or sm.pairs_version != self._version:
+            sm = SphereModel(self)
+            sm.pairs_version = self._version
+            self._spheres = sm
+        return sm
+
+    def _sphere_candidates(self, Q: np.ndarray, scene: Scene | None) -> np.ndarray | None:
+        """(N,) states the sphere model cannot clear, or None when it does not apply."""
+        if scene is not None and any(o.attached_to is not None for o in scene):
+            return None  # held parts are not in the sphere model
+        sm = self.spheres
+        C = sm.world_centres(Q)
+        hit = sm.self_collision(C)
+        if scene is not None and len(scene):
+            hit |= sm.scene_collision(C, obstacles(scene))
+        return hit
 
     def _reach(self, geom: Any) -> np.ndarray:
         key = id(geom)

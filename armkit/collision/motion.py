@@ -109,8 +109,12 @@ def check_motion(
         )
     if not names:
         return MotionCheck(True, None, None, n + 1)
+    order = van_der_corput(n)
+    candidates = cm._sphere_candidates(a[None] + (np.arange(n + 1) / n)[:, None] * d, scene)
+    if candidates is not None:  # the sphere model's "free" is final: confirm the rest
+        order = order[candidates[order]]
     model, mdata, cc = km.model, cm._model_data, pin.computeCollisions
-    for count, k in enumerate(van_der_corput(n), start=1):
+    for count, k in enumerate(order, start=1):
         s = k / n
         q = a + s * d
         if cc(model, mdata, geom, data, q, True):

@@ -112,3 +112,43 @@ def fk_many(km: KinematicModel, Q: np.ndarray, fid: int) -> np.ndarray:
     out[:, :3, 3] = p
     out[:, 3, 3] = 1.0
     return out
+
+
+def joint_placements(
+    km: KinematicModel, Q: np.ndarray, dtype: type = np.float64
+) -> tuple[np.ndarray, np.ndarray]:
+    """World rotations (N, njoints, 3, 3) and origins (N, njoints, 3) of every joint frame.
+
+    Index 0 is the universe (identity). The same recursion as :func:`chain_placements`, for
+    all joints at once (Pinocchio numbers joints so that parents come first).
+    """
+    model = km.model
+    N, nj = Q.shape[0], model.njoints
+    axes = _joint_axes(km)
+    R = np.empty((N, nj, 3, 3), dtype=dtype)
+    p = np.empty((N, nj, 3), dtype=dtype)
+    R[:, 0] = np.eye(3)
+    p[:, 0] = 0.0
+    for j in range(1, nj):
+        M = model.jointPlacements[j]
+        joint = model.joints[j]
+        kind, a = axes[j]
+        q = Q[:, joint.idx_q].astype(dtype)
+        Rp = np.ascontiguousarray(R[:, model.parents[j]])
+        Rs = Rp.reshape(3 * N, 3)
+        p[:, j] = p[:, model.parents[j]] + (Rs @ M.translation.astype(dtype)).reshape(N, 3)
+        if kind == "P":
+            Rj = (Rs @ M.rotation.astype(dtype)).reshape(N, 3, 3)
+            p[:, j] += q[:, None] * (Rj.reshape(3 * N, 3) @ a.astype(dtype)).reshape(N, 3)
+            R[:, j] = Rj
+            continue
+        B = _basis_to(a)
+        Rj = (Rs @ (M.rotation @ B).astype(dtype)).reshape(N, 3, 3)
+        c, s = np.cos(q)[:, None], np.sin(q)[:, None]
+        x, y = Rj[:, :, 0].copy(), Rj[:, :, 1].copy()
+        Rj[:, :, 0] = c * x + s * y
+        Rj[:, :, 1] = c * y - s * x
+        if not np.array_equal(B, np.eye(3)):
+            Rj = (Rj.reshape(3 * N, 3) @ B.T.astype(dtype)).reshape(N, 3, 3)
+        R[:, j] = Rj
+    return R, p

@@ -34,3 +34,22 @@ def test_fk_many_equals_pinocchio_on_urdf_arms(name):
         R32, p32 = chain_placements(robot.model, Q, fid, np.float32)
         assert R32.dtype == p32.dtype == np.float32
         np.testing.assert_allclose(p32, robot.fk_batch(Q, frame)[:, :3, 3], atol=2e-6)
+
+
+def test_joint_placements_equal_pinocchio_for_every_joint():
+    import pinocchio as pin
+
+    from armkit.kinematics.batch import joint_placements
+
+    rng = np.random.default_rng(23)
+    for _ in range(10):
+        robot = Robot.from_dh(random_dh(rng))
+        model = robot.model.model
+        Q = np.array([robot.random_q(rng) for _ in range(10)])
+        R, p = joint_placements(robot.model, Q)
+        data = model.createData()
+        for n, q in enumerate(Q):
+            pin.forwardKinematics(model, data, q)
+            for j in range(model.njoints):
+                np.testing.assert_allclose(R[n, j], data.oMi[j].rotation, atol=1e-12)
+                np.testing.assert_allclose(p[n, j], data.oMi[j].translation, atol=1e-12)
