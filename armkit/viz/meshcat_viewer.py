@@ -44,6 +44,16 @@ _SCENE_ROOTS = ("armkit", "/Grid", "/Axes", "/Lights")
 _LOCAL_HOSTS = ("127.0.0.1", "localhost", "::1")
 
 
+def _mesh_geometry(path: str) -> Any:
+    import meshcat.geometry as g
+
+    ext = Path(path).suffix.lower()
+    loader = {".stl": g.StlMeshGeometry, ".obj": g.ObjMeshGeometry, ".dae": g.DaeMeshGeometry}
+    if ext not in loader:
+        raise InvalidInput(f"the viewer draws STL, OBJ and DAE meshes, got {path!r}")
+    return loader[ext].from_file(path)
+
+
 def _fit_distance(
     points: np.ndarray, center: np.ndarray, azimuth: float, elevation: float
 ) -> float:
@@ -127,11 +137,93 @@ class Viewer:
         viz.display(self._q)
         self.camera("iso")
 
-    def show(self, q: object) -> None:
-        """Draw the robot at configuration ``q``."""
+    def show(self, q: object, scene: Any = None, highlight: bool = False) -> None:
+        """Draw the robot at configuration ``q``.
+
+        With ``highlight`` the links in collision (with themselves, or with ``scene``) are
+        marked by red boxes around their visuals.
+
+        Raises:
+            InvalidInput: Bad ``q`` or scene.
+        """
         robot = self._need_robot()
         self._q = np.array(robot.model.check_q(q))
         self._viz.display(self._q)
+        if highlight:
+            hit = {n for pair in robot.collisions(self._q, scene) for n in pair}
+            self._colour_links(hit)
+
+    def _colour_links(self, links: set[str]) -> None:
+        """Red translucent boxes around the visuals of ``links``; earlier ones are removed.
+
+        (Meshcat 0.3 cannot recolour a mesh it has loaded.)
+        """
+        import meshcat.geometry as g
+        import pinocchio as pin
+
+        viz = self._viz
+        root = self._vis["armkit/highlight"]
+        root.delete()
+        if not links:
+            return
+        pin.forwardKinematics(viz.model, viz.data, self._q)
+        pin.updateGeometryPlacements(viz.model, viz.data, viz.visual_model, viz.visual_data)
+        red = g.MeshLambertMaterial(color=0xE01A1A, opacity=0.45, transparent=True)
+        for k, obj in enumerate(viz.visual_model.geometryObjects):
+            if viz.model.frames[obj.parentFrame].name not in links:
+                continue
+            geom = obj.geometry
+            geom.computeLocalAABB()
+            lo = np.asarray(geom.aabb_local.min_) * obj.meshScale
+            hi = np.asarray(geom.aabb_local.max_) * obj.meshScale
+            T = viz.visual_data.oMg[k].homogeneous.copy()
+            T[:3, 3] = T[:3, :3] @ (0.5 * (lo + hi)) + T[:3, 3]
+            node = root[f"g{k}"]
+            node.set_object(g.Box(list(np.maximum(hi - lo, 1e-3) * 1.02)), red)
+            node.set_transform(T)
+
+    def scene(self, scene: Any, color: Sequence[float] = (0.55, 0.6, 0.7), opacity: float = 0.6):
+        """Draw a :class:`~armkit.Scene`'s obstacles (attached parts move with their links).
+
+        Replaces what an earlier call drew. Attached objects are drawn where they are at the
+        configuration last shown.
+
+        Raises:
+            InvalidInput: Not a Scene, or a bad colour or opacity.
+        """
+        import meshcat.geometry as g
+
+        from ..collision import Scene
+
+        self._check_open()
+        if not isinstance(scene, Scene):
+            raise InvalidInput(f"scene must be an armkit Scene, got {type(scene).__name__}")
+        alpha = as_scalar(opacity, "opacity")
+        if not 0.0 < alpha <= 1.0:
+            raise InvalidInput(f"opacity must be in (0, 1], got {alpha}")
+        material = g.MeshLambertMaterial(
+            color=_hex(as_vector(color, 3, "color")), opacity=alpha, transparent=alpha < 1.0
+        )
+        root = self._vis["armkit/scene"]
+        root.delete()
+        for obj in scene:
+            node = root[obj.name.replace("/", "_")]
+            if obj.shape == "box":
+                node.set_object(g.Box(list(obj.size)), material)
+                extra = np.eye(4)
+            elif obj.shape == "sphere":
+                node.set_object(g.Sphere(obj.size[0]), material)
+                extra = np.eye(4)
+            elif obj.shape == "cylinder":  # meshcat's cylinders run along y
+                node.set_object(g.Cylinder(obj.size[1], obj.size[0]), material)
+                extra = SE3.Rx(math.pi / 2).as_matrix()
+            else:
+                node.set_object(_mesh_geometry(obj.path), material)
+                extra = np.diag([obj.size[0]] * 3 + [1.0])
+            T = obj.pose.as_matrix()
+            if obj.attached_to is not None and self.robot is not None:
+                T = self.robot.fk(self._q, obj.attached_to).as_matrix() @ T
+            node.set_transform(T @ extra)
 
     def _need_robot(self) -> Robot:
         if self._closed:

@@ -212,3 +212,30 @@ def test_fitted_camera_keeps_every_point_inside_the_field_of_view(preset):
     # and the view is tight: some point is near an edge (within the 10 % margin)
     worst = np.max(np.maximum(np.abs(rel @ up), np.abs(rel @ right)) / depth)
     assert worst > 0.8 * half
+
+
+def test_scene_obstacles_and_highlights_are_in_the_page():
+    from armkit import Scene
+
+    scene = Scene()
+    scene.add_box("block", (0.3, 0.3, 0.3), SE3.Trans(0.3, 0.0, 0.2))
+    scene.add_sphere("ball", 0.1, SE3.Trans(-1.0, 0.0, 0.5))
+    scene.add_cylinder("post", 0.05, 0.8, SE3.Trans(0.0, -1.0, 0.4))
+    with Viewer(PUMA) as v:
+        v.scene(scene)
+        q = PUMA.neutral()
+        q[1] = 0.6  # the upper arm swings into the block
+        assert PUMA.collisions(q, scene)
+        v.show(q, scene, highlight=True)
+        html = v.static_html()
+        with pytest.raises(InvalidInput):
+            v.scene("not a scene")
+        with pytest.raises(InvalidInput):
+            v.scene(scene, opacity=0.0)
+    cmds = html_commands(html)
+    paths = [c.get("path", "") for c in cmds if isinstance(c, dict)]
+    assert any("armkit/scene/block" in p for p in paths)
+    assert any("armkit/scene/post" in p for p in paths)
+    assert any("armkit/highlight" in p for p in paths)
+    kinds = geometry_types(cmds)
+    assert "SphereGeometry" in kinds and "CylinderGeometry" in kinds
