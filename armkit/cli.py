@@ -275,6 +275,79 @@ def _ik(args: argparse.Namespace) -> int:
     return 0
 
 
+def _plan(args: argparse.Namespace) -> int:
+    import json
+
+    from .collision import Scene
+    from .errors import InvalidInput
+    from .planning import plan
+    from .spatial import SE3
+
+    robot = _load(args.name)
+    scene = None
+    if args.scene:
+        text = open(args.scene, encoding="utf-8").read()
+        scene = (
+            Scene.from_dict(json.loads(text))
+            if args.scene.endswith(".json")
+            else (Scene.from_moveit_yaml(text))
+        )
+    start = _q_arg(robot, args.start, "--start") if args.start else robot.neutral()
+    if (args.goal is None) == (args.xyz is None):
+        raise InvalidInput("give the goal as --goal q... (joint values) or --xyz X Y Z [--rpy]")
+    goal = (
+        _q_arg(robot, args.goal, "--goal")
+        if args.goal is not None
+        else SE3.from_xyz_rpy(args.xyz, args.rpy or [0.0, 0.0, 0.0])
+    )
+    res = plan(robot, start, goal, scene, planner=args.planner, timeout=args.timeout, rng=args.seed)
+    if args.html and res.success:
+        from .viz import Viewer
+
+        with Viewer(robot) as viewer:
+            if scene is not None:
+                viewer.scene(scene)
+            viewer.show(start)
+            viewer.play(res.trajectory)
+            viewer.camera("iso")
+            viewer.save_html(args.html)
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "robot": robot.name,
+                    "success": res.success,
+                    "reason": res.reason,
+                    "path": res.path.tolist(),
+                    "duration": res.trajectory.duration if res.trajectory is not None else None,
+                    "planning_time": res.planning_time,
+                    "checks": res.checks,
+                    "planner": res.planner,
+                    "retimed": res.retimed,
+                }
+            )
+        )
+    else:
+        print(f"success       = {res.success} ({res.reason})")
+        print(
+            f"planner       = {res.planner}, {1e3 * res.planning_time:.1f} ms, "
+            f"{res.checks} collision checks"
+        )
+        if res.success:
+            print(
+                f"waypoints     = {len(res.path)}; trajectory {res.trajectory.duration:.3f} s"
+                + (" (re-timed to stop at the waypoints)" if res.retimed else "")
+            )
+            for q in res.path:
+                print(f"  {_fmt(q, 4)}")
+            if args.html:
+                print(f"animation written to {args.html}")
+    if not res.success:
+        print(f"armkit: no plan: {res.reason}", file=sys.stderr)
+        return 1
+    return 0
+
+
 def _bench(args: argparse.Namespace) -> int:
     import time
     import timeit
@@ -378,6 +451,32 @@ def build_parser() -> argparse.ArgumentParser:
     ik.add_argument("--timeout", type=float, default=0.1, help="time budget [s] (default 0.1)")
     ik.add_argument("--json", action="store_true", help="print JSON")
     ik.set_defaults(func=_ik)
+
+    pl = sub.add_parser(
+        "plan",
+        help="a collision-free, timed motion (OMPL planners, Ruckig timing)",
+        description="Plan from --start (default: neutral) to --goal joint values, or to a "
+        "tool pose --xyz [--rpy], among the obstacles of --scene (a MoveIt planning-scene YAML "
+        "or an armkit scene .json).",
+    )
+    pl.add_argument("name", help="robot name")
+    pl.add_argument("--scene", metavar="FILE", help="obstacles: MoveIt YAML or armkit JSON")
+    pl.add_argument("--start", nargs="*", type=float, help="start configuration")
+    pl.add_argument("--goal", nargs="*", type=float, help="goal configuration")
+    pl.add_argument("--xyz", nargs=3, type=float, metavar=("X", "Y", "Z"), help="goal position")
+    pl.add_argument(
+        "--rpy",
+        nargs=3,
+        type=float,
+        metavar=("ROLL", "PITCH", "YAW"),
+        help="goal orientation [rad] (default 0 0 0)",
+    )
+    pl.add_argument("--planner", default="rrtconnect", help="planner (default rrtconnect)")
+    pl.add_argument("--timeout", type=float, default=5.0, help="planning budget [s] (default 5)")
+    pl.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    pl.add_argument("--html", metavar="FILE", help="write the animation as a static HTML page")
+    pl.add_argument("--json", action="store_true", help="print JSON")
+    pl.set_defaults(func=_plan)
 
     bench = sub.add_parser(
         "bench",

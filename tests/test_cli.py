@@ -49,7 +49,7 @@ def run(*args, timeout=180):
     return subprocess.run([armkit_cmd(), *args], capture_output=True, text=True, timeout=timeout)
 
 
-@pytest.mark.parametrize("sub", ["demo", "urdf", "robots", "show", "fk", "ik", "bench"])
+@pytest.mark.parametrize("sub", ["demo", "urdf", "robots", "show", "fk", "ik", "plan", "bench"])
 def test_every_subcommand_has_help(sub):
     out = run(sub, "--help")
     assert out.returncode == 0 and "usage" in out.stdout
@@ -123,3 +123,37 @@ def test_demo_headless_and_html(tmp_path):
 def test_bench_runs():
     out = run("bench", "planar2", "-n", "5")
     assert out.returncode == 0 and "planar2" in out.stdout
+
+
+def test_plan_around_an_obstacle_from_a_moveit_scene(tmp_path):
+    import json
+
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(
+        "world:\n  collision_objects:\n    - id: post\n      primitives:\n"
+        "        - {type: sphere, dimensions: [0.25]}\n      primitive_poses:\n"
+        "        - position: {x: 1.2, y: 0.9, z: 0.0}\n"
+        "          orientation: {x: 0, y: 0, z: 0, w: 1}\n"
+    )
+    page = tmp_path / "plan.html"
+    out = run(
+        "plan",
+        "planar2",
+        "--scene",
+        str(scene),
+        "--start",
+        "-2",
+        "0.5",
+        "--goal",
+        "2",
+        "-0.5",
+        "--json",
+        "--html",
+        str(page),
+    )
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert data["success"] and data["path"][0] == [-2.0, 0.5] and data["path"][-1] == [2.0, -0.5]
+    assert page.is_file() and page.stat().st_size > 100_000
+    bad = run("plan", "planar2", "--goal", "1", "2", "3")
+    assert bad.returncode != 0 and "joints" in bad.stderr
