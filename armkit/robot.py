@@ -24,7 +24,7 @@ from .models.model import KinematicModel
 from .spatial import SE3
 
 if TYPE_CHECKING:
-    from .collision import CollisionModel, MotionCheck, Scene
+    from .collision import CollisionModel, Distance, MotionCheck, Scene
     from .ik import AnalyticSolution, IKPathResult, IKResult
     from .ik.rrmc import ResolvedRateController
 
@@ -383,6 +383,18 @@ class Robot:
         """
         return self.collision.in_collision_batch(Q, scene)
 
+    def distance(self, q: object, scene: Scene | None = None, model: str = "spheres") -> Distance:
+        """Smallest distance at ``q`` between the robot's checked pairs (and the scene).
+
+        On the sphere model by default (a lower bound of the true distance, in microseconds);
+        ``model="meshes"`` for coal's exact distance (milliseconds on meshes). See
+        :meth:`armkit.collision.CollisionModel.distance`.
+
+        Raises:
+            InvalidInput: Bad ``q``, scene or model.
+        """
+        return self.collision.distance(q, scene, model)
+
     def check_motion(
         self, q_start: object, q_goal: object, scene: Scene | None = None, resolution: float = 0.01
     ) -> MotionCheck:
@@ -428,6 +440,7 @@ class Robot:
         *,
         scene: Scene | None = None,
         collision_free: bool = False,
+        margin: float = 0.0,
         **options: Any,
     ) -> IKResult:
         """Inverse kinematics with hard joint limits; see :func:`armkit.ik.solve_ik` for options.
@@ -440,7 +453,8 @@ class Robot:
         With ``scene`` (or ``collision_free=True`` for self-collision alone) only solutions
         free of self- and scene collision count (see :attr:`collision`): closed-form solutions
         in collision are skipped, iterations restart; when every solution found collides,
-        ``reason`` is "in collision" and ``collisions`` names the pairs.
+        ``reason`` is "in collision" and ``collisions`` names the pairs. ``margin`` [m] asks
+        for at least that clearance, measured on the collision geometry (coal's distance).
 
         Returns an :class:`~armkit.ik.IKResult` (``q`` always inside the limits; ``success``
         from the FK error). An unreachable target does not raise: ``success`` is False and
@@ -451,13 +465,18 @@ class Robot:
         """
         from .ik import solve_ik
 
-        if scene is None and not collision_free:
+        clearance = as_scalar(margin, "margin")
+        if not 0.0 <= clearance <= 10.0:
+            raise InvalidInput(f"margin must be in [0, 10] m, got {clearance}")
+        if scene is None and not collision_free and clearance == 0.0:
             return solve_ik(self._km, target, q0, frame, **options)
         cm = self.collision
         cm._checker(scene)  # validates the scene before the solve
 
         def free(q: np.ndarray) -> bool:
-            return not cm.in_collision(q, scene)
+            if cm.in_collision(q, scene):
+                return False
+            return clearance == 0.0 or cm.distance(q, scene, "meshes").distance >= clearance
 
         res = solve_ik(self._km, target, q0, frame, feasible=free, **options)
         if res.reason == "in collision":

@@ -5,8 +5,8 @@ self-collision model (:class:`CollisionModel`, ``robot.collision``) and scenes o
 (:class:`Scene`); distances, a sphere model and planning build on them.
 """
 
-from .model import CollisionModel, PairsRemoved
+from .model import CollisionModel, Distance, PairsRemoved
 from .motion import MotionCheck
 from .scene import Scene, SceneObject
 
-__all__ = ["CollisionModel", "MotionCheck", "PairsRemoved", "Scene", "SceneObject"]
+__all__ = ["CollisionModel", "Distance", "MotionCheck", "PairsRemoved", "Scene", "SceneObject"]

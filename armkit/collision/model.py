@@ -14,6 +14,7 @@ the pairs :meth:`CollisionModel.disable_pairs_by_sampling` finds always or never
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -50,6 +51,21 @@ class PairsRemoved:
             f"{len(self.always)} pairs (almost) always and {len(self.never)} never in collision in "
             f"{self.samples} random configurations were disabled; {self.remaining} remain"
         )
+
+
+@dataclass(frozen=True)
+class Distance:
+    """The result of :meth:`CollisionModel.distance`.
+
+    Attributes:
+        distance: The smallest distance [m] (inf when nothing is checked).
+        pair: The (link or object, link or object) names of that pair.
+        points: (2, 3) witness points in world axes, one on each of the pair [m].
+    """
+
+    distance: float
+    pair: tuple[str, str]
+    points: np.ndarray
 
 
 class CollisionModel:
@@ -237,6 +253,32 @@ class CollisionModel:
         if got is None:
             got = self._reaches[key] = joint_reach(self.km.model, geom)
         return got
+
+    def distance(self, q: object, scene: Scene | None = None, model: str = "spheres") -> Distance:
+        """The smallest distance between checked pairs at ``q``, the pair and witness points.
+
+        ``model="spheres"`` (default) measures on the sphere model (fast, and never more than
+        the true distance: the spheres contain the geometry); ``"meshes"`` runs coal's exact
+        distance on the collision geometry (milliseconds on meshes). Negative values are
+        penetration depths on the spheres (an overlap) and 0 or less on the meshes.
+
+        Raises:
+            InvalidInput: Bad ``q``, scene or model.
+        """
+        qv = self.km.check_q(q)
+        if not isinstance(model, str) or model not in ("spheres", "meshes"):
+            raise InvalidInput(f"model must be 'spheres' or 'meshes', got {model!r}")
+        geom, data, names = self._checker(scene)
+        if not names:
+            return Distance(math.inf, ("", ""), np.full((2, 3), np.nan))
+        if model == "meshes":
+            pin.computeDistances(self.km.model, self._model_data, geom, data, qv)
+            ds = [r.min_distance for r in data.distanceResults]
+            k = int(np.argmin(ds))
+            r = data.distanceResults[k]
+            pts = np.array([r.getNearestPoint1(), r.getNearestPoint2()])
+            return Distance(float(ds[k]), names[k], pts)
+        return self.spheres.distance(qv, scene, self)
 
     def in_collision_batch(self, Q: object, scene: Scene | None = None) -> np.ndarray:
         """:meth:`in_collision` for each row of ``Q`` (N, nq), as an (N,) bool array.

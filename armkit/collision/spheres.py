@@ -192,6 +192,37 @@ class SphereModel:
         d = C[:, self.ia] - C[:, self.ib]
         return ((d * d).sum(axis=2) < self.rsum2).any(axis=1)
 
+    def distance(self, q: np.ndarray, scene: Any, cm: Any) -> Any:
+        """The smallest sphere distance at one configuration (see CollisionModel.distance)."""
+        from .model import Distance
+
+        C = self.world_centres(q[None])[0]
+        names = cm._link
+        best = (math.inf, ("", ""), np.full((2, 3), np.nan))
+        if len(self.ia):
+            v = C[self.ib] - C[self.ia]
+            n = np.linalg.norm(v, axis=1)
+            d = n - self.radii[self.ia] - self.radii[self.ib]
+            k = int(np.argmin(d))
+            u = v[k] / max(n[k], 1e-12)
+            i, j = self.ia[k], self.ib[k]
+            pts = np.array([C[i] + self.radii[i] * u, C[j] - self.radii[j] * u])
+            best = (float(d[k]), (names[self.owner[i]], names[self.owner[j]]), pts)
+        if scene is not None:
+            free = [x for x in scene if x.attached_to is None]
+            for o, (shape, size, T) in zip(free, obstacles(scene), strict=True):
+                local = (C - T[:3, 3]) @ T[:3, :3]
+                near = _nearest_on(shape, size, local)  # (S, 3) in the obstacle frame
+                gap = np.linalg.norm(local - near, axis=1)
+                d = np.where(_inside(shape, size, local), -gap, gap) - self.radii
+                k = int(np.argmin(d))
+                if d[k] < best[0]:
+                    p_obj = T[:3, :3] @ near[k] + T[:3, 3]
+                    u = (p_obj - C[k]) / max(float(np.linalg.norm(p_obj - C[k])), 1e-12)
+                    pts = np.array([C[k] + self.radii[k] * u, p_obj])
+                    best = (float(d[k]), (names[self.owner[k]], o.name), pts)
+        return Distance(*best)
+
     def scene_collision(
         self, C: np.ndarray, obstacles: list[tuple[str, Any, np.ndarray]]
     ) -> np.ndarray:
@@ -235,3 +266,45 @@ def obstacles(scene: Any) -> list[tuple[str, tuple[float, ...], np.ndarray]]:
         else:
             out.append((o.shape, o.size, T))
     return out
+
+
+def _nearest_on(shape: str, size: tuple, P: np.ndarray) -> np.ndarray:
+    """The nearest surface points of an obstacle (in its frame) to points P (S, 3)."""
+    if shape == "sphere":
+        n = np.linalg.norm(P, axis=1, keepdims=True)
+        return P / np.maximum(n, 1e-12) * size[0]
+    if shape == "box":
+        h = 0.5 * np.asarray(size)
+        Q = np.clip(P, -h, h)
+        inside = np.all(np.abs(P) < h, axis=1)
+        if inside.any():  # push inside points to the nearest face
+            depth = h - np.abs(P[inside])
+            ax = np.argmin(depth, axis=1)
+            Qi = P[inside].copy()
+            Qi[np.arange(len(ax)), ax] = np.sign(Qi[np.arange(len(ax)), ax]) * h[ax]
+            Q[inside] = Qi
+        return Q
+    r, half = size[0], 0.5 * size[1]
+    rho = np.linalg.norm(P[:, :2], axis=1)
+    scale = np.where(rho > 1e-12, np.minimum(rho, r) / np.maximum(rho, 1e-12), 0.0)
+    Q = np.c_[P[:, 0] * scale, P[:, 1] * scale, np.clip(P[:, 2], -half, half)]
+    inside = (rho < r) & (np.abs(P[:, 2]) < half)
+    if inside.any():
+        to_side = r - rho[inside]
+        to_cap = half - np.abs(P[inside, 2])
+        side = to_side < to_cap
+        Qi = P[inside].copy()
+        rr = np.maximum(rho[inside], 1e-12)
+        Qi[side, 0] *= r / rr[side]
+        Qi[side, 1] *= r / rr[side]
+        Qi[~side, 2] = np.sign(Qi[~side, 2]) * half
+        Q[inside] = Qi
+    return Q
+
+
+def _inside(shape: str, size: tuple, P: np.ndarray) -> np.ndarray:
+    if shape == "sphere":
+        return np.linalg.norm(P, axis=1) < size[0]
+    if shape == "box":
+        return np.all(np.abs(P) < 0.5 * np.asarray(size), axis=1)
+    return (np.linalg.norm(P[:, :2], axis=1) < size[0]) & (np.abs(P[:, 2]) < 0.5 * size[1])

@@ -113,3 +113,47 @@ def test_bad_queries_and_models_raise():
     no_collision = robot.urdf.replace("<collision", "<!--c").replace("</collision>", "-->")
     with pytest.raises(ModelError, match="no <collision>"):
         _ = Robot.from_urdf(no_collision).collision
+
+
+@pytest.mark.erd
+def test_distances_spheres_bound_the_meshes_and_witness_points_agree():
+    from armkit import SE3, Scene
+
+    robot = Robot.load("panda")
+    scene = Scene()
+    scene.add_box("block", (0.2, 0.2, 0.2), SE3.Trans(0.6, 0.0, 0.5))
+    scene.add_sphere("ball", 0.1, SE3.Trans(0.0, 0.6, 0.5))
+    scene.add_cylinder("post", 0.05, 1.0, SE3.Trans(-0.5, 0.0, 0.5))
+    rng = np.random.default_rng(18)
+    for _ in range(20):
+        q = robot.random_q(rng)
+        exact = robot.distance(q, scene, "meshes")
+        fast = robot.distance(q, scene)
+        assert fast.distance <= exact.distance + 1e-9  # the spheres contain the geometry
+        if exact.distance > 1e-6:
+            gap = np.linalg.norm(exact.points[0] - exact.points[1])
+            assert gap == pytest.approx(exact.distance, abs=1e-6)
+            assert not robot.in_collision(q, scene)
+    with pytest.raises(InvalidInput):
+        robot.distance(robot.neutral(), scene, "octree")
+
+
+@pytest.mark.erd
+def test_ik_with_a_margin_keeps_its_clearance():
+    from armkit import SE3, Scene
+
+    robot = Robot.load("ur5")
+    rng = np.random.default_rng(19)
+    q = robot.random_q(rng)
+    while robot.in_collision(q):
+        q = robot.random_q(rng)
+    T = robot.fk(q)
+    scene = Scene()
+    scene.add_sphere("near", 0.05, SE3.Trans(robot.fk(q, "forearm_link").translation + 0.12))
+    res = robot.ik(T, q, scene=scene, margin=0.02)
+    if res.success:
+        assert robot.distance(res.q, scene, "meshes").distance >= 0.02
+    else:
+        assert res.reason in ("in collision", "timeout", "max_restarts", "unreachable-looking")
+    with pytest.raises(InvalidInput):
+        robot.ik(T, q, margin=-1.0)
