@@ -503,11 +503,36 @@ class Robot:
             options["analytic"] = self._analytic_solver() or False
         return ik_batch(self._km, targets, q0, **options)
 
-    def ik_path(self, poses: Sequence[SE3], q0: object, **options: Any) -> IKPathResult:
-        """IK along a path, warm-starting each pose from the previous solution."""
+    def ik_path(
+        self, poses: Sequence[SE3], q0: object, scene: Scene | None = None, **options: Any
+    ) -> IKPathResult:
+        """IK along a path, warm-starting each pose from the previous solution.
+
+        With ``scene`` only collision-free solutions count; the first pose with none is
+        reported as ``collision_index`` with its ``collision_pairs``.
+
+        Raises:
+            InvalidInput: Bad poses, q0, scene or options.
+        """
         from .ik.path import ik_path
 
-        return ik_path(self._km, poses, q0, **options)
+        if scene is None:
+            return ik_path(self._km, poses, q0, **options)
+        cm = self.collision
+        cm._checker(scene)
+
+        def free(q: np.ndarray) -> bool:
+            return not cm.in_collision(q, scene)
+
+        res = ik_path(self._km, poses, q0, feasible=free, **options)
+        bad = [k for k, r in enumerate(res.results) if r.reason == "in collision"]
+        if not bad:
+            return res
+        import dataclasses
+
+        k = bad[0]
+        pairs = tuple(cm.collisions(res.results[k].q, scene))
+        return dataclasses.replace(res, collision_index=k, collision_pairs=pairs)
 
     def ik_analytic(self, target: SE3, within_limits: bool = True) -> list[AnalyticSolution]:
         """Every closed-form solution (named) for ``target``, inside the limits by default.

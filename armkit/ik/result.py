@@ -93,6 +93,9 @@ class IKPathResult:
         jumps: Indices k where ``max|q[k] - q[k-1]|`` exceeds ``jump_threshold`` (a branch
             change or a discontinuity a controller cannot follow).
         jump_threshold: The threshold used [rad or m].
+        collision_index: With a scene: the first pose whose every solution was in collision,
+            or None.
+        collision_pairs: The colliding pairs at that pose's returned q.
     """
 
     q: np.ndarray
@@ -100,6 +103,8 @@ class IKPathResult:
     results: tuple[IKResult, ...] = field(repr=False)
     jumps: tuple[int, ...]
     jump_threshold: float
+    collision_index: int | None = None
+    collision_pairs: tuple[tuple[str, str], ...] = ()
 
     @property
     def all_success(self) -> bool:

@@ -107,6 +107,7 @@ def cartesian(
     frame: str | None = None,
     ik_tolerance: float = 1e-7,
     max_retime: int = 6,
+    scene: Any = None,
 ) -> CartesianTrajectory:
     """A straight-line, shortest-arc Cartesian motion from the pose at ``q_start`` to ``T_goal``.
 
@@ -125,9 +126,15 @@ def cartesian(
         frame: Controlled frame (None: the tool frame).
         ik_tolerance: IK tolerance at every sample, on position [m] and rotation [rad].
         max_retime: How many times the path may be slowed down for joint speed limits.
+        scene: Check every sample for collision with this scene (see below); None: no check.
 
     Returns:
         A :class:`CartesianTrajectory`.
+
+    With ``scene`` (an :class:`armkit.Scene`; pass an empty one for self-collision only),
+    every sample is checked for collision, and a motion that collides raises a
+    :class:`TrajectoryError` naming the first sample's time and pair (``details`` has
+    ``t``, ``index``, ``q`` and ``pairs``) instead of being returned.
 
     Raises:
         InvalidInput: Bad limits or poses.
@@ -196,6 +203,8 @@ def cartesian(
             f"joint speed limits still exceeded after {max_retime} slow-downs (factor {slow:.3g}); "
             "the path passes too close to a singularity"
         )
+    if scene is not None:
+        _check_samples(robot, t, Q, scene)
     qdd = np.gradient(qd, t, axis=0)
     ev = hermite_evaluator(t, Q, qd)
     joint_traj = Trajectory(
@@ -215,6 +224,19 @@ def cartesian(
         slowdown=slow,
         segments=tuple(segs),
     )
+
+
+def _check_samples(robot: Robot, t: np.ndarray, Q: np.ndarray, scene: Any) -> None:
+    """Raise at the first sample in collision (self or scene), with its time and pair."""
+    hit = robot.in_collision_batch(Q, scene)
+    if hit.any():
+        k = int(np.argmax(hit))
+        pairs = robot.collisions(Q[k], scene)
+        raise TrajectoryError(
+            f"the Cartesian motion is in collision at t = {t[k]:.4g} s (sample {k}): "
+            f"{pairs[0] if pairs else 'self-collision'}",
+            details={"t": float(t[k]), "index": k, "q": Q[k].copy(), "pairs": pairs},
+        )
 
 
 def _sample_path(

@@ -56,3 +56,36 @@ def test_numerical_ik_returns_self_collision_free_solutions():
         res = robot.ik(T, robot.random_q(rng), collision_free=True, rng=k)
         assert res.success, res
         assert not robot.in_collision(res.q)
+
+
+def test_ik_path_and_cartesian_motion_report_the_first_sample_in_collision():
+    from armkit import TrajectoryError
+    from armkit import trajectory as tj
+
+    robot = Robot.load("ur5")
+    q0 = free_config(robot, np.random.default_rng(20))
+    T0 = robot.fk(q0)
+    T1 = SE3.Trans(0.0, 0.0, 0.3) @ T0
+    blocker = Scene()
+    blocker.add_sphere("blocker", 0.03, SE3.Trans(0.5 * (T0.translation + T1.translation)))
+    limits = dict(
+        max_linear_velocity=0.2,
+        max_linear_acceleration=1.0,
+        max_linear_jerk=10.0,
+        max_angular_velocity=1.0,
+        max_angular_acceleration=3.0,
+        max_angular_jerk=30.0,
+    )
+    ok = tj.cartesian(robot, q0, T1, dt=0.01, scene=Scene(), **limits)  # free without obstacle
+    assert not robot.in_collision_batch(ok.joint.q).any()
+    with pytest.raises(TrajectoryError, match="collision") as err:
+        tj.cartesian(robot, q0, T1, dt=0.01, scene=blocker, **limits)
+    d = err.value.details
+    assert 0.0 < d["t"] < ok.duration and any("blocker" in p for p in d["pairs"])
+    assert robot.in_collision(d["q"], blocker)
+    poses = [T0.interpolate(T1, s) for s in np.linspace(0, 1, 11)]
+    path = robot.ik_path(poses, q0, scene=blocker)
+    assert path.collision_index is not None and 0 < path.collision_index < 10
+    assert any("blocker" in p for p in path.collision_pairs)
+    clear = robot.ik_path(poses, q0, scene=Scene())
+    assert clear.collision_index is None and clear.all_success
