@@ -20,6 +20,7 @@ import numpy as np
 from .._validation import as_scalar, as_vector
 from ..errors import InvalidInput, ModelError
 from ..spatial import SE3, SO3
+from ..spatial.se3 import as_se3
 
 SHAPES = ("box", "sphere", "cylinder", "mesh")
 #: Largest object size accepted [m].
@@ -58,15 +59,7 @@ def _size(value: object, n: int, name: str) -> tuple[float, ...]:
     return tuple(float(x) for x in v)
 
 
-def _pose(pose: object, name: str) -> SE3:
-    if pose is None:
-        return SE3.identity()
-    if isinstance(pose, SE3):
-        return pose
-    try:
-        return SE3.from_matrix(pose)
-    except InvalidInput as e:
-        raise InvalidInput(f"{name} must be an SE3 or a 4x4 homogeneous matrix: {e}") from e
+_pose = as_se3
 
 
 class Scene:

@@ -26,6 +26,7 @@ import numpy as np
 from .._validation import as_vector
 from ..errors import InvalidInput
 from ..spatial import SE3
+from ..spatial.se3 import as_se3
 
 
 def _finite(value: object, name: str, where: str) -> float:
@@ -359,11 +360,4 @@ def _num(x: float) -> str:
 
 
 def _as_se3(T: object, name: str) -> SE3:
-    if T is None:
-        return SE3.identity()
-    if isinstance(T, SE3):
-        return T
-    try:
-        return SE3.from_matrix(T)
-    except InvalidInput as e:
-        raise InvalidInput(f"DHRobot: {name} must be an SE3 (or a 4x4 transform): {e}") from e
+    return as_se3(T, f"DHRobot: {name}")

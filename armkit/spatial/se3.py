@@ -355,6 +355,22 @@ _ndarray = np.ndarray
 _F64 = np.dtype(np.float64)
 
 
+def as_se3(value: object, name: str) -> SE3:
+    """``value`` as an SE3: an SE3 itself, a 4x4 homogeneous matrix, or None (the identity).
+
+    Raises:
+        InvalidInput: Anything else (the message starts with ``name``).
+    """
+    if value is None:
+        return SE3.identity()
+    if isinstance(value, SE3):
+        return value
+    try:
+        return SE3.from_matrix(value)
+    except InvalidInput as e:
+        raise InvalidInput(f"{name} must be an SE3 or a 4x4 homogeneous matrix: {e}") from e
+
+
 def _tolerance(atol: object) -> float:
     a = as_scalar(atol, "atol")
     if a < 0:
