@@ -240,9 +240,12 @@ class CollisionModel:
         """(N,) states the sphere model cannot clear, or None when it does not apply."""
         if scene is not None and any(o.attached_to is not None for o in scene):
             return None  # held parts are not in the sphere model
+        from ..kinematics.batch import joint_placements
+
         sm = self.spheres
-        C = sm.world_centres(Q)
-        hit = sm.self_collision(C)
+        placements = joint_placements(self.km, Q)
+        C = sm.world_centres(Q, placements)
+        hit = sm.self_collision(C, Q, placements)
         if scene is not None and len(scene):
             hit |= sm.scene_collision(C, obstacles(scene))
         return hit

@@ -168,29 +168,76 @@ class SphereModel:
         by_geom: dict[int, np.ndarray] = {
             g: np.flatnonzero(self.owner == g) for g in range(len(cm.geometry.geometryObjects))
         }
-        ia, ib = [], []
-        for i, j in cm._pairs:
+        ia, ib, gp = [], [], []
+        for k, (i, j) in enumerate(cm._pairs):
             a, b = np.meshgrid(by_geom[i], by_geom[j])
             ia.append(a.ravel())
             ib.append(b.ravel())
+            gp.append(np.full(a.size, k))
+        self.gp = np.concatenate(gp) if gp else np.zeros(0, int)  # fine pair -> geometry pair
         self.ia = np.concatenate(ia) if ia else np.zeros(0, int)
         self.ib = np.concatenate(ib) if ib else np.zeros(0, int)
         self.rsum2 = (self.radii[self.ia] + self.radii[self.ib]) ** 2
+        # a coarse level: one sphere around each geometry's spheres, placed by its first
+        # sphere's joint (they share it); a pair of geometries whose coarse spheres are apart
+        # cannot have touching spheres
+        n_geom = len(cm.geometry.geometryObjects)
+        self.coarse_centre = np.zeros((n_geom, 3))
+        self.coarse_radius = np.zeros(n_geom)
+        self.coarse_joint = np.zeros(n_geom, dtype=int)
+        for g, idx in by_geom.items():
+            c = 0.5 * (self.centres[idx].min(axis=0) + self.centres[idx].max(axis=0))
+            self.coarse_centre[g] = c
+            self.coarse_radius[g] = np.max(
+                np.linalg.norm(self.centres[idx] - c, axis=1) + self.radii[idx]
+            )
+            self.coarse_joint[g] = self.joint[idx[0]]
+        pairs = np.array(cm._pairs, dtype=int).reshape(-1, 2)
+        self.ga, self.gb = pairs[:, 0], pairs[:, 1]
+        self.g_rsum2 = (self.coarse_radius[self.ga] + self.coarse_radius[self.gb]) ** 2
 
-    def world_centres(self, Q: np.ndarray) -> np.ndarray:
-        """(N, S, 3) sphere centres for each row of a validated ``Q`` (N, nq)."""
+    def world_centres(self, Q: np.ndarray, placements: Any = None) -> np.ndarray:
+        """(N, S, 3) sphere centres for each row of a validated ``Q`` (N, nq).
+
+        ``placements``: the joints' ``(R, p)`` of :func:`joint_placements` when already known.
+        """
         from ..kinematics.batch import joint_placements
 
-        R, p = joint_placements(self.cm.km, Q)  # (N, nj, 3, 3), (N, nj, 3)
+        R, p = joint_placements(self.cm.km, Q) if placements is None else placements
         Rj, pj = R[:, self.joint], p[:, self.joint]
         return np.einsum("nsij,sj->nsi", Rj, self.centres) + pj
 
-    def self_collision(self, C: np.ndarray) -> np.ndarray:
-        """(N,) candidate self-collisions from world centres ``C`` (N, S, 3)."""
+    def self_collision(
+        self, C: np.ndarray, Q: np.ndarray | None = None, placements: Any = None
+    ) -> np.ndarray:
+        """(N,) candidate self-collisions from world centres ``C`` (N, S, 3).
+
+        With ``Q`` the coarse level runs first: only configurations where some pair of
+        geometry-bounding spheres overlaps get the sphere-by-sphere test.
+        """
+        out = np.zeros(len(C), dtype=bool)
         if not len(self.ia):
-            return np.zeros(len(C), dtype=bool)
-        d = C[:, self.ia] - C[:, self.ib]
-        return ((d * d).sum(axis=2) < self.rsum2).any(axis=1)
+            return out
+        if Q is None or not len(self.ga):
+            d = C[:, self.ia] - C[:, self.ib]
+            return ((d * d).sum(axis=2) < self.rsum2).any(axis=1)
+        G = self._coarse_centres(Q, placements)
+        dg = G[:, self.ga] - G[:, self.gb]
+        near = (dg * dg).sum(axis=2) < self.g_rsum2  # (N, geometry pairs)
+        rows, k = np.nonzero(near[:, self.gp])  # only the sphere pairs of near geometries
+        if not len(rows):
+            return out
+        d = C[rows, self.ia[k]] - C[rows, self.ib[k]]
+        hit = (d * d).sum(axis=1) < self.rsum2[k]
+        out[rows[hit]] = True
+        return out
+
+    def _coarse_centres(self, Q: np.ndarray, placements: Any = None) -> np.ndarray:
+        from ..kinematics.batch import joint_placements
+
+        R, p = joint_placements(self.cm.km, Q) if placements is None else placements
+        Rj, pj = R[:, self.coarse_joint], p[:, self.coarse_joint]
+        return np.einsum("ngij,gj->ngi", Rj, self.coarse_centre) + pj
 
     def distance(self, q: np.ndarray, scene: Any, cm: Any) -> Any:
         """The smallest sphere distance at one configuration (see CollisionModel.distance)."""
