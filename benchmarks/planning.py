@@ -134,7 +134,9 @@ def main(seeds: int) -> None:
         base.append(t)
         print(f"        plain OMPL {ok} {t * 1e3:7.0f} ms, {n} checks")
     mo, mb = statistics.median(ours), statistics.median(base)
-    print(f"median plan: armkit {mo * 1e3:.0f} ms, plain OMPL {mb * 1e3:.0f} ms, ratio {mo / mb:.2f}")
+    print(
+        f"median plan: armkit {mo * 1e3:.0f} ms, plain OMPL {mb * 1e3:.0f} ms, ratio {mo / mb:.2f}"
+    )
 
 
 if __name__ == "__main__":
