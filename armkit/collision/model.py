@@ -15,6 +15,7 @@ the pairs :meth:`CollisionModel.disable_pairs_by_sampling` finds always or never
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -119,6 +120,7 @@ class CollisionModel:
         self._model_data = self.km.model.createData()
         self._scenes = {}
         self._reaches: dict[int, np.ndarray] = {}
+        self._managers: dict[int, tuple[Any, Any, Any]] = {}
 
     @property
     def pairs(self) -> list[tuple[str, str]]:
@@ -183,6 +185,26 @@ class CollisionModel:
             cached = self._scenes[key] = _with_scene(self, scene)
         return cached
 
+    def _first_hit(self, scene: Scene | None) -> Callable[[np.ndarray], bool] | None:
+        """``q -> in collision?`` stopping at the first hit, or None when nothing is checked.
+
+        Through coal's naive broad phase (Pinocchio's ``BroadPhaseManager``): it tests the
+        axis-aligned boxes of the checked pairs and runs the narrow phase only where two
+        boxes overlap -- the same pairs and the same answer as the plain pair loop, about five
+        times faster on the Panda (see benchmarks/planning.py). One manager per checker.
+        """
+        geom, data, names = self._checker(scene)
+        if not names:
+            return None
+        got = self._managers.get(id(data))
+        if got is None or got[0] is not data:
+            if len(self._managers) > 8:
+                self._managers.clear()
+            manager = pin.BroadPhaseManager_NaiveCollisionManager(self.km.model, geom, data)
+            got = self._managers[id(data)] = (data, geom, manager)
+        manager, model, mdata, cc = got[2], self.km.model, self._model_data, pin.computeCollisions
+        return lambda q: bool(cc(model, mdata, manager, q, True))
+
     def in_collision(self, q: object, scene: Scene | None = None) -> bool:
         """True if the robot collides with itself (or the scene) at ``q``; stops at the first.
 
@@ -191,10 +213,8 @@ class CollisionModel:
                 attached to a link the robot does not have.
         """
         qv = self.km.check_q(q)
-        geom, data, names = self._checker(scene)
-        if not names:
-            return False
-        return bool(pin.computeCollisions(self.km.model, self._model_data, geom, data, qv, True))
+        hit = self._first_hit(scene)
+        return False if hit is None else hit(qv)
 
     def collisions(self, q: object, scene: Scene | None = None) -> list[tuple[str, str]]:
         """Every checked pair in collision at ``q``, as (link or object, link or object) names.
@@ -290,13 +310,12 @@ class CollisionModel:
             InvalidInput: Bad ``Q`` or scene.
         """
         Qv = self.km.check_Q(Q)
-        geom, data, names = self._checker(scene)
         out = np.zeros(len(Qv), dtype=bool)
-        if not names:
+        hit = self._first_hit(scene)
+        if hit is None:
             return out
-        model, mdata, cc = self.km.model, self._model_data, pin.computeCollisions
         for i, q in enumerate(Qv):
-            out[i] = cc(model, mdata, geom, data, q, True)
+            out[i] = hit(q)
         return out
 
     def __repr__(self) -> str:

@@ -9,7 +9,8 @@ most :math:`\sum_j r_j |\Delta q_j|`, where :math:`r_j` bounds the distance from
 origin to any geometry beyond it: the lengths of the joint placements from j to the geometry's
 body plus the geometry's own bounding radius about its joint. The number of steps follows
 from that bound; every state of the edge is then checked (in van der Corput order, so that a
-collision in the middle is found first), stopping at the first collision.
+collision in the middle is found first) on the collision geometry through coal's broad phase,
+stopping at the first collision.
 """
 
 from __future__ import annotations
@@ -19,7 +20,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 
 from .._validation import as_scalar
 from ..errors import InvalidInput
@@ -97,7 +97,7 @@ def check_motion(
     res = as_scalar(resolution, "resolution")
     if not 1e-4 <= res <= 1.0:
         raise InvalidInput(f"resolution must be in [1e-4, 1] m, got {res}")
-    geom, data, names = cm._checker(scene)
+    geom, _, names = cm._checker(scene)
     reach = cm._reach(geom)
     d = b - a
     moved = float(np.sum(np.where(km.prismatic, 1.0, reach) * np.abs(d)))
@@ -109,14 +109,12 @@ def check_motion(
         )
     if not names:
         return MotionCheck(True, None, None, n + 1)
-    order = van_der_corput(n)
-    candidates = cm._sphere_candidates(a[None] + (np.arange(n + 1) / n)[:, None] * d, scene)
-    if candidates is not None:  # the sphere model's "free" is final: confirm the rest
-        order = order[candidates[order]]
-    model, mdata, cc = km.model, cm._model_data, pin.computeCollisions
-    for count, k in enumerate(order, start=1):
+    # No sphere pre-pass here: on the Panda one broad-phase mesh check (about 8 µs) is cheaper
+    # than the sphere model's per-state cost (14-19 µs), and plans ran 3x faster without it.
+    hit = cm._first_hit(scene)
+    for count, k in enumerate(van_der_corput(n), start=1):
         s = k / n
         q = a + s * d
-        if cc(model, mdata, geom, data, q, True):
+        if hit(q):
             return MotionCheck(False, s, q, count, tuple(cm.collisions(q, scene)))
     return MotionCheck(True, None, None, n + 1)

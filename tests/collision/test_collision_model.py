@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from armkit import InvalidInput, ModelError, Robot
+from armkit import SE3, InvalidInput, ModelError, Robot, Scene
 from armkit.collision import CollisionModel
 from armkit.models.library import BUNDLED
 
@@ -71,6 +71,33 @@ def test_queries_agree_with_a_plain_pinocchio_check_of_the_same_pairs():
         q = robot.random_q(rng)
         ref = pin.computeCollisions(model, data, geom, gdata, q, False)
         assert cm.in_collision(q) == bool(ref)
+
+
+def plain_pair_loop(cm, q, scene):
+    """Every checked pair tested one by one (no broad phase): the reference answer."""
+    geom, data, _ = cm._checker(scene)
+    model = cm.km.model
+    return bool(pin.computeCollisions(model, model.createData(), geom, data, q, False))
+
+
+@pytest.mark.parametrize(
+    "name", ["puma560", "panda_mdh", pytest.param("panda", marks=pytest.mark.erd)]
+)
+def test_the_broad_phase_gives_the_pair_loop_answer_with_and_without_a_scene(name):
+    robot = Robot.load(name)
+    cm = CollisionModel(robot.model, robot.srdf_path)
+    wall = Scene()
+    wall.add_box("wall", (0.05, 1.0, 0.8), SE3.Trans(0.45, 0.0, 0.4))
+    rng = np.random.default_rng(11)
+    Q = np.array([robot.random_q(rng) for _ in range(300)])
+    for sampling_seed in (1, 2):  # new pairs each time: the broad phase must follow them
+        cm.disable_pairs_by_sampling(200, rng=sampling_seed)
+        for scene in (None, wall):
+            ref = np.array([plain_pair_loop(cm, q, scene) for q in Q])
+            if scene is wall:
+                assert ref.any() and not ref.all()  # both answers occur
+            assert [cm.in_collision(q, scene) for q in Q] == ref.tolist()
+            np.testing.assert_array_equal(cm.in_collision_batch(Q, scene), ref)
 
 
 def test_sampling_removes_always_and_never_colliding_pairs_reproducibly():
