@@ -136,7 +136,13 @@ class Robot:
         return cls(km, source=path or "URDF text")
 
     @classmethod
-    def load(cls, name: str, tool_frame: str | None = None) -> Robot:
+    def load(
+        cls,
+        name: str,
+        tool_frame: str | None = None,
+        *,
+        locked_joints: dict[str, float] | None = None,
+    ) -> Robot:
         """A bundled robot (see :meth:`available`) or an example-robot-data arm, by name.
 
         Bundled DH robots: ``puma560``, ``stanford``, ``ur5_dh``, ``kr5``, ``cobra600``,
@@ -147,13 +153,26 @@ class Robot:
         gripper as tool; reach a position and a pointing direction with
         ``robot.ik(target, q0, mask="pointing")``.
 
+        ``locked_joints`` sets (or adds) locked joints of an example-robot-data arm, e.g. an
+        open hand for grasping: ``Robot.load("panda", locked_joints={"panda_finger_joint1":
+        0.04, "panda_finger_joint2": 0.04})`` (each value within the joint's limits). The
+        fingers then sit open in the kinematics, the viewer and the collision model.
+
         Raises:
             RobotNotFound: The name is neither; the message lists what can be loaded.
+            InvalidInput: ``locked_joints`` for a bundled DH robot (it has no hand to open),
+                or a locked position outside the joint's limits.
+            FrameNotFound: A locked joint the arm does not have.
         """
         if not isinstance(name, str):
             raise InvalidInput(f"robot name must be a string, got {type(name).__name__}")
         key = name.strip().lower()
         factory = BUNDLED.get(key)
+        if factory is not None and locked_joints is not None:
+            raise InvalidInput(
+                f"{key!r} is a bundled DH robot with no joints to lock; locked_joints applies "
+                "to example-robot-data arms (or Robot.from_urdf(robot.urdf, locked_joints=...))"
+            )
         if factory is not None:
             robot = cls._from_bundled(key, factory())
             if tool_frame is not None:
@@ -168,7 +187,7 @@ class Robot:
             urdf_path,
             tool_frame=tool_frame or arm.tool_frame,
             package_dirs=[package_dir],
-            locked_joints=arm.locked or None,
+            locked_joints=_locked(arm.locked, locked_joints),
         )
         robot.source = f"example-robot-data {key!r}"
         if tool_frame is None:
@@ -571,3 +590,14 @@ class Robot:
             rng = "continuous" if c else f"[{a:.4g}, {b:.4g}]"
             lines.append(f"  {name}: {rng}")
         return "\n".join(lines)
+
+
+def _locked(defaults: dict[str, float], given: object) -> dict[str, float] | None:
+    """An arm's default locked joints, with the user's positions over them."""
+    if given is None:
+        return dict(defaults) or None
+    if not isinstance(given, dict):
+        raise InvalidInput(
+            f"locked_joints must be a dict {{joint name: position}}, got {type(given).__name__}"
+        )
+    return {**defaults, **given} or None

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_array
+from .._validation import as_array, as_scalar
 from ..errors import FrameNotFound, InvalidInput, ModelError
 from .urdf import prepare_for_pinocchio
 
@@ -62,6 +62,11 @@ class KinematicModel:
             raise InvalidInput(
                 f"KinematicModel takes the URDF text (str), got {type(urdf_text).__name__}; "
                 "use Robot.from_urdf for a file"
+            )
+        if locked_joints is not None and not isinstance(locked_joints, dict):
+            raise InvalidInput(
+                "locked_joints must be a dict {joint name: position}, got "
+                f"{type(locked_joints).__name__}"
             )
         self._init_args = {
             "urdf_text": urdf_text,
@@ -150,8 +155,20 @@ class KinematicModel:
             if jname not in names:
                 raise FrameNotFound(jname, names[1:], kind="joint")
             jid = model.getJointId(jname)
+            joint = model.joints[jid]
+            if joint.nq != 1:
+                raise InvalidInput(
+                    f"locked joint {jname!r} has {joint.nq} position coordinates; only "
+                    "revolute and prismatic joints with limits can be locked"
+                )
+            v = as_scalar(value, f"locked_joints[{jname!r}]")
+            lo, hi = model.lowerPositionLimit[joint.idx_q], model.upperPositionLimit[joint.idx_q]
+            if not lo - 1e-12 <= v <= hi + 1e-12:
+                raise InvalidInput(
+                    f"locked joint {jname!r} at {v:g} is outside its limits [{lo:g}, {hi:g}]"
+                )
             ids.append(jid)
-            q_ref[model.joints[jid].idx_q] = float(value)
+            q_ref[joint.idx_q] = v
         return pin.buildReducedModel(model, ids, q_ref), (ids, q_ref)
 
     def _default_tool_frame(self) -> str:

@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from armkit import SE3, InvalidInput, ModelError, Robot, Scene
+from armkit import SE3, FrameNotFound, InvalidInput, ModelError, Robot, Scene
 from armkit.collision import CollisionModel
 from armkit.models.library import BUNDLED
 
@@ -184,3 +184,41 @@ def test_ik_with_a_margin_keeps_its_clearance():
         assert res.reason in ("in collision", "timeout", "max_restarts", "unreachable-looking")
     with pytest.raises(InvalidInput):
         robot.ik(T, q, margin=-1.0)
+
+
+READY = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])  # the hand clear of the arm
+
+
+@pytest.mark.erd
+def test_an_open_hand_from_load_moves_the_fingers_and_their_collision_geometry():
+    def panda(width):
+        return Robot.load(
+            "panda", locked_joints={"panda_finger_joint1": width, "panda_finger_joint2": width}
+        )
+
+    for width in (0.0, 0.04):
+        robot = panda(width)
+        hand = robot.fk(READY, "panda_hand").inverse()
+        # the Panda URDF: finger joints at (0, 0, 0.0584) in the hand, sliding along +y / -y
+        for finger, sign in (("panda_leftfinger", 1.0), ("panda_rightfinger", -1.0)):
+            t = (hand @ robot.fk(READY, finger)).translation
+            np.testing.assert_allclose(t, [0.0, sign * width, 0.0584], atol=1e-12)
+        part = Scene()
+        part.add_box("part", (0.02, 0.02, 0.02), robot.fk(READY))  # between the fingertips
+        hits = {frozenset(p) for p in robot.collisions(READY, part)}
+        fingers = {frozenset((f, "part")) for f in ("panda_leftfinger", "panda_rightfinger")}
+        assert (hits == fingers) if width == 0.0 else not hits
+        assert robot.in_collision(READY, part) == (width == 0.0)
+    with pytest.raises(InvalidInput, match="outside its limits"):
+        panda(0.05)
+    with pytest.raises(InvalidInput):
+        panda(float("nan"))
+    with pytest.raises(FrameNotFound):
+        Robot.load("panda", locked_joints={"no_such_joint": 0.0})
+
+
+def test_locked_joints_on_a_bundled_robot_or_not_a_dict_raise():
+    with pytest.raises(InvalidInput, match="bundled DH robot"):
+        Robot.load("puma560", locked_joints={"q1": 0.0})
+    with pytest.raises(InvalidInput, match="must be a dict"):
+        Robot.from_urdf(Robot.load("planar2").urdf, locked_joints=[("q1", 0.0)])
