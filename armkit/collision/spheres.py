@@ -13,8 +13,11 @@ call free is free on the meshes too.
 come from one vectorised FK (:func:`armkit.kinematics.batch.joint_placements`) and every
 checked pair of spheres, and every sphere against every obstacle (exact sphere-box,
 sphere-sphere and sphere-cylinder distances), is one NumPy expression over (N, pairs). The
-sphere model answers "free" finally and "collision" only as a candidate, confirmed on the
-meshes by the caller (VAMP's idea: check the states of an edge together).
+sphere model answers "free" finally and "collision" only as a candidate, to be confirmed on
+the meshes (VAMP's idea: check the states of an edge together). Today it serves distances
+(``robot.distance``, which never exceed the true ones); motion and batch checks go straight to
+coal's broad phase, since on the Panda one broad-phase mesh check (8-11 µs) costs less than
+this NumPy evaluation per state (14-19 µs, see benchmarks/RESULTS.md).
 """
 
 from __future__ import annotations
