@@ -104,8 +104,6 @@ class CollisionModel:
         pairs = [
             (i, j) for i, j in pairs if frozenset((self._link[i], self._link[j])) not in disabled
         ]
-        self._scenes: dict[tuple[int, int], tuple[Any, Any, list[tuple[str, str]]]] = {}
-        self._reaches: dict[int, np.ndarray] = {}
         self._set_pairs(pairs)
 
     # ----------------------------------------------------------------- pairs
@@ -118,9 +116,8 @@ class CollisionModel:
         self._version = getattr(self, "_version", 0) + 1
         self.data = geom.createData()
         self._model_data = self.km.model.createData()
-        self._scenes = {}
-        self._reaches: dict[int, np.ndarray] = {}
-        self._managers: dict[int, tuple[Any, Any, Any]] = {}
+        self._alone = _Checker(geom, self.data, self.pairs)
+        self._scenes: dict[int, _Checker] = {}  # by Scene._state
 
     @property
     def pairs(self) -> list[tuple[str, str]]:
@@ -173,16 +170,20 @@ class CollisionModel:
 
     def _checker(self, scene: Scene | None) -> tuple[Any, Any, list[tuple[str, str]]]:
         """(GeometryModel, GeometryData, pair names) for the robot alone or with a scene."""
+        c = self._entry(scene)
+        return c.geom, c.data, c.names
+
+    def _entry(self, scene: Scene | None) -> _Checker:
+        """The cached checker of the robot alone or with a scene in its present state."""
         if scene is None:
-            return self.geometry, self.data, self.pairs
+            return self._alone
         if not isinstance(scene, Scene):
             raise InvalidInput(f"scene must be an armkit Scene or None, got {type(scene).__name__}")
-        key = (id(scene), scene._version)
-        cached = self._scenes.get(key)
+        cached = self._scenes.get(scene._state)
         if cached is None:
             if len(self._scenes) > 8:
                 self._scenes.clear()
-            cached = self._scenes[key] = _with_scene(self, scene)
+            cached = self._scenes[scene._state] = _Checker(*_with_scene(self, scene))
         return cached
 
     def _first_hit(self, scene: Scene | None) -> Callable[[np.ndarray], bool] | None:
@@ -191,18 +192,15 @@ class CollisionModel:
         Through coal's naive broad phase (Pinocchio's ``BroadPhaseManager``): it tests the
         axis-aligned boxes of the checked pairs and runs the narrow phase only where two
         boxes overlap -- the same pairs and the same answer as the plain pair loop, about five
-        times faster on the Panda (see benchmarks/planning.py). One manager per checker.
+        times faster on the Panda (see benchmarks/planning.py). One manager per cached checker.
         """
-        geom, data, names = self._checker(scene)
-        if not names:
+        c = self._entry(scene)
+        if not c.names:
             return None
-        got = self._managers.get(id(data))
-        if got is None or got[0] is not data:
-            if len(self._managers) > 8:
-                self._managers.clear()
-            manager = pin.BroadPhaseManager_NaiveCollisionManager(self.km.model, geom, data)
-            got = self._managers[id(data)] = (data, geom, manager)
-        manager, model, mdata, cc = got[2], self.km.model, self._model_data, pin.computeCollisions
+        if c.manager is None:
+            c.manager = pin.BroadPhaseManager_NaiveCollisionManager(self.km.model, c.geom, c.data)
+        manager, model, mdata = c.manager, self.km.model, self._model_data
+        cc = pin.computeCollisions
         return lambda q: bool(cc(model, mdata, manager, q, True))
 
     def in_collision(self, q: object, scene: Scene | None = None) -> bool:
@@ -270,12 +268,12 @@ class CollisionModel:
             hit |= sm.scene_collision(C, obstacles(scene))
         return hit
 
-    def _reach(self, geom: Any) -> np.ndarray:
-        key = id(geom)
-        got = self._reaches.get(key)
-        if got is None:
-            got = self._reaches[key] = joint_reach(self.km.model, geom)
-        return got
+    def _reach(self, scene: Scene | None) -> np.ndarray:
+        """Per joint, a bound on the distance from its axis to any geometry it moves."""
+        c = self._entry(scene)
+        if c.reach is None:
+            c.reach = joint_reach(self.km.model, c.geom)
+        return c.reach
 
     def distance(self, q: object, scene: Scene | None = None, model: str = "spheres") -> Distance:
         """The smallest distance between checked pairs at ``q``, the pair and witness points.
@@ -323,6 +321,20 @@ class CollisionModel:
             f"CollisionModel({self.km.name!r}, {len(self._link)} geometries, "
             f"{len(self._pairs)} pairs checked)"
         )
+
+
+@dataclass
+class _Checker:
+    """The robot alone, or with one scene state: geometry, checked pairs, derived parts.
+
+    The broad-phase manager and the joints' reach are derived on first use.
+    """
+
+    geom: Any
+    data: Any
+    names: list[tuple[str, str]]
+    manager: Any = None
+    reach: np.ndarray | None = None
 
 
 def _adjacent(model: Any, a: int, b: int) -> bool:

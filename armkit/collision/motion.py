@@ -97,8 +97,8 @@ def check_motion(
     res = as_scalar(resolution, "resolution")
     if not 1e-4 <= res <= 1.0:
         raise InvalidInput(f"resolution must be in [1e-4, 1] m, got {res}")
-    geom, _, names = cm._checker(scene)
-    reach = cm._reach(geom)
+    names = cm._checker(scene)[2]
+    reach = cm._reach(scene)
     d = b - a
     moved = float(np.sum(np.where(km.prismatic, 1.0, reach) * np.abs(d)))
     n = max(1, math.ceil(moved / res))

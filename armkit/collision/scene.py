@@ -10,6 +10,7 @@ The collision model turns a scene into coal geometry when it checks against it.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -61,6 +62,10 @@ def _size(value: object, n: int, name: str) -> tuple[float, ...]:
 
 _pose = as_se3
 
+#: Scene states, unique in the process: a new scene or a changed one never shares a number with
+#: another (an ``id()`` can be reused once its scene is gone).
+_STATES = itertools.count()
+
 
 class Scene:
     """A set of named obstacles; objects can be attached to robot links.
@@ -71,7 +76,7 @@ class Scene:
 
     def __init__(self) -> None:
         self._objects: dict[str, SceneObject] = {}
-        self._version = 0  # bumped on every change (collision models cache by it)
+        self._state = next(_STATES)  # new on every change (collision models cache by it)
 
     # ----------------------------------------------------------------- building
     def _add(self, obj: SceneObject) -> SceneObject:
@@ -80,7 +85,7 @@ class Scene:
         if obj.name in self._objects:
             raise InvalidInput(f"the scene already has an object {obj.name!r}; remove it first")
         self._objects[obj.name] = obj
-        self._version += 1
+        self._state = next(_STATES)
         return obj
 
     def add_box(self, name: str, size: object, pose: object = None) -> SceneObject:
@@ -137,7 +142,7 @@ class Scene:
         if name not in self._objects:
             raise InvalidInput(f"no object {name!r} in the scene; objects: {sorted(self._objects)}")
         del self._objects[name]
-        self._version += 1
+        self._state = next(_STATES)
 
     def attach(
         self,
@@ -166,7 +171,7 @@ class Scene:
         pose = obj.pose if pose_in_link is None else _pose(pose_in_link, "pose_in_link")
         new = SceneObject(obj.name, obj.shape, obj.size, pose, link, obj.path, tuple(touch_links))
         self._objects[name] = new
-        self._version += 1
+        self._state = next(_STATES)
         return new
 
     def detach(self, name: str, pose: object) -> SceneObject:
@@ -180,10 +185,16 @@ class Scene:
             raise InvalidInput(f"object {name!r} is not attached to the robot")
         new = SceneObject(obj.name, obj.shape, obj.size, _pose(pose, "pose"), None, obj.path)
         self._objects[name] = new
-        self._version += 1
+        self._state = next(_STATES)
         return new
 
     # ----------------------------------------------------------------- access
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        # a copy (copy, deepcopy, pickle into another process) gets a state number of its own
+        self.__dict__.update(state)
+        self._objects = dict(self._objects)  # its own objects: changing one changes not both
+        self._state = next(_STATES)
+
     def __getitem__(self, name: str) -> SceneObject:
         obj = self._objects.get(name) if isinstance(name, str) else None
         if obj is None:

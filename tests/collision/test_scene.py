@@ -142,3 +142,37 @@ def test_an_attached_object_moves_with_the_tool():
         robot.attach(s, "part", q)  # already attached
     s.detach("part", lowered)
     assert s["part"].attached_to is None
+
+
+def test_every_scene_state_is_checked_as_it_is():
+    """Scenes made and dropped in a loop reuse memory addresses; none inherits another's answer."""
+    robot = Robot.load("planar2")
+    q = np.array([0.0, 0.0])
+    on_link1, far = SE3.Trans(0.5, 0.0, 0.0), SE3.Trans(5.0, 5.0, 0.0)
+    for i in range(400):
+        scene = Scene()
+        scene.add_sphere("ball", 0.1, on_link1 if i % 2 else far)
+        assert robot.in_collision(q, scene) == bool(i % 2)
+        assert robot.check_motion(q, q + 0.01, scene).free != bool(i % 2)
+        del scene
+
+
+@pytest.mark.parametrize("how", ["copy", "deepcopy", "pickle"])
+def test_a_copied_scene_is_its_own(how):
+    import copy
+    import pickle
+
+    robot = Robot.load("planar2")
+    q = np.array([0.0, 0.0])
+    scene = Scene()
+    scene.add_sphere("ball", 0.1, SE3.Trans(0.5, 0.0, 0.0))
+    assert robot.in_collision(q, scene)
+    dup = {
+        "copy": copy.copy,
+        "deepcopy": copy.deepcopy,
+        "pickle": lambda s: pickle.loads(pickle.dumps(s)),
+    }[how](scene)
+    assert robot.in_collision(q, dup)
+    dup.remove("ball")
+    assert not robot.in_collision(q, dup)
+    assert "ball" in scene and robot.in_collision(q, scene)
