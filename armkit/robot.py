@@ -592,12 +592,10 @@ class Robot:
         return "\n".join(lines)
 
 
-def _locked(defaults: dict[str, float], given: object) -> dict[str, float] | None:
+def _locked(defaults: dict[str, float], given: object) -> Any:
     """An arm's default locked joints, with the user's positions over them."""
     if given is None:
         return dict(defaults) or None
     if not isinstance(given, dict):
-        raise InvalidInput(
-            f"locked_joints must be a dict {{joint name: position}}, got {type(given).__name__}"
-        )
+        return given  # KinematicModel refuses it, saying what it takes
     return {**defaults, **given} or None

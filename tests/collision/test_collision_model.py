@@ -215,6 +215,8 @@ def test_an_open_hand_from_load_moves_the_fingers_and_their_collision_geometry()
         panda(float("nan"))
     with pytest.raises(FrameNotFound):
         Robot.load("panda", locked_joints={"no_such_joint": 0.0})
+    with pytest.raises(InvalidInput, match="must be a dict"):
+        Robot.load("panda", locked_joints=[("panda_finger_joint1", 0.04)])
 
 
 def test_locked_joints_on_a_bundled_robot_or_not_a_dict_raise():
