@@ -190,13 +190,15 @@ def check_settings(
         solver,
         km.approach_axis,
     )
+    types = tuple(map(type, key))
     plain = (
         joint_weights is None
         and posture is None
-        and all(type(v) in _SCALAR_TYPES for v in key)
+        and all(t in _SCALAR_TYPES for t in types)
         and (rng is None or type(rng) is int or isinstance(rng, np.random.Generator))
     )
     if plain:
+        key += types  # 50 and 50.0 are equal keys but not equally valid
         cached = _SETTINGS.get(key)
         if cached is not None:
             return cached

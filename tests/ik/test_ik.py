@@ -224,6 +224,17 @@ def test_invalid_requests_raise():
         robot.ik(T, frame="gripper")
 
 
+def test_an_accepted_option_does_not_let_an_equal_invalid_one_through():
+    robot = ROBOTS["puma560"]
+    T = robot.fk(np.zeros(6))
+    assert robot.ik(T, np.zeros(6), max_iterations=50).success  # validated, then remembered
+    with pytest.raises(InvalidInput, match="max_iterations"):
+        robot.ik(T, np.zeros(6), max_iterations=50.0)  # equal to 50, but not an integer
+    assert robot.ik(T, np.zeros(6), max_restarts=0).success
+    with pytest.raises(InvalidInput, match="max_restarts"):
+        robot.ik(T, np.zeros(6), max_restarts=0.0)
+
+
 def test_reproducible_with_the_same_seed():
     robot = ROBOTS["panda_mdh"]
     rng = np.random.default_rng(15)
