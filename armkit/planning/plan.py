@@ -118,7 +118,8 @@ def plan(
         rng: Seed (int) or Generator: equal seeds give equal plans.
         simplify: Shortcut and smooth the path (OMPL's simplifier).
         resolution: Motion-check resolution [m] (see :func:`armkit.collision.motion`).
-        max_velocity: Joint speed limits for the timing (default: the URDF's).
+        max_velocity: Joint speed limits for the timing (default: the URDF's; 1 rad/s when the
+            URDF lacks a limit for any joint).
         max_acceleration: Joint acceleration limits [rad/s²] for the timing.
         max_jerk: Joint jerk limits [rad/s³] for the timing.
 
@@ -262,11 +263,20 @@ def _timed(robot, cm, scene, path, resolution, vmax, amax, jmax):
     """Ruckig through the waypoints; re-timed to stop at each if the blend collides."""
     from .. import trajectory as tj
 
-    kwargs = dict(max_acceleration=amax, max_jerk=jmax, robot=robot, dt=0.01)
-    if vmax is not None or not np.all(np.isfinite(robot.velocity_limit)):
-        kwargs["max_velocity"] = 1.0 if vmax is None else vmax
+    if vmax is None:  # the URDF's limits, or 1 rad/s if it lacks any
+        limits = robot.velocity_limit
+        vmax = limits if np.all(np.isfinite(limits)) else 1.0
     via = path[1:-1] if len(path) > 2 else None
-    traj = tj.joint(path[0], path[-1], waypoints=via, **kwargs)
+    traj = tj.joint(
+        path[0],
+        path[-1],
+        waypoints=via,
+        max_velocity=vmax,
+        max_acceleration=amax,
+        max_jerk=jmax,
+        robot=robot,
+        dt=0.01,
+    )
     if _trajectory_free(cm, scene, traj, resolution):
         return traj, False
     return _straight(robot, path, vmax, amax, jmax), True
@@ -281,15 +291,7 @@ def _straight(robot, path, vmax, amax, jmax):
     from .. import trajectory as tj
 
     n = robot.nq
-    v = np.broadcast_to(
-        np.asarray(
-            1.0
-            if vmax is None and not np.all(np.isfinite(robot.velocity_limit))
-            else (robot.velocity_limit if vmax is None else vmax),
-            dtype=float,
-        ),
-        (n,),
-    )
+    v = np.broadcast_to(np.asarray(vmax, dtype=float), (n,))  # resolved by _timed
     a = np.broadcast_to(np.asarray(amax, dtype=float), (n,))
     j = np.broadcast_to(np.asarray(jmax, dtype=float), (n,))
     pieces = []
