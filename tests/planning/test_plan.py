@@ -92,3 +92,35 @@ def test_bad_requests_raise():
     with pytest.raises(InvalidInput):
         plan(ROBOT, START, "goal")
     assert "rrtconnect" in PLANNERS
+
+
+def test_the_fallback_timing_follows_the_straight_segments_within_the_limits():
+    """The re-timing used when a blend collides: rest at each waypoint, on the segments."""
+    from armkit.planning.plan import _straight
+
+    robot = Robot.load("planar3")
+    path = np.array([[0.0, 0.0, 0.0], [1.0, -0.5, 0.2], [1.2, 0.4, -0.6]])
+    v, a, j = np.array([1.0, 0.8, 2.0]), 3.0, 20.0
+    traj = _straight(robot, path, v, a, j)
+    Q = traj.q
+    np.testing.assert_allclose(Q[0], path[0], atol=1e-12)
+    np.testing.assert_allclose(Q[-1], path[-1], atol=1e-12)
+
+    # every sample on one of the two segments (zero distance to the nearer segment)
+    def dist(p, q0, q1):
+        s = np.clip(np.dot(p - q0, q1 - q0) / np.dot(q1 - q0, q1 - q0), 0.0, 1.0)
+        return np.linalg.norm(p - (q0 + s * (q1 - q0)))
+
+    gaps = [min(dist(p, path[0], path[1]), dist(p, path[1], path[2])) for p in Q]
+    assert max(gaps) < 1e-9
+    # the middle waypoint is passed at rest (found on a 0.1 ms grid: within j/6 (50 µs)³)
+    fine = traj.resample(1e-4)
+    k = int(np.argmin(np.linalg.norm(fine.q - path[1], axis=1)))
+    np.testing.assert_allclose(fine.q[k], path[1], atol=1e-9)
+    np.testing.assert_allclose(fine.qd[k], 0.0, atol=1e-6)
+    # limits, by finite differences of the sampled positions (independent of the polynomials)
+    dt = traj.t[1] - traj.t[0]
+    qd = np.diff(Q, axis=0) / dt
+    qdd = np.diff(qd, axis=0) / dt
+    assert np.all(np.abs(qd) <= v * (1 + 1e-6) + 1e-9)
+    assert np.all(np.abs(qdd) <= a * (1 + 1e-2))
