@@ -490,13 +490,7 @@ class Robot:
         if scene is None and not collision_free and clearance == 0.0:
             return solve_ik(self._km, target, q0, frame, **options)
         cm = self.collision
-        cm._checker(scene)  # validates the scene before the solve
-
-        def free(q: np.ndarray) -> bool:
-            if cm.in_collision(q, scene):
-                return False
-            return clearance == 0.0 or cm.distance(q, scene, "meshes").distance >= clearance
-
+        free = cm._free_test(scene, clearance)  # validates the scene before the solve
         res = solve_ik(self._km, target, q0, frame, feasible=free, **options)
         if res.reason == "in collision":
             import dataclasses
@@ -538,12 +532,7 @@ class Robot:
         if scene is None:
             return ik_path(self._km, poses, q0, **options)
         cm = self.collision
-        cm._checker(scene)
-
-        def free(q: np.ndarray) -> bool:
-            return not cm.in_collision(q, scene)
-
-        res = ik_path(self._km, poses, q0, feasible=free, **options)
+        res = ik_path(self._km, poses, q0, feasible=cm._free_test(scene), **options)
         bad = [k for k, r in enumerate(res.results) if r.reason == "in collision"]
         if not bad:
             return res

@@ -201,7 +201,28 @@ class CollisionModel:
             c.manager = pin.BroadPhaseManager_NaiveCollisionManager(self.km.model, c.geom, c.data)
         manager, model, mdata = c.manager, self.km.model, self._model_data
         cc = pin.computeCollisions
-        return lambda q: bool(cc(model, mdata, manager, q, True))
+
+        def hit(q: np.ndarray, _keep: _Checker = c) -> bool:  # _keep: the geometry the
+            return bool(cc(model, mdata, manager, q, True))  # manager points into stays alive
+
+        return hit
+
+    def _free_test(self, scene: Scene | None, clearance: float = 0.0) -> Callable[[Any], bool]:
+        """``q -> free of collision`` (and ``clearance`` [m] clear of it, on the meshes).
+
+        For configurations already validated (the solvers' and the planner's own); building
+        it validates the scene.
+        """
+        hit = self._first_hit(scene)
+        if clearance == 0.0:
+            return (lambda q: True) if hit is None else (lambda q: not hit(q))
+
+        def free(q: np.ndarray) -> bool:
+            if hit is not None and hit(q):
+                return False
+            return self.distance(q, scene, "meshes").distance >= clearance
+
+        return free
 
     def in_collision(self, q: object, scene: Scene | None = None) -> bool:
         """True if the robot collides with itself (or the scene) at ``q``; stops at the first.

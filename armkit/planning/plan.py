@@ -218,9 +218,11 @@ def _solve(robot, cm, scene, qs, goals, name, budget, seed, simplify, resolution
         def as_q(s: Any) -> np.ndarray:
             return np.array([s[i] for i in range(n)])
 
+        free = cm._free_test(scene)
+
         def valid(s: Any) -> bool:
             count[0] += 1
-            return not cm.in_collision(as_q(s), scene)
+            return free(as_q(s))
 
         class Motion(ob.MotionValidator):
             def checkMotion(self, s1: Any, s2: Any) -> bool:
