@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_scalar, as_vector
+from .._validation import as_array, as_scalar, as_vector
 from ..errors import InvalidInput, ModelError
 from ..spatial import SE3, SO3
 from ..spatial.se3 import as_se3
@@ -316,8 +316,8 @@ class Scene:
 
 
 def _one(size: object, name: str) -> float:
-    v = np.atleast_1d(np.asarray(size, dtype=float)) if not isinstance(size, str) else None
-    if v is None or v.size != 1:
+    v = as_array(size, name).ravel()  # refuses strings, dicts, None and other objects
+    if v.size != 1:
         raise InvalidInput(f"{name} must be one number, got {size!r}")
     return float(v[0])
 

@@ -76,6 +76,9 @@ def test_dict_round_trip_keeps_objects_and_poses():
         Scene.from_dict({"objects": [{"name": "x", "shape": "cone", "size": [1]}]})
     with pytest.raises(InvalidInput):
         Scene.from_dict([])
+    for shape in ("sphere", "mesh"):  # a one-number size that is no number
+        with pytest.raises(InvalidInput, match="size"):
+            Scene.from_dict({"objects": [{"name": "x", "shape": shape, "size": {"r": 1}}]})
 
 
 def test_moveit_yaml_primitives_and_poses():
