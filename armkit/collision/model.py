@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -118,6 +118,7 @@ class CollisionModel:
         self._model_data = self.km.model.createData()
         self._alone = _Checker(geom, self.data, self.pairs)
         self._scenes: dict[int, _Checker] = {}  # by Scene._state
+        self._hulls: dict[int, Any] = getattr(self, "_hulls", {})  # robot geometry -> hull
 
     @property
     def pairs(self) -> list[tuple[str, str]]:
@@ -186,26 +187,70 @@ class CollisionModel:
             cached = self._scenes[scene._state] = _Checker(*_with_scene(self, scene))
         return cached
 
-    def _first_hit(self, scene: Scene | None) -> Callable[[np.ndarray], bool] | None:
+    def _first_hit(
+        self, scene: Scene | None, margin: float = 0.0
+    ) -> Callable[[np.ndarray], bool] | None:
         """``q -> in collision?`` stopping at the first hit, or None when nothing is checked.
 
         Through coal's naive broad phase (Pinocchio's ``BroadPhaseManager``): it tests the
         axis-aligned boxes of the checked pairs and runs the narrow phase only where two
         boxes overlap -- the same pairs and the same answer as the plain pair loop, about five
-        times faster on the Panda (see benchmarks/planning.py). One manager per cached checker.
+        times faster on the Panda (see benchmarks/planning.py). With ``margin`` > 0 a pair
+        counts as colliding when closer than ``margin`` [m] (coal's security margin; the
+        manager inflates the boxes by it). One manager per cached checker and margin.
         """
         c = self._entry(scene)
         if not c.names:
             return None
-        if c.manager is None:
-            c.manager = pin.BroadPhaseManager_NaiveCollisionManager(self.km.model, c.geom, c.data)
-        manager, model, mdata = c.manager, self.km.model, self._model_data
-        cc = pin.computeCollisions
+        fn = c.hits.get(margin)
+        if fn is None:
+            if len(c.hits) > 64:
+                c.hits.clear()
+            fn = c.hits[margin] = self._hit_function(c, margin)
+        return fn
 
-        def hit(q: np.ndarray, _keep: _Checker = c) -> bool:  # _keep: the geometry the
-            return bool(cc(model, mdata, manager, q, True))  # manager points into stays alive
+    def _hit_function(self, c: _Checker, margin: float) -> Callable[[np.ndarray], bool]:
+        """The broad-phase test of one margin, on the hulls of nearly convex meshes.
 
-        return hit
+        The hulls contain the meshes (:mod:`armkit.collision.hulls`): a state free (or clear
+        by ``margin``) on them is so on the meshes; an exact collision found on them is
+        confirmed on the meshes, so the answer is always the meshes'.
+        """
+        if c.fast is None:
+            from .hulls import fast_geometry
+
+            c.fast, c.hulled = fast_geometry(c.geom, self._hulls, len(self._link))
+        data = c.fast.createData()
+        for request in data.collisionRequests:
+            request.security_margin = margin
+        manager = pin.BroadPhaseManager_NaiveCollisionManager(self.km.model, c.fast, data)
+        model, mdata, cc = self.km.model, self._model_data, pin.computeCollisions
+        if margin or not c.hulled:
+
+            def hit(q: np.ndarray, _keep: tuple = (c, data)) -> bool:  # _keep: the geometry
+                return bool(cc(model, mdata, manager, q, True))  # the manager points into
+
+            return hit
+        meshes = pin.BroadPhaseManager_NaiveCollisionManager(self.km.model, c.geom, c.data)
+
+        def confirmed(q: np.ndarray, _keep: tuple = (c, data)) -> bool:
+            return bool(cc(model, mdata, manager, q, True)) and bool(
+                cc(model, mdata, meshes, q, True)
+            )
+
+        return confirmed
+
+    def _pairs_at(self, q: np.ndarray, scene: Scene | None, margin: float = 0.0) -> list:
+        """The checked pairs in collision at validated ``q``, or closer than ``margin`` [m]."""
+        if not margin:
+            return self.collisions(q, scene)
+        c = self._entry(scene)
+        data = c.geom.createData()
+        for request in data.collisionRequests:
+            request.security_margin = margin
+        pin.computeCollisions(self.km.model, self._model_data, c.geom, data, q, False)
+        hit = [n for n, r in zip(c.names, data.collisionResults, strict=True) if r.isCollision()]
+        return list(dict.fromkeys(hit))
 
     def _free_test(self, scene: Scene | None, clearance: float = 0.0) -> Callable[[Any], bool]:
         """``q -> free of collision`` (and ``clearance`` [m] clear of it, on the meshes).
@@ -348,14 +393,16 @@ class CollisionModel:
 class _Checker:
     """The robot alone, or with one scene state: geometry, checked pairs, derived parts.
 
-    The broad-phase manager and the joints' reach are derived on first use.
+    The broad-phase tests (one per margin) and the joints' reach are derived on first use.
     """
 
     geom: Any
     data: Any
     names: list[tuple[str, str]]
-    manager: Any = None
+    hits: dict = field(default_factory=dict)  # margin -> broad-phase test
     reach: np.ndarray | None = None
+    fast: Any = None  # the geometry with hulls (armkit.collision.hulls)
+    hulled: bool = False  # any mesh replaced by its hull
 
 
 def _adjacent(model: Any, a: int, b: int) -> bool:

@@ -1,21 +1,42 @@
 r"""Motion checks: is the straight joint-space segment between two configurations free?
 
-The segment :math:`q(s) = q_a + s (q_b - q_a)`, :math:`s \in [0, 1]`, is checked at states close
-enough that no point of the robot (or of a part it holds) moves more than ``resolution``
-metres between two checked states. A revolute joint j turned by :math:`\Delta q_j` moves a
-point at distance :math:`d` from its axis by at most :math:`d\,|\Delta q_j|`, and a prismatic
-joint by :math:`|\Delta q_j|`; summed over the joints (triangle inequality) a point moves at
-most :math:`\sum_j r_j |\Delta q_j|`, where :math:`r_j` bounds the distance from joint j's
-origin to any geometry beyond it: the lengths of the joint placements from j to the geometry's
-body plus the geometry's own bounding radius about its joint. The number of steps follows
-from that bound; every state of the edge is then checked (in van der Corput order, so that a
-collision in the middle is found first) on the collision geometry through coal's broad phase,
-stopping at the first collision.
+The segment :math:`q(s) = q_a + s (q_b - q_a)`, :math:`s \in [0, 1]`, is certified free
+*continuously*, not only at sampled states.
+
+**How far points move.** A revolute joint j turned by :math:`\Delta q_j` moves a point at
+distance :math:`d` from its axis along a path no longer than :math:`d\,|\Delta q_j|`, a
+prismatic joint by :math:`|\Delta q_j|`; summed over the joints (triangle inequality) no point
+of the robot, or of a part it holds, travels more than :math:`m = \sum_j r_j |\Delta q_j|`
+over the segment, where :math:`r_j` bounds the distance from joint j's origin to any geometry
+beyond it (the lengths of the joint placements from j to the geometry's body plus the
+geometry's own bounding radius about its joint). Over a sub-interval the bound scales with its
+length, and it bounds the *relative* motion of any checked pair as well (two links move
+relative to each other only through the joints between them).
+
+**Certificate.** The distance between the two geometries of a pair therefore changes by at
+most the motion bound of the interval. If at the interval's ends every checked pair is at
+least :math:`\delta_a` and :math:`\delta_b` apart and the interval's bound is below
+:math:`\delta_a + \delta_b`, no pair touches anywhere inside it. "At least :math:`\delta`
+apart" is one broad-phase collision check with coal's security margin :math:`\delta` (a pair
+counts as colliding when closer than the margin), about as cheap as a plain check.
+
+**Bisection.** The segment's ends are checked exactly; then intervals are bisected breadth
+first (the middle, the quarters, ...: a collision in the middle is found first). The midpoint
+of an interval of bound :math:`m` not yet certified is checked with the margin of a ladder
+:math:`\tfrac12\text{resolution}\cdot 2^k` just above :math:`m/2` (capped at ``MAX_MARGIN``):
+if clear, both halves are certified. If not, it is checked with the base margin
+:math:`\tfrac12\text{resolution}`, and if that fails too, exactly: in collision ends the check;
+free but grazing (closer than the base margin) refines its halves further, down to
+``MIN_STEP`` of motion, below which a motion still grazing counts as colliding. In open space
+the states are up to ``2 MAX_MARGIN`` of motion apart; near obstacles they close in to
+``resolution`` (as with plain sampling at that resolution) and, where the motion grazes
+something, finer.
 """
 
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass
 from typing import Any
 
@@ -26,6 +47,11 @@ from ..errors import InvalidInput
 
 #: The most states one motion check may take (a finer resolution raises instead).
 MAX_STATES = 100_000
+#: The smallest interval motion [m] refinement goes down to (see the module docstring).
+MIN_STEP = 1e-4
+#: The largest clearance margin [m] a state is checked with (larger margins would make
+#: the robot's own neighbouring links count as too close in most configurations).
+MAX_MARGIN = 0.04
 
 
 @dataclass(frozen=True)
@@ -37,7 +63,8 @@ class MotionCheck:
         s: The path fraction in [0, 1] of the first colliding state found (in checking
             order), or None when free.
         q: That state, or None.
-        states: How many states were checked.
+        states: How many collision checks were made (a state grazing something costs two:
+            with and without its margin).
         pairs: The colliding pairs at ``q`` (link or object names), or ().
     """
 
@@ -67,22 +94,6 @@ def joint_reach(model: Any, geom: Any) -> np.ndarray:
     return np.array([r[j] for j in range(1, model.njoints)])
 
 
-def van_der_corput(n: int) -> np.ndarray:
-    """The indices 0..n in a bisecting order: the ends, the middle, the quarters, ..."""
-    order = [0, n] if n > 0 else [0]
-    seen = set(order)
-    step = n
-    while step > 1:
-        half = step // 2
-        for k in range(half, n, step):
-            if k not in seen:
-                order.append(k)
-                seen.add(k)
-        step = half
-    order += [k for k in range(n + 1) if k not in seen]
-    return np.array(order)
-
-
 def check_motion(
     cm: Any, qa: object, qb: object, scene: Any = None, resolution: float = 0.01
 ) -> MotionCheck:
@@ -97,24 +108,127 @@ def check_motion(
     res = as_scalar(resolution, "resolution")
     if not 1e-4 <= res <= 1.0:
         raise InvalidInput(f"resolution must be in [1e-4, 1] m, got {res}")
-    names = cm._checker(scene)[2]
-    reach = cm._reach(scene)
+    cm._checker(scene)  # validates the scene
+    return segment(cm, a, b, scene, res)
+
+
+def segment(
+    cm: Any,
+    a: np.ndarray,
+    b: np.ndarray,
+    scene: Any,
+    res: float,
+    ends: bool = True,
+    margins: tuple[float, float] = (0.0, 0.0),
+) -> MotionCheck:
+    """:func:`check_motion` on validated input.
+
+    ``ends=False`` trusts both ends to be free, and ``margins`` to be at least that far from
+    any collision [m] (what earlier checks certified).
+    """
     d = b - a
-    moved = float(np.sum(np.where(km.prismatic, 1.0, reach) * np.abs(d)))
-    n = max(1, math.ceil(moved / res))
+    moved = _moved(cm, scene, d)
+    n = math.floor(moved / res) + 1
     if n > MAX_STATES:
         raise InvalidInput(
             f"the segment needs {n} states at {res:g} m resolution (at most {MAX_STATES}); use "
             "a coarser resolution or a shorter segment"
         )
-    if not names:
-        return MotionCheck(True, None, None, n + 1)
-    # No sphere pre-pass here: on the Panda one broad-phase mesh check (about 8 µs) is cheaper
-    # than the sphere model's per-state cost (14-19 µs), and plans ran 3x faster without it.
     hit = cm._first_hit(scene)
-    for count, k in enumerate(van_der_corput(n), start=1):
-        s = k / n
-        q = a + s * d
-        if hit(q):
-            return MotionCheck(False, s, q, count, tuple(cm.collisions(q, scene)))
-    return MotionCheck(True, None, None, n + 1)
+    if hit is None:
+        return MotionCheck(True, None, None, 2 if ends else 0)
+    count = 0
+    if ends:
+        for s in (0.0, 1.0):
+            count += 1
+            if hit(a + s * d):
+                return _collision(cm, scene, a + s * d, s, count)
+    base = 0.5 * res
+    todo = deque([(0.0, 1.0, *margins)])  # (lo, hi, margin certified at lo, at hi)
+    while todo:  # breadth first: the middle, the quarters, ... (van der Corput order)
+        lo, hi, left, right = todo.popleft()
+        m = (hi - lo) * moved  # no pair's distance changes by more than m over [lo, hi]
+        if left + right > m:
+            continue
+        mid = 0.5 * (lo + hi)
+        q = a + mid * d
+        margin, checks = _clearance(cm, scene, q, _margin(0.5 * m, base), base)
+        count += checks
+        if margin < 0.0:
+            return _collision(cm, scene, q, mid, count)
+        if margin == 0.0 and m < MIN_STEP:  # still grazing at this scale: a collision
+            return _collision(cm, scene, q, mid, count, MIN_STEP)
+        todo.append((lo, mid, left, margin))
+        todo.append((mid, hi, margin, right))
+    return MotionCheck(True, None, None, count)
+
+
+def polyline(cm: Any, Q: np.ndarray, scene: Any, res: float) -> bool:
+    """Is the polyline through the validated states ``Q`` (K, nq) free (see ``segment``)?
+
+    Each state is checked once, with the largest margin it clears; only the segments whose
+    end margins do not already certify them are bisected.
+    """
+    if cm._first_hit(scene) is None:
+        return True
+    base = 0.5 * res
+    top = _margin(math.inf, base)
+    cleared = []
+    for q in Q:
+        margin, _ = _clearance(cm, scene, q, top, base)
+        if margin < 0.0:
+            return False
+        cleared.append(margin)
+    for k in range(len(Q) - 1):
+        left, right = cleared[k], cleared[k + 1]
+        if left + right > _moved(cm, scene, Q[k + 1] - Q[k]):
+            continue
+        if not segment(cm, Q[k], Q[k + 1], scene, res, False, (left, right)).free:
+            return False
+    return True
+
+
+def _moved(cm: Any, scene: Any, d: np.ndarray) -> float:
+    """The bound on any point's travel over the joint motion ``d`` (the module docstring)."""
+    return float(np.sum(np.where(cm.km.prismatic, 1.0, cm._reach(scene)) * np.abs(d)))
+
+
+def _clearance(cm, scene, q, margin: float, base: float) -> tuple[float, int]:
+    """(the margin [m] state q is certified clear by, checks made).
+
+    ``margin`` if it clears that, else ``base``, else 0 (free but closer than ``base``), or
+    -1 (in collision).
+    """
+    if not cm._first_hit(scene, margin)(q):
+        return margin, 1
+    if margin > base:
+        if not cm._first_hit(scene, base)(q):
+            return base, 2
+        return (0.0, 3) if not cm._first_hit(scene)(q) else (-1.0, 3)
+    return (0.0, 2) if not cm._first_hit(scene)(q) else (-1.0, 2)
+
+
+def _margin(need: float, base: float) -> float:
+    """The margin to check a state with when ``need`` [m] would certify its neighbours.
+
+    Few values, so that the broad-phase tests cached per margin stay few: below ``base``, the
+    smallest base / 2^k above ``need`` (refining a grazing motion); above it the cap,
+    ``max(MAX_MARGIN, base)``.
+    """
+    if need >= base:
+        return max(MAX_MARGIN, base)
+    margin = base
+    while margin * 0.5 > need and margin > MIN_STEP:
+        margin *= 0.5
+    return margin
+
+
+def prepare(cm: Any, scene: Any, res: float) -> None:
+    """Build the broad-phase tests the checks at ``res`` use most (exact, base, cap)."""
+    for margin in (0.0, 0.5 * res, _margin(math.inf, 0.5 * res)):
+        cm._first_hit(scene, margin)
+
+
+def _collision(cm, scene, q, s, count, margin: float = 0.0) -> MotionCheck:
+    """The failed check at state ``q``, with the pairs in collision (or within ``margin``)."""
+    return MotionCheck(False, s, q, count, tuple(cm._pairs_at(q, scene, margin)))

@@ -6,7 +6,6 @@ import pinocchio as pin
 import pytest
 
 from armkit import SE3, InvalidInput, Robot, Scene
-from armkit.collision.motion import van_der_corput
 
 
 def geometry_points(robot, q):
@@ -29,29 +28,24 @@ def geometry_points(robot, q):
 
 
 @pytest.mark.parametrize("name", ["ur5_dh", "kr5", "stanford"])
-def test_no_geometry_point_moves_more_than_the_resolution_between_checked_states(name):
+def test_no_geometry_point_travels_farther_than_the_motion_bound(name):
+    """The bound sum_j r_j |dq_j| that spaces the checked states (and certifies the intervals
+    between them) is at least the path length of every geometry corner, summed over fine
+    steps along the segment."""
     robot = Robot.load(name)
+    cm = robot.collision
+    reach = np.where(robot.model.prismatic, 1.0, cm._reach(None))
     rng = np.random.default_rng(14)
-    res = 0.02
     for _ in range(5):
         a, b = robot.random_q(rng), robot.random_q(rng)
-        check = robot.check_motion(a, b, resolution=res)
-        n = check.states - 1 if check.free else None
-        if n is None:
-            continue
-        s = np.linspace(0.0, 1.0, n + 1)
+        bound = float(np.sum(reach * np.abs(b - a)))
+        travelled = np.zeros(len(geometry_points(robot, a)))
         prev = geometry_points(robot, a)
-        for si in s[1:]:
+        for si in np.linspace(0.0, 1.0, 401)[1:]:
             cur = geometry_points(robot, a + si * (b - a))
-            assert np.max(np.linalg.norm(cur - prev, axis=1)) <= res + 1e-9
+            travelled += np.linalg.norm(cur - prev, axis=1)
             prev = cur
-
-
-def test_van_der_corput_visits_every_state_once():
-    for n in (1, 2, 7, 16, 33):
-        order = van_der_corput(n)
-        assert sorted(order.tolist()) == list(range(n + 1))
-        assert order[0] == 0 and order[1] == n
+        assert travelled.max() <= bound + 1e-9
 
 
 @pytest.mark.erd
@@ -80,3 +74,56 @@ def test_bad_motion_requests_raise():
         robot.check_motion([-3, -3], [3, 3], resolution=1e-4)  # too many states
     with pytest.raises(InvalidInput):
         robot.check_motion([0, 0], None)
+
+
+def _fine_collision(robot, scene, a, b, step=5e-4):
+    """Plain Pinocchio checks (not armkit's) at joint steps of at most ``step`` rad."""
+    geom, gdata, _ = robot.collision._checker(scene)
+    model = robot.model.model
+    data = model.createData()
+    n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
+    return any(
+        pin.computeCollisions(model, data, geom, gdata, a + s * (b - a), True)
+        for s in np.linspace(0.0, 1.0, n + 1)
+    )
+
+
+def _ball(p):
+    s = Scene()
+    s.add_sphere("ball", 0.01, SE3.Trans(*p))
+    return s
+
+
+@pytest.mark.erd
+def test_a_free_motion_is_free_between_its_checked_states_too():
+    """A small ball placed just inside the swept volume of a swing (found by bisection on
+    a plain Pinocchio check at 2 mrad steps): the links only graze it between states 2 cm
+    apart, which a check of the states alone misses; check_motion must not call it free."""
+    robot = Robot.load("panda")
+    ready = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
+    rng = np.random.default_rng(0)
+    grazing = 0
+    for _ in range(6):
+        a, b = ready.copy(), ready.copy()
+        a[0], b[0] = -0.5, 0.5
+        a, b = a + rng.normal(scale=0.2, size=7), b + rng.normal(scale=0.2, size=7)
+        mid = robot.fk(0.5 * (a + b)).translation
+        u = rng.normal(size=3)
+        u /= np.linalg.norm(u)
+        if not _fine_collision(robot, _ball(mid), a, b, 2e-3):
+            continue
+        near, far = 0.0, 0.3  # the ball at mid + lam u: colliding at near, free at far
+        for _ in range(14):
+            lam = 0.5 * (near + far)
+            if _fine_collision(robot, _ball(mid + lam * u), a, b, 2e-3):
+                near = lam
+            else:
+                far = lam
+        for eps in np.linspace(0.0, 0.004, 9):
+            scene = _ball(mid + (near - eps) * u)
+            if robot.in_collision(a, scene) or robot.in_collision(b, scene):
+                continue
+            if _fine_collision(robot, scene, a, b, 2e-3):
+                grazing += 1
+                assert not robot.check_motion(a, b, scene, resolution=0.02).free
+    assert grazing >= 20

@@ -5,7 +5,6 @@ import pinocchio as pin
 import pytest
 
 from armkit import SE3, Robot, Scene
-from armkit.collision.motion import van_der_corput
 from armkit.collision.spheres import SphereModel, surface_points
 
 
@@ -68,7 +67,7 @@ def test_spheres_never_clear_a_mesh_collision():
     assert flagged.mean() < 0.9  # and the spheres do clear states
 
 
-def test_motion_check_with_the_broad_phase_equals_the_mesh_check():
+def test_a_free_motion_check_is_free_on_a_fine_plain_mesh_check():
     robot = Robot.load("ur5_dh")
     cm = robot.collision
     scene = Scene()
@@ -79,12 +78,11 @@ def test_motion_check_with_the_broad_phase_equals_the_mesh_check():
     for _ in range(20):
         a, b = robot.random_q(rng), robot.random_q(rng)
         check = robot.check_motion(a, b, scene, 0.02)
-        n = check.states - 1 if check.free else None
-        if n is None:
+        if not check.free:
             assert robot.in_collision(check.q, scene)
             continue
-        brute = any(
-            pin.computeCollisions(model, data, geom, gdata, a + k / n * (b - a), True)
-            for k in van_der_corput(n)
+        n = int(np.ceil(np.max(np.abs(b - a)) / 2e-3))
+        assert not any(
+            pin.computeCollisions(model, data, geom, gdata, a + s * (b - a), True)
+            for s in np.linspace(0.0, 1.0, n + 1)
         )
-        assert not brute

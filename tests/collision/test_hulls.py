@@ -1,0 +1,95 @@
+"""Hulls of nearly convex meshes: chosen only for convex closed meshes, and the checks made on
+them give the meshes' answers (exact) or conservative ones (margins)."""
+
+import coal
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from armkit import SE3, Robot, Scene
+from armkit.collision.hulls import _closed, _volume, hull_of
+
+
+def mesh(V, T):
+    m = coal.BVHModelOBBRSS()
+    m.beginModel(len(T), len(V))
+    m.addVertices(np.asarray(V, dtype=float))
+    m.addTriangles(np.asarray(T, dtype=np.int64))
+    m.endModel()
+    return m
+
+
+def box_mesh(lo, hi):
+    (x0, y0, z0), (x1, y1, z1) = lo, hi
+    V = [[x, y, z] for x in (x0, x1) for y in (y0, y1) for z in (z0, z1)]
+    T = [
+        [0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
+        [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3],
+    ]  # fmt: skip
+    return V, T
+
+
+def outward(V, faces, cells):
+    """The faces wound so that their normals point out of the union of unit cells."""
+    out = []
+    for f in faces:
+        a, b, c = V[f]
+        n = np.cross(b - a, c - a)
+        probe = (a + b + c) / 3 + 1e-3 * n / np.linalg.norm(n)  # just off the face along n
+        inside = (int(np.floor(probe[0])), int(np.floor(probe[1]))) in cells
+        inside = inside and 0 < probe[2] < 1
+        out.append([f[0], f[2], f[1]] if inside else list(f))
+    return out
+
+
+def test_a_convex_closed_mesh_gets_its_hull_and_others_do_not():
+    V, T = box_mesh((0, 0, 0), (1, 2, 3))
+    assert hull_of(mesh(V, T)) is not None
+    assert hull_of(mesh(V, T[:-1])) is None  # open: one triangle missing
+    assert hull_of(mesh(V, [T[0][::-1], *T[1:]])) is None  # one triangle wound the wrong way
+    # an L: two boxes sharing a face, as one closed concave surface (a quarter of its hull
+    # is empty)
+    V = [[x, y, z] for x in (0, 1, 2) for y in (0, 1, 2) for z in (0, 1)]
+    idx = {tuple(v): i for i, v in enumerate(V)}
+    cells = [(0, 0), (1, 0), (0, 1)]  # unit squares of the L in the x-y plane
+    faces = []
+    for cx, cy in cells:
+        for dx, dy, a, b in [(-1, 0, (0, 0), (0, 1)), (1, 0, (1, 1), (1, 0)),
+                             (0, -1, (1, 0), (0, 0)), (0, 1, (0, 1), (1, 1))]:  # fmt: skip
+            if (cx + dx, cy + dy) in cells:
+                continue
+            p, q = (cx + a[0], cy + a[1]), (cx + b[0], cy + b[1])
+            faces.append([idx[(*p, 0)], idx[(*q, 0)], idx[(*q, 1)]])
+            faces.append([idx[(*p, 0)], idx[(*q, 1)], idx[(*p, 1)]])
+        c = [(cx, cy), (cx + 1, cy), (cx + 1, cy + 1), (cx, cy + 1)]
+        faces.append([idx[(*c[0], 0)], idx[(*c[2], 0)], idx[(*c[1], 0)]])
+        faces.append([idx[(*c[0], 0)], idx[(*c[3], 0)], idx[(*c[2], 0)]])
+        faces.append([idx[(*c[0], 1)], idx[(*c[1], 1)], idx[(*c[2], 1)]])
+        faces.append([idx[(*c[0], 1)], idx[(*c[2], 1)], idx[(*c[3], 1)]])
+    faces = outward(np.array(V, float), faces, cells)
+    assert _closed(np.array(faces)) and _volume(
+        np.array(V, float), np.array(faces)
+    ) == pytest.approx(3)
+    assert hull_of(mesh(V, faces)) is None  # closed, but 3 of its hull's 3.5 m^3
+
+
+@pytest.mark.erd
+def test_checks_on_the_hulls_give_the_meshes_answers():
+    robot = Robot.load("panda")
+    cm = robot.collision
+    scene = Scene()
+    scene.add_box("shelf", (0.3, 0.8, 0.02), SE3.Trans(0.5, 0.0, 0.4))
+    scene.add_cylinder("post", 0.03, 1.0, SE3.Trans(0.3, 0.3, 0.5))
+    model = robot.model.model
+    data = model.createData()
+    geom, gdata, _ = cm._checker(scene)
+    rng = np.random.default_rng(21)
+    exact = cm._first_hit(scene)
+    padded = cm._first_hit(scene, 0.02)
+    assert cm._entry(scene).hulled  # the Panda's meshes are convex: checked as hulls
+    for k in range(600):
+        q = robot.random_q(rng)
+        truth = pin.computeCollisions(model, data, geom, gdata, q, True)
+        assert exact(q) == truth
+        if k < 40 and not truth and not padded(q):  # clear by 2 cm on the hulls
+            assert cm.distance(q, scene, "meshes").distance >= 0.02 - 1e-9
