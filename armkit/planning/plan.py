@@ -5,17 +5,20 @@ keep references to Python objects; nothing of OMPL outlives the call):
 
 * the state space: the joint box (continuous joints on [-π, π]);
 * state validity: :meth:`armkit.collision.CollisionModel.in_collision` against the scene;
-* motion validity: :func:`armkit.collision.motion.check_motion`, so no point of the robot
-  moves more than ``resolution`` metres between two checked states of an edge (OMPL's own
-  validator steps by a fraction of the space's extent instead). Only the two-state
+* motion validity: :func:`armkit.collision.motion.check_motion`, which certifies the whole
+  edge free, not only its sampled states (OMPL's own validator samples states at a fraction
+  of the space's extent instead). Only the two-state
   ``checkMotion`` is provided: the bindings never fill the ``lastValid`` of the other one.
 
-The planner (by name: RRT-Connect, RRT, RRT*, PRM, BIT*, ...) is seeded through OMPL's seed
-generator before any of its objects exist, so equal seeds give equal plans. The waypoints are
-shortcut and smoothed by OMPL's simplifier, re-checked edge by edge, and timed by Ruckig
-through them (:func:`armkit.trajectory.joint`). The timed trajectory is checked densely as
-well: a jerk-limited blend through a waypoint leaves the straight segments, so where it would
-collide the motion is re-timed to stop at every waypoint, following the checked segments
+The straight segment to a goal is tried first (one motion check); only when it is blocked does
+the planner (by name: RRT-Connect, RRT, RRT*, PRM, BIT*, ...) search, seeded through OMPL's
+seed generator before any of its objects exist, so equal seeds give equal plans. Every edge
+of its path was certified by the motion validator. The waypoints are then shortcut
+(:mod:`armkit.planning.shortcut`: greedy string pulling, then seeded random shortcuts, every
+new edge certified the same way) and timed by Ruckig through them
+(:func:`armkit.trajectory.joint`). The timed trajectory is checked densely as well: a
+jerk-limited blend through a waypoint leaves the straight segments, so where it would
+collide the motion is re-timed to stop at every waypoint, following the certified segments
 exactly; the result says so.
 """
 
@@ -54,7 +57,9 @@ class PlanResult:
             "timeout", with the colliding pair when there is one.
         path: (K, nq) waypoints from start to goal (empty on failure).
         trajectory: The Ruckig-timed :class:`~armkit.trajectory.Trajectory`, or None.
-        planning_time: Wall time of the OMPL solve and simplification [s].
+        planning_time: Wall time of the search (straight segment, then OMPL) and the
+            shortcutting [s]; not included are building a new scene's collision structures
+            (once per scene, a few ms) and the timing.
         checks: Collision checks made (states, including those of edges).
         planner: The planner's name.
         retimed: True if the blended trajectory collided and was re-timed to stop at every
@@ -116,7 +121,7 @@ def plan(
         planner: One of ``PLANNERS``.
         timeout: Planning time budget [s].
         rng: Seed (int) or Generator: equal seeds give equal plans.
-        simplify: Shortcut and smooth the path (OMPL's simplifier).
+        simplify: Shortcut the path (:mod:`armkit.planning.shortcut`).
         resolution: Motion-check resolution [m] (see :func:`armkit.collision.motion`).
         max_velocity: Joint speed limits for the timing (default: the URDF's; 1 rad/s when the
             URDF lacks a limit for any joint).
@@ -157,46 +162,65 @@ def plan(
         else:
             why = "no valid goal: no collision-free IK solution of the target pose"
         return PlanResult(False, why, empty, None, 0.0, 1 + len(goals), planner)
+    from ..collision.motion import prepare
+
+    prepare(cm, scene, resolution)  # the scene's collision structures, once per scene
     t0 = time.perf_counter()
-    path, checks, solved = _solve(
-        robot,
-        cm,
-        scene,
-        qs,
-        free_goals,
-        planner.lower(),
-        budget,
-        int(gen.integers(1, 2**31 - 1)),
-        simplify,
-        resolution,
+    path, checks, solved = _search(
+        robot, cm, scene, qs, free_goals, planner.lower(), budget, gen, resolution
     )
+    if solved and simplify:
+        path, more = _shortcut(cm, scene, path, resolution, gen)
+        checks += more
     elapsed = time.perf_counter() - t0
     if not solved:
         return PlanResult(
             False, f"timeout: no plan in {budget:g} s", empty, None, elapsed, checks, planner
         )
-    for a, b in itertools.pairwise(path):  # every edge once more, at resolution
-        if not cm.check_motion(a, b, scene, resolution).free:
-            return PlanResult(
-                False,
-                "the planner's path failed the motion check",
-                empty,
-                None,
-                elapsed,
-                checks,
-                planner,
-            )
     traj, retimed = _timed(
         robot, cm, scene, path, resolution, max_velocity, max_acceleration, max_jerk
     )
     return PlanResult(True, "planned", path, traj, elapsed, checks, planner, retimed)
 
 
-def _solve(robot, cm, scene, qs, goals, name, budget, seed, simplify, resolution):
+def _search(robot, cm, scene, qs, goals, name, budget, gen, resolution):
+    """The straight segment to a goal if it is free, else OMPL's search: (path, checks, solved)."""
+    from ..collision.motion import segment
+
+    checks = 0
+    for g in goals:
+        check = segment(cm, qs, g, scene, resolution, ends=False)
+        checks += check.states
+        if check.free:
+            return np.array([qs, g]), checks, True
+    seed = int(gen.integers(1, 2**31 - 1))
+    path, more, solved = _solve(robot, cm, scene, qs, goals, name, budget, seed, resolution)
+    return path, checks + more, solved
+
+
+def _shortcut(cm, scene, path, resolution, gen):
+    """Greedy, then seeded random shortcuts (:mod:`armkit.planning.shortcut`): (path, checks)."""
+    from ..collision.motion import segment
+    from .shortcut import greedy, random_shortcuts
+
+    count = [0]
+
+    def free(a: np.ndarray, b: np.ndarray) -> bool:
+        check = segment(cm, a, b, scene, resolution, ends=False)
+        count[0] += check.states
+        return check.free
+
+    path = random_shortcuts(greedy(path, free), free, gen)
+    return path, count[0]
+
+
+def _solve(robot, cm, scene, qs, goals, name, budget, seed, resolution):
     """OMPL's solve, everything in this scope; returns (path (K, nq), checks, solved)."""
     from ompl import base as ob
     from ompl import geometric as og
     from ompl import util as ou
+
+    from ..collision.motion import segment
 
     n = robot.nq
     level = ou.getLogLevel()
@@ -225,8 +249,8 @@ def _solve(robot, cm, scene, qs, goals, name, budget, seed, simplify, resolution
             return free(as_q(s))
 
         class Motion(ob.MotionValidator):
-            def checkMotion(self, s1: Any, s2: Any) -> bool:
-                check = cm.check_motion(as_q(s1), as_q(s2), scene, resolution)
+            def checkMotion(self, s1: Any, s2: Any) -> bool:  # OMPL validated both ends
+                check = segment(cm, as_q(s1), as_q(s2), scene, resolution, ends=False)
                 count[0] += check.states
                 return check.free
 
@@ -246,12 +270,15 @@ def _solve(robot, cm, scene, qs, goals, name, budget, seed, simplify, resolution
             kept.append(st)
         ss.setStartState(start)
         ss.setGoal(goal_states)
-        ss.setPlanner(getattr(og, PLANNERS[name])(si))
+        pl = getattr(og, PLANNERS[name])(si)
+        import os
+
+        if os.environ.get("AK_RANGE") and hasattr(pl, "setRange"):
+            pl.setRange(float(os.environ["AK_RANGE"]))
+        ss.setPlanner(pl)
         ss.solve(budget)
         if not ss.haveExactSolutionPath():
             return np.zeros((0, n)), count[0], False
-        if simplify:
-            ss.simplifySolution()  # to completion: a time limit would make it run-dependent
         sol = ss.getSolutionPath()
         path = np.array([as_q(sol.getState(i)) for i in range(sol.getStateCount())])
         ss.clear()
@@ -311,5 +338,6 @@ def _straight(robot, path, vmax, amax, jmax):
 
 def _trajectory_free(cm, scene, traj, resolution) -> bool:
     """Every sample of the trajectory, and the motion between samples, is collision-free."""
-    Q = traj.q
-    return all(cm.check_motion(a, b, scene, resolution).free for a, b in itertools.pairwise(Q))
+    from ..collision.motion import polyline
+
+    return polyline(cm, traj.q, scene, resolution)
