@@ -120,11 +120,14 @@ def segment(
     res: float,
     ends: bool = True,
     margins: tuple[float, float] = (0.0, 0.0),
+    pairs: bool = True,
 ) -> MotionCheck:
     """:func:`check_motion` on validated input.
 
     ``ends=False`` trusts both ends to be free, and ``margins`` to be at least that far from
-    any collision [m] (what earlier checks certified).
+    any collision [m] (what earlier checks certified). ``pairs=False`` leaves out the
+    colliding pairs of a failed check (a full pair loop on the meshes; planners only need
+    the verdict).
     """
     d = b - a
     moved = _moved(cm, scene, d)
@@ -142,7 +145,7 @@ def segment(
         for s in (0.0, 1.0):
             count += 1
             if hit(a + s * d):
-                return _collision(cm, scene, a + s * d, s, count)
+                return _collision(cm, scene, a + s * d, s, count, pairs)
     base = 0.5 * res
     todo = deque([(0.0, 1.0, *margins)])  # (lo, hi, margin certified at lo, at hi)
     while todo:  # breadth first: the middle, the quarters, ... (van der Corput order)
@@ -155,9 +158,9 @@ def segment(
         margin, checks = _clearance(cm, scene, q, _margin(0.5 * m, base), base)
         count += checks
         if margin < 0.0:
-            return _collision(cm, scene, q, mid, count)
+            return _collision(cm, scene, q, mid, count, pairs)
         if margin == 0.0 and m < MIN_STEP:  # still grazing at this scale: a collision
-            return _collision(cm, scene, q, mid, count, MIN_STEP)
+            return _collision(cm, scene, q, mid, count, pairs, MIN_STEP)
         todo.append((lo, mid, left, margin))
         todo.append((mid, hi, margin, right))
     return MotionCheck(True, None, None, count)
@@ -183,7 +186,7 @@ def polyline(cm: Any, Q: np.ndarray, scene: Any, res: float) -> bool:
         left, right = cleared[k], cleared[k + 1]
         if left + right > _moved(cm, scene, Q[k + 1] - Q[k]):
             continue
-        if not segment(cm, Q[k], Q[k + 1], scene, res, False, (left, right)).free:
+        if not segment(cm, Q[k], Q[k + 1], scene, res, False, (left, right), False).free:
             return False
     return True
 
@@ -211,24 +214,40 @@ def _clearance(cm, scene, q, margin: float, base: float) -> tuple[float, int]:
 def _margin(need: float, base: float) -> float:
     """The margin to check a state with when ``need`` [m] would certify its neighbours.
 
-    Few values, so that the broad-phase tests cached per margin stay few: below ``base``, the
-    smallest base / 2^k above ``need`` (refining a grazing motion); above it the cap,
-    ``max(MAX_MARGIN, base)``.
+    The smallest of the ladder base * 2^k above ``need``, at most the cap (the largest rung
+    not above ``MAX_MARGIN``, and at least ``base``). Below ``base`` the rungs refine a grazing
+    motion; few rungs, so that the broad-phase tests cached per margin stay few.
     """
-    if need >= base:
-        return max(MAX_MARGIN, base)
+    cap = _cap(base)
+    if need >= cap:
+        return cap
     margin = base
+    if need >= base:
+        while margin <= need:
+            margin *= 2.0
+        return margin
     while margin * 0.5 > need and margin > MIN_STEP:
         margin *= 0.5
     return margin
 
 
+def _cap(base: float) -> float:
+    cap = base
+    while cap * 2.0 <= MAX_MARGIN:
+        cap *= 2.0
+    return cap
+
+
 def prepare(cm: Any, scene: Any, res: float) -> None:
-    """Build the broad-phase tests the checks at ``res`` use most (exact, base, cap)."""
-    for margin in (0.0, 0.5 * res, _margin(math.inf, 0.5 * res)):
+    """Build the broad-phase tests the checks at ``res`` use (exact, base up to the cap)."""
+    margin, cap = 0.5 * res, _cap(0.5 * res)
+    cm._first_hit(scene)
+    while margin <= cap:
         cm._first_hit(scene, margin)
+        margin *= 2.0
 
 
-def _collision(cm, scene, q, s, count, margin: float = 0.0) -> MotionCheck:
+def _collision(cm, scene, q, s, count, pairs: bool, margin: float = 0.0) -> MotionCheck:
     """The failed check at state ``q``, with the pairs in collision (or within ``margin``)."""
-    return MotionCheck(False, s, q, count, tuple(cm._pairs_at(q, scene, margin)))
+    found = tuple(cm._pairs_at(q, scene, margin)) if pairs else ()
+    return MotionCheck(False, s, q, count, found)

@@ -35,15 +35,24 @@ from .._validation import as_array, as_rng, as_scalar
 from ..errors import InvalidInput
 from ..spatial import SE3
 
+#: Random shortcut attempts after the greedy pass (:mod:`armkit.planning.shortcut`): on the
+#: MotionBenchMaker-style problems of benchmarks/planning.py, 4 attempts shorten the paths by
+#: about 9 % for a third to a half more planning time; 10 attempts by 12 % for twice the time.
+SHORTCUT_ATTEMPTS = 4
+
 #: Planners by name (OMPL's geometric planners).
 PLANNERS = {
     "rrtconnect": "RRTConnect",
     "rrt": "RRT",
     "rrtstar": "RRTstar",
+    "informedrrtstar": "InformedRRTstar",
     "prm": "PRM",
+    "prmstar": "PRMstar",
     "bitstar": "BITstar",
+    "fmt": "FMT",
     "kpiece": "KPIECE1",
-    "lazyprm": "LazyPRM",
+    "bkpiece": "BKPIECE1",
+    "lbkpiece": "LBKPIECE1",
 }
 
 
@@ -189,7 +198,7 @@ def _search(robot, cm, scene, qs, goals, name, budget, gen, resolution):
 
     checks = 0
     for g in goals:
-        check = segment(cm, qs, g, scene, resolution, ends=False)
+        check = segment(cm, qs, g, scene, resolution, ends=False, pairs=False)
         checks += check.states
         if check.free:
             return np.array([qs, g]), checks, True
@@ -206,11 +215,11 @@ def _shortcut(cm, scene, path, resolution, gen):
     count = [0]
 
     def free(a: np.ndarray, b: np.ndarray) -> bool:
-        check = segment(cm, a, b, scene, resolution, ends=False)
+        check = segment(cm, a, b, scene, resolution, ends=False, pairs=False)
         count[0] += check.states
         return check.free
 
-    path = random_shortcuts(greedy(path, free), free, gen)
+    path = random_shortcuts(greedy(path, free), free, gen, SHORTCUT_ATTEMPTS)
     return path, count[0]
 
 
@@ -249,8 +258,13 @@ def _solve(robot, cm, scene, qs, goals, name, budget, seed, resolution):
             return free(as_q(s))
 
         class Motion(ob.MotionValidator):
-            def checkMotion(self, s1: Any, s2: Any) -> bool:  # OMPL validated both ends
-                check = segment(cm, as_q(s1), as_q(s2), scene, resolution, ends=False)
+            def checkMotion(self, s1: Any, s2: Any) -> bool:
+                # s1 is a tree state (valid); RRT-Connect leaves s2 to this check
+                b = as_q(s2)
+                count[0] += 1
+                if not free(b):
+                    return False
+                check = segment(cm, as_q(s1), b, scene, resolution, ends=False, pairs=False)
                 count[0] += check.states
                 return check.free
 
@@ -270,12 +284,7 @@ def _solve(robot, cm, scene, qs, goals, name, budget, seed, resolution):
             kept.append(st)
         ss.setStartState(start)
         ss.setGoal(goal_states)
-        pl = getattr(og, PLANNERS[name])(si)
-        import os
-
-        if os.environ.get("AK_RANGE") and hasattr(pl, "setRange"):
-            pl.setRange(float(os.environ["AK_RANGE"]))
-        ss.setPlanner(pl)
+        ss.setPlanner(getattr(og, PLANNERS[name])(si))
         ss.solve(budget)
         if not ss.haveExactSolutionPath():
             return np.zeros((0, n)), count[0], False

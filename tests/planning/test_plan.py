@@ -47,10 +47,10 @@ def test_equal_seeds_give_equal_plans():
     np.testing.assert_array_equal(a.path, b.path)
 
 
-@pytest.mark.parametrize("planner", ["rrt", "prm", "bitstar"])
+@pytest.mark.parametrize("planner", sorted(set(PLANNERS) - {"rrtconnect"}))
 def test_other_planners(planner):
     scene = obstacle_scene()
-    res = plan(ROBOT, START, GOAL, scene, planner=planner, rng=1, timeout=1.0)
+    res = plan(ROBOT, START, GOAL, scene, planner=planner, rng=1, timeout=0.5)
     assert_really_free(ROBOT, res, scene)
 
 
