@@ -1,53 +1,47 @@
-"""Collision checking and planning benchmark (issue 13; first version, one scene).
+"""Collision checking and planning benchmark (issue 13).
 
-Run: python benchmarks/planning.py [SEEDS]        (default: 5 seeds, 0 .. SEEDS-1)
+Run: python benchmarks/planning.py [N] [FAMILY ...]   (default: 100 problems per family, all five)
 
 Protocol (fixed; printed with the results):
   * Robot: Robot.load("panda") with its collision model (SRDF-pruned pairs).
-  * Scene "wall": one box 0.05 x 1.0 x 0.8 m at (0.55, 0, 0.5) m, between the arm swung to
-    q1 = -1.2 and to q1 = +1.2 (the other joints at the neutral configuration); the straight
-    joint-space swing hits it.
-  * Check rows: mean wall time of robot.in_collision(q) (self) and robot.in_collision(q, wall)
-    over 2000 random configurations inside the limits (default_rng(0)); the sphere model's
-    cost per configuration in batches of 1000 (its conservative pre-test, in_collision_batch's
-    first stage).
-  * Plan rows: armkit.planning.plan(..., rng=seed, timeout=10) with RRT-Connect and 1 cm motion
-    resolution (no point of the robot moves more than 1 cm between two checked states) for each
-    seed; wall time of the planner call (planning_time), checks, waypoints.
-  * Baseline: plain OMPL (the same ompl wheel) as a user writes it from OMPL's Python tutorial:
-    SimpleSetup on a RealVectorStateSpace, a state validity checker calling
-    pinocchio.computeCollisions on the same GeometryModel and scene, OMPL's own discrete motion
-    validator at setStateValidityCheckingResolution(0.005) (0.5 % of the space's extent:
-    steps of 0.065 rad in joint space, up to about 6 cm at the hand -- coarser, so cheaper
-    and less safe, than armkit's 1 cm bound in metres),
-    RRT-Connect, simplifySolution. Same seeds through ompl.util.RNG.setSeed.
-Targets (issue 13): mesh check <= 15 us, sphere model <= 2 us per configuration in batches of
-1000, median plan <= 5 ms on this scene.
+  * Problems: benchmarks/mbm.py, MotionBenchMaker-style scene families (bookshelf, table_pick,
+    table_under_pick, box, cage) generated with seeded randomness; problem k of a family is a
+    function of (family, k); start at the ready configuration, a collision-free joint goal.
+  * Check rows (on the first bookshelf scene): mean wall time of robot.in_collision(q) over
+    2000 random configurations inside the limits (default_rng(0)), self only and with the
+    scene; the sphere model's cost per configuration in batches of 1000.
+  * armkit: armkit.planning.plan(robot, start, goal, scene, rng=k, timeout=2.0), RRT-Connect,
+    1 cm motion resolution (no point of the robot moves more than 1 cm between two checked
+    states), simplification included, timing excluded (planning_time).
+  * Baseline, in the same run: plain OMPL (the same wheel) as a user writes it from OMPL's
+    Python tutorial: SimpleSetup on a RealVectorStateSpace, a validity checker calling
+    pinocchio.computeCollisions on the same GeometryModel and scene (pair loop),
+    OMPL's discrete motion validator at setStateValidityCheckingResolution(0.005) (0.5 % of
+    the space's extent: 0.065 rad steps, up to ~6 cm at the hand), RRT-Connect, timeout 2 s,
+    simplifySolution; seed k through ompl.util.RNG.setSeed.
+  * Re-check: every armkit path edge and every consecutive pair of trajectory samples is
+    re-checked with pinocchio.computeCollisions (not armkit's checker) at joint steps of at
+    most 0.002 rad; "unsafe" counts plans with any state in collision.
+  * Columns: success %, median / mean / p95 planning time [ms] (failures count at their
+    time), joint-space path length [rad], collision checks per plan.
+Targets (issue 13): success >= 99.5 %, median <= 5 ms, mean <= 25 ms per plan; a mesh check
+<= 15 us; the sphere model <= 2 us per configuration in batches of 1000.
 """
 
 from __future__ import annotations
 
-import statistics
+import itertools
 import sys
 import time
 
 import numpy as np
 import pinocchio as pin
+from mbm import FAMILIES, problems
 
-from armkit import SE3, Robot, Scene
+from armkit import Robot, Scene
 from armkit.planning import plan
 
-
-def wall_scene() -> Scene:
-    s = Scene()
-    s.add_box("wall", (0.05, 1.0, 0.8), SE3.Trans(0.55, 0.0, 0.5))
-    return s
-
-
-def endpoints(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
-    qa, qb = robot.neutral(), robot.neutral()
-    qa[0], qb[0] = -1.2, 1.2
-    return qa, qb
+TIMEOUT = 2.0
 
 
 def mean_us(fn, items) -> float:
@@ -63,18 +57,31 @@ def check_rows(robot: Robot, scene: Scene) -> None:
     cm = robot.collision
     mean_us(lambda q: cm.in_collision(q, scene), Q[:200])  # warm-up, builds the scene cache
     self_us = mean_us(cm.in_collision, Q)
-    wall_us = mean_us(lambda q: cm.in_collision(q, scene), Q)
+    scene_us = mean_us(lambda q: cm.in_collision(q, scene), Q)
     batches = Q.reshape(2, 1000, robot.nq)
     cm._sphere_candidates(batches[0], scene)
     t0 = time.perf_counter()
     for B in batches:
         cm._sphere_candidates(B, scene)
     sphere_us = (time.perf_counter() - t0) / Q.shape[0] * 1e6
-    print(f"mesh check per configuration: self {self_us:.1f} us, with the wall {wall_us:.1f} us")
+    print(f"mesh check per configuration: self {self_us:.1f} us, with the scene {scene_us:.1f} us")
     print(f"sphere model: {sphere_us:.2f} us per configuration in batches of 1000")
 
 
-def ompl_baseline(robot: Robot, scene: Scene, qa, qb, seed: int) -> tuple[bool, float, int]:
+def unsafe(robot: Robot, scene: Scene, Q: np.ndarray, step: float = 0.002) -> bool:
+    """Any state in collision along the polyline Q, re-checked with plain Pinocchio."""
+    geom, gdata, _ = robot.collision._checker(scene)
+    model = robot.model.model
+    mdata = model.createData()
+    for a, b in itertools.pairwise(Q):
+        n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
+        for s in np.linspace(0.0, 1.0, n + 1):
+            if pin.computeCollisions(model, mdata, geom, gdata, a + s * (b - a), True):
+                return True
+    return False
+
+
+def ompl_baseline(robot: Robot, scene: Scene, qa, qb, seed: int, timeout: float) -> tuple:
     from ompl import base as ob
     from ompl import geometric as og
     from ompl import util as ou
@@ -106,7 +113,7 @@ def ompl_baseline(robot: Robot, scene: Scene, qa, qb, seed: int) -> tuple[bool, 
     ss.setStartAndGoalStates(start, goal)
     ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
     t0 = time.perf_counter()
-    ss.solve(10.0)
+    ss.solve(timeout)
     solved = bool(ss.haveExactSolutionPath())
     if solved:
         ss.simplifySolution()
@@ -115,29 +122,52 @@ def ompl_baseline(robot: Robot, scene: Scene, qa, qb, seed: int) -> tuple[bool, 
     return solved, elapsed, count[0]
 
 
-def main(seeds: int) -> None:
-    print(__doc__.split("Protocol", 1)[1].split("Targets")[0].rstrip())
-    robot = Robot.load("panda")
-    scene = wall_scene()
-    qa, qb = endpoints(robot)
-    assert not robot.check_motion(qa, qb, scene).free, "the wall must block the straight swing"
-    check_rows(robot, scene)
-    ours, base = [], []
-    for seed in range(seeds):
-        r = plan(robot, qa, qb, scene, rng=seed, timeout=10.0)
-        ours.append(r.planning_time)
-        print(
-            f"seed {seed}: armkit {r.success} {r.planning_time * 1e3:7.0f} ms, "
-            f"{r.checks} checks, {len(r.path)} waypoints"
-        )
-        ok, t, n = ompl_baseline(robot, scene, qa, qb, seed)
-        base.append(t)
-        print(f"        plain OMPL {ok} {t * 1e3:7.0f} ms, {n} checks")
-    mo, mb = statistics.median(ours), statistics.median(base)
-    print(
-        f"median plan: armkit {mo * 1e3:.0f} ms, plain OMPL {mb * 1e3:.0f} ms, ratio {mo / mb:.2f}"
+def row(name: str, times, ok, lengths, checks) -> str:
+    t = np.array(times) * 1e3
+    return (
+        f"{name:18s} {100 * np.mean(ok):7.1f} {np.median(t):8.1f} {t.mean():8.1f} "
+        f"{np.percentile(t, 95):8.1f} {np.mean(lengths) if lengths else float('nan'):7.2f} "
+        f"{np.mean(checks):8.0f}"
     )
 
 
+def main(n: int, families: list[str]) -> None:
+    print(__doc__.split("Protocol", 1)[1].split("Targets")[0].rstrip())
+    robot = Robot.load("panda")
+    check_rows(robot, problems(robot, "bookshelf", 1)[0].scene)
+    header = f"{'family / planner':18s} {'succ %':>7s} {'median':>8s} {'mean':>8s} {'p95':>8s} "
+    header += f"{'length':>7s} {'checks':>8s}"
+    print(f"\n{n} problems per family, timeout {TIMEOUT} s; times in ms")
+    print(header)
+    every = {"armkit": [], "plain OMPL": []}
+    bad = 0
+    for fam in families:
+        res = {"armkit": ([], [], [], []), "plain OMPL": ([], [], [], [])}
+        for p in problems(robot, fam, n):
+            r = plan(robot, p.q_start, p.q_goal, p.scene, rng=p.index, timeout=TIMEOUT)
+            t, ok, ln, ch = res["armkit"]
+            t.append(r.planning_time)
+            ok.append(r.success)
+            ch.append(r.checks)
+            if r.success:
+                ln.append(float(np.sum(np.linalg.norm(np.diff(r.path, axis=0), axis=1))))
+                bad += unsafe(robot, p.scene, r.path) or unsafe(robot, p.scene, r.trajectory.q)
+            b_ok, b_t, b_n = ompl_baseline(robot, p.scene, p.q_start, p.q_goal, p.index, TIMEOUT)
+            t, ok, ln, ch = res["plain OMPL"]
+            t.append(b_t)
+            ok.append(b_ok)
+            ch.append(b_n)
+        for name, (t, ok, ln, ch) in res.items():
+            print(row(fam[:9] + " " + name, t, ok, ln, ch))
+            every[name].append((t, ok, ln, ch))
+    print()
+    for name, parts in every.items():
+        t, ok, ln, ch = ([x for p in parts for x in p[i]] for i in range(4))
+        print(row("all " + name, t, ok, ln, ch))
+    print(f"armkit plans with a state in collision on re-check: {bad}")
+
+
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 5)
+    args = sys.argv[1:]
+    count = int(args[0]) if args else 100
+    main(count, args[1:] or list(FAMILIES))

@@ -402,6 +402,7 @@ class _Checker:
     hits: dict = field(default_factory=dict)  # margin -> broad-phase test
     reach: np.ndarray | None = None
     fast: Any = None  # the geometry with hulls (armkit.collision.hulls)
+    tests: dict = field(default_factory=dict)  # resolution -> motion.py's _Tests
     hulled: bool = False  # any mesh replaced by its hull
 
 

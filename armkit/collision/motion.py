@@ -129,24 +129,23 @@ def segment(
     colliding pairs of a failed check (a full pair loop on the meshes; planners only need
     the verdict).
     """
+    t = _tests(cm, scene, res)
     d = b - a
-    moved = _moved(cm, scene, d)
+    moved = float(t.weights @ np.abs(d))
     n = math.floor(moved / res) + 1
     if n > MAX_STATES:
         raise InvalidInput(
             f"the segment needs {n} states at {res:g} m resolution (at most {MAX_STATES}); use "
             "a coarser resolution or a shorter segment"
         )
-    hit = cm._first_hit(scene)
-    if hit is None:
+    if t.exact is None:
         return MotionCheck(True, None, None, 2 if ends else 0)
     count = 0
     if ends:
         for s in (0.0, 1.0):
             count += 1
-            if hit(a + s * d):
+            if t.exact(a + s * d):
                 return _collision(cm, scene, a + s * d, s, count, pairs)
-    base = 0.5 * res
     todo = deque([(0.0, 1.0, *margins)])  # (lo, hi, margin certified at lo, at hi)
     while todo:  # breadth first: the middle, the quarters, ... (van der Corput order)
         lo, hi, left, right = todo.popleft()
@@ -155,7 +154,7 @@ def segment(
             continue
         mid = 0.5 * (lo + hi)
         q = a + mid * d
-        margin, checks = _clearance(cm, scene, q, _margin(0.5 * m, base), base)
+        margin, checks = t.clearance(q, 0.5 * m)
         count += checks
         if margin < 0.0:
             return _collision(cm, scene, q, mid, count, pairs)
@@ -172,79 +171,92 @@ def polyline(cm: Any, Q: np.ndarray, scene: Any, res: float) -> bool:
     Each state is checked once, with the largest margin it clears; only the segments whose
     end margins do not already certify them are bisected.
     """
-    if cm._first_hit(scene) is None:
+    t = _tests(cm, scene, res)
+    if t.exact is None:
         return True
-    base = 0.5 * res
-    top = _margin(math.inf, base)
     cleared = []
     for q in Q:
-        margin, _ = _clearance(cm, scene, q, top, base)
+        margin, _ = t.clearance(q, math.inf)
         if margin < 0.0:
             return False
         cleared.append(margin)
-    for k in range(len(Q) - 1):
-        left, right = cleared[k], cleared[k + 1]
-        if left + right > _moved(cm, scene, Q[k + 1] - Q[k]):
-            continue
-        if not segment(cm, Q[k], Q[k + 1], scene, res, False, (left, right), False).free:
+    moved = np.abs(np.diff(Q, axis=0)) @ t.weights
+    for k in np.flatnonzero(np.add(cleared[:-1], cleared[1:]) <= moved):
+        margins = (cleared[k], cleared[k + 1])
+        if not segment(cm, Q[k], Q[k + 1], scene, res, False, margins, False).free:
             return False
     return True
 
 
-def _moved(cm: Any, scene: Any, d: np.ndarray) -> float:
-    """The bound on any point's travel over the joint motion ``d`` (the module docstring)."""
-    return float(np.sum(np.where(cm.km.prismatic, 1.0, cm._reach(scene)) * np.abs(d)))
+class _Tests:
+    """One checker's broad-phase tests at the margins of one resolution, and its weights.
 
-
-def _clearance(cm, scene, q, margin: float, base: float) -> tuple[float, int]:
-    """(the margin [m] state q is certified clear by, checks made).
-
-    ``margin`` if it clears that, else ``base``, else 0 (free but closer than ``base``), or
-    -1 (in collision).
+    ``weights`` [m per rad, or 1 for prismatic joints]: the motion bound is ``weights @ |dq|``.
     """
-    if not cm._first_hit(scene, margin)(q):
-        return margin, 1
-    if margin > base:
-        if not cm._first_hit(scene, base)(q):
-            return base, 2
-        return (0.0, 3) if not cm._first_hit(scene)(q) else (-1.0, 3)
-    return (0.0, 2) if not cm._first_hit(scene)(q) else (-1.0, 2)
 
-
-def _margin(need: float, base: float) -> float:
-    """The margin to check a state with when ``need`` [m] would certify its neighbours.
-
-    The smallest of the ladder base * 2^k above ``need``, at most the cap (the largest rung
-    not above ``MAX_MARGIN``, and at least ``base``). Below ``base`` the rungs refine a grazing
-    motion; few rungs, so that the broad-phase tests cached per margin stay few.
-    """
-    cap = _cap(base)
-    if need >= cap:
-        return cap
-    margin = base
-    if need >= base:
-        while margin <= need:
+    def __init__(self, cm: Any, scene: Any, res: float):
+        self.cm, self.scene = cm, scene
+        self.base = 0.5 * res
+        self.rungs = []  # base, 2 base, 4 base, ... up to the cap
+        margin = self.base
+        while margin <= max(MAX_MARGIN, self.base):
+            self.rungs.append(margin)
             margin *= 2.0
+        self.exact = cm._first_hit(scene)
+        self.weights = np.where(cm.km.prismatic, 1.0, cm._reach(scene))
+        self.by_margin = {m: cm._first_hit(scene, m) for m in self.rungs}
+
+    def test(self, margin: float) -> Any:
+        fn = self.by_margin.get(margin)
+        return fn if fn is not None else self.cm._first_hit(self.scene, margin)
+
+    def margin(self, need: float) -> float:
+        """The margin to check a state with when ``need`` [m] would certify its neighbours.
+
+        The smallest rung above ``need`` (the largest when none is); below ``base``, the
+        halvings of it that refine a grazing motion.
+        """
+        if need >= self.base:
+            for rung in self.rungs:
+                if rung > need:
+                    return rung
+            return self.rungs[-1]
+        margin = self.base
+        while margin * 0.5 > need and margin > MIN_STEP:
+            margin *= 0.5
         return margin
-    while margin * 0.5 > need and margin > MIN_STEP:
-        margin *= 0.5
-    return margin
+
+    def clearance(self, q: np.ndarray, need: float) -> tuple[float, int]:
+        """(the margin [m] state q is certified clear by, checks made).
+
+        The rung that would certify ``need`` if q clears it, else ``base``, else 0 (free but
+        closer than ``base``), or -1 (in collision).
+        """
+        margin = self.margin(need)
+        if not self.test(margin)(q):
+            return margin, 1
+        checks = 1
+        if margin > self.base:
+            checks += 1
+            if not self.by_margin[self.base](q):
+                return self.base, checks
+        return (0.0, checks + 1) if not self.exact(q) else (-1.0, checks + 1)
 
 
-def _cap(base: float) -> float:
-    cap = base
-    while cap * 2.0 <= MAX_MARGIN:
-        cap *= 2.0
-    return cap
+def _tests(cm: Any, scene: Any, res: float) -> _Tests:
+    """The cached :class:`_Tests` of ``cm`` with ``scene`` at ``res``."""
+    cache = cm._entry(scene).tests
+    t = cache.get(res)
+    if t is None:
+        if len(cache) > 8:
+            cache.clear()
+        t = cache[res] = _Tests(cm, scene, res)
+    return t
 
 
 def prepare(cm: Any, scene: Any, res: float) -> None:
     """Build the broad-phase tests the checks at ``res`` use (exact, base up to the cap)."""
-    margin, cap = 0.5 * res, _cap(0.5 * res)
-    cm._first_hit(scene)
-    while margin <= cap:
-        cm._first_hit(scene, margin)
-        margin *= 2.0
+    _tests(cm, scene, res)
 
 
 def _collision(cm, scene, q, s, count, pairs: bool, margin: float = 0.0) -> MotionCheck:
