@@ -11,17 +11,18 @@ Protocol (fixed; printed with the results):
     2000 random configurations inside the limits (default_rng(0)), self only and with the
     scene; the sphere model's cost per configuration in batches of 1000.
   * armkit: armkit.planning.plan(robot, start, goal, scene, rng=k, timeout=2.0), RRT-Connect,
-    1 cm motion resolution (no point of the robot moves more than 1 cm between two checked
-    states), simplification included, timing excluded (planning_time).
+    motion checks certified continuously at 1 cm resolution (armkit.collision.motion),
+    planning_time: search and shortcutting, not the timing nor building the new scene's
+    collision structures (the wall time of the whole call is printed too).
   * Baseline, in the same run: plain OMPL (the same wheel) as a user writes it from OMPL's
     Python tutorial: SimpleSetup on a RealVectorStateSpace, a validity checker calling
     pinocchio.computeCollisions on the same GeometryModel and scene (pair loop),
     OMPL's discrete motion validator at setStateValidityCheckingResolution(0.005) (0.5 % of
     the space's extent: 0.065 rad steps, up to ~6 cm at the hand), RRT-Connect, timeout 2 s,
     simplifySolution; seed k through ompl.util.RNG.setSeed.
-  * Re-check: every armkit path edge and every consecutive pair of trajectory samples is
-    re-checked with pinocchio.computeCollisions (not armkit's checker) at joint steps of at
-    most 0.002 rad; "unsafe" counts plans with any state in collision.
+  * Re-check: every path edge (armkit's and the baseline's) and every consecutive pair of
+    armkit's trajectory samples is re-checked with pinocchio.computeCollisions (not armkit's
+    checker) at joint steps of at most 0.002 rad; plans with any state in collision count.
   * Columns: success %, median / mean / p95 planning time [ms] (failures count at their
     time), joint-space path length [rad], collision checks per plan.
 Targets (issue 13): success >= 99.5 %, median <= 5 ms, mean <= 25 ms per plan; a mesh check
@@ -115,11 +116,16 @@ def ompl_baseline(robot: Robot, scene: Scene, qa, qb, seed: int, timeout: float)
     t0 = time.perf_counter()
     ss.solve(timeout)
     solved = bool(ss.haveExactSolutionPath())
+    path = np.zeros((0, n))
     if solved:
         ss.simplifySolution()
+        sol = ss.getSolutionPath()
+        path = np.array(
+            [[sol.getState(k)[i] for i in range(n)] for k in range(sol.getStateCount())]
+        )
     elapsed = time.perf_counter() - t0
     ss.clear()
-    return solved, elapsed, count[0]
+    return solved, elapsed, count[0], path
 
 
 def row(name: str, times, ok, lengths, checks) -> str:
@@ -140,23 +146,31 @@ def main(n: int, families: list[str]) -> None:
     print(f"\n{n} problems per family, timeout {TIMEOUT} s; times in ms")
     print(header)
     every = {"armkit": [], "plain OMPL": []}
-    bad = 0
+    unsafe_plans = {"armkit": 0, "plain OMPL": 0}
+    walls = []
     for fam in families:
         res = {"armkit": ([], [], [], []), "plain OMPL": ([], [], [], [])}
         for p in problems(robot, fam, n):
+            t0 = time.perf_counter()
             r = plan(robot, p.q_start, p.q_goal, p.scene, rng=p.index, timeout=TIMEOUT)
-            t, ok, ln, ch = res["armkit"]
-            t.append(r.planning_time)
-            ok.append(r.success)
-            ch.append(r.checks)
+            walls.append(time.perf_counter() - t0)
+            b_ok, b_t, b_n, b_path = ompl_baseline(
+                robot, p.scene, p.q_start, p.q_goal, p.index, TIMEOUT
+            )
+            runs = {
+                "armkit": (r.planning_time, r.success, r.checks, r.path),
+                "plain OMPL": (b_t, b_ok, b_n, b_path),
+            }
+            for name, (elapsed, ok, checks, path) in runs.items():
+                t, oks, ln, ch = res[name]
+                t.append(elapsed)
+                oks.append(ok)
+                ch.append(checks)
+                if ok:
+                    ln.append(float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1))))
+                    unsafe_plans[name] += unsafe(robot, p.scene, path)
             if r.success:
-                ln.append(float(np.sum(np.linalg.norm(np.diff(r.path, axis=0), axis=1))))
-                bad += unsafe(robot, p.scene, r.path) or unsafe(robot, p.scene, r.trajectory.q)
-            b_ok, b_t, b_n = ompl_baseline(robot, p.scene, p.q_start, p.q_goal, p.index, TIMEOUT)
-            t, ok, ln, ch = res["plain OMPL"]
-            t.append(b_t)
-            ok.append(b_ok)
-            ch.append(b_n)
+                unsafe_plans["armkit"] += unsafe(robot, p.scene, r.trajectory.q)
         for name, (t, ok, ln, ch) in res.items():
             print(row(fam[:9] + " " + name, t, ok, ln, ch))
             every[name].append((t, ok, ln, ch))
@@ -164,7 +178,16 @@ def main(n: int, families: list[str]) -> None:
     for name, parts in every.items():
         t, ok, ln, ch = ([x for p in parts for x in p[i]] for i in range(4))
         print(row("all " + name, t, ok, ln, ch))
-    print(f"armkit plans with a state in collision on re-check: {bad}")
+    w = np.array(walls) * 1e3
+    print(
+        f"armkit plan() wall time (also building each new scene's collision structures and "
+        f"the timed, checked trajectory): median {np.median(w):.1f} ms, mean {w.mean():.1f} ms"
+    )
+    print(
+        "plans with a state in collision on the independent re-check: "
+        + ", ".join(f"{k} {v}" for k, v in unsafe_plans.items())
+        + " (armkit: path or trajectory; plain OMPL: path)"
+    )
 
 
 if __name__ == "__main__":
