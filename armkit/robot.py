@@ -419,8 +419,9 @@ class Robot:
     ) -> MotionCheck:
         """Is the straight joint-space motion from ``q_start`` to ``q_goal`` collision-free?
 
-        No point of the robot moves more than ``resolution`` [m] between two checked states
-        (see :meth:`armkit.collision.CollisionModel.check_motion`).
+        Certified for the whole motion, not only at sampled states; ``resolution`` [m] bounds
+        the motion between checked states near obstacles (see
+        :meth:`armkit.collision.CollisionModel.check_motion`).
 
         Raises:
             InvalidInput: Bad configurations, scene or resolution.

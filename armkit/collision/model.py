@@ -10,6 +10,11 @@ Pairs to check (as MoveIt's setup assistant does): every pair of geometries on d
 bodies, minus bodies joined by one joint (adjacent links always touch at the joint), minus the
 pairs an SRDF disables (example-robot-data ships one for the Panda, UR and other arms), minus
 the pairs :meth:`CollisionModel.disable_pairs_by_sampling` finds always or never colliding.
+
+Checks run through coal's broad phase on a checking copy in which nearly convex meshes are
+replaced by their convex hulls (:mod:`armkit.collision.hulls`): a state free on the hulls is
+free on the meshes, and a collision found on the hulls is confirmed on the meshes, so every
+answer is the meshes'.
 """
 
 from __future__ import annotations
@@ -299,8 +304,10 @@ class CollisionModel:
     ) -> MotionCheck:
         """Is the straight joint-space segment from ``q_start`` to ``q_goal`` free?
 
-        Checked at states close enough that no point of the robot (or a held part) moves
-        more than ``resolution`` [m] between two of them (see :mod:`armkit.collision.motion`).
+        Certified for the whole motion, not only at sampled states: clearance margins at
+        bisected states bound how close any checked pair comes in between; states are at
+        most ``resolution`` [m] of motion apart near obstacles, farther apart in open space,
+        finer where the motion grazes something (see :mod:`armkit.collision.motion`).
 
         Raises:
             InvalidInput: Bad configurations, scene or resolution.
@@ -324,15 +331,8 @@ class CollisionModel:
         """(N,) states the sphere model cannot clear, or None when it does not apply."""
         if scene is not None and any(o.attached_to is not None for o in scene):
             return None  # held parts are not in the sphere model
-        from ..kinematics.batch import joint_placements
-
-        sm = self.spheres
-        placements = joint_placements(self.km, Q)
-        C = sm.world_centres(Q, placements)
-        hit = sm.self_collision(C, Q, placements)
-        if scene is not None and len(scene):
-            hit |= sm.scene_collision(C, obstacles(scene))
-        return hit
+        obs = self._entry(scene).obstacles(scene) if scene is not None else []
+        return self.spheres.candidates(Q, obs)
 
     def _reach(self, scene: Scene | None) -> np.ndarray:
         """Per joint, a bound on the distance from its axis to any geometry it moves."""
@@ -403,6 +403,14 @@ class _Checker:
     reach: np.ndarray | None = None
     fast: Any = None  # the geometry with hulls (armkit.collision.hulls)
     tests: dict = field(default_factory=dict)  # resolution -> motion.py's _Tests
+    _obstacles: list | None = None
+
+    def obstacles(self, scene: Scene) -> list:
+        """The scene's free objects for the sphere model (meshes loaded once)."""
+        if self._obstacles is None:
+            self._obstacles = obstacles(scene)
+        return self._obstacles
+
     hulled: bool = False  # any mesh replaced by its hull
 
 

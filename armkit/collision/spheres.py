@@ -9,15 +9,19 @@ within ``h`` of a sample) plus the configurable ``padding``. So every point of t
 lies inside the union of the spheres; coal checks surfaces, so a configuration the spheres
 call free is free on the meshes too.
 
-**Checking.** Sphere centres move with their joints; for N configurations the joint placements
-come from one vectorised FK (:func:`armkit.kinematics.batch.joint_placements`) and every
-checked pair of spheres, and every sphere against every obstacle (exact sphere-box,
-sphere-sphere and sphere-cylinder distances), is one NumPy expression over (N, pairs). The
-sphere model answers "free" finally and "collision" only as a candidate, to be confirmed on
-the meshes (VAMP's idea: check the states of an edge together). Today it serves distances
-(``robot.distance``, which never exceed the true ones); motion and batch checks go straight to
-coal's broad phase, since on the Panda one broad-phase mesh check (8-11 µs) costs less than
-this NumPy evaluation per state (14-19 µs, see benchmarks/RESULTS.md).
+**Checking.** Sphere centres move with their joints. For N configurations the batch kernel
+(:meth:`SphereModel.candidates`) runs one vectorised FK in float32
+(:func:`armkit.kinematics.batch.joint_placements`; radii grown by ``FLOAT32_SLACK`` to cover
+the rounding), places the centres coordinate-major, (3, N, S), so that every NumPy operation
+runs along a long axis, tests each geometry's bounding sphere first (against the other
+geometries of its checked pairs, and against each obstacle with exact sphere-box,
+sphere-sphere and sphere-cylinder signed distances) and the spheres of a geometry one by one
+only where its bounding sphere reaches something. The sphere model answers "free" finally and
+"collision" only as a candidate, to be confirmed on the meshes. It costs 5-10 µs per Panda
+configuration in batches of 1000 among 5-12 obstacles (benchmarks/planning.py): no less than
+one broad-phase check on the hulls of the meshes (:mod:`armkit.collision.hulls`, 7-9 µs) that
+gives the exact answer, so motion and batch checks use the latter; the sphere model serves
+distances (``robot.distance``, which never exceed the true ones).
 """
 
 from __future__ import annotations
@@ -29,6 +33,11 @@ import numpy as np
 
 #: Surface sampling spacing [m] used for fitting.
 SAMPLE_SPACING = 0.01
+#: Configurations per chunk of the batch kernel (its arrays stay in the cache).
+CHUNK = 1024
+#: Added to every radius in the float32 batch kernel [m]: far above its rounding (about
+#: 1e-7 relative on coordinates of a few metres, over a dozen operations).
+FLOAT32_SLACK = 1e-5
 
 
 def surface_points(geometry: Any, spacing: float = SAMPLE_SPACING) -> np.ndarray:
@@ -198,6 +207,35 @@ class SphereModel:
         pairs = np.array(cm._pairs, dtype=int).reshape(-1, 2)
         self.ga, self.gb = pairs[:, 0], pairs[:, 1]
         self.g_rsum2 = (self.coarse_radius[self.ga] + self.coarse_radius[self.gb]) ** 2
+        # per joint: its spheres' indices and their centres (3, S_j), for one product each
+        self._groups = [
+            (j, idx, self.centres[idx].T.copy())
+            for j in np.unique(self.joint)
+            for idx in [np.flatnonzero(self.joint == j)]
+        ]
+        self._coarse_groups = [
+            (j, idx, self.coarse_centre[idx].T.copy())
+            for j in np.unique(self.coarse_joint)
+            for idx in [np.flatnonzero(self.coarse_joint == j)]
+        ]
+        # float32 copies for the batch kernel; radii grown by FLOAT32_SLACK, which bounds the
+        # rounding of float32 FK and centres (relative 1e-7 on metre-sized coordinates)
+        grow = FLOAT32_SLACK
+        self._float32 = {
+            "groups": [(j, idx, c.astype(np.float32)) for j, idx, c in self._groups],
+            "coarse_groups": [(j, i, c.astype(np.float32)) for j, i, c in self._coarse_groups],
+            "radii": (self.radii + grow).astype(np.float32),
+            "coarse_radius": (self.coarse_radius + grow).astype(np.float32),
+            "rsum2": ((self.radii[self.ia] + self.radii[self.ib] + 2 * grow) ** 2).astype(
+                np.float32
+            ),
+            "g_rsum2": (
+                (self.coarse_radius[self.ga] + self.coarse_radius[self.gb] + 2 * grow) ** 2
+            ).astype(np.float32),
+        }
+        # each geometry's spheres, padded to one width (the pad repeats a sphere)
+        width = max(len(v) for v in by_geom.values())
+        self._of_geom = np.array([np.resize(by_geom[g], width) for g in range(n_geom)], dtype=int)
 
     def world_centres(self, Q: np.ndarray, placements: Any = None) -> np.ndarray:
         """(N, S, 3) sphere centres for each row of a validated ``Q`` (N, nq).
@@ -207,11 +245,14 @@ class SphereModel:
         from ..kinematics.batch import joint_placements
 
         R, p = joint_placements(self.cm.km, Q) if placements is None else placements
-        Rj, pj = R[:, self.joint], p[:, self.joint]
-        return np.einsum("nsij,sj->nsi", Rj, self.centres) + pj
+        return _place(R, p, self._groups, len(self.radii))
 
     def self_collision(
-        self, C: np.ndarray, Q: np.ndarray | None = None, placements: Any = None
+        self,
+        C: np.ndarray,
+        Q: np.ndarray | None = None,
+        placements: Any = None,
+        G: np.ndarray | None = None,
     ) -> np.ndarray:
         """(N,) candidate self-collisions from world centres ``C`` (N, S, 3).
 
@@ -224,7 +265,8 @@ class SphereModel:
         if Q is None or not len(self.ga):
             d = C[:, self.ia] - C[:, self.ib]
             return ((d * d).sum(axis=2) < self.rsum2).any(axis=1)
-        G = self._coarse_centres(Q, placements)
+        if G is None:
+            G = self._coarse_centres(Q, placements)
         dg = G[:, self.ga] - G[:, self.gb]
         near = (dg * dg).sum(axis=2) < self.g_rsum2  # (N, geometry pairs)
         rows, k = np.nonzero(near[:, self.gp])  # only the sphere pairs of near geometries
@@ -239,8 +281,7 @@ class SphereModel:
         from ..kinematics.batch import joint_placements
 
         R, p = joint_placements(self.cm.km, Q) if placements is None else placements
-        Rj, pj = R[:, self.coarse_joint], p[:, self.coarse_joint]
-        return np.einsum("ngij,gj->ngi", Rj, self.coarse_centre) + pj
+        return _place(R, p, self._coarse_groups, len(self.coarse_radius))
 
     def distance(self, q: np.ndarray, scene: Any, cm: Any) -> Any:
         """The smallest sphere distance at one configuration (see CollisionModel.distance)."""
@@ -274,24 +315,127 @@ class SphereModel:
         return Distance(*best)
 
     def scene_collision(
-        self, C: np.ndarray, obstacles: list[tuple[str, Any, np.ndarray]]
+        self,
+        C: np.ndarray,
+        obstacles: list[tuple[str, Any, np.ndarray]],
+        G: np.ndarray | None = None,
     ) -> np.ndarray:
-        """(N,) candidate collisions of the spheres with free obstacles ``(shape, size, T)``."""
+        """(N,) candidate collisions of the spheres with free obstacles ``(shape, size, T)``.
+
+        With the coarse centres ``G`` (N, geometries, 3) each geometry's bounding sphere is
+        tested first, and only the spheres of geometries whose bounding sphere reaches an
+        obstacle are tested one by one.
+        """
         hit = np.zeros(len(C), dtype=bool)
         for shape, size, T in obstacles:
-            local = (C - T[:3, 3]) @ T[:3, :3]  # (N, S, 3) in the obstacle's frame
-            if shape == "sphere":
-                d = np.linalg.norm(local, axis=2) - size[0]
-            elif shape == "box":
-                q = np.abs(local) - 0.5 * np.asarray(size)
-                d = np.linalg.norm(np.maximum(q, 0.0), axis=2) + np.minimum(q.max(axis=2), 0.0)
-            else:  # cylinder (radius, length) along z, or a mesh's bounding spheres
-                radial = np.linalg.norm(local[..., :2], axis=2) - size[0]
-                axial = np.abs(local[..., 2]) - 0.5 * size[1]
-                out = np.stack([np.maximum(radial, 0.0), np.maximum(axial, 0.0)], axis=2)
-                d = np.linalg.norm(out, axis=2) + np.minimum(np.maximum(radial, axial), 0.0)
-            hit |= (d < self.radii).any(axis=1)
+            if G is None:
+                hit |= (_signed_distance(shape, size, T, C) < self.radii).any(axis=1)
+                continue
+            rows, geoms = np.nonzero(
+                _signed_distance(shape, size, T, G) < self.coarse_radius
+            )  # (config, geometry) pairs whose bounding sphere reaches the obstacle
+            if not len(rows):
+                continue
+            spheres = self._of_geom[geoms]  # (k, width)
+            d = _signed_distance(shape, size, T, C[rows[:, None], spheres])
+            near = (d < self.radii[spheres]).any(axis=1)
+            hit[rows[near]] = True
         return hit
+
+    def candidates(self, Q: np.ndarray, obstacles: list, placements: Any = None) -> np.ndarray:
+        """(N,) configurations of a validated ``Q`` (N, nq) the spheres cannot clear.
+
+        The batch kernel: one vectorised FK, the centres coordinate-major (3, N, S) so that
+        every NumPy operation runs along a long axis, each geometry's bounding sphere tested
+        first (against the other geometries of its checked pairs and against each free
+        obstacle ``(shape, size, T)``), and only the spheres of geometries whose bounding
+        sphere reaches something tested one by one.
+        """
+        from ..kinematics.batch import joint_placements
+
+        out = np.zeros(len(Q), dtype=bool)
+        for k in range(0, len(Q), CHUNK):  # chunks that stay in the cache
+            R, p = joint_placements(self.cm.km, Q[k : k + CHUNK], dtype=np.float32)
+            out[k : k + CHUNK] = self._chunk(R, p, obstacles)
+        return out
+
+    def _chunk(self, R: np.ndarray, p: np.ndarray, obstacles: list) -> np.ndarray:
+        f = self._float32
+        C = _place3(R, p, f["groups"], len(self.radii))
+        G = _place3(R, p, f["coarse_groups"], len(self.coarse_radius))
+        hit = np.zeros(R.shape[0], dtype=bool)
+        if len(self.ga):
+            dg = G[:, :, self.ga] - G[:, :, self.gb]
+            near = (dg[0] ** 2 + dg[1] ** 2 + dg[2] ** 2) < f["g_rsum2"]  # (N, pairs)
+            rows, k = np.nonzero(near[:, self.gp])  # the sphere pairs of near geometries
+            if len(rows):
+                d = C[:, rows, self.ia[k]] - C[:, rows, self.ib[k]]
+                hit[rows[(d[0] ** 2 + d[1] ** 2 + d[2] ** 2) < f["rsum2"][k]]] = True
+        n, ng = G.shape[1], G.shape[2]
+        for shape, size, T in obstacles:
+            d = _signed3(shape, size, T, G.reshape(3, -1)).reshape(n, ng)
+            rows, geoms = np.nonzero(d < f["coarse_radius"])
+            if not len(rows):
+                continue
+            spheres = self._of_geom[geoms]  # (k, width)
+            P = C[:, rows[:, None], spheres].reshape(3, -1)
+            d = _signed3(shape, size, T, P).reshape(spheres.shape)
+            hit[rows[(d < f["radii"][spheres]).any(axis=1)]] = True
+        return hit
+
+
+def _place3(R: np.ndarray, p: np.ndarray, groups: list, count: int) -> np.ndarray:
+    """(3, N, count) points given in their joints' frames, coordinate-major."""
+    N = R.shape[0]
+    out = np.empty((3, N, count), dtype=R.dtype)
+    for j, idx, local in groups:
+        Rt = np.ascontiguousarray(R[:, j].transpose(1, 0, 2)).reshape(3 * N, 3)
+        out[:, :, idx] = (Rt @ local).reshape(3, N, -1) + p[:, j].T[:, :, None]
+    return out
+
+
+def _signed3(shape: str, size: Any, T: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """Signed distance from points ``P`` (3, M) in world axes to an obstacle at ``T``: (M,)."""
+    R, t = T[:3, :3].astype(P.dtype), T[:3, 3:4].astype(P.dtype)
+    x, y, z = R.T @ (P - t)  # in the obstacle's frame
+    if shape == "sphere":
+        return np.sqrt(x * x + y * y + z * z) - size[0]
+    if shape == "box":
+        hx, hy, hz = 0.5 * np.asarray(size, dtype=float)
+        qx, qy, qz = np.abs(x) - hx, np.abs(y) - hy, np.abs(z) - hz
+        ox, oy, oz = np.maximum(qx, 0.0), np.maximum(qy, 0.0), np.maximum(qz, 0.0)
+        inner = np.minimum(np.maximum(np.maximum(qx, qy), qz), 0.0)
+        return np.sqrt(ox * ox + oy * oy + oz * oz) + inner
+    radial = np.sqrt(x * x + y * y) - size[0]  # a cylinder along z
+    axial = np.abs(z) - 0.5 * size[1]
+    ro, ao = np.maximum(radial, 0.0), np.maximum(axial, 0.0)
+    return np.sqrt(ro * ro + ao * ao) + np.minimum(np.maximum(radial, axial), 0.0)
+
+
+def _place(R: np.ndarray, p: np.ndarray, groups: list, count: int) -> np.ndarray:
+    """(N, count, 3) points given in their joints' frames, for joint placements (R, p)."""
+    N = R.shape[0]
+    out = np.empty((N, count, 3))
+    for j, idx, local in groups:  # rows of the stacked rotations times the local points
+        Rs = np.ascontiguousarray(R[:, j]).reshape(3 * N, 3)
+        out[:, idx] = np.swapaxes((Rs @ local).reshape(N, 3, -1), 1, 2) + p[:, j, None, :]
+    return out
+
+
+def _signed_distance(shape: str, size: Any, T: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """Signed distance from points ``P`` (..., 3) in world axes to an obstacle at ``T``."""
+    # in the obstacle's frame, as one (M, 3) @ (3, 3) product (a stacked matmul of small
+    # matrices is a loop in NumPy)
+    local = ((P.reshape(-1, 3) - T[:3, 3]) @ T[:3, :3]).reshape(P.shape)
+    if shape == "sphere":
+        return np.linalg.norm(local, axis=-1) - size[0]
+    if shape == "box":
+        q = np.abs(local) - 0.5 * np.asarray(size)
+        return np.linalg.norm(np.maximum(q, 0.0), axis=-1) + np.minimum(q.max(axis=-1), 0.0)
+    radial = np.linalg.norm(local[..., :2], axis=-1) - size[0]  # a cylinder along z
+    axial = np.abs(local[..., 2]) - 0.5 * size[1]
+    outside = np.hypot(np.maximum(radial, 0.0), np.maximum(axial, 0.0))
+    return outside + np.minimum(np.maximum(radial, axial), 0.0)
 
 
 def obstacles(scene: Any) -> list[tuple[str, tuple[float, ...], np.ndarray]]:

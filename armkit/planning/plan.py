@@ -131,7 +131,7 @@ def plan(
         timeout: Planning time budget [s].
         rng: Seed (int) or Generator: equal seeds give equal plans.
         simplify: Shortcut the path (:mod:`armkit.planning.shortcut`).
-        resolution: Motion-check resolution [m] (see :func:`armkit.collision.motion`).
+        resolution: Motion-check resolution [m] (see :mod:`armkit.collision.motion`).
         max_velocity: Joint speed limits for the timing (default: the URDF's; 1 rad/s when the
             URDF lacks a limit for any joint).
         max_acceleration: Joint acceleration limits [rad/s²] for the timing.
