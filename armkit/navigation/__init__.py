@@ -1,0 +1,19 @@
+"""Mobile-robot navigation on occupancy grids (Corke, *RVC*, ch. 5).
+
+Every planner is built on an :class:`OccupancyGrid` and answers ``query(start, goal)`` with a
+:class:`NavPath` (cells in x-y order, points in metres, cost, cells expanded).
+"""
+
+from .astar import AStarPlanner
+from .distance_transform import DistanceTransformPlanner
+from .dstar_lite import DStarLitePlanner
+from .grid import OccupancyGrid
+from .path import NavPath
+
+__all__ = [
+    "AStarPlanner",
+    "DStarLitePlanner",
+    "DistanceTransformPlanner",
+    "NavPath",
+    "OccupancyGrid",
+]

@@ -1,0 +1,96 @@
+r"""A* on an occupancy grid: the exact shortest 8-connected path (Hart, Nilsson and Raphael 1968).
+
+Moves and costs are those of :func:`armkit.navigation.grid.moves` (no corner cutting). The
+heuristic is the octile distance :math:`h = \max(|dx|, |dy|) + (\sqrt2 - 1)\min(|dx|, |dy|)`,
+the exact cost on an empty grid: admissible and consistent, so the first time the goal is
+taken from the queue its cost is the optimum. The search runs on flat cell indices of a grid
+padded with an occupied border (no bounds tests in the inner loop), with a binary heap.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+
+import numpy as np
+
+from .grid import MOVES, STEP, OccupancyGrid
+from .path import NavPath, failure, from_cells
+
+
+class AStarPlanner:
+    """A* between two cells of a grid (see the module docstring).
+
+    Args:
+        grid: The :class:`OccupancyGrid`.
+    """
+
+    def __init__(self, grid: OccupancyGrid):
+        if not isinstance(grid, OccupancyGrid):
+            from ..errors import InvalidInput
+
+            raise InvalidInput(f"grid must be an OccupancyGrid, got {type(grid).__name__}")
+        self.grid = grid
+        h, w = grid.shape
+        self._w = w + 2
+        free = np.zeros((h + 2, w + 2), dtype=bool)
+        free[1:-1, 1:-1] = ~grid.occupied
+        self._free = free.ravel().tolist()
+
+    def plan(self) -> None:
+        """Nothing to prepare: A* searches per query (kept for the common planner interface)."""
+
+    def query(self, start: object, goal: object) -> NavPath:
+        """The shortest path from ``start`` to ``goal`` (x-y cells).
+
+        Raises:
+            InvalidInput: A start or goal outside the grid or occupied.
+        """
+        sx, sy = self.grid.check_cell(start, "start")
+        gx, gy = self.grid.check_cell(goal, "goal")
+        W = self._w
+        free = self._free
+        s, g = (sy + 1) * W + sx + 1, (gy + 1) * W + gx + 1
+        steps = [(dy * W + dx, dx, dy, c) for (dx, dy), c in zip(MOVES, STEP, strict=True)]
+        r2m1 = math.sqrt(2.0) - 1.0
+        inf = math.inf
+        cost = [inf] * len(free)
+        cost[s] = 0.0
+        parent = {s: -1}
+        closed = bytearray(len(free))
+        heap = [(0.0, 0.0, s)]
+        expanded = 0
+        pop, push = heapq.heappop, heapq.heappush
+        gx1, gy1 = gx + 1, gy + 1
+        while heap:
+            _, gc, u = pop(heap)
+            if closed[u]:
+                continue
+            if u == g:
+                return from_cells(self.grid, _cells(parent, g, W), expanded)
+            closed[u] = 1
+            expanded += 1
+            for off, dx, dy, c in steps:
+                v = u + off
+                if not free[v] or closed[v]:
+                    continue
+                if dx and dy and not (free[u + dx] and free[u + dy * W]):
+                    continue  # would cut an occupied corner
+                nc = gc + c
+                if nc < cost[v]:
+                    cost[v] = nc
+                    parent[v] = u
+                    ex, ey = abs(v % W - gx1), abs(v // W - gy1)
+                    push(heap, (nc + (ex + r2m1 * ey if ex > ey else ey + r2m1 * ex), nc, v))
+        return failure(
+            f"no path from {(sx, sy)} to {(gx, gy)}: the goal is not reachable", expanded
+        )
+
+
+def _cells(parent: dict[int, int], g: int, W: int) -> list[tuple[int, int]]:
+    out = []
+    u = g
+    while u != -1:
+        out.append((u % W - 1, u // W - 1))
+        u = parent[u]
+    return out[::-1]

@@ -1,0 +1,278 @@
+r"""D* Lite: shortest paths that are repaired, not recomputed, when the map changes.
+
+Koenig and Likhachev, "D* Lite", AAAI 2002 (the basic version of their Figure 3). The search
+runs backwards, from the goal: every cell keeps ``g`` (its cost to the goal so far) and
+``rhs`` (the one-step look-ahead :math:`\min_{s'} c(s, s') + g(s')`); a cell is consistent when
+the two agree, and a priority queue holds exactly the inconsistent ones, keyed
+:math:`[\min(g, rhs) + h(s_{start}, s) + k_m;\ \min(g, rhs)]` with the octile heuristic
+:math:`h` and :math:`k_m` summing the heuristic distance the robot has moved. When cells change
+(:meth:`DStarLitePlanner.set_occupied`, or a sensor callback while following the path), only
+the cells around them are updated, and the queue is processed until the start is consistent:
+the work is proportional to the part of the map whose distances changed and that matters for
+the start, not to the map.
+
+Moves and costs are those of :func:`armkit.navigation.grid.moves` (no corner cutting), so
+D* Lite's paths cost what A*'s do. The first plan computes every cell's distance to the goal
+with a compiled Dijkstra (:class:`~armkit.navigation.DistanceTransformPlanner`'s), which
+leaves every cell consistent and the queue empty -- a valid D* Lite state, from which each
+replanning is the incremental repair above.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections.abc import Callable, Iterable
+
+import numpy as np
+
+from ..errors import InvalidInput
+from .distance_transform import DistanceTransformPlanner
+from .grid import MOVES, STEP, OccupancyGrid
+from .path import NavPath, failure, from_cells
+
+INF = math.inf
+_R2M1 = math.sqrt(2.0) - 1.0
+#: Keys closer than this compare as equal: the same sum of steps added in another order differs
+#: in the last bits, and a rounding-broken tie would stop the search one cell early.
+KEY_TOLERANCE = 1e-9
+
+
+def _less(a: tuple[float, float], b: tuple[float, float]) -> bool:
+    """Lexicographic a < b, with components within KEY_TOLERANCE counted equal."""
+    if a[0] < b[0] - KEY_TOLERANCE:
+        return True
+    return a[0] <= b[0] + KEY_TOLERANCE and a[1] < b[1] - KEY_TOLERANCE
+
+
+class DStarLitePlanner:
+    """D* Lite on an occupancy grid (see the module docstring).
+
+    Args:
+        grid: The :class:`OccupancyGrid` (not modified: the planner keeps its own copy of
+            the occupancy, changed by :meth:`set_occupied`).
+    """
+
+    def __init__(self, grid: OccupancyGrid):
+        if not isinstance(grid, OccupancyGrid):
+            raise InvalidInput(f"grid must be an OccupancyGrid, got {type(grid).__name__}")
+        self.grid = grid
+        h, w = grid.shape
+        self._w = w + 2
+        free = np.zeros((h + 2, w + 2), dtype=bool)
+        free[1:-1, 1:-1] = ~grid.occupied
+        self._free = bytearray(free.ravel().tobytes())
+        self._steps = [
+            (dy * self._w + dx, dx, dy, c) for (dx, dy), c in zip(MOVES, STEP, strict=True)
+        ]
+        self.goal: tuple[int, int] | None = None
+        self._changed: set[int] = set()
+
+    # ----------------------------------------------------------------- the map
+    @property
+    def occupied(self) -> np.ndarray:
+        """(H, W) the planner's current occupancy (the grid's, changed by set_occupied)."""
+        h, w = self.grid.shape
+        a = np.frombuffer(bytes(self._free), dtype=bool).reshape(h + 2, w + 2)
+        return ~a[1:-1, 1:-1]
+
+    def set_occupied(self, cells: Iterable[object], occupied: bool = True) -> None:
+        """Mark (x, y) cells occupied (or free); the next :meth:`query` replans around them.
+
+        Raises:
+            InvalidInput: A cell outside the grid.
+        """
+        W, value = self._w, 0 if occupied else 1
+        for cell in cells:
+            x, y = self.grid.check_cell(cell, "cell", occupied_ok=True)
+            u = (y + 1) * W + x + 1
+            if self._free[u] != value:
+                self._free[u] = value
+                self._changed.add(u)
+
+    # ----------------------------------------------------------------- planning
+    def plan(self, goal: object) -> None:
+        """Distances of every cell to ``goal`` on the current map (all cells consistent).
+
+        Raises:
+            InvalidInput: A goal outside the grid or occupied.
+        """
+        gx, gy = self._cell(goal, "goal")
+        h, w = self.grid.shape
+        dt = DistanceTransformPlanner(OccupancyGrid(self.occupied), "euclidean")
+        dist = dt.plan((gx, gy))
+        padded = np.full((h + 2, w + 2), INF)
+        padded[1:-1, 1:-1] = dist
+        self._g = padded.ravel().tolist()
+        self._rhs = list(self._g)
+        self._queue: list[tuple[float, float, int]] = []
+        self._key: dict[int, tuple[float, float]] = {}
+        self._km = 0.0
+        self._last: int | None = None
+        self._changed.clear()
+        self.goal = (gx, gy)
+        self._goal = (gy + 1) * self._w + gx + 1
+        self._initial = int(np.isfinite(dist).sum())
+
+    def query(self, start: object, goal: object = None) -> NavPath:
+        """The shortest path from ``start`` to ``goal`` on the current map.
+
+        With the goal of the last plan (or none given) this repairs that plan for the cells
+        changed since and the robot's new start; a new goal plans from scratch. ``expanded``
+        counts the cells taken from the queue (the first plan: the cells Dijkstra reached).
+
+        Raises:
+            InvalidInput: A start or goal outside the grid or occupied, or no goal at all.
+        """
+        expanded = 0
+        if (goal is not None and self._cell(goal, "goal") != self.goal) or self.goal is None:
+            if goal is None:
+                raise InvalidInput("no goal: call plan(goal) first or pass goal=")
+            self.plan(goal)
+            expanded = self._initial
+        sx, sy = self._cell(start, "start")
+        s = (sy + 1) * self._w + sx + 1
+        if not self._free[self._goal]:
+            return failure(f"the goal {self.goal} has become occupied", expanded)
+        if self._last is not None and s != self._last:
+            self._km += self._h(self._last, s)
+        self._last = s
+        for u in self._changed:
+            for v in self._around(u):
+                self._update(v, s)
+        self._changed.clear()
+        expanded += self._compute(s)
+        if self._g[s] == INF:
+            return failure(f"no path from {(sx, sy)} to {self.goal}: not reachable", expanded)
+        return from_cells(self.grid, self._descend(s), expanded)
+
+    def follow(
+        self,
+        start: object,
+        sense: Callable[[tuple[int, int]], Iterable[object]],
+        max_steps: int | None = None,
+    ) -> NavPath:
+        """Drive from ``start`` to the goal one cell at a time, replanning as the map is revealed.
+
+        The RVC "sensor" pattern: before each step ``sense(cell)`` returns the cells it finds
+        occupied from there (revealed obstacles); they are marked and the plan repaired.
+        Returns the path actually driven, its cost, and all cells expanded on the way.
+
+        Raises:
+            InvalidInput: As :meth:`query`, or no goal planned.
+        """
+        if self.goal is None:
+            raise InvalidInput("no goal: call plan(goal) first")
+        cell = self._cell(start, "start")
+        driven, expanded = [cell], 0
+        for _ in range(max_steps or 4 * self.grid.occupied.size):
+            self.set_occupied(c for c in sense(cell) if tuple(c) != cell)
+            path = self.query(cell)
+            expanded += path.expanded
+            if not path.success:
+                return failure(path.reason, expanded)
+            if cell == self.goal:
+                return from_cells(self.grid, driven, expanded)
+            cell = tuple(int(v) for v in path.cells[1])
+            driven.append(cell)
+        return failure("gave up: the step limit was reached", expanded)
+
+    # ----------------------------------------------------------------- D* Lite
+    def _cell(self, cell: object, name: str) -> tuple[int, int]:
+        x, y = self.grid.check_cell(cell, name, occupied_ok=True)
+        if not self._free[(y + 1) * self._w + x + 1]:
+            raise InvalidInput(f"{name} {(x, y)} is an occupied cell; choose a free one")
+        return x, y
+
+    def _h(self, a: int, b: int) -> float:
+        W = self._w
+        dx, dy = abs(a % W - b % W), abs(a // W - b // W)
+        return dx + _R2M1 * dy if dx > dy else dy + _R2M1 * dx
+
+    def _around(self, u: int) -> list[int]:
+        """``u`` and its eight neighbours: every cell whose moves a change of ``u`` affects.
+
+        (The moves into and out of u, and the diagonals that pass beside it.)
+        """
+        return [u] + [u + off for off, _, _, _ in self._steps]
+
+    def _rhs_of(self, u: int) -> float:
+        free, g, W = self._free, self._g, self._w
+        if not free[u]:
+            return INF
+        best = INF
+        for off, dx, dy, c in self._steps:
+            v = u + off
+            if free[v] and (not (dx and dy) or (free[u + dx] and free[u + dy * W])):
+                t = c + g[v]
+                if t < best:
+                    best = t
+        return best
+
+    def _update(self, u: int, s: int) -> None:
+        if u != self._goal:
+            self._rhs[u] = self._rhs_of(u)
+        self._key.pop(u, None)
+        g, rhs = self._g[u], self._rhs[u]
+        if g != rhs:
+            m = g if g < rhs else rhs
+            key = (m + self._h(s, u) + self._km, m)
+            self._key[u] = key
+            heapq.heappush(self._queue, (key[0], key[1], u))
+
+    def _compute(self, s: int) -> int:
+        """Process the queue until the start is consistent; returns the cells expanded.
+
+        The paper's basic ComputeShortestPath (its Figure 3), with keys compared to within
+        KEY_TOLERANCE.
+        """
+        queue, key_of, g, rhs = self._queue, self._key, self._g, self._rhs
+        pop, push, update = heapq.heappop, heapq.heappush, self._update
+        offsets = [off for off, _, _, _ in self._steps]
+        expanded = 0
+        while queue:
+            k1, k2, u = queue[0]
+            if key_of.get(u) != (k1, k2):
+                pop(queue)  # stale: removed or re-keyed since
+                continue
+            ms = g[s] if g[s] < rhs[s] else rhs[s]
+            if not _less((k1, k2), (ms + self._km, ms)) and rhs[s] == g[s]:  # h(s, s) = 0
+                break
+            pop(queue)
+            del key_of[u]
+            expanded += 1
+            m = g[u] if g[u] < rhs[u] else rhs[u]
+            new = (m + self._h(s, u) + self._km, m)
+            if _less((k1, k2), new):
+                key_of[u] = new
+                push(queue, (new[0], new[1], u))
+                continue
+            if g[u] > rhs[u]:
+                g[u] = rhs[u]
+            else:
+                g[u] = INF
+                update(u, s)
+            for off in offsets:
+                update(u + off, s)
+        return expanded
+
+    def _descend(self, s: int) -> list[tuple[int, int]]:
+        """From the start, to the neighbour minimising step + g, to the goal."""
+        free, g, W = self._free, self._g, self._w
+        cells, u = [], s
+        for _ in range(len(g)):
+            cells.append((u % W - 1, u // W - 1))
+            if u == self._goal:
+                return cells
+            best, nxt = INF, -1
+            for off, dx, dy, c in self._steps:
+                v = u + off
+                if free[v] and (not (dx and dy) or (free[u + dx] and free[u + dy * W])):
+                    t = c + g[v]
+                    if t < best:
+                        best, nxt = t, v
+            u = nxt
+        raise AssertionError("descent did not reach the goal")  # pragma: no cover
+
+    def __repr__(self) -> str:
+        return f"DStarLitePlanner({self.grid!r}, goal={self.goal})"

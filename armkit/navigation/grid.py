@@ -1,0 +1,352 @@
+r"""Occupancy grids: the map every navigation planner works on (Corke, *RVC*, ch. 5).
+
+A grid is an (H, W) array of booleans, True where a cell is occupied. Cells are addressed as in
+RVC, ``(x, y) = (column, row)``; the centre of cell (x, y) lies at ``origin + (x, y) *
+cell_size`` in world coordinates (metres), so :meth:`OccupancyGrid.world_to_cell` rounds and
+:meth:`OccupancyGrid.cell_to_world` multiplies.
+
+Moves between cells (every grid planner uses the same rule, :func:`moves`): to the eight
+neighbours, at a cost of one cell size for a straight step and :math:`\sqrt2` cell sizes for a
+diagonal one, and a diagonal step only when both cells it passes between are free (a path
+never cuts an occupied corner).
+
+Inflation by a robot radius marks every cell whose centre lies within the radius of an
+occupied cell's centre: a Euclidean distance transform (``scipy.ndimage``), not a square
+kernel.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .._validation import as_rng, as_scalar, as_vector
+from ..errors import InvalidInput
+
+#: The eight moves (dx, dy) and their lengths in cells; straight moves first.
+MOVES = ((1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1))
+STEP = tuple(math.hypot(dx, dy) for dx, dy in MOVES)
+
+
+class OccupancyGrid:
+    """A 2-D occupancy grid (see the module docstring).
+
+    Args:
+        occupied: (H, W) array, True (or 1) where occupied, False (or 0) where free.
+        cell_size: Side of a cell [m].
+        origin: World coordinates [m] of the centre of cell (0, 0).
+
+    Raises:
+        InvalidInput: Not a non-empty 2-D array, values other than 0/1 or booleans (the
+            first such cell is named), or a bad cell size or origin.
+    """
+
+    def __init__(self, occupied: object, cell_size: float = 1.0, origin: object = (0.0, 0.0)):
+        self.occupied = _binary(occupied)
+        self.occupied.setflags(write=False)
+        self.cell_size = as_scalar(cell_size, "cell_size")
+        if not self.cell_size > 0.0:
+            raise InvalidInput(f"cell_size must be > 0 m, got {self.cell_size}")
+        self.origin = as_vector(origin, 2, "origin")
+
+    # ----------------------------------------------------------------- construction
+    @classmethod
+    def from_file(
+        cls,
+        path: str | Path,
+        cell_size: float = 1.0,
+        origin: object = (0.0, 0.0),
+        *,
+        key: str | None = None,
+        threshold: float = 0.5,
+    ) -> OccupancyGrid:
+        """A grid from a ``.npy`` array, a MATLAB ``.mat`` file or a PNG image.
+
+        An image is occupied where it is dark (grey level below ``threshold`` of white);
+        its top row is the grid's last row (y up, as a map is drawn). A ``.mat`` file's
+        array is the variable ``key``, or its only 2-D variable.
+
+        Raises:
+            InvalidInput: Unreadable file, unknown suffix, no or several 2-D variables in a
+                ``.mat`` file without ``key``, or non-binary values in an array.
+        """
+        p = Path(path)
+        suffix = p.suffix.lower()
+        try:
+            if suffix == ".npy":
+                data = np.load(p, allow_pickle=False)
+            elif suffix == ".mat":
+                data = _mat_array(p, key)
+            elif suffix == ".png":
+                data = _image_occupied(p, threshold)
+            else:
+                raise InvalidInput(f"unknown map file type {suffix!r}: use .npy, .mat or .png")
+        except OSError as e:
+            raise InvalidInput(f"cannot read the map {str(p)!r}: {e}") from e
+        return cls(data, cell_size, origin)
+
+    @classmethod
+    def random(
+        cls,
+        shape: tuple[int, int],
+        kind: str = "clutter",
+        density: float = 0.2,
+        rng: object = None,
+        cell_size: float = 1.0,
+    ) -> OccupancyGrid:
+        """A seeded random map for tests.
+
+        ``"clutter"``: rectangles covering about ``density`` of the map; ``"maze"``: a perfect
+        maze (every free cell reachable along exactly one path), corridors one cell wide.
+
+        Raises:
+            InvalidInput: A shape smaller than 3 x 3, an unknown kind, or a density outside
+                [0, 0.9].
+        """
+        h, w = _shape(shape)
+        gen = as_rng(rng)
+        if kind == "maze":
+            return cls(_maze(h, w, gen), cell_size)
+        if kind != "clutter":
+            raise InvalidInput(f"kind must be 'clutter' or 'maze', got {kind!r}")
+        dens = as_scalar(density, "density")
+        if not 0.0 <= dens <= 0.9:
+            raise InvalidInput(f"density must be in [0, 0.9], got {dens}")
+        return cls(_clutter(h, w, dens, gen), cell_size)
+
+    # ----------------------------------------------------------------- geometry
+    @property
+    def shape(self) -> tuple[int, int]:
+        """(H, W): rows, columns."""
+        return self.occupied.shape
+
+    @property
+    def width(self) -> int:
+        """W: columns (the x extent in cells)."""
+        return self.occupied.shape[1]
+
+    @property
+    def height(self) -> int:
+        """H: rows (the y extent in cells)."""
+        return self.occupied.shape[0]
+
+    def world_to_cell(self, point: object) -> tuple[int, int]:
+        """The (x, y) cell whose square contains the world point (x, y) [m].
+
+        Raises:
+            InvalidInput: Not a finite 2-vector, or outside the grid.
+        """
+        p = as_vector(point, 2, "point")
+        x, y = np.floor((p - self.origin) / self.cell_size + 0.5).astype(int)
+        return self.check_cell((int(x), int(y)), "point", occupied_ok=True)
+
+    def cell_to_world(self, cell: object) -> np.ndarray:
+        """World coordinates [m] of the centre of an (x, y) cell (or of (N, 2) cells)."""
+        c = np.asarray(cell, dtype=float)
+        return self.origin + c * self.cell_size
+
+    def is_occupied(self, cell: object) -> bool:
+        """True if the (x, y) cell is occupied.
+
+        Raises:
+            InvalidInput: Not an integer cell inside the grid.
+        """
+        x, y = self.check_cell(cell, "cell", occupied_ok=True)
+        return bool(self.occupied[y, x])
+
+    def check_cell(
+        self, cell: object, name: str = "cell", occupied_ok: bool = False
+    ) -> tuple[int, int]:
+        """``cell`` as an (x, y) pair of ints inside the grid (and free, unless ``occupied_ok``).
+
+        Raises:
+            InvalidInput: Not two integers, outside the grid, or occupied -- saying which cell.
+        """
+        try:
+            x, y = (int(v) for v in cell)  # type: ignore[union-attr]
+            ok = all(float(v) == int(v) for v in cell)  # type: ignore[union-attr]
+        except (TypeError, ValueError):
+            raise InvalidInput(f"{name} must be an (x, y) pair of integers, got {cell!r}") from None
+        if not ok:
+            raise InvalidInput(f"{name} must be an (x, y) pair of integers, got {cell!r}")
+        h, w = self.shape
+        if not (0 <= x < w and 0 <= y < h):
+            raise InvalidInput(
+                f"{name} {(x, y)} is outside the grid: x must be in [0, {w - 1}], y in [0, {h - 1}]"
+            )
+        if not occupied_ok and self.occupied[y, x]:
+            raise InvalidInput(f"{name} {(x, y)} is an occupied cell; choose a free one")
+        return x, y
+
+    # ----------------------------------------------------------------- derived maps
+    def inflate(self, radius: float) -> OccupancyGrid:
+        """A copy with every cell within ``radius`` [m] of an obstacle occupied.
+
+        Centre to centre: for a round robot of that radius planned as a point.
+
+        Raises:
+            InvalidInput: A negative or non-finite radius.
+        """
+        from scipy.ndimage import distance_transform_edt
+
+        r = as_scalar(radius, "radius")
+        if r < 0.0:
+            raise InvalidInput(f"radius must be >= 0 m, got {r}")
+        if not self.occupied.any():
+            return OccupancyGrid(self.occupied.copy(), self.cell_size, self.origin)
+        distance = distance_transform_edt(~self.occupied) * self.cell_size
+        return OccupancyGrid(distance <= r + 1e-12, self.cell_size, self.origin)
+
+    def plot(self, ax: Any = None, path: Any = None, **kwargs: Any) -> Any:
+        """Draw the grid (occupied cells dark) and optionally a path's points; returns the axes."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots()
+        h, w = self.shape
+        lo = self.origin - 0.5 * self.cell_size
+        extent = (lo[0], lo[0] + w * self.cell_size, lo[1], lo[1] + h * self.cell_size)
+        ax.imshow(self.occupied, origin="lower", cmap="gray_r", extent=extent, **kwargs)
+        if path is not None and len(path.points):
+            ax.plot(path.points[:, 0], path.points[:, 1], "-", color="tab:blue", lw=2)
+            ax.plot(*path.points[0], "o", color="tab:green")
+            ax.plot(*path.points[-1], "*", color="tab:red", ms=12)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_aspect("equal")
+        return ax
+
+    def __repr__(self) -> str:
+        h, w = self.shape
+        return (
+            f"OccupancyGrid({w} x {h} cells of {self.cell_size:g} m, "
+            f"{100 * self.occupied.mean():.1f} % occupied)"
+        )
+
+
+def moves(free: np.ndarray) -> list[tuple[int, int, float, np.ndarray]]:
+    """Per move: (dx, dy, length in cells, (H, W) mask of the cells it may start from).
+
+    A move is allowed from a free cell to a free neighbour; a diagonal one only when both
+    cells it passes between are free too (no corner cutting).
+    """
+    h, w = free.shape
+    out = []
+    for (dx, dy), step in zip(MOVES, STEP, strict=True):
+        ok = np.zeros((h, w), dtype=bool)
+        ys, yd = slice(max(0, -dy), h - max(0, dy)), slice(max(0, dy), h - max(0, -dy))
+        xs, xd = slice(max(0, -dx), w - max(0, dx)), slice(max(0, dx), w - max(0, -dx))
+        ok[ys, xs] = free[ys, xs] & free[yd, xd]
+        if dx and dy:  # both cells beside the diagonal: (x + dx, y) and (x, y + dy)
+            ok[ys, xs] &= free[ys, xd] & free[yd, xs]
+        out.append((dx, dy, step, ok))
+    return out
+
+
+def _binary(occupied: object) -> np.ndarray:
+    try:
+        a = np.asarray(occupied)
+    except (TypeError, ValueError) as e:
+        raise InvalidInput(
+            f"occupied must be an (H, W) array, got {type(occupied).__name__}"
+        ) from e
+    if a.ndim != 2 or a.size == 0:
+        raise InvalidInput(f"occupied must be a non-empty (H, W) array, got shape {a.shape}")
+    if a.dtype == bool:
+        return a.copy()
+    if not (np.issubdtype(a.dtype, np.integer) or np.issubdtype(a.dtype, np.floating)):
+        raise InvalidInput(f"occupied must hold booleans or 0/1 numbers, got dtype {a.dtype}")
+    bad = ~np.isin(a, (0, 1))
+    if bad.any():
+        y, x = (int(v) for v in np.argwhere(bad)[0])
+        raise InvalidInput(
+            f"occupied must hold only 0 (free) and 1 (occupied); cell (x, y) = {(x, y)} "
+            f"holds {a[y, x]!r} ({int(bad.sum())} such cells); threshold the map first"
+        )
+    return a.astype(bool)
+
+
+def _shape(shape: object) -> tuple[int, int]:
+    try:
+        h, w = (int(v) for v in shape)  # type: ignore[union-attr]
+    except (TypeError, ValueError):
+        raise InvalidInput(f"shape must be (H, W) integers, got {shape!r}") from None
+    if h < 3 or w < 3:
+        raise InvalidInput(f"shape must be at least 3 x 3, got {(h, w)}")
+    return h, w
+
+
+def _mat_array(path: Path, key: str | None) -> np.ndarray:
+    from scipy.io import loadmat
+
+    try:
+        data = loadmat(path)
+    except (ValueError, NotImplementedError) as e:
+        raise InvalidInput(f"cannot read the .mat file {str(path)!r}: {e}") from e
+    arrays = {k: v for k, v in data.items() if not k.startswith("__") and np.ndim(v) == 2}
+    if key is not None:
+        if key not in arrays:
+            raise InvalidInput(
+                f"{str(path)!r} has no 2-D variable {key!r}; it has {sorted(arrays)}"
+            )
+        return arrays[key]
+    if len(arrays) != 1:
+        raise InvalidInput(
+            f"{str(path)!r} has {len(arrays)} 2-D variables ({sorted(arrays)}); name one with key="
+        )
+    return next(iter(arrays.values()))
+
+
+def _image_occupied(path: Path, threshold: float) -> np.ndarray:
+    import matplotlib.image as mpimg
+
+    try:
+        img = np.asarray(mpimg.imread(path), dtype=float)
+    except (ValueError, SyntaxError) as e:
+        raise InvalidInput(f"cannot read the image {str(path)!r}: {e}") from e
+    if img.ndim == 3:
+        img = img[..., :3].mean(axis=2)
+    if img.max() > 1.0:
+        img = img / 255.0
+    return np.flipud(img < threshold)
+
+
+def _clutter(h: int, w: int, density: float, gen: np.random.Generator) -> np.ndarray:
+    occ = np.zeros((h, w), dtype=bool)
+    for _ in range(100 * h * w):
+        if occ.mean() >= density:
+            break
+        bh = int(gen.integers(1, max(2, h // 6) + 1))
+        bw = int(gen.integers(1, max(2, w // 6) + 1))
+        y, x = int(gen.integers(0, h - bh + 1)), int(gen.integers(0, w - bw + 1))
+        occ[y : y + bh, x : x + bw] = True
+    return occ
+
+
+def _maze(h: int, w: int, gen: np.random.Generator) -> np.ndarray:
+    """A perfect maze by depth-first search (recursive backtracking) on the odd cells."""
+    occ = np.ones((h, w), dtype=bool)
+    rows, cols = (h - 1) // 2, (w - 1) // 2
+    seen = np.zeros((rows, cols), dtype=bool)
+    stack = [(0, 0)]
+    seen[0, 0] = True
+    occ[1, 1] = False
+    while stack:
+        r, c = stack[-1]
+        options = [
+            (r + dr, c + dc)
+            for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1))
+            if 0 <= r + dr < rows and 0 <= c + dc < cols and not seen[r + dr, c + dc]
+        ]
+        if not options:
+            stack.pop()
+            continue
+        nr, nc = options[int(gen.integers(len(options)))]
+        seen[nr, nc] = True
+        occ[2 * nr + 1, 2 * nc + 1] = False
+        occ[r + nr + 1, c + nc + 1] = False  # the wall between them
+        stack.append((nr, nc))
+    return occ
