@@ -223,12 +223,15 @@ class DStarLitePlanner:
     def _compute(self, s: int) -> int:
         """Process the queue until the start is consistent; returns the cells expanded.
 
-        The paper's basic ComputeShortestPath (its Figure 3), with keys compared to within
-        KEY_TOLERANCE.
+        The paper's ComputeShortestPath with its optimised rhs updates (Figure 4): when a
+        cell's g falls, each neighbour's rhs is lowered in O(1); when it rises, only the
+        neighbours whose rhs it supported are recomputed. It stops, as the basic version
+        (Figure 3) does, once the start is consistent and no key is below the start's; keys
+        compare to within KEY_TOLERANCE.
         """
-        queue, key_of, g, rhs = self._queue, self._key, self._g, self._rhs
-        pop, push, update = heapq.heappop, heapq.heappush, self._update
-        offsets = [off for off, _, _, _ in self._steps]
+        queue, key_of, g, rhs, free = self._queue, self._key, self._g, self._rhs, self._free
+        pop, push, requeue = heapq.heappop, heapq.heappush, self._requeue
+        steps, W, goal, km, h = self._steps, self._w, self._goal, self._km, self._h
         expanded = 0
         while queue:
             k1, k2, u = queue[0]
@@ -236,25 +239,50 @@ class DStarLitePlanner:
                 pop(queue)  # stale: removed or re-keyed since
                 continue
             ms = g[s] if g[s] < rhs[s] else rhs[s]
-            if not _less((k1, k2), (ms + self._km, ms)) and rhs[s] == g[s]:  # h(s, s) = 0
+            if not _less((k1, k2), (ms + km, ms)) and rhs[s] == g[s]:  # h(s, s) = 0
                 break
             pop(queue)
             del key_of[u]
             expanded += 1
-            m = g[u] if g[u] < rhs[u] else rhs[u]
-            new = (m + self._h(s, u) + self._km, m)
+            gu, ru = g[u], rhs[u]
+            m = gu if gu < ru else ru
+            new = (m + h(s, u) + km, m)
             if _less((k1, k2), new):
                 key_of[u] = new
                 push(queue, (new[0], new[1], u))
                 continue
-            if g[u] > rhs[u]:
-                g[u] = rhs[u]
-            else:
-                g[u] = INF
-                update(u, s)
-            for off in offsets:
-                update(u + off, s)
+            if gu > ru:  # overconsistent: settle it, and offer it to its neighbours
+                g[u] = ru
+                for off, dx, dy, c in steps:
+                    v = u + off
+                    if v == goal or not free[v]:
+                        continue
+                    if dx and dy and not (free[u + dx] and free[u + dy * W]):
+                        continue
+                    if c + ru < rhs[v]:
+                        rhs[v] = c + ru
+                        requeue(v, s)
+                continue
+            g[u] = INF  # underconsistent: raise it; the cells it supported look again
+            requeue(u, s)
+            for off, _, _, c in steps:
+                v = u + off
+                if v != goal and free[v] and rhs[v] == c + gu:
+                    rhs[v] = self._rhs_of(v)
+                    requeue(v, s)
         return expanded
+
+    def _requeue(self, u: int, s: int) -> None:
+        """UpdateVertex after rhs is set: (re)key u if inconsistent, else drop it."""
+        g, rhs = self._g[u], self._rhs[u]
+        if g == rhs:
+            self._key.pop(u, None)
+            return
+        m = g if g < rhs else rhs
+        key = (m + self._h(s, u) + self._km, m)
+        if self._key.get(u) != key:
+            self._key[u] = key
+            heapq.heappush(self._queue, (key[0], key[1], u))
 
     def _descend(self, s: int) -> list[tuple[int, int]]:
         """From the start, to the neighbour minimising step + g, to the goal."""
