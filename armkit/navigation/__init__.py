@@ -5,6 +5,7 @@ Every planner is built on an :class:`OccupancyGrid` and answers ``query(start, g
 """
 
 from .astar import AStarPlanner
+from .bug2 import Bug2
 from .distance_transform import DistanceTransformPlanner
 from .dstar_lite import DStarLitePlanner
 from .grid import OccupancyGrid
@@ -12,6 +13,7 @@ from .path import NavPath
 
 __all__ = [
     "AStarPlanner",
+    "Bug2",
     "DStarLitePlanner",
     "DistanceTransformPlanner",
     "NavPath",

@@ -9,6 +9,7 @@ import pytest
 from armkit import InvalidInput
 from armkit.navigation import (
     AStarPlanner,
+    Bug2,
     DistanceTransformPlanner,
     DStarLitePlanner,
     OccupancyGrid,
@@ -257,3 +258,31 @@ def test_dstar_lite_reports_no_path_and_bad_cells():
         planner.set_occupied([(9, 9)])
     with pytest.raises(InvalidInput, match="plan"):
         DStarLitePlanner(grid).query((0, 0))
+
+
+@pytest.mark.parametrize("kind", ["maze", "clutter"])
+def test_bug2_reaches_every_reachable_goal_and_reports_the_others(kind):
+    reached = 0
+    for seed in range(8):
+        grid = OccupancyGrid.random((25, 35), kind, 0.3, rng=seed)
+        rng = np.random.default_rng(seed)
+        bug = Bug2(grid)
+        for start, goal in zip(free_cells(grid, rng, 4), free_cells(grid, rng, 4), strict=True):
+            reachable = start in reference_costs(grid.occupied, goal)
+            path = bug.query(start, goal)
+            assert path.success == reachable, path.reason
+            if reachable:
+                reached += 1
+                assert_valid_path(grid, path, start, goal)
+    assert reached >= 20
+
+
+def test_bug2_fails_in_finite_time_when_the_goal_is_walled_off():
+    occ = np.zeros((15, 15), dtype=bool)
+    occ[5:10, 5] = occ[5:10, 9] = occ[5, 5:10] = occ[9, 5:10] = True  # a closed box
+    grid = OccupancyGrid(occ)
+    for start, goal in [((0, 0), (7, 7)), ((7, 7), (14, 14))]:
+        path = Bug2(grid).query(start, goal)
+        assert not path.success and "no path" in path.reason
+    straight = Bug2(OccupancyGrid(np.zeros((5, 9), dtype=bool))).query((0, 0), (8, 4))
+    assert straight.success and len(straight.cells) == 8 + 4 + 1  # the 4-connected m-line
