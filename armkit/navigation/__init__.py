@@ -10,6 +10,8 @@ from .distance_transform import DistanceTransformPlanner
 from .dstar_lite import DStarLitePlanner
 from .grid import OccupancyGrid
 from .path import NavPath
+from .prm import PRMPlanner
+from .rrt import RRTPlanner
 
 __all__ = [
     "AStarPlanner",
@@ -18,4 +20,6 @@ __all__ = [
     "DistanceTransformPlanner",
     "NavPath",
     "OccupancyGrid",
+    "PRMPlanner",
+    "RRTPlanner",
 ]
