@@ -8,6 +8,7 @@ from .astar import AStarPlanner
 from .bug2 import Bug2
 from .distance_transform import DistanceTransformPlanner
 from .dstar_lite import DStarLitePlanner
+from .follow import Drive, drive
 from .grid import OccupancyGrid
 from .path import NavPath
 from .prm import PRMPlanner
@@ -18,8 +19,10 @@ __all__ = [
     "Bug2",
     "DStarLitePlanner",
     "DistanceTransformPlanner",
+    "Drive",
     "NavPath",
     "OccupancyGrid",
     "PRMPlanner",
     "RRTPlanner",
+    "drive",
 ]

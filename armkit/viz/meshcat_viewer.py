@@ -493,6 +493,48 @@ class Viewer:
         node["nose"].set_transform(T)
         node.set_transform(pose.to_se3().as_matrix() @ SE3.Trans(0, 0, 0.1 * L).as_matrix())
 
+    def occupancy(
+        self,
+        grid: Any,
+        name: str = "map",
+        height: float = 0.2,
+        color: Sequence[float] = (0.35, 0.35, 0.4),
+    ) -> None:
+        """An occupancy grid's occupied cells as blocks on the ground plane (one mesh).
+
+        ``grid`` is an :class:`armkit.navigation.OccupancyGrid`; each horizontal run of
+        occupied cells becomes one box of ``height`` [m].
+        """
+        import meshcat.geometry as g
+
+        self._check_open()
+        occ = np.asarray(grid.occupied, dtype=bool)
+        c, (ox, oy) = float(grid.cell_size), np.asarray(grid.origin, dtype=float)
+        hgt = as_scalar(height, "height")
+        verts, faces = [], []
+        cube = np.array(
+            [[0, 1, 2], [0, 2, 3], [4, 6, 5], [4, 7, 6], [0, 4, 5], [0, 5, 1],
+             [1, 5, 6], [1, 6, 2], [2, 6, 7], [2, 7, 3], [3, 7, 4], [3, 4, 0]]
+        )  # fmt: skip
+        for y in range(occ.shape[0]):
+            row = np.r_[False, occ[y], False]
+            starts = np.flatnonzero(row[1:] & ~row[:-1])
+            ends = np.flatnonzero(~row[1:] & row[:-1])
+            for x0, x1 in zip(starts, ends, strict=True):
+                a, b = ox + (x0 - 0.5) * c, ox + (x1 - 0.5) * c
+                lo, hi = oy + (y - 0.5) * c, oy + (y + 0.5) * c
+                k = len(verts)
+                verts += [[a, lo, 0], [b, lo, 0], [b, hi, 0], [a, hi, 0]]
+                verts += [[a, lo, hgt], [b, lo, hgt], [b, hi, hgt], [a, hi, hgt]]
+                faces.append(cube + k)
+        node = self._vis["armkit/mobile"][name]
+        node.delete()
+        if faces:
+            node.set_object(
+                g.TriangularMeshGeometry(np.array(verts), np.vstack(faces)),
+                g.MeshLambertMaterial(color=_hex(color)),
+            )
+
     def landmarks(self, points: object, name: str = "landmarks", radius: float = 0.05) -> None:
         """Landmarks as small spheres at (N, 2) ground-plane positions [m]."""
         import meshcat.geometry as g

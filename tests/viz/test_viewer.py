@@ -129,7 +129,13 @@ def test_mobile_drawings(recorded):
     v.landmarks(np.array([[0, 1], [2, 3]]))
     v.covariance_ellipse([1, 2], np.diag([0.04, 0.01]))
     v.path(np.array([[0, 0], [1, 1], [2, 1]]), name="route")
+    from armkit.navigation import OccupancyGrid
+
+    occ = np.zeros((4, 5), dtype=bool)
+    occ[1, 1:4] = occ[3, 0] = True  # two runs of cells: two boxes in one mesh
+    v.occupancy(OccupancyGrid(occ, cell_size=0.5))
     paths = {c["path"] for c in sent}
+    assert "/meshcat/armkit/mobile/map" in paths
     assert "/meshcat/armkit/mobile/vehicle/body" in paths
     assert "/meshcat/armkit/mobile/landmarks/l1" in {p.lower() for p in paths}
     assert "/meshcat/armkit/mobile/cov" in paths
