@@ -33,16 +33,17 @@ from .path import NavPath, failure, from_cells
 
 INF = math.inf
 _R2M1 = math.sqrt(2.0) - 1.0
-#: Keys closer than this compare as equal: the same sum of steps added in another order differs
-#: in the last bits, and a rounding-broken tie would stop the search one cell early.
-KEY_TOLERANCE = 1e-9
+#: Decimals a key's first component is rounded to. The same sum of steps added in another order
+#: differs in the last bits; D* Lite's ties on the first component must then be broken by the
+#: second (a vertex's g), or the queue takes a vertex before the ones it depends on -- which
+#: stopped searches one cell early and, on a map cut in two, raised distances step by step
+#: (hundreds of expansions per cell) instead of once.
+KEY_DECIMALS = 8
 
 
-def _less(a: tuple[float, float], b: tuple[float, float]) -> bool:
-    """Lexicographic a < b, with components within KEY_TOLERANCE counted equal."""
-    if a[0] < b[0] - KEY_TOLERANCE:
-        return True
-    return a[0] <= b[0] + KEY_TOLERANCE and a[1] < b[1] - KEY_TOLERANCE
+def _key(m: float, h: float, km: float) -> tuple[float, float]:
+    """D* Lite's key [min(g, rhs) + h + km; min(g, rhs)], its first part rounded."""
+    return (round(m + h + km, KEY_DECIMALS), m)
 
 
 class DStarLitePlanner:
@@ -216,7 +217,7 @@ class DStarLitePlanner:
         g, rhs = self._g[u], self._rhs[u]
         if g != rhs:
             m = g if g < rhs else rhs
-            key = (m + self._h(s, u) + self._km, m)
+            key = _key(m, self._h(s, u), self._km)
             self._key[u] = key
             heapq.heappush(self._queue, (key[0], key[1], u))
 
@@ -226,8 +227,7 @@ class DStarLitePlanner:
         The paper's ComputeShortestPath with its optimised rhs updates (Figure 4): when a
         cell's g falls, each neighbour's rhs is lowered in O(1); when it rises, only the
         neighbours whose rhs it supported are recomputed. It stops, as the basic version
-        (Figure 3) does, once the start is consistent and no key is below the start's; keys
-        compare to within KEY_TOLERANCE.
+        (Figure 3) does, once the start is consistent and no key is below the start's.
         """
         queue, key_of, g, rhs, free = self._queue, self._key, self._g, self._rhs, self._free
         pop, push, requeue = heapq.heappop, heapq.heappush, self._requeue
@@ -239,15 +239,15 @@ class DStarLitePlanner:
                 pop(queue)  # stale: removed or re-keyed since
                 continue
             ms = g[s] if g[s] < rhs[s] else rhs[s]
-            if not _less((k1, k2), (ms + km, ms)) and rhs[s] == g[s]:  # h(s, s) = 0
+            if (k1, k2) >= _key(ms, 0.0, km) and rhs[s] == g[s]:  # h(s, s) = 0
                 break
             pop(queue)
             del key_of[u]
             expanded += 1
             gu, ru = g[u], rhs[u]
             m = gu if gu < ru else ru
-            new = (m + h(s, u) + km, m)
-            if _less((k1, k2), new):
+            new = _key(m, h(s, u), km)
+            if (k1, k2) < new:
                 key_of[u] = new
                 push(queue, (new[0], new[1], u))
                 continue
@@ -279,7 +279,7 @@ class DStarLitePlanner:
             self._key.pop(u, None)
             return
         m = g if g < rhs else rhs
-        key = (m + self._h(s, u) + self._km, m)
+        key = _key(m, self._h(s, u), self._km)
         if self._key.get(u) != key:
             self._key[u] = key
             heapq.heappush(self._queue, (key[0], key[1], u))

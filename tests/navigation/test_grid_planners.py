@@ -286,3 +286,35 @@ def test_bug2_fails_in_finite_time_when_the_goal_is_walled_off():
         assert not path.success and "no path" in path.reason
     straight = Bug2(OccupancyGrid(np.zeros((5, 9), dtype=bool))).query((0, 0), (8, 4))
     assert straight.success and len(straight.cells) == 8 + 4 + 1  # the 4-connected m-line
+
+
+def test_dstar_lite_expands_each_cell_at_most_twice_when_the_map_is_cut_in_two():
+    """LPA*/D* Lite's bound (Koenig et al.): a replan expands a cell at most once as
+    overconsistent and once as underconsistent. Rounding-broken key ties used to break it
+    here, raising the cut-off distances step by step (253,092 expansions on 9,031 cells)."""
+    from armkit.navigation import house
+
+    grid, places = house()
+    plan = grid.inflate(0.25)
+    kitchen, office = plan.world_to_cell(places["kitchen"]), plan.world_to_cell(places["office"])
+    walls = [plan.world_to_cell((x, y)) for x in np.arange(4.8, 10.3, 0.1) for y in (3.9, 4.0, 4.1)]
+    walls += [plan.world_to_cell((x, y)) for x in (4.9, 5.0, 5.1) for y in np.arange(0, 4, 0.1)]
+    planner = DStarLitePlanner(plan)
+    assert planner.query(office, kitchen).success
+    planner.set_occupied(walls)  # both kitchen doors shut
+    cut = planner.query(office)
+    assert not cut.success
+    assert cut.expanded <= 2 * int((~planner.occupied).sum())
+
+
+def test_the_house_places_are_free_and_reachable():
+    from armkit.navigation import house
+
+    grid, places = house()
+    plan = grid.inflate(0.25)
+    astar = AStarPlanner(plan)
+    hall = plan.world_to_cell(places["hall"])
+    for name, point in places.items():
+        cell = plan.world_to_cell(point)
+        assert not plan.occupied[cell[1], cell[0]], name
+        assert astar.query(hall, cell).success, name
