@@ -16,6 +16,7 @@ EXPECTED = {
     "05_trajectories",
     "06_mobile_robots",
     "07_kalman_filters_and_slam",
+    "08_navigation",
     "09_collision_and_planning",
 }
 

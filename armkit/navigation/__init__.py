@@ -10,6 +10,7 @@ from .distance_transform import DistanceTransformPlanner
 from .dstar_lite import DStarLitePlanner
 from .follow import Drive, drive
 from .grid import OccupancyGrid
+from .maps import house
 from .path import NavPath
 from .prm import PRMPlanner
 from .rrt import RRTPlanner
@@ -25,4 +26,5 @@ __all__ = [
     "PRMPlanner",
     "RRTPlanner",
     "drive",
+    "house",
 ]

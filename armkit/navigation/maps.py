@@ -1,0 +1,82 @@
+"""Built-in maps: a floor plan with named places, drawn in code (nothing is downloaded).
+
+:func:`house` is a 16 m x 10 m single-storey plan at 0.1 m per cell: outer walls, seven
+rooms joined by 0.9 m doors off a hall (the kitchen also through the living room), and
+furniture. Its named places are points in the free space, in metres (the notebooks and the
+tests plan between them).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .grid import OccupancyGrid
+
+#: Wall thickness [m].
+WALL = 0.2
+
+
+def house(cell_size: float = 0.1) -> tuple[OccupancyGrid, dict[str, tuple[float, float]]]:
+    """(the house's OccupancyGrid, {place name: (x, y) [m]}).
+
+    The grid's origin is at the centre of cell (0, 0), the house's south-west corner at
+    (0, 0) m; x runs east, y north.
+    """
+    c = float(cell_size)
+    W, H = 16.0, 10.0
+    occ = np.zeros((round(H / c), round(W / c)), dtype=bool)
+
+    def fill(x0: float, y0: float, x1: float, y1: float, value: bool = True) -> None:
+        r0, r1 = max(0, round(y0 / c)), max(0, round(y1 / c))
+        c0, c1 = max(0, round(x0 / c)), max(0, round(x1 / c))
+        occ[r0:r1, c0:c1] = value
+
+    def wall_x(y: float, x0: float, x1: float) -> None:  # a wall along x at height y
+        fill(x0, y - WALL / 2, x1, y + WALL / 2)
+
+    def wall_y(x: float, y0: float, y1: float) -> None:
+        fill(x - WALL / 2, y0, x + WALL / 2, y1)
+
+    def door_x(y: float, x: float, width: float = 0.9) -> None:
+        fill(x, y - WALL, x + width, y + WALL, False)
+
+    def door_y(x: float, y: float, width: float = 0.9) -> None:
+        fill(x - WALL, y, x + WALL, y + width, False)
+
+    # outer walls
+    wall_x(WALL / 2, 0, W)
+    wall_x(H - WALL / 2, 0, W)
+    wall_y(WALL / 2, 0, H)
+    wall_y(W - WALL / 2, 0, H)
+    # a hall along y = 4 .. 6 from west to east; rooms north and south of it
+    wall_x(4.0, 0, W)
+    wall_x(6.0, 0, W)
+    for x in (5.0, 10.0):  # south rooms: living (0-5), kitchen (5-10), bedroom (10-16)
+        wall_y(x, 0, 4.0)
+    for x in (4.0, 8.0, 12.0):  # north rooms: study, bath, bedroom 2, office
+        wall_y(x, 6.0, H)
+    for x in (2.0, 7.0, 13.0):
+        door_x(4.0, x)
+    for x in (1.5, 5.5, 9.5, 13.5):
+        door_x(6.0, x)
+    door_y(5.0, 2.2)  # living room - kitchen: a second way into the kitchen
+    door_y(0.1, 4.5, 1.2)  # the front door, on the west wall of the hall
+    # furniture
+    fill(1.0, 1.0, 3.0, 2.0)  # sofa
+    fill(6.0, 0.3, 9.7, 0.9)  # kitchen counter
+    fill(7.0, 2.0, 8.5, 3.0)  # kitchen table
+    fill(12.5, 1.0, 15.0, 3.0)  # bed
+    fill(0.5, 8.5, 2.5, 9.5)  # desk
+    fill(13.0, 8.0, 15.5, 9.5)  # office shelves
+    places = {
+        "front door": (0.6, 5.0),
+        "hall": (8.0, 5.0),
+        "living room": (2.5, 3.0),
+        "kitchen": (7.5, 1.5),
+        "bedroom": (11.5, 2.0),
+        "study": (2.0, 7.5),
+        "bathroom": (6.0, 8.0),
+        "bedroom 2": (10.0, 8.0),
+        "office": (14.0, 7.0),
+    }
+    return OccupancyGrid(occ, c, (0.5 * c, 0.5 * c)), places
