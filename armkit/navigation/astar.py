@@ -12,9 +12,7 @@ from __future__ import annotations
 import heapq
 import math
 
-import numpy as np
-
-from .grid import MOVES, STEP, OccupancyGrid
+from .grid import MOVES, STEP, OccupancyGrid, as_grid, padded_free
 from .path import NavPath, failure, from_cells
 
 
@@ -26,16 +24,9 @@ class AStarPlanner:
     """
 
     def __init__(self, grid: OccupancyGrid):
-        if not isinstance(grid, OccupancyGrid):
-            from ..errors import InvalidInput
-
-            raise InvalidInput(f"grid must be an OccupancyGrid, got {type(grid).__name__}")
-        self.grid = grid
-        h, w = grid.shape
-        self._w = w + 2
-        free = np.zeros((h + 2, w + 2), dtype=bool)
-        free[1:-1, 1:-1] = ~grid.occupied
-        self._free = free.ravel().tolist()
+        self.grid = as_grid(grid)
+        self._w, free = padded_free(grid.occupied)
+        self._free = free.tolist()
 
     def plan(self) -> None:
         """Nothing to prepare: A* searches per query (kept for the common planner interface)."""

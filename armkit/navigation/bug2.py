@@ -21,8 +21,7 @@ from __future__ import annotations
 
 import math
 
-from ..errors import InvalidInput
-from .grid import OccupancyGrid
+from .grid import OccupancyGrid, as_grid
 from .path import NavPath, failure, from_cells
 
 #: The four boundary-following headings, counter-clockwise from east: (dx, dy).
@@ -61,8 +60,7 @@ class Bug2:
     """
 
     def __init__(self, grid: OccupancyGrid):
-        if not isinstance(grid, OccupancyGrid):
-            raise InvalidInput(f"grid must be an OccupancyGrid, got {type(grid).__name__}")
+        as_grid(grid)
         self.grid = grid
 
     def plan(self) -> None:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InvalidInput
-from .grid import OccupancyGrid, moves
+from .grid import OccupancyGrid, as_grid, moves
 from .path import NavPath, failure, from_cells
 
 METRICS = ("euclidean", "manhattan")
@@ -33,8 +33,7 @@ class DistanceTransformPlanner:
     """
 
     def __init__(self, grid: OccupancyGrid, metric: str = "euclidean"):
-        if not isinstance(grid, OccupancyGrid):
-            raise InvalidInput(f"grid must be an OccupancyGrid, got {type(grid).__name__}")
+        as_grid(grid)
         if metric not in METRICS:
             raise InvalidInput(f"metric must be one of {METRICS}, got {metric!r}")
         self.grid, self.metric = grid, metric

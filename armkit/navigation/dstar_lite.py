@@ -28,7 +28,7 @@ import numpy as np
 
 from ..errors import InvalidInput
 from .distance_transform import DistanceTransformPlanner
-from .grid import MOVES, STEP, OccupancyGrid
+from .grid import MOVES, STEP, OccupancyGrid, as_grid, padded_free
 from .path import NavPath, failure, from_cells
 
 INF = math.inf
@@ -55,14 +55,9 @@ class DStarLitePlanner:
     """
 
     def __init__(self, grid: OccupancyGrid):
-        if not isinstance(grid, OccupancyGrid):
-            raise InvalidInput(f"grid must be an OccupancyGrid, got {type(grid).__name__}")
-        self.grid = grid
-        h, w = grid.shape
-        self._w = w + 2
-        free = np.zeros((h + 2, w + 2), dtype=bool)
-        free[1:-1, 1:-1] = ~grid.occupied
-        self._free = bytearray(free.ravel().tobytes())
+        self.grid = as_grid(grid)
+        self._w, free = padded_free(grid.occupied)
+        self._free = bytearray(free.tobytes())
         self._steps = [
             (dy * self._w + dx, dx, dy, c) for (dx, dy), c in zip(MOVES, STEP, strict=True)
         ]

@@ -24,7 +24,7 @@ import numpy as np
 
 from .._validation import as_scalar
 from ..errors import InvalidInput
-from .grid import OccupancyGrid
+from .grid import OccupancyGrid, as_grid
 from .path import NavPath
 
 
@@ -115,8 +115,7 @@ def drive(
     """
     from ..mobile import PurePursuit, simulate
 
-    if not isinstance(grid, OccupancyGrid):
-        raise InvalidInput(f"grid must be an OccupancyGrid, got {type(grid).__name__}")
+    as_grid(grid)
     if not isinstance(path, NavPath) or not path.success or len(path.points) < 2:
         raise InvalidInput("path must be a successful NavPath with at least two points")
     v = as_scalar(speed, "speed")

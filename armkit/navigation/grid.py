@@ -227,6 +227,29 @@ class OccupancyGrid:
         )
 
 
+def as_grid(grid: object) -> OccupancyGrid:
+    """``grid`` itself if it is an :class:`OccupancyGrid`.
+
+    Raises:
+        InvalidInput: It is not.
+    """
+    if not isinstance(grid, OccupancyGrid):
+        raise InvalidInput(f"grid must be an OccupancyGrid, got {type(grid).__name__}")
+    return grid
+
+
+def padded_free(occupied: np.ndarray) -> tuple[int, np.ndarray]:
+    """(row width W + 2, flat free mask of the grid framed by one occupied cell).
+
+    Cell (x, y) is index (y + 1) * (W + 2) + x + 1, and its eight neighbours are at fixed
+    offsets, none outside the array: the search loops need no bounds tests.
+    """
+    h, w = occupied.shape
+    free = np.zeros((h + 2, w + 2), dtype=bool)
+    free[1:-1, 1:-1] = ~occupied
+    return w + 2, free.ravel()
+
+
 def moves(free: np.ndarray) -> list[tuple[int, int, float, np.ndarray]]:
     """Per move: (dx, dy, length in cells, (H, W) mask of the cells it may start from).
 

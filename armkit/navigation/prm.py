@@ -23,7 +23,7 @@ import numpy as np
 
 from .._validation import as_rng
 from ..errors import InvalidInput
-from .grid import OccupancyGrid
+from .grid import OccupancyGrid, as_grid
 from .path import NavPath, failure
 
 
@@ -67,8 +67,7 @@ class PRMPlanner:
     """
 
     def __init__(self, grid: OccupancyGrid, n_samples: int = 500, k: int = 10, rng: object = None):
-        if not isinstance(grid, OccupancyGrid):
-            raise InvalidInput(f"grid must be an OccupancyGrid, got {type(grid).__name__}")
+        as_grid(grid)
         for name, v in (("n_samples", n_samples), ("k", k)):
             if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or v < 1:
                 raise InvalidInput(f"{name} must be a positive integer, got {v!r}")

@@ -25,7 +25,7 @@ import numpy as np
 from .._validation import as_rng, as_scalar, as_vector
 from ..errors import InvalidInput
 from ..spatial import SE2
-from .grid import OccupancyGrid
+from .grid import OccupancyGrid, as_grid
 from .path import NavPath, failure
 
 
@@ -57,8 +57,7 @@ class RRTPlanner:
         timeout: float = 2.0,
         step: float = 0.1,
     ):
-        if not isinstance(grid, OccupancyGrid):
-            raise InvalidInput(f"grid must be an OccupancyGrid, got {type(grid).__name__}")
+        as_grid(grid)
         if (vehicle is None) == (turning_radius is None):
             raise InvalidInput("give either vehicle= (a Bicycle) or turning_radius= [m]")
         if vehicle is not None:
