@@ -29,6 +29,7 @@ from hypothesis import strategies as st
 
 import armkit
 import armkit.collision
+import armkit.navigation as nav
 import armkit.planning
 from armkit import SE2, SE3, SO3, ArmkitError, DHLink, DHRobot, Robot, ik
 from armkit import estimation as es
@@ -47,6 +48,7 @@ SUBPACKAGES = (
     "estimation",
     "collision",
     "planning",
+    "navigation",
 )
 
 PUMA = Robot.load("puma560")
@@ -66,6 +68,10 @@ READINGS = SENSOR.reading(X3)
 R_ROT = SO3.from_rpy(0.1, 0.2, 0.3)
 SCENE = armkit.collision.Scene()
 SCENE.add_box("box", (0.2, 0.2, 0.2), SE3.Trans(1.0, 1.0, 0.0))
+OCC = np.zeros((12, 16), dtype=bool)
+OCC[3:9, 7] = True
+GRID = nav.OccupancyGrid(OCC, cell_size=0.5)
+NAV_PATH = nav.AStarPlanner(GRID).query((1, 1), (14, 10))
 
 
 @dataclasses.dataclass
@@ -87,6 +93,13 @@ def _held_scene():
     s = armkit.collision.Scene()
     s.add_sphere("p", 0.02, SE3.Trans(1.5, 0.0, 0.0))
     return s
+
+
+def _dstar(grid, start, goal, cells):
+    planner = nav.DStarLitePlanner(grid)
+    planner.query(start, goal)
+    planner.set_occupied(cells)
+    return planner.query(start)
 
 
 def new_ekf():
@@ -455,7 +468,51 @@ CASES = [
         covers=(),
     ),
     C("ParticleFilter", es.ParticleFilter, LMAP, V2, W2, 50, X3, P3, rng=1),
+    # ---------------------------------------------------------------- navigation
+    C("OccupancyGrid", nav.OccupancyGrid, OCC, cell_size=0.5, origin=(0.0, 0.0)),
+    C("OccupancyGrid.random", nav.OccupancyGrid.random, (9, 11), "clutter", 0.2, rng=1),
+    C("OccupancyGrid.world_to_cell", GRID.world_to_cell, (1.0, 2.0)),
+    C("OccupancyGrid.is_occupied", GRID.is_occupied, (7, 4)),
+    C("OccupancyGrid.inflate", GRID.inflate, 0.5),
+    C("AStarPlanner", lambda g, a, b: nav.AStarPlanner(g).query(a, b), GRID, (1, 1), (14, 10)),
+    C(
+        "DistanceTransformPlanner",
+        lambda g, a, b, metric: nav.DistanceTransformPlanner(g, metric).query(a, b),
+        GRID,
+        (1, 1),
+        (14, 10),
+        "manhattan",
+    ),
+    C(
+        "DStarLitePlanner",
+        _dstar,
+        GRID,
+        (1, 1),
+        (14, 10),
+        [(10, 5)],
+    ),
+    C("Bug2", lambda g, a, b: nav.Bug2(g).query(a, b), GRID, (1, 1), (14, 10)),
+    C(
+        "PRMPlanner",
+        lambda g, n, k, a, b: nav.PRMPlanner(g, n_samples=n, k=k, rng=1).query(a, b),
+        GRID,
+        60,
+        8,
+        (1, 1),
+        (14, 10),
+    ),
+    C(
+        "RRTPlanner",
+        lambda g, r, a, b: nav.RRTPlanner(g, turning_radius=r, rng=1, timeout=0.5).query(a, b),
+        GRID,
+        0.6,
+        (0.5, 0.5, 0.0),
+        (7.0, 5.0, 1.0),
+    ),
+    C("drive", nav.drive, GRID, NAV_PATH, mo.Unicycle(), speed=1.0, dt=0.1),
+    C("house", nav.house, 0.2),
 ]
+
 
 # Constructors of result records (armkit builds them; a user reads them) and abstract bases
 # are listed here instead of fuzzed.
@@ -480,6 +537,8 @@ NOT_FUZZED = {
     "SphereModel",
     "Ellipsoid",
     "AnalyticSolution",
+    "NavPath",
+    "Drive",
 }
 
 

@@ -34,7 +34,7 @@ class DistanceTransformPlanner:
 
     def __init__(self, grid: OccupancyGrid, metric: str = "euclidean"):
         as_grid(grid)
-        if metric not in METRICS:
+        if not isinstance(metric, str) or metric not in METRICS:
             raise InvalidInput(f"metric must be one of {METRICS}, got {metric!r}")
         self.grid, self.metric = grid, metric
         self.goal: tuple[int, int] | None = None

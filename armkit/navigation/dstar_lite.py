@@ -79,6 +79,12 @@ class DStarLitePlanner:
             InvalidInput: A cell outside the grid.
         """
         W, value = self._w, 0 if occupied else 1
+        try:
+            cells = list(cells)
+        except TypeError:
+            raise InvalidInput(
+                f"cells must be an iterable of (x, y) cells, got {cells!r:.80}"
+            ) from None
         for cell in cells:
             x, y = self.grid.check_cell(cell, "cell", occupied_ok=True)
             u = (y + 1) * W + x + 1

@@ -105,7 +105,7 @@ def drive(
         grid: The map to check the driven path against (the true one).
         path: A successful :class:`NavPath`.
         vehicle: An armkit vehicle model.
-        speed: Cruise speed [m/s].
+        speed: Cruise speed [m/s], at most 1000.
         lookahead: Pure pursuit's lookahead [m] (default: two cells).
         dt: Simulation step [s].
         duration: Time limit [s] (default: three times the path length at ``speed``, + 10 s).
@@ -119,9 +119,11 @@ def drive(
     if not isinstance(path, NavPath) or not path.success or len(path.points) < 2:
         raise InvalidInput("path must be a successful NavPath with at least two points")
     v = as_scalar(speed, "speed")
-    if not v > 0.0:
-        raise InvalidInput(f"speed must be > 0 m/s, got {v}")
+    if not 0.0 < v <= 1000.0:
+        raise InvalidInput(f"speed must be in (0, 1000] m/s, got {v}")
     Ld = 2.0 * grid.cell_size if lookahead is None else as_scalar(lookahead, "lookahead")
+    if not 0.0 < Ld <= 1e6:
+        raise InvalidInput(f"lookahead must be in (0, 1e6] m, got {Ld}")
     pts = np.asarray(path.points, dtype=float)
     if path.poses:
         x0 = path.poses[0].as_vector()

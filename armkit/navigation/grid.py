@@ -48,8 +48,8 @@ class OccupancyGrid:
         self.occupied = _binary(occupied)
         self.occupied.setflags(write=False)
         self.cell_size = as_scalar(cell_size, "cell_size")
-        if not self.cell_size > 0.0:
-            raise InvalidInput(f"cell_size must be > 0 m, got {self.cell_size}")
+        if not 1e-6 <= self.cell_size <= 1e6:
+            raise InvalidInput(f"cell_size must be in [1e-6, 1e6] m, got {self.cell_size}")
         self.origin = as_vector(origin, 2, "origin")
 
     # ----------------------------------------------------------------- construction
@@ -108,6 +108,8 @@ class OccupancyGrid:
         """
         h, w = _shape(shape)
         gen = as_rng(rng)
+        if not isinstance(kind, str) or kind not in ("clutter", "maze"):
+            raise InvalidInput(f"kind must be 'clutter' or 'maze', got {kind!r:.80}")
         if kind == "maze":
             return cls(_maze(h, w, gen), cell_size)
         if kind != "clutter":
@@ -165,13 +167,7 @@ class OccupancyGrid:
         Raises:
             InvalidInput: Not two integers, outside the grid, or occupied -- saying which cell.
         """
-        try:
-            x, y = (int(v) for v in cell)  # type: ignore[union-attr]
-            ok = all(float(v) == int(v) for v in cell)  # type: ignore[union-attr]
-        except (TypeError, ValueError):
-            raise InvalidInput(f"{name} must be an (x, y) pair of integers, got {cell!r}") from None
-        if not ok:
-            raise InvalidInput(f"{name} must be an (x, y) pair of integers, got {cell!r}")
+        x, y = _integer_pair(cell, name)
         h, w = self.shape
         if not (0 <= x < w and 0 <= y < h):
             raise InvalidInput(
@@ -269,6 +265,19 @@ def moves(free: np.ndarray) -> list[tuple[int, int, float, np.ndarray]]:
     return out
 
 
+def _integer_pair(cell: object, name: str) -> tuple[int, int]:
+    """``cell`` as two Python ints, or InvalidInput (not two finite whole numbers)."""
+    try:
+        v = as_vector(cell, 2, name)
+    except InvalidInput:
+        v = None
+    if v is None or not np.all(v == np.round(v)):
+        raise InvalidInput(f"{name} must be an (x, y) pair of integers, got {cell!r:.80}")
+    if np.any(np.abs(v) > 2**31):
+        raise InvalidInput(f"{name} {tuple(v)} is far outside any grid")
+    return int(v[0]), int(v[1])
+
+
 def _binary(occupied: object) -> np.ndarray:
     try:
         a = np.asarray(occupied)
@@ -293,12 +302,9 @@ def _binary(occupied: object) -> np.ndarray:
 
 
 def _shape(shape: object) -> tuple[int, int]:
-    try:
-        h, w = (int(v) for v in shape)  # type: ignore[union-attr]
-    except (TypeError, ValueError):
-        raise InvalidInput(f"shape must be (H, W) integers, got {shape!r}") from None
-    if h < 3 or w < 3:
-        raise InvalidInput(f"shape must be at least 3 x 3, got {(h, w)}")
+    h, w = _integer_pair(shape, "shape")
+    if not (3 <= h <= 10_000 and 3 <= w <= 10_000):
+        raise InvalidInput(f"shape must be between 3 x 3 and 10000 x 10000 cells, got {(h, w)}")
     return h, w
 
 

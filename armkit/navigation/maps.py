@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validation import as_scalar
+from ..errors import InvalidInput
 from .grid import OccupancyGrid
 
 #: Wall thickness [m].
@@ -21,8 +23,13 @@ def house(cell_size: float = 0.1) -> tuple[OccupancyGrid, dict[str, tuple[float,
 
     The grid's origin is at the centre of cell (0, 0), the house's south-west corner at
     (0, 0) m; x runs east, y north.
+
+    Raises:
+        InvalidInput: A cell size outside [0.02, 0.5] m.
     """
-    c = float(cell_size)
+    c = as_scalar(cell_size, "cell_size")
+    if not 0.02 <= c <= 0.5:
+        raise InvalidInput(f"cell_size must be in [0.02, 0.5] m, got {c}")
     W, H = 16.0, 10.0
     occ = np.zeros((round(H / c), round(W / c)), dtype=bool)
 

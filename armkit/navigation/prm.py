@@ -63,14 +63,15 @@ class PRMPlanner:
         rng: Seed (int) or Generator: equal seeds give equal roadmaps and paths.
 
     Raises:
-        InvalidInput: Not a grid, or ``n_samples``/``k`` not positive integers.
+        InvalidInput: Not a grid, or ``n_samples`` (at most 1e6) / ``k`` (at most 1000) not
+            positive integers.
     """
 
     def __init__(self, grid: OccupancyGrid, n_samples: int = 500, k: int = 10, rng: object = None):
         as_grid(grid)
-        for name, v in (("n_samples", n_samples), ("k", k)):
-            if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or v < 1:
-                raise InvalidInput(f"{name} must be a positive integer, got {v!r}")
+        for name, v, most in (("n_samples", n_samples, 10**6), ("k", k, 1000)):
+            if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or not 1 <= v <= most:
+                raise InvalidInput(f"{name} must be an integer in [1, {most}], got {v!r:.80}")
         self.grid, self.n_samples, self.k = grid, int(n_samples), int(k)
         self._rng = as_rng(rng)
         self.nodes: np.ndarray | None = None  # (n, 2) in cell coordinates

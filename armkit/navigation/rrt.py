@@ -67,8 +67,8 @@ class RRTPlanner:
                 )
             turning_radius = vehicle.turning_radius(vehicle.steer_max)
         self.turning_radius = as_scalar(turning_radius, "turning_radius")
-        if not self.turning_radius > 0.0:
-            raise InvalidInput(f"turning_radius must be > 0 m, got {self.turning_radius}")
+        if not 0.0 < self.turning_radius <= 1e6:
+            raise InvalidInput(f"turning_radius must be in (0, 1e6] m, got {self.turning_radius}")
         self.timeout = as_scalar(timeout, "timeout")
         if not 0.0 < self.timeout <= 3600.0:
             raise InvalidInput(f"timeout must be in (0, 3600] s, got {self.timeout}")
