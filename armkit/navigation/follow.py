@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from .._validation import as_scalar
-from ..errors import InvalidInput
+from ..errors import InvalidInput, NotSupported
 from .grid import OccupancyGrid, as_grid
 from .path import NavPath
 
@@ -112,6 +112,7 @@ def drive(
 
     Raises:
         InvalidInput: Not a grid, an unsuccessful or too short path, or bad numbers.
+        NotSupported: A path that reverses (Reeds-Shepp): pure pursuit drives forward.
     """
     from ..mobile import PurePursuit, simulate
 
@@ -125,6 +126,11 @@ def drive(
     if not 0.0 < Ld <= 1e6:
         raise InvalidInput(f"lookahead must be in (0, 1e6] m, got {Ld}")
     pts = np.asarray(path.points, dtype=float)
+    if path.poses and _reverses(path):
+        raise NotSupported(
+            "the path drives in reverse in places (Reeds-Shepp); pure pursuit follows forward "
+            "paths only: plan with RRTPlanner(..., reverse=False)"
+        )
     if path.poses:
         x0 = path.poses[0].as_vector()
     else:
@@ -153,6 +159,13 @@ def _entered(grid: OccupancyGrid, xy: np.ndarray, t: np.ndarray) -> tuple[np.nda
                 if first is None:
                     first = float(t[k])
     return np.array(hits, dtype=int).reshape(-1, 2), first
+
+
+def _reverses(path: NavPath) -> bool:
+    """Some step of the path moves against its pose's heading."""
+    d = np.diff(path.points, axis=0)
+    th = np.array([p.theta for p in path.poses[:-1]])
+    return bool(np.any(d[:, 0] * np.cos(th) + d[:, 1] * np.sin(th) < -1e-9))
 
 
 def _deviation(xy: np.ndarray, pts: np.ndarray) -> float:

@@ -63,6 +63,19 @@ def test_cutting_a_corner_is_reported_with_the_cell_and_time():
     assert grid.occupied[cell[1], cell[0]]
 
 
+def test_a_path_that_reverses_is_refused_not_driven_wrongly():
+    from armkit import NotSupported
+
+    grid = OccupancyGrid(np.zeros((20, 30), dtype=bool), cell_size=0.5)
+    path = RRTPlanner(grid, turning_radius=2.0, reverse=True, rng=0).query(
+        (3.0, 5.0, 0.0),
+        (2.0, 5.0, 0.0),  # one metre straight behind: reversing is shortest
+    )
+    assert path.success
+    with pytest.raises(NotSupported, match="reverse"):
+        drive(grid, path, Bicycle(L=1.0, steer_max=0.5))
+
+
 def test_plots_animation_and_bad_inputs():
     grid = OccupancyGrid(np.zeros((10, 10), dtype=bool))
     path = AStarPlanner(grid).query((0, 0), (9, 5))
