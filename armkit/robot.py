@@ -309,9 +309,40 @@ class Robot:
             names = list(self.joint_names)
         return _kin.fk_frames(self._km, q, names)
 
-    def fk_batch(self, Q: object, frame: str | None = None) -> np.ndarray:
-        """FK for each row of ``Q`` (N, nq), as (N, 4, 4) homogeneous matrices."""
-        return _kin.fk_batch(self._km, Q, frame)
+    def fk_batch(
+        self,
+        Q: object,
+        frame: str | None = None,
+        *,
+        backend: str | None = None,
+        client: Any = None,
+        chunk_size: int | None = None,
+        workers: int | None = None,
+    ) -> np.ndarray:
+        """FK for each row of ``Q`` (N, nq), as (N, 4, 4) homogeneous matrices.
+
+        ``backend`` as for :meth:`ik_batch` (default: this process, vectorised).
+
+        Raises:
+            InvalidInput: Bad ``Q``, frame or back end.
+        """
+        if backend is None and client is None and chunk_size is None:
+            return _kin.fk_batch(self._km, Q, frame)
+        from .workspace.backends import fk_chunk, run_chunks
+
+        Qv = self._km.check_Q(Q)
+        fid = self._km.frame_id(frame) if frame is not None else None
+        rows = run_chunks(
+            fk_chunk,
+            list(Qv),
+            {"model": self._km.init_args(), "frame": None if fid is None else frame},
+            backend=backend or ("dask" if client is not None else "serial"),
+            client=client,
+            workers=workers,
+            size=chunk_size,
+            label="FK",
+        )
+        return np.array(rows).reshape(-1, 4, 4)
 
     def jacobian(self, q: object, frame: str | None = None, reference: str = "world") -> np.ndarray:
         """Geometric Jacobian (6, nv), rows ``[v; ω]``; ``reference`` "world" or "local"."""
@@ -505,17 +536,55 @@ class Robot:
 
         return closed_form_solver(self._km)
 
-    def ik_batch(self, targets: Sequence[SE3], q0: object = None, **options: Any) -> list[IKResult]:
-        """IK of many independent targets (``workers=`` processes, ``progress=True``).
+    def ik_batch(
+        self,
+        targets: Sequence[SE3],
+        q0: object = None,
+        *,
+        backend: str | None = None,
+        client: Any = None,
+        chunk_size: int | None = None,
+        **options: Any,
+    ) -> list[IKResult]:
+        """IK of many independent targets, in order (``progress=True`` shows a bar).
 
-        Each target is solved as :meth:`ik` would (closed form first where the robot has one;
-        the solver is handed to worker processes, which rebuild the model from its URDF).
+        Each target is solved as :meth:`ik` would (closed form first where the robot has one),
+        target k with seed ``rng + k`` (``rng`` an int), so the results do not depend on where
+        they are computed. ``backend``: ``"serial"`` (this process), ``"processes"`` (a pool
+        of ``workers=`` processes, default: one per core) or ``"dask"`` (``client=`` a
+        ``dask.distributed.Client``, else the current one, else a ``LocalCluster`` closed
+        afterwards); the work goes out in chunks of ``chunk_size`` targets (default: 1,000 to
+        100,000), the robot rebuilt from its URDF once per worker (see
+        :mod:`armkit.workspace.backends`). Without ``backend``, ``workers=N > 0`` runs N
+        processes as before.
+
+        Raises:
+            InvalidInput: Bad targets, q0, options or back end.
+            NotSupported: ``backend="dask"`` without dask installed.
+            SolverError: Workers could not start, or a chunk failed twice (its indices named).
         """
-        from .ik.path import ik_batch
+        from .ik.path import batch_jobs, ik_batch
 
         if options.get("analytic", True) is True:
             options["analytic"] = self._analytic_solver() or False
-        return ik_batch(self._km, targets, q0, **options)
+        if backend is None and client is None and chunk_size is None:
+            return ik_batch(self._km, targets, q0, **options)
+        from .workspace.backends import ik_chunk, run_chunks
+
+        progress = options.pop("progress", False)
+        workers = options.pop("workers", None) or None
+        jobs = batch_jobs(self._km, targets, q0, options)
+        return run_chunks(
+            ik_chunk,
+            jobs,
+            self._km.init_args(),
+            backend=backend or ("dask" if client is not None else "serial"),
+            client=client,
+            workers=workers,
+            size=chunk_size,
+            progress=bool(progress),
+            label="IK",
+        )
 
     def ik_path(
         self, poses: Sequence[SE3], q0: object, scene: Scene | None = None, **options: Any

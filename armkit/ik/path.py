@@ -37,8 +37,8 @@ def _targets(poses: object, name: str) -> list[SE3]:
 class _Progress:
     """A one-line progress bar on stderr (no dependency)."""
 
-    def __init__(self, total: int, enabled: bool):
-        self.total, self.enabled, self.done = total, enabled, 0
+    def __init__(self, total: int, enabled: bool, label: str = "IK"):
+        self.total, self.enabled, self.label, self.done = total, enabled, label, 0
         self.t0 = time.perf_counter()
         self.last = -1
 
@@ -51,7 +51,9 @@ class _Progress:
             self.last = pct
             bar = "#" * (pct // 4)
             rate = self.done / max(time.perf_counter() - self.t0, 1e-9)
-            sys.stderr.write(f"\rIK {self.done}/{self.total} [{bar:<25}] {pct:3d}% {rate:.0f}/s")
+            sys.stderr.write(
+                f"\r{self.label} {self.done}/{self.total} [{bar:<25}] {pct:3d}% {rate:.0f}/s"
+            )
             sys.stderr.flush()
         if self.done >= self.total:
             sys.stderr.write("\n")
@@ -100,6 +102,31 @@ def ik_batch(
             ``if __name__ == "__main__":`` guard); the call never hangs.
     """
     km = as_model(km)
+    if not isinstance(workers, int) or isinstance(workers, bool) or workers < 0:
+        raise InvalidInput(f"workers must be an integer >= 0, got {workers!r}")
+    jobs = batch_jobs(km, targets, q0, kwargs)
+    n = len(jobs)
+    bar = _Progress(n, progress)
+    if workers == 0:
+        out = []
+        for T, s, kw in jobs:
+            out.append(solve_ik(km, SE3._trusted(T), s, **kw))
+            bar.update()
+        return out
+    return _run_in_processes(jobs, km.init_args(), workers, bar)
+
+
+def batch_jobs(
+    km: KinematicModel, targets: Sequence[SE3], q0: object, kwargs: dict[str, Any]
+) -> list[tuple[np.ndarray, Any, dict[str, Any]]]:
+    """Validated ``(T as a 4x4 array, q0 or None, solve_ik options)`` per target.
+
+    ``rng`` must be an int seed (or None, 0): target k is solved with seed ``rng + k``, so
+    the results do not depend on how the batch is split or where it runs.
+
+    Raises:
+        InvalidInput: Bad targets, q0 or rng.
+    """
     Ts = _targets(targets, "targets")
     n = len(Ts)
     if q0 is None:
@@ -112,25 +139,15 @@ def ik_batch(
             starts = [km.check_q(a, f"q0[{k}]") for k, a in enumerate(arr)]
         else:
             raise InvalidInput(f"q0 must be ({km.nq},) or ({n}, {km.nq}), got shape {arr.shape}")
-    if not isinstance(workers, int) or isinstance(workers, bool) or workers < 0:
-        raise InvalidInput(f"workers must be an integer >= 0, got {workers!r}")
-    seed = kwargs.pop("rng", None)
+    opts = dict(kwargs)
+    seed = opts.pop("rng", None)
     if seed is not None and not isinstance(seed, (int, np.integer)):
         raise InvalidInput("ik_batch takes rng as an int seed (target k uses seed + k)")
     base = 0 if seed is None else int(seed)
-    bar = _Progress(n, progress)
-    if workers == 0:
-        out = []
-        for k, (T, s) in enumerate(zip(Ts, starts, strict=True)):
-            out.append(solve_ik(km, T, s, rng=base + k, **kwargs))
-            bar.update()
-        return out
-    init = km.init_args()
-    jobs = [
-        (T.as_matrix(), s, {**kwargs, "rng": base + k})
+    return [
+        (T.as_matrix(), s, {**opts, "rng": base + k})
         for k, (T, s) in enumerate(zip(Ts, starts, strict=True))
     ]
-    return _run_in_processes(jobs, init, workers, bar)
 
 
 def _run_in_processes(

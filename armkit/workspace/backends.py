@@ -1,0 +1,236 @@
+"""Many independent requests on an existing engine: this process, a process pool, or Dask.
+
+:func:`run_chunks` cuts the work into chunks (1,000 to 100,000 requests each, so that the
+cost of shipping a chunk and rebuilding nothing is small against solving it), runs
+``fn(init, chunk)`` for each chunk on the chosen back end and returns the results in order:
+
+* ``"serial"``: in this process, one chunk after another;
+* ``"processes"``: ``concurrent.futures.ProcessPoolExecutor`` (spawned workers);
+* ``"dask"``: a ``dask.distributed`` client -- the one passed in, else the current one, else a
+  ``LocalCluster`` sized to the machine that is closed afterwards (a client the user passed is
+  never closed). Dask retries a failed chunk once (``retries=1``) and reschedules the chunks of
+  a worker that dies.
+
+A chunk that fails twice is reported with the indices of its requests
+(:class:`~armkit.errors.SolverError`). Workers rebuild the robot from its URDF text once per
+worker process (:func:`worker_model`), not once per chunk. No scheduler, queue or server is
+written here; Dask is an optional extra (``pip install armkit[distributed]``), imported only
+when that back end is asked for.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import uuid
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from ..errors import ArmkitError, InvalidInput, NotSupported, SolverError
+
+BACKENDS = ("serial", "processes", "dask")
+#: Requests per chunk: at least, at most.
+CHUNK_MIN, CHUNK_MAX = 1_000, 100_000
+
+_MODELS: dict[str, Any] = {}  # in each worker: the models rebuilt so far, by URDF digest
+
+
+def worker_model(init: dict[str, Any]) -> Any:
+    """The kinematic model described by ``init`` (``KinematicModel.init_args``).
+
+    Built once per process and reused by every chunk that process runs.
+    """
+    from ..models.model import KinematicModel
+
+    key = hashlib.sha1(repr(sorted(init.items())).encode()).hexdigest()
+    km = _MODELS.get(key)
+    if km is None:
+        km = _MODELS[key] = KinematicModel(**init)
+    return km
+
+
+def ik_chunk(init: dict[str, Any], jobs: Sequence[tuple[Any, Any, dict[str, Any]]]) -> list:
+    """Solve one chunk of IK jobs ``(T as a 4x4 array, q0 or None, solve_ik options)``."""
+    from ..ik.numerical import solve_ik
+    from ..spatial import SE3
+
+    km = worker_model(init)
+    return [solve_ik(km, SE3._trusted(T), q0, **kw) for T, q0, kw in jobs]
+
+
+def fk_chunk(init: dict[str, Any], rows: Sequence[Any]) -> list:
+    """FK of one chunk of configurations (vectorised): a list of 4x4 arrays."""
+    import numpy as np
+
+    from ..kinematics import fk_batch
+
+    km = worker_model(init["model"])
+    return list(fk_batch(km, np.asarray(rows), init["frame"]))
+
+
+def chunk_size(n: int, workers: int, requested: int | None = None) -> int:
+    """Requests per chunk.
+
+    ``requested``, else about four chunks per worker within [CHUNK_MIN, CHUNK_MAX] (a batch
+    smaller than CHUNK_MIN is one chunk).
+
+    Raises:
+        InvalidInput: A requested size that is not a positive integer.
+    """
+    if requested is not None:
+        if not isinstance(requested, int) or isinstance(requested, bool) or requested < 1:
+            raise InvalidInput(f"chunk_size must be a positive integer, got {requested!r}")
+        return requested
+    return max(CHUNK_MIN, min(CHUNK_MAX, -(-n // (4 * max(1, workers)))))
+
+
+def run_chunks(
+    fn: Callable[[dict[str, Any], Sequence[Any]], list[Any]],
+    items: Sequence[Any],
+    init: dict[str, Any],
+    *,
+    backend: str = "serial",
+    client: Any = None,
+    workers: int | None = None,
+    size: int | None = None,
+    progress: bool = False,
+    label: str = "batch",
+) -> list[Any]:
+    """``fn(init, chunk)`` over chunks of ``items`` on a back end; the results in order.
+
+    Raises:
+        InvalidInput: An unknown back end, or bad ``workers``/``size``.
+        NotSupported: ``backend="dask"`` without dask installed.
+        SolverError: A chunk failed twice (its request indices are in the message), or the
+            worker processes could not start.
+    """
+    if not isinstance(backend, str) or backend not in BACKENDS:
+        raise InvalidInput(f"backend must be one of {BACKENDS}, got {backend!r:.80}")
+    if client is not None and backend != "dask":
+        raise InvalidInput("client= is a Dask client: use it with backend='dask'")
+    if workers is not None and (
+        not isinstance(workers, int) or isinstance(workers, bool) or not 1 <= workers <= 1024
+    ):
+        raise InvalidInput(f"workers must be an integer in [1, 1024], got {workers!r}")
+    n_workers = workers or os.cpu_count() or 1
+    step = chunk_size(len(items), n_workers if backend != "serial" else 1, size)
+    chunks = [items[k : k + step] for k in range(0, len(items), step)]
+    starts = [k * step for k in range(len(chunks))]
+    from ..ik.path import _Progress
+
+    bar = _Progress(len(items), progress, label)
+    if backend == "serial":
+        out = []
+        for k, c in enumerate(chunks):
+            try:
+                out.append(fn(init, c))
+            except ArmkitError:
+                raise  # bad input, said as such
+            except Exception:  # as the other back ends: once more, then reported
+                try:
+                    out.append(fn(init, c))
+                except Exception as again:
+                    raise _failed(k, starts, chunks, again) from again
+            bar.update(len(c))
+    elif backend == "processes":
+        out = _processes(fn, chunks, starts, init, n_workers, bar)
+    else:
+        out = _dask(fn, chunks, starts, init, client, workers, bar, label)
+    return [r for part in out for r in part]
+
+
+def _failed(k: int, starts: list[int], chunks: list, error: BaseException) -> SolverError:
+    a, b = starts[k], starts[k] + len(chunks[k]) - 1
+    return SolverError(
+        f"chunk {k} (requests {a}..{b}) failed twice: {type(error).__name__}: {error}",
+        solver="run_chunks",
+        details={"chunk": k, "indices": (a, b), "error": repr(error)},
+    )
+
+
+def _processes(fn, chunks, starts, init, workers, bar) -> list:
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures.process import BrokenProcessPool
+
+    from ..ik.path import _main_without_phantom_file
+
+    out: list[Any] = [None] * len(chunks)
+    try:
+        with ProcessPoolExecutor(
+            min(workers, len(chunks)), mp_context=mp.get_context("spawn")
+        ) as pool:
+            with _main_without_phantom_file():
+                futures = [pool.submit(fn, init, c) for c in chunks]
+            for k, fut in enumerate(futures):
+                try:
+                    out[k] = fut.result()
+                except BrokenProcessPool:
+                    raise
+                except Exception:  # a failing chunk is tried once more
+                    try:
+                        out[k] = pool.submit(fn, init, chunks[k]).result()
+                    except BrokenProcessPool:
+                        raise
+                    except Exception as again:
+                        raise _failed(k, starts, chunks, again) from again
+                bar.update(len(chunks[k]))
+    except BrokenProcessPool as e:
+        raise SolverError(
+            "the worker processes died before finishing (a script that uses "
+            "backend='processes' must do so under `if __name__ == \"__main__\":`, since spawned "
+            "workers import the script again); use backend='serial' to run in this process",
+            solver="run_chunks",
+            details=e,
+        ) from e
+    return out
+
+
+def _dask(fn, chunks, starts, init, client, workers, bar, label) -> list:
+    try:
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError as e:
+        raise NotSupported(
+            "backend='dask' needs dask.distributed: pip install 'armkit[distributed]'"
+        ) from e
+    own = None
+    if client is None:
+        try:
+            from distributed import get_client
+
+            client = get_client()
+        except ValueError:  # no client in this process: a LocalCluster for this call
+            n = workers or os.cpu_count() or 1
+            cluster = LocalCluster(
+                n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None
+            )
+            client = own = Client(cluster)
+    elif not isinstance(client, Client):
+        raise InvalidInput(f"client must be a dask.distributed Client, got {type(client).__name__}")
+    try:
+        tag = f"armkit-{label}-{uuid.uuid4().hex[:8]}"
+        futures = client.map(
+            fn,
+            [init] * len(chunks),
+            chunks,
+            key=[f"{tag}-{k}" for k in range(len(chunks))],
+            retries=1,
+            pure=False,
+        )
+        index = {f.key: k for k, f in enumerate(futures)}
+        out: list[Any] = [None] * len(chunks)
+        for fut in as_completed(futures):
+            k = index[fut.key]
+            try:
+                out[k] = fut.result()
+            except Exception as e:
+                for f in futures:
+                    f.cancel()
+                raise _failed(k, starts, chunks, e) from e
+            bar.update(len(chunks[k]))
+        return out
+    finally:
+        if own is not None:
+            cluster = own.cluster
+            own.close()
+            cluster.close()
