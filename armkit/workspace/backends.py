@@ -219,7 +219,7 @@ def _dask(fn, chunks, starts, init, client, workers, bar, label) -> list:
         )
         index = {f.key: k for k, f in enumerate(futures)}
         out: list[Any] = [None] * len(chunks)
-        for fut in as_completed(futures):
+        for fut in as_completed(futures, loop=client.loop):
             k = index[fut.key]
             try:
                 out[k] = fut.result()

@@ -79,6 +79,19 @@ def test_a_failing_chunk_is_retried_once_then_reported_with_its_indices(backend,
         run_chunks(_broken, list(range(40)), {}, backend=backend, size=8, **kw)
 
 
+def test_a_client_that_is_not_the_default_one_works():
+    cluster = distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+    )
+    other = distributed.Client(cluster, set_as_default=False)
+    try:
+        out = run_chunks(_slow, list(range(10)), {}, backend="dask", client=other, size=5)
+        assert out == list(range(1, 11))
+    finally:
+        other.close()
+        cluster.close()
+
+
 def test_bad_backend_arguments():
     T = targets(PUMA, 3, 1)
     with pytest.raises(InvalidInput, match="backend"):
