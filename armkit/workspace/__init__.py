@@ -1,8 +1,16 @@
 """Workspace analyses at scale, and the batch back ends they run on (serial, processes, Dask).
 
-See :mod:`armkit.workspace.backends`.
+See :mod:`armkit.workspace.reachability` and :mod:`armkit.workspace.backends`.
 """
 
 from .backends import BACKENDS, run_chunks
+from .reachability import ReachabilityMap, orientation_set, reachability_map, sphere_directions
 
-__all__ = ["BACKENDS", "run_chunks"]
+__all__ = [
+    "BACKENDS",
+    "ReachabilityMap",
+    "orientation_set",
+    "reachability_map",
+    "run_chunks",
+    "sphere_directions",
+]

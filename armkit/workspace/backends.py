@@ -58,6 +58,36 @@ def ik_chunk(init: dict[str, Any], jobs: Sequence[tuple[Any, Any, dict[str, Any]
     return [solve_ik(km, SE3._trusted(T), q0, **kw) for T, q0, kw in jobs]
 
 
+def reach_chunk(init: dict[str, Any], jobs: Sequence[tuple[Any, Any, dict[str, Any]]]) -> list:
+    """Reachability of one chunk of poses: (reached, best Yoshikawa manipulability or NaN).
+
+    Where the robot has a closed form its answer is exact and immediate: reached if some
+    solution lies inside the limits (the best manipulability among them). Otherwise the
+    numerical IK decides (with the options in each job: ``max_restarts`` bounds what an
+    unreachable pose costs).
+    """
+    import math
+
+    from ..ik.copies import copies_within_limits
+    from ..ik.numerical import solve_ik
+    from ..kinematics.manipulability import manipulability
+    from ..spatial import SE3
+
+    km = worker_model(init["model"])
+    solver = init["analytic"]  # the robot's closed-form solver (a rebuilt model has no DH)
+    out = []
+    for T, q0, kw in jobs:
+        pose = SE3._trusted(T)
+        if solver is not None:
+            qs = [c for s in solver(pose) for c in copies_within_limits(km, s.q)]
+        else:
+            res = solve_ik(km, pose, q0, **kw)
+            qs = [res.q] if res.success else []
+        best = max((float(manipulability(km, q)) for q in qs), default=math.nan)
+        out.append((bool(qs), best))
+    return out
+
+
 def fk_chunk(init: dict[str, Any], rows: Sequence[Any]) -> list:
     """FK of one chunk of configurations (vectorised): a list of 4x4 arrays."""
     import numpy as np

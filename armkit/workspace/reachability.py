@@ -1,0 +1,270 @@
+r"""Reachability maps (Zacharias et al. 2007; Makhal and Goins 2018, "Reuleaux").
+
+A box of half-size ``extent`` around the robot's base is cut into cubic voxels of side
+``resolution``. At each voxel centre the tool is asked to take ``n_orientations x n_spins``
+poses: its approach axis along each of ``n_orientations`` directions spread uniformly over the
+sphere (a Fibonacci lattice: the golden-angle spiral, whose points cover equal areas to within
+:math:`O(1/N)`), pointing *into* the voxel from outside, each turned about that axis by
+``n_spins`` equally spaced angles. Every pose is one IK request on the chosen back end (where
+the robot has a closed form, its answer, exact and immediate; otherwise the numerical IK with
+a bounded number of restarts); the voxel's reachability index
+is :math:`D = 100\,R / N`, R of its N poses solved, and its manipulability the largest
+Yoshikawa measure among the solutions.
+
+Request k is solved with seed ``rng + k``, so a map does not depend on the back end or the
+chunking, and :meth:`ReachabilityMap.poses` gives back exactly the poses that were solved.
+Maps are saved to HDF5 (h5py) with the settings, the robot and the armkit version as
+attributes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .._validation import as_scalar, as_vector
+from ..errors import InvalidInput
+from ..spatial import SE3
+
+#: The most IK requests one map may take (about a 2.5 cm map of a 1 m arm at 50 x 1).
+MAX_REQUESTS = 200_000_000
+
+
+def sphere_directions(n: int) -> np.ndarray:
+    """(n, 3) unit vectors spread uniformly over the sphere (the Fibonacci lattice)."""
+    k = np.arange(n) + 0.5
+    z = 1.0 - 2.0 * k / n
+    phi = math.pi * (1.0 + 5.0**0.5) * k
+    r = np.sqrt(1.0 - z * z)
+    return np.c_[r * np.cos(phi), r * np.sin(phi), z]
+
+
+def orientation_set(n_orientations: int, n_spins: int, approach_axis: int = 2) -> np.ndarray:
+    """(n_orientations * n_spins, 3, 3) tool rotations.
+
+    The approach axis along each direction (pointing inwards: minus the lattice vector),
+    turned about it by the spins.
+    """
+    out = []
+    for d in -sphere_directions(n_orientations):
+        # a right-handed frame with its third column along d
+        helper = np.array([1.0, 0.0, 0.0]) if abs(d[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+        x = np.cross(helper, d)
+        x /= np.linalg.norm(x)
+        y = np.cross(d, x)
+        for j in range(n_spins):
+            a = 2.0 * math.pi * j / n_spins
+            xs, ys = math.cos(a) * x + math.sin(a) * y, -math.sin(a) * x + math.cos(a) * y
+            cols = {2: (xs, ys, d), 0: (d, xs, ys), 1: (ys, d, xs)}[approach_axis]
+            out.append(np.column_stack(cols))
+    return np.array(out)
+
+
+@dataclass
+class ReachabilityMap:
+    """A computed map (see the module docstring); build it with :func:`reachability_map`.
+
+    Attributes:
+        centers: (M, 3) voxel centres in the base frame [m].
+        index: (M,) reachability index, 0-100.
+        manipulability: (M,) best Yoshikawa manipulability found (NaN where unreachable).
+        resolution: Voxel side [m].
+        extent: Half-size of the box [m].
+        rotations: (N, 3, 3) the tool rotations tried at every voxel.
+        meta: The settings and provenance (robot, tool frame, seed, armkit version, ...).
+    """
+
+    centers: np.ndarray
+    index: np.ndarray
+    manipulability: np.ndarray
+    resolution: float
+    extent: float
+    rotations: np.ndarray
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    def poses(self, i: int) -> list[SE3]:
+        """The SE3 targets of voxel ``i``, exactly those that were solved.
+
+        Raises:
+            InvalidInput: ``i`` not a voxel index.
+        """
+        if (
+            not isinstance(i, (int, np.integer))
+            or isinstance(i, bool)
+            or not 0 <= i < len(self.index)
+        ):
+            raise InvalidInput(f"i must be a voxel index in [0, {len(self.index) - 1}], got {i!r}")
+        c = self.centers[int(i)]
+        return [SE3._trusted_rt(R, c.copy()) for R in self.rotations]
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        """Voxels along x, y, z."""
+        n = round(2.0 * self.extent / self.resolution)
+        return (n, n, n)
+
+    def index_at(self, point: object) -> float:
+        """The reachability index of the voxel containing ``point`` [m] (0 outside the box)."""
+        p = as_vector(point, 3, "point")
+        k = np.floor((p + self.extent) / self.resolution).astype(int)
+        n = self.shape[0]
+        if np.any(k < 0) or np.any(k >= n):
+            return 0.0
+        return float(self.index[(k[0] * n + k[1]) * n + k[2]])
+
+    def save(self, path: str | Path) -> Path:
+        """Write the map to an HDF5 file (the settings as attributes); returns the path."""
+        import h5py
+
+        p = Path(path)
+        with h5py.File(p, "w") as f:
+            for name in ("centers", "index", "manipulability", "rotations"):
+                f.create_dataset(name, data=getattr(self, name), compression="gzip")
+            f.attrs["resolution"] = self.resolution
+            f.attrs["extent"] = self.extent
+            for k, v in self.meta.items():
+                f.attrs[k] = v
+        return p
+
+    @classmethod
+    def load(cls, path: str | Path) -> ReachabilityMap:
+        """Read a map written by :meth:`save`.
+
+        Raises:
+            InvalidInput: The file cannot be read or is not a reachability map.
+        """
+        import h5py
+
+        try:
+            with h5py.File(Path(path), "r") as f:
+                data = {
+                    k: np.array(f[k]) for k in ("centers", "index", "manipulability", "rotations")
+                }
+                attrs = dict(f.attrs)
+        except (OSError, KeyError) as e:
+            raise InvalidInput(f"cannot read a reachability map from {str(path)!r}: {e}") from e
+        res, ext = float(attrs.pop("resolution")), float(attrs.pop("extent"))
+        meta = {k: (v.item() if hasattr(v, "item") else v) for k, v in attrs.items()}
+        return cls(data["centers"], data["index"], data["manipulability"], res, ext,
+                   data["rotations"], meta)  # fmt: skip
+
+
+def voxel_centers(resolution: float, extent: float) -> np.ndarray:
+    """(n^3, 3) centres of the voxels of side ``resolution`` tiling [-extent, extent]^3.
+
+    Ordered x slowest, z fastest.
+    """
+    n = round(2.0 * extent / resolution)
+    axis = (np.arange(n) + 0.5) * resolution - extent
+    X, Y, Z = np.meshgrid(axis, axis, axis, indexing="ij")
+    return np.c_[X.ravel(), Y.ravel(), Z.ravel()]
+
+
+def reachability_map(
+    robot: Any,
+    *,
+    resolution: float,
+    extent: float | None = None,
+    n_orientations: int = 50,
+    n_spins: int = 1,
+    backend: str = "serial",
+    client: Any = None,
+    path: str | Path | None = None,
+    progress: bool = True,
+    rng: int = 0,
+    chunk_size: int | None = None,
+    ik_options: dict[str, Any] | None = None,
+) -> ReachabilityMap:
+    """The reachability map of ``robot`` (see the module docstring).
+
+    Args:
+        robot: The :class:`~armkit.Robot`.
+        resolution: Voxel side [m].
+        extent: Half-size of the box around the base [m] (default: the farthest tool
+            position over 2,000 random configurations, plus one voxel, rounded up to whole
+            voxels).
+        n_orientations: Approach directions per voxel.
+        n_spins: Rotations about each approach axis.
+        backend: ``"serial"``, ``"processes"`` or ``"dask"`` (:mod:`armkit.workspace.backends`).
+        client: A ``dask.distributed.Client`` for ``backend="dask"``.
+        path: Save the map there (HDF5) when done.
+        progress: Show a progress bar.
+        rng: Int seed: request k is solved with seed ``rng + k``.
+        chunk_size: Requests per chunk (default: 1,000 to 100,000).
+        ik_options: Options for the numerical IK of robots without a closed form (default
+            ``max_restarts=5``: an unreachable pose costs six attempts).
+
+    Raises:
+        InvalidInput: Bad settings, or more than ``MAX_REQUESTS`` IK requests.
+    """
+    from .. import __version__
+    from ..robot import Robot
+
+    if not isinstance(robot, Robot):
+        raise InvalidInput(f"robot must be an armkit Robot, got {type(robot).__name__}")
+    res = as_scalar(resolution, "resolution")
+    if not 1e-3 <= res <= 10.0:
+        raise InvalidInput(f"resolution must be in [0.001, 10] m, got {res}")
+    for name, v in (("n_orientations", n_orientations), ("n_spins", n_spins)):
+        if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or not 1 <= v <= 10_000:
+            raise InvalidInput(f"{name} must be an integer in [1, 10000], got {v!r}")
+    if not isinstance(rng, (int, np.integer)) or isinstance(rng, bool):
+        raise InvalidInput(f"rng must be an int seed, got {rng!r}")
+    ext = _extent(robot, res) if extent is None else as_scalar(extent, "extent")
+    if not res <= ext <= 100.0:
+        raise InvalidInput(f"extent must be in [resolution, 100] m, got {ext}")
+    ext = math.ceil(ext / res - 1e-9) * res  # whole voxels
+    n_req = round(2.0 * ext / res) ** 3 * int(n_orientations) * int(n_spins)
+    if n_req > MAX_REQUESTS:
+        raise InvalidInput(
+            f"the map needs {n_req:,} IK requests (at most {MAX_REQUESTS:,}); use a coarser "
+            "resolution, a smaller extent or fewer orientations"
+        )
+    centers = voxel_centers(res, ext)
+    rotations = orientation_set(int(n_orientations), int(n_spins), robot.model.approach_axis)
+    from ..ik.path import batch_jobs
+    from .backends import reach_chunk, run_chunks
+
+    targets = [SE3._trusted_rt(R, c) for c in centers for R in rotations]  # orthonormal
+    options = {"max_restarts": 5, **(ik_options or {})}
+    jobs = batch_jobs(robot.model, targets, None, {**options, "rng": int(rng)})
+    answers = run_chunks(
+        reach_chunk,
+        jobs,
+        {"model": robot.model.init_args(), "analytic": robot._analytic_solver()},
+        backend=backend,
+        client=client,
+        size=chunk_size,
+        progress=progress,
+        label="reachability",
+    )
+    ok = np.array([a for a, _ in answers]).reshape(len(centers), len(rotations))
+    best = np.array([m for _, m in answers]).reshape(len(centers), len(rotations))
+    index = 100.0 * ok.mean(axis=1)
+    with np.errstate(all="ignore"):
+        manip = np.where(ok.any(axis=1), np.max(np.where(ok, best, -np.inf), axis=1), np.nan)
+    meta = {
+        "robot": robot.name,
+        "tool_frame": robot.tool_frame,
+        "n_orientations": int(n_orientations),
+        "n_spins": int(n_spins),
+        "rng": int(rng),
+        "orientation_sampling": "Fibonacci lattice, approach axis inwards, equal spins",
+        "armkit_version": __version__,
+    }
+    rmap = ReachabilityMap(centers, index, manip, res, ext, rotations, meta)
+    if path is not None:
+        rmap.save(path)
+    return rmap
+
+
+def _extent(robot: Any, res: float) -> float:
+    """The farthest tool position over 2,000 random configurations, plus one voxel."""
+    gen = np.random.default_rng(0)
+    Q = np.array([robot.random_q(gen) for _ in range(2000)])
+    reach = float(np.max(np.linalg.norm(robot.fk_batch(Q)[:, :3, 3], axis=1)))
+    return reach + res

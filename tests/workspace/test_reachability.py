@@ -1,0 +1,72 @@
+"""Reachability maps: indices against poses solved one by one, the box's edges, the back ends
+agreeing, and files read back."""
+
+import numpy as np
+import pytest
+
+from armkit import InvalidInput, Robot
+from armkit.workspace import ReachabilityMap, orientation_set, reachability_map, sphere_directions
+
+PUMA = Robot.load("puma560")
+
+
+@pytest.fixture(scope="module")
+def rmap():
+    return reachability_map(PUMA, resolution=0.3, n_orientations=8, n_spins=2, progress=False)
+
+
+def test_the_orientation_set_is_uniform_and_made_of_rotations():
+    d = sphere_directions(500)
+    np.testing.assert_allclose(np.linalg.norm(d, axis=1), 1.0)
+    assert np.linalg.norm(d.mean(axis=0)) < 0.01  # balanced over the sphere
+    assert abs(np.mean(d[:, 2] > 0) - 0.5) < 0.01  # half in each hemisphere
+    R = orientation_set(12, 3)
+    assert R.shape == (36, 3, 3)
+    np.testing.assert_allclose(
+        np.einsum("nji,njk->nik", R, R), np.broadcast_to(np.eye(3), R.shape), atol=1e-12
+    )
+    np.testing.assert_allclose(np.linalg.det(R), 1.0)
+    np.testing.assert_allclose(R[::3, :, 2], -sphere_directions(12), atol=1e-12)  # approach inwards
+
+
+def test_a_voxel_index_equals_its_poses_solved_one_by_one(rmap):
+    rng = np.random.default_rng(0)
+    reachable = np.flatnonzero(rmap.index > 0)
+    for i in [*rng.choice(reachable, 4, replace=False), *rng.choice(len(rmap.index), 4)]:
+        poses = rmap.poses(int(i))
+        solved = sum(bool(PUMA.ik_analytic(T)) for T in poses)  # the closed form, one by one
+        assert rmap.index[i] == pytest.approx(100.0 * solved / len(poses))
+        if solved:
+            best = max(PUMA.manipulability(s.q) for T in poses for s in PUMA.ik_analytic(T))
+            assert rmap.manipulability[i] == pytest.approx(best)
+        else:
+            assert np.isnan(rmap.manipulability[i])
+
+
+def test_beyond_the_reach_is_zero_and_the_neutral_tool_is_reachable(rmap):
+    assert rmap.index_at([10.0, 0.0, 0.0]) == 0.0
+    assert rmap.index_at(rmap.centers[0]) == 0.0  # a corner of the box, beyond the reach
+    assert rmap.index_at(PUMA.fk(PUMA.neutral()).translation) > 0.0
+
+
+def test_serial_and_process_maps_are_identical_and_files_read_back(rmap, tmp_path):
+    other = reachability_map(
+        PUMA, resolution=0.3, n_orientations=8, n_spins=2, progress=False,
+        backend="processes", chunk_size=500, path=tmp_path / "puma.h5",
+    )  # fmt: skip
+    np.testing.assert_array_equal(other.index, rmap.index)
+    np.testing.assert_array_equal(other.manipulability, rmap.manipulability)
+    back = ReachabilityMap.load(tmp_path / "puma.h5")
+    np.testing.assert_array_equal(back.index, rmap.index)
+    np.testing.assert_array_equal(back.centers, rmap.centers)
+    assert back.resolution == rmap.resolution and back.meta["robot"] == "puma560"
+    assert back.meta["n_spins"] == 2 and "armkit_version" in back.meta
+
+
+def test_bad_settings_raise():
+    for kw in ({"resolution": 0.0}, {"resolution": 0.3, "n_orientations": 0},
+               {"resolution": 0.3, "extent": -1.0}, {"resolution": 1e-3, "extent": 5.0}):  # fmt: skip
+        with pytest.raises(InvalidInput):
+            reachability_map(PUMA, progress=False, **kw)
+    with pytest.raises(InvalidInput):
+        ReachabilityMap.load("/nonexistent/map.h5")
