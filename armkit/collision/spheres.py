@@ -31,6 +31,8 @@ from typing import Any
 
 import numpy as np
 
+from ..spatial._math import fibonacci_sphere
+
 #: Surface sampling spacing [m] used for fitting.
 SAMPLE_SPACING = 0.01
 #: Configurations per chunk of the batch kernel (its arrays stay in the cache).
@@ -46,7 +48,7 @@ def surface_points(geometry: Any, spacing: float = SAMPLE_SPACING) -> np.ndarray
     if name == "Sphere":
         r = float(geometry.radius)
         n = max(8, math.ceil(4 * math.pi * r * r / spacing**2))
-        return r * _fibonacci_sphere(n)
+        return r * fibonacci_sphere(n)
     if name == "Box":
         return _box_points(np.asarray(geometry.halfSide, dtype=float), spacing)
     if name == "Cylinder":
@@ -60,14 +62,6 @@ def surface_points(geometry: Any, spacing: float = SAMPLE_SPACING) -> np.ndarray
     geometry.computeLocalAABB()  # anything else: its box (still conservative)
     lo, hi = np.asarray(geometry.aabb_local.min_), np.asarray(geometry.aabb_local.max_)
     return _box_points(0.5 * (hi - lo), spacing) + 0.5 * (hi + lo)
-
-
-def _fibonacci_sphere(n: int) -> np.ndarray:
-    k = np.arange(n) + 0.5
-    z = 1 - 2 * k / n
-    phi = math.pi * (1 + 5**0.5) * k
-    r = np.sqrt(1 - z * z)
-    return np.c_[r * np.cos(phi), r * np.sin(phi), z]
 
 
 def _grid(a: float, b: float, spacing: float) -> np.ndarray:

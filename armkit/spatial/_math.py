@@ -252,3 +252,16 @@ def se3_log_floats(T: np.ndarray) -> list[float]:
         wy,
         wz,
     ]
+
+
+def fibonacci_sphere(n: int) -> np.ndarray:
+    """(n, 3) unit vectors on the Fibonacci lattice.
+
+    The golden-angle spiral, whose points cover equal areas of the sphere to within O(1/n)
+    (González 2010).
+    """
+    k = np.arange(n) + 0.5
+    z = 1.0 - 2.0 * k / n
+    phi = math.pi * (1.0 + 5.0**0.5) * k
+    r = np.sqrt(1.0 - z * z)
+    return np.c_[r * np.cos(phi), r * np.sin(phi), z]

@@ -29,6 +29,7 @@ import numpy as np
 from .._validation import as_scalar, as_vector
 from ..errors import InvalidInput
 from ..spatial import SE3
+from ..spatial._math import fibonacci_sphere
 
 #: The most IK requests one map may take (about a 2.5 cm map of a 1 m arm at 50 x 1).
 MAX_REQUESTS = 200_000_000
@@ -36,11 +37,7 @@ MAX_REQUESTS = 200_000_000
 
 def sphere_directions(n: int) -> np.ndarray:
     """(n, 3) unit vectors spread uniformly over the sphere (the Fibonacci lattice)."""
-    k = np.arange(n) + 0.5
-    z = 1.0 - 2.0 * k / n
-    phi = math.pi * (1.0 + 5.0**0.5) * k
-    r = np.sqrt(1.0 - z * z)
-    return np.c_[r * np.cos(phi), r * np.sin(phi), z]
+    return fibonacci_sphere(n)
 
 
 def orientation_set(n_orientations: int, n_spins: int, approach_axis: int = 2) -> np.ndarray:
