@@ -11,8 +11,16 @@ a bounded number of restarts); the voxel's reachability index
 is :math:`D = 100\,R / N`, R of its N poses solved, and its manipulability the largest
 Yoshikawa measure among the solutions.
 
-Request k is solved with seed ``rng + k``, so a map does not depend on the back end or the
-chunking, and :meth:`ReachabilityMap.poses` gives back exactly the poses that were solved.
+**Pruning** (the default): the voxels are solved in waves, a flood fill that starts from the
+voxels holding the tool positions of 2,000 random configurations and spreads to the 26
+neighbours of every voxel found reachable; voxels the fill never reaches are left at 0
+without being solved, and ``meta["requests_saved"]`` counts the requests that saved. An arm's
+reachable region is connected, and it is entered from every seed, so the pruned map equals
+the full one (tested).
+
+Request k (voxel i, rotation j: k = i N + j) is solved with seed ``rng + k``, so a map does not
+depend on the back end, the chunking or the pruning, and :meth:`ReachabilityMap.poses` gives
+back exactly the poses that were solved.
 Maps are saved to HDF5 (h5py) with the settings, the robot and the armkit version as
 attributes.
 """
@@ -175,6 +183,7 @@ def reachability_map(
     rng: int = 0,
     chunk_size: int | None = None,
     ik_options: dict[str, Any] | None = None,
+    prune: bool = True,
 ) -> ReachabilityMap:
     """The reachability map of ``robot`` (see the module docstring).
 
@@ -194,6 +203,8 @@ def reachability_map(
         chunk_size: Requests per chunk (default: 1,000 to 100,000).
         ik_options: Options for the numerical IK of robots without a closed form (default
             ``max_restarts=5``: an unreachable pose costs six attempts).
+        prune: Flood-fill from the reachable region instead of solving every voxel (see
+            the module docstring); ``meta["requests_saved"]`` says how many that saved.
 
     Raises:
         InvalidInput: Bad settings, or more than ``MAX_REQUESTS`` IK requests.
@@ -223,24 +234,46 @@ def reachability_map(
         )
     centers = voxel_centers(res, ext)
     rotations = orientation_set(int(n_orientations), int(n_spins), robot.model.approach_axis)
-    from ..ik.path import batch_jobs
     from .backends import reach_chunk, run_chunks
 
-    targets = [SE3._trusted_rt(R, c) for c in centers for R in rotations]  # orthonormal
     options = {"max_restarts": 5, **(ik_options or {})}
-    jobs = batch_jobs(robot.model, targets, None, {**options, "rng": int(rng)})
-    answers = run_chunks(
-        reach_chunk,
-        jobs,
-        {"model": robot.model.init_args(), "analytic": robot._analytic_solver()},
-        backend=backend,
-        client=client,
-        size=chunk_size,
-        progress=progress,
-        label="reachability",
-    )
-    ok = np.array([a for a, _ in answers]).reshape(len(centers), len(rotations))
-    best = np.array([m for _, m in answers]).reshape(len(centers), len(rotations))
+    init = {"model": robot.model.init_args(), "analytic": robot._analytic_solver()}
+    n_rot = len(rotations)
+
+    def solve(voxels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(reached (V, n_rot), best manipulability (V, n_rot)) of some voxels.
+
+        Request k (voxel i, rotation j: k = i n_rot + j) always gets seed rng + k.
+        """
+        jobs = [
+            (
+                SE3._trusted_rt(R, centers[i]).as_matrix(),
+                None,
+                {**options, "rng": int(rng) + i * n_rot + j},
+            )
+            for i in voxels
+            for j, R in enumerate(rotations)
+        ]
+        answers = run_chunks(
+            reach_chunk, jobs, init, backend=backend, client=client, size=chunk_size,
+            progress=progress, label="reachability",
+        )  # fmt: skip
+        ok = np.array([a for a, _ in answers], dtype=bool).reshape(len(voxels), n_rot)
+        best = np.array([m for _, m in answers], dtype=float).reshape(len(voxels), n_rot)
+        return ok, best
+
+    M = len(centers)
+    ok, best = np.zeros((M, n_rot), dtype=bool), np.full((M, n_rot), np.nan)
+    done = np.zeros(M, dtype=bool)
+    if prune:
+        wave = _seeds(robot, res, ext)
+        while len(wave):
+            ok[wave], best[wave] = solve(wave)
+            done[wave] = True
+            wave = _neighbours(wave[ok[wave].any(axis=1)], round(2.0 * ext / res), done)
+    else:
+        ok[:], best[:] = solve(np.arange(M))
+        done[:] = True
     index = 100.0 * ok.mean(axis=1)
     with np.errstate(all="ignore"):
         manip = np.where(ok.any(axis=1), np.max(np.where(ok, best, -np.inf), axis=1), np.nan)
@@ -252,6 +285,9 @@ def reachability_map(
         "rng": int(rng),
         "orientation_sampling": "Fibonacci lattice, approach axis inwards, equal spins",
         "armkit_version": __version__,
+        "pruned": bool(prune),
+        "requests": int(done.sum()) * n_rot,
+        "requests_saved": int((~done).sum()) * n_rot,
     }
     rmap = ReachabilityMap(centers, index, manip, res, ext, rotations, meta)
     if path is not None:
@@ -259,9 +295,33 @@ def reachability_map(
     return rmap
 
 
-def _extent(robot: Any, res: float) -> float:
-    """The farthest tool position over 2,000 random configurations, plus one voxel."""
+def _tool_positions(robot: Any) -> np.ndarray:
+    """Tool positions of 2,000 random configurations (default_rng(0))."""
     gen = np.random.default_rng(0)
     Q = np.array([robot.random_q(gen) for _ in range(2000)])
-    reach = float(np.max(np.linalg.norm(robot.fk_batch(Q)[:, :3, 3], axis=1)))
-    return reach + res
+    return robot.fk_batch(Q)[:, :3, 3]
+
+
+def _seeds(robot: Any, res: float, ext: float) -> np.ndarray:
+    """The voxels holding sampled tool positions: where the flood fill starts."""
+    n = round(2.0 * ext / res)
+    k = np.floor((_tool_positions(robot) + ext) / res).astype(int)
+    k = k[np.all((k >= 0) & (k < n), axis=1)]
+    return np.unique((k[:, 0] * n + k[:, 1]) * n + k[:, 2])
+
+
+def _neighbours(voxels: np.ndarray, n: int, done: np.ndarray) -> np.ndarray:
+    """The 26-neighbours of ``voxels`` in an n^3 grid not yet ``done``."""
+    if not len(voxels):
+        return voxels
+    ijk = np.stack(np.unravel_index(voxels, (n, n, n)), axis=1)
+    offsets = np.array([(a, b, c) for a in (-1, 0, 1) for b in (-1, 0, 1) for c in (-1, 0, 1)])
+    cand = (ijk[:, None, :] + offsets[None]).reshape(-1, 3)
+    cand = cand[np.all((cand >= 0) & (cand < n), axis=1)]
+    ids = np.unique(np.ravel_multi_index(cand.T, (n, n, n)))
+    return ids[~done[ids]]
+
+
+def _extent(robot: Any, res: float) -> float:
+    """The farthest tool position over 2,000 random configurations, plus one voxel."""
+    return float(np.max(np.linalg.norm(_tool_positions(robot), axis=1))) + res

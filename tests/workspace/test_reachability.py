@@ -70,3 +70,14 @@ def test_bad_settings_raise():
             reachability_map(PUMA, progress=False, **kw)
     with pytest.raises(InvalidInput):
         ReachabilityMap.load("/nonexistent/map.h5")
+
+
+def test_pruning_by_flood_fill_saves_requests_and_changes_nothing(rmap):
+    full = reachability_map(
+        PUMA, resolution=0.3, n_orientations=8, n_spins=2, progress=False, prune=False
+    )
+    np.testing.assert_array_equal(rmap.index, full.index)
+    np.testing.assert_array_equal(rmap.manipulability, full.manipulability)
+    assert rmap.meta["pruned"] and rmap.meta["requests_saved"] > 0
+    assert rmap.meta["requests"] + rmap.meta["requests_saved"] == full.meta["requests"]
+    assert full.meta["requests_saved"] == 0
