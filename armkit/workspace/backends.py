@@ -125,8 +125,12 @@ def run_chunks(
     size: int | None = None,
     progress: bool = False,
     label: str = "batch",
+    on_chunk: Callable[[int, list[Any]], None] | None = None,
 ) -> list[Any]:
     """``fn(init, chunk)`` over chunks of ``items`` on a back end; the results in order.
+
+    ``on_chunk(k, result)`` is called in this process as each chunk k (items
+    ``k * size`` onwards) finishes, in any order (checkpoints).
 
     Raises:
         InvalidInput: An unknown back end, or bad ``workers``/``size``.
@@ -149,6 +153,7 @@ def run_chunks(
     from ..ik.path import _Progress
 
     bar = _Progress(len(items), progress, label)
+    done = on_chunk or (lambda k, result: None)
     if backend == "serial":
         out = []
         for k, c in enumerate(chunks):
@@ -161,11 +166,12 @@ def run_chunks(
                     out.append(fn(init, c))
                 except Exception as again:
                     raise _failed(k, starts, chunks, again) from again
+            done(k, out[-1])
             bar.update(len(c))
     elif backend == "processes":
-        out = _processes(fn, chunks, starts, init, n_workers, bar)
+        out = _processes(fn, chunks, starts, init, n_workers, bar, done)
     else:
-        out = _dask(fn, chunks, starts, init, client, workers, bar, label)
+        out = _dask(fn, chunks, starts, init, client, workers, bar, label, done)
     return [r for part in out for r in part]
 
 
@@ -178,7 +184,7 @@ def _failed(k: int, starts: list[int], chunks: list, error: BaseException) -> So
     )
 
 
-def _processes(fn, chunks, starts, init, workers, bar) -> list:
+def _processes(fn, chunks, starts, init, workers, bar, done) -> list:
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures.process import BrokenProcessPool
@@ -204,6 +210,7 @@ def _processes(fn, chunks, starts, init, workers, bar) -> list:
                         raise
                     except Exception as again:
                         raise _failed(k, starts, chunks, again) from again
+                done(k, out[k])
                 bar.update(len(chunks[k]))
     except BrokenProcessPool as e:
         raise SolverError(
@@ -216,7 +223,7 @@ def _processes(fn, chunks, starts, init, workers, bar) -> list:
     return out
 
 
-def _dask(fn, chunks, starts, init, client, workers, bar, label) -> list:
+def _dask(fn, chunks, starts, init, client, workers, bar, label, done) -> list:
     try:
         from distributed import Client, LocalCluster, as_completed
     except ImportError as e:
@@ -257,6 +264,7 @@ def _dask(fn, chunks, starts, init, client, workers, bar, label) -> list:
                 for f in futures:
                     f.cancel()
                 raise _failed(k, starts, chunks, e) from e
+            done(k, out[k])
             bar.update(len(chunks[k]))
         return out
     finally:

@@ -197,7 +197,9 @@ def reachability_map(
         n_spins: Rotations about each approach axis.
         backend: ``"serial"``, ``"processes"`` or ``"dask"`` (:mod:`armkit.workspace.backends`).
         client: A ``dask.distributed.Client`` for ``backend="dask"``.
-        path: Save the map there (HDF5) when done.
+        path: An HDF5 file: progress is checkpointed there after every chunk, a run with
+            the same settings resumes from it without recomputing finished chunks, and the
+            finished map is saved there.
         progress: Show a progress bar.
         rng: Int seed: request k is solved with seed ``rng + k``.
         chunk_size: Requests per chunk (default: 1,000 to 100,000).
@@ -234,46 +236,67 @@ def reachability_map(
         )
     centers = voxel_centers(res, ext)
     rotations = orientation_set(int(n_orientations), int(n_spins), robot.model.approach_axis)
+    import os
+
+    from .backends import chunk_size as chunk_size_of
     from .backends import reach_chunk, run_chunks
+
+    workers_hint = 1 if backend == "serial" else (os.cpu_count() or 1)
 
     options = {"max_restarts": 5, **(ik_options or {})}
     init = {"model": robot.model.init_args(), "analytic": robot._analytic_solver()}
     n_rot = len(rotations)
 
-    def solve(voxels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(reached (V, n_rot), best manipulability (V, n_rot)) of some voxels.
+    def solve(voxels: np.ndarray) -> None:
+        """Solve some voxels into ok/best/done, checkpointing after every chunk.
 
-        Request k (voxel i, rotation j: k = i n_rot + j) always gets seed rng + k.
+        Request k (voxel i, rotation j: k = i n_rot + j) always gets seed rng + k; chunks
+        hold whole voxels, so a checkpoint never splits one.
         """
+        base = int(rng)
         jobs = [
             (
                 SE3._trusted_rt(R, centers[i]).as_matrix(),
                 None,
-                {**options, "rng": int(rng) + i * n_rot + j},
+                {**options, "rng": base + i * n_rot + j},
             )
             for i in voxels
             for j, R in enumerate(rotations)
         ]
-        answers = run_chunks(
-            reach_chunk, jobs, init, backend=backend, client=client, size=chunk_size,
-            progress=progress, label="reachability",
+        step = chunk_size_of(len(jobs), workers_hint, chunk_size)
+        per = max(1, -(-step // n_rot))  # voxels per chunk
+
+        def finished(k: int, answers: list) -> None:
+            ids = voxels[k * per : (k + 1) * per]
+            ok[ids] = np.array([a for a, _ in answers], dtype=bool).reshape(len(ids), n_rot)
+            best[ids] = np.array([m for _, m in answers], dtype=float).reshape(len(ids), n_rot)
+            done[ids] = True
+            _checkpoint(path, settings, ok, best, done)
+
+        run_chunks(
+            reach_chunk, jobs, init, backend=backend, client=client, size=per * n_rot,
+            progress=progress, label="reachability", on_chunk=finished,
         )  # fmt: skip
-        ok = np.array([a for a, _ in answers], dtype=bool).reshape(len(voxels), n_rot)
-        best = np.array([m for _, m in answers], dtype=float).reshape(len(voxels), n_rot)
-        return ok, best
 
     M = len(centers)
-    ok, best = np.zeros((M, n_rot), dtype=bool), np.full((M, n_rot), np.nan)
-    done = np.zeros(M, dtype=bool)
-    if prune:
-        wave = _seeds(robot, res, ext)
+    settings = {
+        "robot": robot.name, "tool_frame": robot.tool_frame, "resolution": res, "extent": ext,
+        "n_orientations": int(n_orientations), "n_spins": int(n_spins), "rng": int(rng),
+        "pruned": bool(prune),
+    }  # fmt: skip
+    ok, best, done = _resume(path, settings, M, n_rot)
+    n = round(2.0 * ext / res)
+    if prune:  # the fill's closure does not depend on the order, so a resumed fill ends alike
+        seeds = _seeds(robot, res, ext)
+        wave = np.union1d(seeds, _neighbours(np.flatnonzero(ok.any(axis=1) & done), n, done))
+        wave = wave[~done[wave]]
         while len(wave):
-            ok[wave], best[wave] = solve(wave)
-            done[wave] = True
-            wave = _neighbours(wave[ok[wave].any(axis=1)], round(2.0 * ext / res), done)
+            solve(wave)
+            wave = _neighbours(wave[ok[wave].any(axis=1)], n, done)
     else:
-        ok[:], best[:] = solve(np.arange(M))
-        done[:] = True
+        todo = np.flatnonzero(~done)
+        if len(todo):
+            solve(todo)
     index = 100.0 * ok.mean(axis=1)
     with np.errstate(all="ignore"):
         manip = np.where(ok.any(axis=1), np.max(np.where(ok, best, -np.inf), axis=1), np.nan)
@@ -292,7 +315,52 @@ def reachability_map(
     rmap = ReachabilityMap(centers, index, manip, res, ext, rotations, meta)
     if path is not None:
         rmap.save(path)
+        _checkpoint(path, settings, ok, best, done)  # a rerun with these settings is instant
     return rmap
+
+
+def _resume(path, settings, M, n_rot):
+    """(reached, best, done) from a checkpoint at ``path`` with the same settings.
+
+    Fresh arrays when there is none (or it was made with other settings).
+    """
+    ok, best = np.zeros((M, n_rot), dtype=bool), np.full((M, n_rot), np.nan)
+    done = np.zeros(M, dtype=bool)
+    if path is None or not Path(path).exists():
+        return ok, best, done
+    import h5py
+
+    try:
+        with h5py.File(Path(path), "r") as f:
+            same = all(_same(f.attrs.get(k), v) for k, v in settings.items())
+            if same and "done" in f and f["done"].shape == (M,):
+                return np.array(f["ok"]), np.array(f["best"]), np.array(f["done"])
+    except OSError:
+        pass
+    return ok, best, done
+
+
+def _same(a: Any, b: Any) -> bool:
+    if a is None:
+        return False
+    if isinstance(b, float):
+        return bool(np.isclose(float(a), b))
+    return (a.item() if hasattr(a, "item") else a) == b
+
+
+def _checkpoint(path, settings, ok, best, done) -> None:
+    """Write the progress so far to ``path`` (what a resumed run starts from)."""
+    if path is None:
+        return
+    import h5py
+
+    with h5py.File(Path(path), "a") as f:
+        for name, data in (("ok", ok), ("best", best), ("done", done)):
+            if name in f:
+                del f[name]
+            f.create_dataset(name, data=data)
+        for k, v in settings.items():
+            f.attrs[k] = v
 
 
 def _tool_positions(robot: Any) -> np.ndarray:

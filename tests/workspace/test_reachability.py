@@ -81,3 +81,42 @@ def test_pruning_by_flood_fill_saves_requests_and_changes_nothing(rmap):
     assert rmap.meta["pruned"] and rmap.meta["requests_saved"] > 0
     assert rmap.meta["requests"] + rmap.meta["requests_saved"] == full.meta["requests"]
     assert full.meta["requests_saved"] == 0
+
+
+@pytest.mark.parametrize("prune", [True, False])
+def test_an_interrupted_run_resumes_without_recomputing_and_equals_an_uninterrupted_one(
+    prune, tmp_path, monkeypatch
+):
+    import armkit.workspace.backends as backends
+
+    settings = dict(resolution=0.3, n_orientations=8, n_spins=2, progress=False, prune=prune)
+    whole = reachability_map(PUMA, **settings)
+    real = backends.reach_chunk
+    solved = []
+
+    def interrupted(init, jobs):
+        if len(solved) >= 2:
+            raise KeyboardInterrupt  # the user stops the run after two chunks
+        solved.append(len(jobs))
+        return real(init, jobs)
+
+    path = tmp_path / "map.h5"
+    monkeypatch.setattr(backends, "reach_chunk", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        reachability_map(PUMA, path=path, chunk_size=100, **settings)
+    first = sum(solved)
+    assert first > 0
+
+    def counted(init, jobs):
+        solved.append(len(jobs))
+        return real(init, jobs)
+
+    monkeypatch.setattr(backends, "reach_chunk", counted)
+    resumed = reachability_map(PUMA, path=path, chunk_size=100, **settings)
+    np.testing.assert_array_equal(resumed.index, whole.index)
+    np.testing.assert_array_equal(resumed.manipulability, whole.manipulability)
+    assert sum(solved) - first < whole.meta["requests"]  # the finished part was not redone
+    solved.clear()
+    again = reachability_map(PUMA, path=path, **settings)  # finished: nothing to solve
+    assert not solved and np.array_equal(again.index, whole.index)
+    np.testing.assert_array_equal(ReachabilityMap.load(path).index, whole.index)
