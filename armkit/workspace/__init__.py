@@ -4,11 +4,14 @@ See :mod:`armkit.workspace.reachability` and :mod:`armkit.workspace.backends`.
 """
 
 from .backends import BACKENDS, run_chunks
+from .placement import BaseCandidate, base_placement
 from .reachability import ReachabilityMap, orientation_set, reachability_map, sphere_directions
 
 __all__ = [
     "BACKENDS",
+    "BaseCandidate",
     "ReachabilityMap",
+    "base_placement",
     "orientation_set",
     "reachability_map",
     "run_chunks",

@@ -120,3 +120,25 @@ def test_an_interrupted_run_resumes_without_recomputing_and_equals_an_uninterrup
     again = reachability_map(PUMA, path=path, **settings)  # finished: nothing to solve
     assert not solved and np.array_equal(again.index, whole.index)
     np.testing.assert_array_equal(ReachabilityMap.load(path).index, whole.index)
+
+
+def test_base_placement_finds_a_base_that_reaches_every_task(rmap):
+    from armkit import SE3
+    from armkit.workspace import base_placement
+
+    true_base = SE3.Trans(1.2, -0.4, 0.0) @ SE3.Rz(0.7)
+    rng = np.random.default_rng(4)
+    tasks = []
+    while len(tasks) < 4:  # task poses the arm reaches from true_base, in its middle region
+        q = PUMA.random_q(rng)
+        T = PUMA.fk(q)
+        if 0.2 < np.linalg.norm(T.translation) < 0.6:
+            tasks.append(true_base @ T)
+    best = base_placement(PUMA, tasks, rmap=rmap, n_candidates=10)
+    assert best and best[0].reached == len(tasks)
+    assert [c.reached for c in best] == sorted((c.reached for c in best), reverse=True)
+    inv = best[0].base.inverse()
+    assert all(PUMA.ik(inv @ T).success for T in tasks)  # checked again, independently
+    assert abs(best[0].base.translation[2]) < 1e-12  # on the floor
+    with pytest.raises(InvalidInput):
+        base_placement(PUMA, [], rmap=rmap)
