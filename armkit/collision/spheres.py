@@ -183,7 +183,6 @@ class SphereModel:
         self.gp = np.concatenate(gp) if gp else np.zeros(0, int)  # fine pair -> geometry pair
         self.ia = np.concatenate(ia) if ia else np.zeros(0, int)
         self.ib = np.concatenate(ib) if ib else np.zeros(0, int)
-        self.rsum2 = (self.radii[self.ia] + self.radii[self.ib]) ** 2
         # a coarse level: one sphere around each geometry's spheres, placed by its first
         # sphere's joint (they share it); a pair of geometries whose coarse spheres are apart
         # cannot have touching spheres
@@ -200,7 +199,6 @@ class SphereModel:
             self.coarse_joint[g] = self.joint[idx[0]]
         pairs = np.array(cm._pairs, dtype=int).reshape(-1, 2)
         self.ga, self.gb = pairs[:, 0], pairs[:, 1]
-        self.g_rsum2 = (self.coarse_radius[self.ga] + self.coarse_radius[self.gb]) ** 2
         # per joint: its spheres' indices and their centres (3, S_j), for one product each
         self._groups = [
             (j, idx, self.centres[idx].T.copy())
@@ -241,42 +239,6 @@ class SphereModel:
         R, p = joint_placements(self.cm.km, Q) if placements is None else placements
         return _place(R, p, self._groups, len(self.radii))
 
-    def self_collision(
-        self,
-        C: np.ndarray,
-        Q: np.ndarray | None = None,
-        placements: Any = None,
-        G: np.ndarray | None = None,
-    ) -> np.ndarray:
-        """(N,) candidate self-collisions from world centres ``C`` (N, S, 3).
-
-        With ``Q`` the coarse level runs first: only configurations where some pair of
-        geometry-bounding spheres overlaps get the sphere-by-sphere test.
-        """
-        out = np.zeros(len(C), dtype=bool)
-        if not len(self.ia):
-            return out
-        if Q is None or not len(self.ga):
-            d = C[:, self.ia] - C[:, self.ib]
-            return ((d * d).sum(axis=2) < self.rsum2).any(axis=1)
-        if G is None:
-            G = self._coarse_centres(Q, placements)
-        dg = G[:, self.ga] - G[:, self.gb]
-        near = (dg * dg).sum(axis=2) < self.g_rsum2  # (N, geometry pairs)
-        rows, k = np.nonzero(near[:, self.gp])  # only the sphere pairs of near geometries
-        if not len(rows):
-            return out
-        d = C[rows, self.ia[k]] - C[rows, self.ib[k]]
-        hit = (d * d).sum(axis=1) < self.rsum2[k]
-        out[rows[hit]] = True
-        return out
-
-    def _coarse_centres(self, Q: np.ndarray, placements: Any = None) -> np.ndarray:
-        from ..kinematics.batch import joint_placements
-
-        R, p = joint_placements(self.cm.km, Q) if placements is None else placements
-        return _place(R, p, self._coarse_groups, len(self.coarse_radius))
-
     def distance(self, q: np.ndarray, scene: Any, cm: Any) -> Any:
         """The smallest sphere distance at one configuration (see CollisionModel.distance)."""
         from .model import Distance
@@ -295,7 +257,7 @@ class SphereModel:
             best = (float(d[k]), (names[self.owner[i]], names[self.owner[j]]), pts)
         if scene is not None:
             free = [x for x in scene if x.attached_to is None]
-            for o, (shape, size, T) in zip(free, obstacles(scene), strict=True):
+            for o, (shape, size, T) in zip(free, cm._entry(scene).obstacles(scene), strict=True):
                 local = (C - T[:3, 3]) @ T[:3, :3]
                 near = _nearest_on(shape, size, local)  # (S, 3) in the obstacle frame
                 gap = np.linalg.norm(local - near, axis=1)
@@ -307,34 +269,6 @@ class SphereModel:
                     pts = np.array([C[k] + self.radii[k] * u, p_obj])
                     best = (float(d[k]), (names[self.owner[k]], o.name), pts)
         return Distance(*best)
-
-    def scene_collision(
-        self,
-        C: np.ndarray,
-        obstacles: list[tuple[str, Any, np.ndarray]],
-        G: np.ndarray | None = None,
-    ) -> np.ndarray:
-        """(N,) candidate collisions of the spheres with free obstacles ``(shape, size, T)``.
-
-        With the coarse centres ``G`` (N, geometries, 3) each geometry's bounding sphere is
-        tested first, and only the spheres of geometries whose bounding sphere reaches an
-        obstacle are tested one by one.
-        """
-        hit = np.zeros(len(C), dtype=bool)
-        for shape, size, T in obstacles:
-            if G is None:
-                hit |= (_signed_distance(shape, size, T, C) < self.radii).any(axis=1)
-                continue
-            rows, geoms = np.nonzero(
-                _signed_distance(shape, size, T, G) < self.coarse_radius
-            )  # (config, geometry) pairs whose bounding sphere reaches the obstacle
-            if not len(rows):
-                continue
-            spheres = self._of_geom[geoms]  # (k, width)
-            d = _signed_distance(shape, size, T, C[rows[:, None], spheres])
-            near = (d < self.radii[spheres]).any(axis=1)
-            hit[rows[near]] = True
-        return hit
 
     def candidates(self, Q: np.ndarray, obstacles: list, placements: Any = None) -> np.ndarray:
         """(N,) configurations of a validated ``Q`` (N, nq) the spheres cannot clear.
@@ -414,22 +348,6 @@ def _place(R: np.ndarray, p: np.ndarray, groups: list, count: int) -> np.ndarray
         Rs = np.ascontiguousarray(R[:, j]).reshape(3 * N, 3)
         out[:, idx] = np.swapaxes((Rs @ local).reshape(N, 3, -1), 1, 2) + p[:, j, None, :]
     return out
-
-
-def _signed_distance(shape: str, size: Any, T: np.ndarray, P: np.ndarray) -> np.ndarray:
-    """Signed distance from points ``P`` (..., 3) in world axes to an obstacle at ``T``."""
-    # in the obstacle's frame, as one (M, 3) @ (3, 3) product (a stacked matmul of small
-    # matrices is a loop in NumPy)
-    local = ((P.reshape(-1, 3) - T[:3, 3]) @ T[:3, :3]).reshape(P.shape)
-    if shape == "sphere":
-        return np.linalg.norm(local, axis=-1) - size[0]
-    if shape == "box":
-        q = np.abs(local) - 0.5 * np.asarray(size)
-        return np.linalg.norm(np.maximum(q, 0.0), axis=-1) + np.minimum(q.max(axis=-1), 0.0)
-    radial = np.linalg.norm(local[..., :2], axis=-1) - size[0]  # a cylinder along z
-    axial = np.abs(local[..., 2]) - 0.5 * size[1]
-    outside = np.hypot(np.maximum(radial, 0.0), np.maximum(axial, 0.0))
-    return outside + np.minimum(np.maximum(radial, axial), 0.0)
 
 
 def obstacles(scene: Any) -> list[tuple[str, tuple[float, ...], np.ndarray]]:
