@@ -225,9 +225,7 @@ class CollisionModel:
             from .hulls import fast_geometry
 
             c.fast, c.hulled = fast_geometry(c.geom, self._hulls, len(self._link))
-        data = c.fast.createData()
-        for request in data.collisionRequests:
-            request.security_margin = margin
+        data = _data_with_margin(c.fast, margin)
         manager = pin.BroadPhaseManager_NaiveCollisionManager(self.km.model, c.fast, data)
         model, mdata, cc = self.km.model, self._model_data, pin.computeCollisions
         if margin or not c.hulled:
@@ -247,15 +245,17 @@ class CollisionModel:
 
     def _pairs_at(self, q: np.ndarray, scene: Scene | None, margin: float = 0.0) -> list:
         """The checked pairs in collision at validated ``q``, or closer than ``margin`` [m]."""
-        if not margin:
-            return self.collisions(q, scene)
         c = self._entry(scene)
-        data = c.geom.createData()
-        for request in data.collisionRequests:
-            request.security_margin = margin
-        pin.computeCollisions(self.km.model, self._model_data, c.geom, data, q, False)
-        hit = [n for n, r in zip(c.names, data.collisionResults, strict=True) if r.isCollision()]
-        return list(dict.fromkeys(hit))
+        data = _data_with_margin(c.geom, margin) if margin else c.data
+        return self._colliding(c.geom, data, c.names, q)
+
+    def _colliding(self, geom: Any, data: Any, names: list, q: np.ndarray) -> list:
+        """The names of the checked pairs ``computeCollisions`` finds colliding at ``q``."""
+        if not names:
+            return []
+        pin.computeCollisions(self.km.model, self._model_data, geom, data, q, False)
+        hit = [n for n, r in zip(names, data.collisionResults, strict=True) if r.isCollision()]
+        return list(dict.fromkeys(hit))  # once per pair of names (a link may have several)
 
     def _free_test(self, scene: Scene | None, clearance: float = 0.0) -> Callable[[Any], bool]:
         """``q -> free of collision`` (and ``clearance`` [m] clear of it, on the meshes).
@@ -293,11 +293,7 @@ class CollisionModel:
         """
         qv = self.km.check_q(q)
         geom, data, names = self._checker(scene)
-        if not names:
-            return []
-        pin.computeCollisions(self.km.model, self._model_data, geom, data, qv, False)
-        hit = [n for n, r in zip(names, data.collisionResults, strict=True) if r.isCollision()]
-        return list(dict.fromkeys(hit))  # once per pair of names (a link may have several)
+        return self._colliding(geom, data, names, qv)
 
     def check_motion(
         self, q_start: object, q_goal: object, scene: Scene | None = None, resolution: float = 0.01
@@ -412,6 +408,14 @@ class _Checker:
         return self._obstacles
 
     hulled: bool = False  # any mesh replaced by its hull
+
+
+def _data_with_margin(geom: Any, margin: float) -> Any:
+    """A new GeometryData of ``geom`` whose pairs collide when closer than ``margin`` [m]."""
+    data = geom.createData()
+    for request in data.collisionRequests:
+        request.security_margin = margin
+    return data
 
 
 def _adjacent(model: Any, a: int, b: int) -> bool:
