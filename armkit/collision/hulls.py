@@ -22,14 +22,10 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from .spheres import mesh_arrays
+
 #: A closed mesh at least this fraction of its hull's volume is checked as its hull.
 CONVEX_RATIO = 0.99
-
-
-def _triangles(g: Any) -> tuple[np.ndarray, np.ndarray]:
-    V = np.asarray(g.vertices(), dtype=float)
-    T = np.array([[g.tri_indices(i)[k] for k in range(3)] for i in range(g.num_tris)])
-    return V, T.reshape(-1, 3)
 
 
 def _closed(T: np.ndarray) -> bool:
@@ -54,7 +50,7 @@ def hull_of(g: Any) -> Any | None:
     """The convex hull (a coal ``Convex``) of a nearly convex closed mesh, else None."""
     if not (hasattr(g, "num_tris") and hasattr(g, "buildConvexHull")) or g.num_tris < 4:
         return None
-    V, T = _triangles(g)
+    V, T = mesh_arrays(g)
     if not _closed(T):
         return None
     from scipy.spatial import ConvexHull, QhullError

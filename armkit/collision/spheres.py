@@ -54,14 +54,17 @@ def surface_points(geometry: Any, spacing: float = SAMPLE_SPACING) -> np.ndarray
     if name == "Cylinder":
         return _cylinder_points(float(geometry.radius), float(geometry.halfLength), spacing)
     if hasattr(geometry, "vertices") and hasattr(geometry, "num_tris"):
-        V = np.asarray(geometry.vertices(), dtype=float)
-        T = np.array(
-            [[geometry.tri_indices(i)[k] for k in range(3)] for i in range(geometry.num_tris)]
-        )
-        return _triangle_points(V, T, spacing)
+        return _triangle_points(*mesh_arrays(geometry), spacing)
     geometry.computeLocalAABB()  # anything else: its box (still conservative)
     lo, hi = np.asarray(geometry.aabb_local.min_), np.asarray(geometry.aabb_local.max_)
     return _box_points(0.5 * (hi - lo), spacing) + 0.5 * (hi + lo)
+
+
+def mesh_arrays(g: Any) -> tuple[np.ndarray, np.ndarray]:
+    """(vertices (V, 3), triangles (T, 3) vertex indices) of a coal triangle mesh."""
+    V = np.asarray(g.vertices(), dtype=float)
+    T = np.array([[g.tri_indices(i)[k] for k in range(3)] for i in range(g.num_tris)])
+    return V, T.reshape(-1, 3)
 
 
 def _grid(a: float, b: float, spacing: float) -> np.ndarray:
