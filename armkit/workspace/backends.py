@@ -126,11 +126,13 @@ def run_chunks(
     progress: bool = False,
     label: str = "batch",
     on_chunk: Callable[[int, list[Any]], None] | None = None,
+    align: int = 1,
 ) -> list[Any]:
     """``fn(init, chunk)`` over chunks of ``items`` on a back end; the results in order.
 
-    ``on_chunk(k, result)`` is called in this process as each chunk k (items
-    ``k * size`` onwards) finishes, in any order (checkpoints).
+    ``on_chunk(first, result)`` is called in this process as each chunk finishes, in any
+    order, with the index of the chunk's first item (checkpoints). ``align``: chunk sizes
+    are made a multiple of it (so that a chunk never splits a group of that many items).
 
     Raises:
         InvalidInput: An unknown back end, or bad ``workers``/``size``.
@@ -148,12 +150,17 @@ def run_chunks(
         raise InvalidInput(f"workers must be an integer in [1, 1024], got {workers!r}")
     n_workers = workers or os.cpu_count() or 1
     step = chunk_size(len(items), n_workers if backend != "serial" else 1, size)
+    step = -(-step // align) * align
     chunks = [items[k : k + step] for k in range(0, len(items), step)]
     starts = [k * step for k in range(len(chunks))]
     from ..ik.path import _Progress
 
     bar = _Progress(len(items), progress, label)
-    done = on_chunk or (lambda k, result: None)
+
+    def done(k: int, result: list[Any]) -> None:
+        if on_chunk is not None:
+            on_chunk(starts[k], result)
+
     if backend == "serial":
         out = []
         for k, c in enumerate(chunks):

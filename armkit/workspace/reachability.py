@@ -236,12 +236,7 @@ def reachability_map(
         )
     centers = voxel_centers(res, ext)
     rotations = orientation_set(int(n_orientations), int(n_spins), robot.model.approach_axis)
-    import os
-
-    from .backends import chunk_size as chunk_size_of
     from .backends import reach_chunk, run_chunks
-
-    workers_hint = 1 if backend == "serial" else (os.cpu_count() or 1)
 
     options = {"max_restarts": 5, **(ik_options or {})}
     init = {"model": robot.model.init_args(), "analytic": robot._analytic_solver()}
@@ -263,19 +258,17 @@ def reachability_map(
             for i in voxels
             for j, R in enumerate(rotations)
         ]
-        step = chunk_size_of(len(jobs), workers_hint, chunk_size)
-        per = max(1, -(-step // n_rot))  # voxels per chunk
 
-        def finished(k: int, answers: list) -> None:
-            ids = voxels[k * per : (k + 1) * per]
+        def finished(first: int, answers: list) -> None:
+            ids = voxels[first // n_rot : (first + len(answers)) // n_rot]
             ok[ids] = np.array([a for a, _ in answers], dtype=bool).reshape(len(ids), n_rot)
             best[ids] = np.array([m for _, m in answers], dtype=float).reshape(len(ids), n_rot)
             done[ids] = True
             _checkpoint(path, settings, ok, best, done)
 
         run_chunks(
-            reach_chunk, jobs, init, backend=backend, client=client, size=per * n_rot,
-            progress=progress, label="reachability", on_chunk=finished,
+            reach_chunk, jobs, init, backend=backend, client=client, size=chunk_size,
+            progress=progress, label="reachability", on_chunk=finished, align=n_rot,
         )  # fmt: skip
 
     M = len(centers)
