@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from .._validation import as_array, as_scalar
-from ..errors import InvalidInput, SolverError
+from ..errors import InvalidInput
 from ..models.model import KinematicModel, as_model
 from ..spatial import SE3
 from .numerical import solve_ik
@@ -59,18 +59,6 @@ class _Progress:
             sys.stderr.write("\n")
 
 
-_WORKER: dict[str, Any] = {}
-
-
-def _worker_init(args: dict[str, Any]) -> None:
-    _WORKER["km"] = KinematicModel(**args)
-
-
-def _worker_solve(job: tuple[np.ndarray, np.ndarray | None, dict[str, Any]]) -> IKResult:
-    T, q0, kwargs = job
-    return solve_ik(_WORKER["km"], SE3._trusted(T), q0, **kwargs)
-
-
 def ik_batch(
     km: KinematicModel,
     targets: Sequence[SE3],
@@ -106,14 +94,25 @@ def ik_batch(
         raise InvalidInput(f"workers must be an integer >= 0, got {workers!r}")
     jobs = batch_jobs(km, targets, q0, kwargs)
     n = len(jobs)
-    bar = _Progress(n, progress)
     if workers == 0:
+        bar = _Progress(n, progress)
         out = []
         for T, s, kw in jobs:
             out.append(solve_ik(km, SE3._trusted(T), s, **kw))
             bar.update()
         return out
-    return _run_in_processes(jobs, km.init_args(), workers, bar)
+    from ..workspace.backends import ik_chunk, run_chunks  # the one process-pool runner
+
+    return run_chunks(
+        ik_chunk,
+        jobs,
+        km.init_args(),
+        backend="processes",
+        workers=workers,
+        size=max(1, n // (workers * 20)),
+        progress=progress,
+        label="IK",
+    )
 
 
 def batch_jobs(
@@ -148,44 +147,6 @@ def batch_jobs(
         (T.as_matrix(), s, {**opts, "rng": base + k})
         for k, (T, s) in enumerate(zip(Ts, starts, strict=True))
     ]
-
-
-def _run_in_processes(
-    jobs: list[tuple[np.ndarray, Any, dict[str, Any]]],
-    init: dict[str, Any],
-    workers: int,
-    bar: _Progress,
-) -> list[IKResult]:
-    """Solve ``jobs`` in ``workers`` spawned processes, in order; a broken pool raises.
-
-    ``concurrent.futures`` (not ``multiprocessing.Pool``, which respawns dying workers forever)
-    reports a worker that cannot start as ``BrokenProcessPool``; that becomes a
-    :class:`~armkit.errors.SolverError` saying what to do.
-    """
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
-    from concurrent.futures.process import BrokenProcessPool
-
-    chunk = max(1, len(jobs) // (workers * 20))
-    out: list[IKResult] = []
-    try:
-        with ProcessPoolExecutor(
-            workers, mp_context=mp.get_context("spawn"), initializer=_worker_init, initargs=(init,)
-        ) as pool:
-            with _main_without_phantom_file():  # map submits every job, starting the workers
-                results = pool.map(_worker_solve, jobs, chunksize=chunk)
-            for res in results:
-                out.append(res)
-                bar.update()
-    except BrokenProcessPool as e:
-        raise SolverError(
-            "ik_batch: the worker processes died before finishing (a script that calls "
-            'ik_batch(workers>0) must do so under `if __name__ == "__main__":`, since '
-            "spawned workers import the script again); use workers=0 to solve in this process",
-            solver="ik_batch",
-            details=e,
-        ) from e
-    return out
 
 
 @contextmanager

@@ -12,7 +12,8 @@ cost of shipping a chunk and rebuilding nothing is small against solving it), ru
   a worker that dies.
 
 A chunk that fails twice is reported with the indices of its requests
-(:class:`~armkit.errors.SolverError`). Workers rebuild the robot from its URDF text once per
+(:class:`~armkit.errors.SolverError`); an :class:`~armkit.errors.ArmkitError` (bad input) is
+raised as it is. Workers rebuild the robot from its URDF text once per
 worker process (:func:`worker_model`), not once per chunk. No scheduler, queue or server is
 written here; Dask is an optional extra (``pip install armkit[distributed]``), imported only
 when that back end is asked for.
@@ -208,8 +209,8 @@ def _processes(fn, chunks, starts, init, workers, bar, done) -> list:
             for k, fut in enumerate(futures):
                 try:
                     out[k] = fut.result()
-                except BrokenProcessPool:
-                    raise
+                except (BrokenProcessPool, ArmkitError):
+                    raise  # a dead pool, or bad input said as such
                 except Exception:  # a failing chunk is tried once more
                     try:
                         out[k] = pool.submit(fn, init, chunks[k]).result()
@@ -221,9 +222,10 @@ def _processes(fn, chunks, starts, init, workers, bar, done) -> list:
                 bar.update(len(chunks[k]))
     except BrokenProcessPool as e:
         raise SolverError(
-            "the worker processes died before finishing (a script that uses "
-            "backend='processes' must do so under `if __name__ == \"__main__\":`, since spawned "
-            "workers import the script again); use backend='serial' to run in this process",
+            "the worker processes died before finishing (a script that starts worker "
+            "processes, backend='processes' or workers=N, must do so under "
+            '`if __name__ == "__main__":`, since spawned workers import the script again); '
+            "use backend='serial' (or workers=0) to run in this process",
             solver="run_chunks",
             details=e,
         ) from e
@@ -270,6 +272,8 @@ def _dask(fn, chunks, starts, init, client, workers, bar, label, done) -> list:
             except Exception as e:
                 for f in futures:
                     f.cancel()
+                if isinstance(e, ArmkitError):
+                    raise  # bad input, said as such
                 raise _failed(k, starts, chunks, e) from e
             done(k, out[k])
             bar.update(len(chunks[k]))
