@@ -75,6 +75,10 @@ def __getattr__(name: str) -> Any:
         "kinematics",
         "models",
         "collision",
+        "planning",
+        "navigation",
+        "workspace",
+        "course",
     ):
         value = importlib.import_module(f".{name}", __name__)
         globals()[name] = value

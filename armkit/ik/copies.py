@@ -125,3 +125,20 @@ def copies_within_limits(km: KinematicModel, q: np.ndarray) -> list[np.ndarray]:
         for v, lo, hi, r in zip(q, km.lower, km.upper, rev, strict=True)
     ]
     return [np.array(c) for c in itertools.product(*per_joint)]
+
+
+def copy_within_limits(km: KinematicModel, q: np.ndarray) -> np.ndarray | None:
+    """One configuration equal to ``q`` up to 2π per revolute joint inside the limits, or None.
+
+    The first of :func:`copies_within_limits` without building the others (a UR5 with ±2π
+    joints has 64 copies of each solution, all with the same kinematics).
+    """
+    km = as_model(km)
+    q = km.check_q(q)
+    out = []
+    for v, lo, hi, r in zip(q, km.lower, km.upper, ~km.prismatic, strict=True):
+        c = joint_copies(float(v), float(lo), float(hi), bool(r))
+        if not c:
+            return None
+        out.append(c[0])
+    return np.array(out)

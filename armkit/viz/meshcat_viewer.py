@@ -382,6 +382,84 @@ class Viewer:
         self._q = np.array(Q[-1])
         self._viz.display(self._q)
 
+    # ----------------------------------------------------------------- workspace
+    def reachability(
+        self,
+        rmap: Any,
+        name: str = "reachability",
+        min_index: float = 0.0,
+        mask: object = None,
+        point_size: float | None = None,
+    ) -> int:
+        """A reachability map as a cloud of points coloured by index (viridis, 0-100).
+
+        Draws the voxels whose index is above ``min_index`` (and, with a (M,) boolean
+        ``mask``, only where it is true: e.g. ``rmap.centers[:, 1] <= 0`` cuts the cloud open),
+        each as a square point ``point_size`` [m] wide (default 0.6 of the resolution), in
+        the robot's base frame. Returns the number of points drawn.
+
+        Raises:
+            InvalidInput: Not a ReachabilityMap, or a bad mask or size.
+        """
+        import meshcat.geometry as g
+        from matplotlib import colormaps
+
+        from ..workspace import ReachabilityMap
+
+        self._check_open()
+        if not isinstance(rmap, ReachabilityMap):
+            raise InvalidInput(f"rmap must be a ReachabilityMap, got {type(rmap).__name__}")
+        keep = rmap.index > as_scalar(min_index, "min_index")
+        if mask is not None:
+            m = np.asarray(mask)
+            if m.shape != keep.shape or m.dtype != bool:
+                raise InvalidInput(f"mask must be a boolean array of shape {keep.shape}")
+            keep &= m
+        size = 0.6 * rmap.resolution if point_size is None else as_scalar(point_size, "point_size")
+        if size <= 0:
+            raise InvalidInput(f"point_size must be > 0 [m], got {size}")
+        colour = colormaps["viridis"](rmap.index[keep] / 100.0)[:, :3]
+        node = self._vis["armkit/workspace"][name]
+        node.delete()
+        if keep.any():
+            node.set_object(
+                g.PointCloud(
+                    rmap.centers[keep].T.astype(np.float32),
+                    colour.T.astype(np.float32),
+                    size=size,
+                )
+            )
+        return int(keep.sum())
+
+    def base_placement(
+        self, candidates: Sequence[Any], task_poses: Sequence[SE3], q: object = None
+    ) -> None:
+        """Base-placement candidates with the robot, drawn in the best candidate's base frame.
+
+        The robot stands at the scene origin on the first (best) candidate's base, posed at
+        ``q`` (default: its IK solution of the first task pose it reaches); the task poses
+        are drawn as targets, every candidate base as a triad on the floor (the best one
+        larger), and the world origin as a triad named ``world``.
+
+        Raises:
+            InvalidInput: No candidates, or a bad ``q``.
+        """
+        robot = self._need_robot()
+        if not candidates:
+            raise InvalidInput("candidates is empty: base_placement found no base")
+        T_base_world = candidates[0].base.inverse()
+        self.delete("targets")
+        self.delete("frames")
+        for k, T in enumerate(task_poses):
+            self.target(T_base_world @ T, name=f"task{k}")
+        for k, c in enumerate(candidates):
+            self.frame(f"base{k}", T_base_world @ c.base, length=0.25 if k == 0 else 0.1)
+        self.frame("world", T_base_world, length=0.15)
+        if q is None:
+            solved = (robot.ik(T_base_world @ T) for T in task_poses)
+            q = next((r.q for r in solved if r.success), robot.neutral())
+        self.show(q)
+
     # ----------------------------------------------------------------- camera
     def bounding_box(self, q: object = None) -> tuple[np.ndarray, np.ndarray]:
         """World-axis bounding box (lower, upper corners, (3,) each [m]) of the robot's visuals.

@@ -59,31 +59,42 @@ def ik_chunk(init: dict[str, Any], jobs: Sequence[tuple[Any, Any, dict[str, Any]
     return [solve_ik(km, SE3._trusted(T), q0, **kw) for T, q0, kw in jobs]
 
 
-def reach_chunk(init: dict[str, Any], jobs: Sequence[tuple[Any, Any, dict[str, Any]]]) -> list:
-    """Reachability of one chunk of poses: (reached, best Yoshikawa manipulability or NaN).
+def reach_chunk(init: dict[str, Any], requests: Sequence[int]) -> list:
+    """Reachability of one chunk of map requests: (reached, best manipulability or NaN).
+
+    Request k is voxel i = k // N, rotation j = k % N (N rotations): the tool at
+    ``rotations[j]`` at the centre of voxel i of the n^3 grid (as
+    :func:`~armkit.workspace.reachability.voxel_centers`), solved with seed ``rng + k``. A
+    chunk is these integers, not the poses, so it costs 8 bytes a request to ship.
 
     Where the robot has a closed form its answer is exact and immediate: reached if some
     solution lies inside the limits (the best manipulability among them). Otherwise the
-    numerical IK decides (with the options in each job: ``max_restarts`` bounds what an
-    unreachable pose costs).
+    numerical IK decides (``options``: ``max_restarts`` bounds what an unreachable pose
+    costs).
     """
     import math
 
-    from ..ik.copies import copies_within_limits
+    import numpy as np
+
+    from ..ik.copies import copy_within_limits
     from ..ik.numerical import solve_ik
     from ..kinematics.manipulability import manipulability
     from ..spatial import SE3
 
     km = worker_model(init["model"])
     solver = init["analytic"]  # the robot's closed-form solver (a rebuilt model has no DH)
+    rotations, options, base = init["rotations"], init["options"], int(init["rng"])
+    n, res, ext = int(init["n"]), float(init["resolution"]), float(init["extent"])
     out = []
-    for T, q0, kw in jobs:
-        pose = SE3._trusted(T)
-        if solver is not None:
-            qs = [c for s in solver(pose) for c in copies_within_limits(km, s.q)]
+    for k in requests:
+        i, j = divmod(int(k), len(rotations))
+        centre = (np.array(np.unravel_index(i, (n, n, n)), dtype=float) + 0.5) * res - ext
+        pose = SE3._trusted_rt(rotations[j], centre)
+        if solver is not None:  # one copy per solution: the copies share their kinematics
+            qs = [c for s in solver(pose) if (c := copy_within_limits(km, s.q)) is not None]
         else:
-            res = solve_ik(km, pose, q0, **kw)
-            qs = [res.q] if res.success else []
+            res_ik = solve_ik(km, pose, None, **{**options, "rng": base + int(k)})
+            qs = [res_ik.q] if res_ik.success else []
         best = max((float(manipulability(km, q)) for q in qs), default=math.nan)
         out.append((bool(qs), best))
     return out

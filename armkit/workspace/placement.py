@@ -63,7 +63,7 @@ def base_placement(
         rng: Int seed of the IK checks (task k with seed rng + k).
 
     Raises:
-        InvalidInput: No task poses, or bad numbers.
+        InvalidInput: No task poses, a map of another robot, or bad numbers.
     """
     from .reachability import reachability_map
 
@@ -75,21 +75,21 @@ def base_placement(
             raise InvalidInput(f"{name} must be an integer in [1, {hi}], got {v!r}")
     if rmap is None:
         rmap = reachability_map(robot, resolution=0.15, n_orientations=16, progress=False)
+    elif rmap.meta.get("robot", robot.name) != robot.name:
+        raise InvalidInput(f"rmap is a map of {rmap.meta['robot']!r}, not of {robot.name!r}")
     step = float(resolution or 0.5 * rmap.resolution)
     P = np.array([T.translation for T in tasks])
     centre, reach = P.mean(axis=0), rmap.extent
     xs = np.arange(centre[0] - reach, centre[0] + reach + 1e-9, step)
     ys = np.arange(centre[1] - reach, centre[1] + reach + 1e-9, step)
+    X, Y = (a.ravel() for a in np.meshgrid(xs, ys, indexing="ij"))
     scored = []
     for psi in np.arange(n_yaw) * (2.0 * math.pi / n_yaw):
         c, s = math.cos(psi), math.sin(psi)
-        for x in xs:
-            for y in ys:
-                d = P - np.array([x, y, 0.0])  # task positions in the base frame: Rz(-psi) d
-                local = np.c_[c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1], d[:, 2]]
-                score = float(sum(rmap.index_at(p) for p in local))
-                if score > 0:
-                    scored.append((score, x, y, psi))
+        dx, dy = P[None, :, 0] - X[:, None], P[None, :, 1] - Y[:, None]  # (bases, tasks)
+        local = np.stack([c * dx + s * dy, -s * dx + c * dy, np.broadcast_to(P[:, 2], dx.shape)])
+        score = rmap.index_at(local.reshape(3, -1).T).reshape(dx.shape).sum(axis=1)
+        scored += [(float(score[b]), X[b], Y[b], psi) for b in np.flatnonzero(score > 0)]
     scored.sort(key=lambda t: -t[0])
     out = []
     for score, x, y, psi in scored[: CHECKED * int(n_candidates)]:
@@ -101,3 +101,36 @@ def base_placement(
         out.append(BaseCandidate(base, reached, score))
     out.sort(key=lambda b: (-b.reached, -b.score))
     return out[: int(n_candidates)]
+
+
+def plot_placement(candidates: list[BaseCandidate], task_poses: list[SE3], ax: Any = None) -> Any:
+    """Top view of base-placement candidates and the task poses; returns the axes.
+
+    Each candidate is an arrow along its base's x axis, labelled with its rank and
+    ``reached/total``; the best is drawn larger, in red.
+
+    Raises:
+        InvalidInput: No candidates.
+    """
+    import matplotlib.pyplot as plt
+
+    if not candidates:
+        raise InvalidInput("candidates is empty: base_placement found no base")
+    if ax is None:
+        _, ax = plt.subplots(figsize=(5.5, 5.5))
+    P = np.array([T.translation for T in task_poses]).reshape(-1, 3)
+    ax.plot(P[:, 0], P[:, 1], "x", color="black", ms=9, mew=2, label="task poses")
+    for rank, c in reversed(list(enumerate(candidates))):  # the best drawn last, on top
+        x, y = c.base.translation[:2]
+        ux, uy = c.base.rotation.as_matrix()[:2, 0]
+        best = rank == 0
+        ax.arrow(x, y, 0.15 * ux, 0.15 * uy, width=0.02 if best else 0.008,
+                 color="tab:red" if best else "tab:blue", length_includes_head=True)  # fmt: skip
+        ax.annotate(f"{rank + 1}: {c.reached}/{len(P)}", (x, y), textcoords="offset points",
+                    xytext=(4, -12), fontsize=8)  # fmt: skip
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title("base candidates (rank: tasks reached)")
+    ax.set_aspect("equal")
+    ax.legend(loc="upper right")
+    return ax

@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_scalar, as_vector
+from .._validation import as_points, as_scalar
 from ..errors import InvalidInput
 from ..spatial import SE3
 from ..spatial._math import fibonacci_sphere
@@ -112,14 +112,65 @@ class ReachabilityMap:
         n = round(2.0 * self.extent / self.resolution)
         return (n, n, n)
 
-    def index_at(self, point: object) -> float:
-        """The reachability index of the voxel containing ``point`` [m] (0 outside the box)."""
-        p = as_vector(point, 3, "point")
-        k = np.floor((p + self.extent) / self.resolution).astype(int)
+    def index_at(self, point: object) -> float | np.ndarray:
+        """The reachability index of the voxel containing ``point`` [m] (0 outside the box).
+
+        ``point`` may be one (3,) point (a float back) or (K, 3) points (a (K,) array back).
+
+        Raises:
+            InvalidInput: ``point`` is not a finite (3,) or (K, 3) array.
+        """
+        P, single = as_points(point, 3, "point")
         n = self.shape[0]
-        if np.any(k < 0) or np.any(k >= n):
-            return 0.0
-        return float(self.index[(k[0] * n + k[1]) * n + k[2]])
+        k = np.floor((P + self.extent) / self.resolution).astype(np.int64)
+        inside = np.all((k >= 0) & (k < n), axis=1)
+        out = np.zeros(len(P))
+        kk = k[inside]
+        out[inside] = self.index[(kk[:, 0] * n + kk[:, 1]) * n + kk[:, 2]]
+        return float(out[0]) if single else out
+
+    def layer(self, axis: str = "z", value: float = 0.0) -> tuple[np.ndarray, tuple]:
+        """The (n, n) indices of the voxel layer containing ``value`` [m] along ``axis``.
+
+        Rows run along the second remaining axis and columns along the first (``x``-``y``
+        for ``axis="z"``, ``x``-``z`` for ``"y"``, ``y``-``z`` for ``"x"``), ready for
+        ``imshow(..., origin="lower", extent=extent)``; also returns that extent
+        (left, right, bottom, top) [m].
+
+        Raises:
+            InvalidInput: ``axis`` not one of x, y, z, or ``value`` outside the box.
+        """
+        if axis not in ("x", "y", "z"):
+            raise InvalidInput(f"axis must be 'x', 'y' or 'z', got {axis!r}")
+        v = as_scalar(value, "value")
+        n, e = self.shape[0], self.extent
+        k = math.floor((v + e) / self.resolution)
+        if not 0 <= k < n:
+            raise InvalidInput(f"value must be inside the box [{-e:g}, {e:g}) m, got {v:g}")
+        grid = self.index.reshape(n, n, n)  # x, y, z
+        cut = {"x": grid[k, :, :], "y": grid[:, k, :], "z": grid[:, :, k]}[axis]
+        return cut.T.copy(), (-e, e, -e, e)
+
+    def plot_slice(self, axis: str = "z", value: float = 0.0, ax: Any = None) -> Any:
+        """Draw a layer of the map (colour = reachability index, 0-100); returns the axes.
+
+        Raises:
+            InvalidInput: As :meth:`layer`.
+        """
+        import matplotlib.pyplot as plt
+
+        image, extent = self.layer(axis, value)
+        if ax is None:
+            _, ax = plt.subplots(figsize=(5.5, 4.5))
+        shown = np.ma.masked_equal(image, 0.0)  # unreachable voxels left blank
+        im = ax.imshow(shown, origin="lower", extent=extent, cmap="viridis", vmin=0, vmax=100)
+        ax.figure.colorbar(im, ax=ax, label="reachability index D [%]")
+        first, second = {"x": "yz", "y": "xz", "z": "xy"}[axis]
+        ax.set_xlabel(f"{first} [m]")
+        ax.set_ylabel(f"{second} [m]")
+        ax.set_title(f"{self.meta.get('robot', '')}: {axis} = {value:g} m")
+        ax.set_aspect("equal")
+        return ax
 
     def save(self, path: str | Path) -> Path:
         """Write the map to an HDF5 file (the settings as attributes); returns the path."""
@@ -238,9 +289,12 @@ def reachability_map(
     rotations = orientation_set(int(n_orientations), int(n_spins), robot.model.approach_axis)
     from .backends import reach_chunk, run_chunks
 
-    options = {"max_restarts": 5, **(ik_options or {})}
-    init = {"model": robot.model.init_args(), "analytic": robot._analytic_solver()}
     n_rot = len(rotations)
+    init = {
+        "model": robot.model.init_args(), "analytic": robot._analytic_solver(),
+        "rotations": rotations, "options": {"max_restarts": 5, **(ik_options or {})},
+        "rng": int(rng), "n": round(2.0 * ext / res), "resolution": res, "extent": ext,
+    }  # fmt: skip
 
     def solve(voxels: np.ndarray) -> None:
         """Solve some voxels into ok/best/done, checkpointing after every chunk.
@@ -248,26 +302,17 @@ def reachability_map(
         Request k (voxel i, rotation j: k = i n_rot + j) always gets seed rng + k; chunks
         hold whole voxels, so a checkpoint never splits one.
         """
-        base = int(rng)
-        jobs = [
-            (
-                SE3._trusted_rt(R, centers[i]).as_matrix(),
-                None,
-                {**options, "rng": base + i * n_rot + j},
-            )
-            for i in voxels
-            for j, R in enumerate(rotations)
-        ]
+        requests = (voxels[:, None] * n_rot + np.arange(n_rot)[None, :]).ravel()
 
         def finished(first: int, answers: list) -> None:
             ids = voxels[first // n_rot : (first + len(answers)) // n_rot]
             ok[ids] = np.array([a for a, _ in answers], dtype=bool).reshape(len(ids), n_rot)
             best[ids] = np.array([m for _, m in answers], dtype=float).reshape(len(ids), n_rot)
             done[ids] = True
-            _checkpoint(path, settings, ok, best, done)
+            _checkpoint(path, settings, ok, best, done, rows=ids)
 
         run_chunks(
-            reach_chunk, jobs, init, backend=backend, client=client, size=chunk_size,
+            reach_chunk, requests, init, backend=backend, client=client, size=chunk_size,
             progress=progress, label="reachability", on_chunk=finished, align=n_rot,
         )  # fmt: skip
 
@@ -278,6 +323,7 @@ def reachability_map(
         "pruned": bool(prune),
     }  # fmt: skip
     ok, best, done = _resume(path, settings, M, n_rot)
+    _checkpoint(path, settings, ok, best, done)  # the whole arrays once; then chunk rows
     n = round(2.0 * ext / res)
     if prune:  # the fill's closure does not depend on the order, so a resumed fill ends alike
         seeds = _seeds(robot, res, ext)
@@ -341,14 +387,21 @@ def _same(a: Any, b: Any) -> bool:
     return (a.item() if hasattr(a, "item") else a) == b
 
 
-def _checkpoint(path, settings, ok, best, done) -> None:
-    """Write the progress so far to ``path`` (what a resumed run starts from)."""
+def _checkpoint(path, settings, ok, best, done, rows=None) -> None:
+    """Write the progress so far to ``path`` (what a resumed run starts from).
+
+    With ``rows`` (increasing voxel indices) only those rows are written, so a checkpoint
+    costs what its chunk solved, not the size of the map.
+    """
     if path is None:
         return
     import h5py
 
     with h5py.File(Path(path), "a") as f:
         for name, data in (("ok", ok), ("best", best), ("done", done)):
+            if rows is not None and name in f and f[name].shape == data.shape:
+                f[name][rows] = data[rows]
+                continue
             if name in f:
                 del f[name]
             f.create_dataset(name, data=data)

@@ -122,3 +122,31 @@ def test_camera_presets_fit_the_robot(name, preset, tmp_path):
         page = v.save_html(tmp_path / "fit.html")
     img = screenshot(page.as_uri(), tmp_path / "fit.png", tmp_path / "p5")
     assert robot_share(img) > 0.04
+
+
+def viridis_pixels(img):
+    """Pixels close to the green-yellow half of viridis (the cloud's colours, not the sky's)."""
+    from matplotlib import colormaps
+
+    ref = colormaps["viridis"](np.linspace(0.5, 1.0, 64))[:, :3]
+    flat = img.reshape(-1, 3)
+    near = np.min(np.linalg.norm(flat[:, None, :] - ref[None], axis=2), axis=1) < 0.06
+    saturated = flat.max(axis=1) - flat.min(axis=1) > 0.3
+    return int(np.sum(near & saturated))
+
+
+def test_static_html_draws_a_reachability_cloud(tmp_path):
+    from armkit.workspace import reachability_map
+
+    rmap = reachability_map(
+        Robot.load("puma560"), resolution=0.15, n_orientations=4, progress=False
+    )
+    with Viewer() as v:
+        v.reachability(rmap)
+        v.camera("iso", distance=3.0)
+        page = v.save_html(tmp_path / "cloud.html")
+    with Viewer() as v:
+        empty = v.save_html(tmp_path / "empty.html")
+    img = screenshot(page.as_uri(), tmp_path / "cloud.png", tmp_path / "p6")
+    blank = screenshot(empty.as_uri(), tmp_path / "blank.png", tmp_path / "p7")
+    assert viridis_pixels(img) > 5000 and viridis_pixels(blank) < 50

@@ -15,17 +15,6 @@ PUMA = Robot.load("puma560")  # closed form first
 ARM3 = Robot.load("planar3")  # numerical (with a closed form too, kept off below)
 
 
-@pytest.fixture(scope="module")
-def client():
-    cluster = distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
-    )
-    c = distributed.Client(cluster)
-    yield c
-    c.close()
-    cluster.close()
-
-
 def targets(robot, n, seed):
     rng = np.random.default_rng(seed)
     return [robot.fk(robot.random_q(rng)) for _ in range(n)]

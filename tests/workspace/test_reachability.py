@@ -49,13 +49,22 @@ def test_beyond_the_reach_is_zero_and_the_neutral_tool_is_reachable(rmap):
     assert rmap.index_at(PUMA.fk(PUMA.neutral()).translation) > 0.0
 
 
-def test_serial_and_process_maps_are_identical_and_files_read_back(rmap, tmp_path):
+def test_serial_process_and_dask_maps_are_identical_and_files_read_back(rmap, client, tmp_path):
+    settings = dict(resolution=0.3, n_orientations=8, n_spins=2, progress=False)
     other = reachability_map(
-        PUMA, resolution=0.3, n_orientations=8, n_spins=2, progress=False,
-        backend="processes", chunk_size=500, path=tmp_path / "puma.h5",
-    )  # fmt: skip
-    np.testing.assert_array_equal(other.index, rmap.index)
-    np.testing.assert_array_equal(other.manipulability, rmap.manipulability)
+        PUMA, backend="processes", chunk_size=500, path=tmp_path / "puma.h5", **settings
+    )
+    on_dask = reachability_map(PUMA, backend="dask", client=client, chunk_size=300, **settings)
+    for m in (other, on_dask):
+        np.testing.assert_array_equal(m.index, rmap.index)
+        np.testing.assert_array_equal(m.manipulability, rmap.manipulability)
+    numerical = dict(resolution=0.5, extent=0.5, n_orientations=3, progress=False, rng=3)
+    arm = Robot.load("kr5")  # no closed form: the numerical IK path
+    serial = reachability_map(arm, **numerical)
+    np.testing.assert_array_equal(
+        reachability_map(arm, backend="dask", client=client, chunk_size=12, **numerical).index,
+        serial.index,
+    )
     back = ReachabilityMap.load(tmp_path / "puma.h5")
     np.testing.assert_array_equal(back.index, rmap.index)
     np.testing.assert_array_equal(back.centers, rmap.centers)
