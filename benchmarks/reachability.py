@@ -8,15 +8,16 @@ Protocol (fixed; printed with the results):
   * Throughput: N targets from the FK of uniform random configurations (default_rng(0)),
     rng=1, default IK options, solved by robot.ik_batch on: serial (this process); a
     process pool of 1 and of 2 workers; Dask LocalClusters of 1 and of 2 worker processes
-    (one thread each), made before timing; and a 1-worker cluster with Dask's statistical
-    profiler switched off (distributed.worker.profile.enabled = False). Chunks of N / 8
-    targets. Before its timed run each Dask client solves 200 targets in 8 chunks, so that
+    (one thread each); and a 1-worker cluster with Dask's statistical profiler switched off
+    (distributed.worker.profile.enabled = False). One cluster at a time: each is made,
+    warmed, timed and closed before the next (idle clusters' event loops took CPU from the
+    runs being timed). Chunks of N / 8 targets. Before its timed run each Dask client solves 200 targets in 8 chunks, so that
     its workers have built the robot (once per worker); a process pool is started by each
     call, so its start-up (spawning, importing armkit) is in its figure. Figures: requests
     per second (wall time of the whole call), the scaling from 1 to 2 workers, and the Dask
     overhead per chunk (the wall time of 64 empty chunks on the 2-worker cluster / 64).
   * Maps: reachability_map(robot, resolution, n_orientations=50, n_spins=1, prune=True) with
-    the default extent (the arm's reach plus a voxel), on the 2-worker Dask cluster and, for
+    the default extent (the arm's reach plus a voxel), on a 2-worker Dask cluster and, for
     the UR5 at 10 cm, also serially. Wall time of the whole call, the requests solved and
     those the flood fill saved. Every map is computed whole: nothing is extrapolated.
 Targets (issue 15): >= 1.8x from 1 to 2 workers; the 5 cm UR5 map in under 30 minutes.
@@ -45,26 +46,36 @@ def _cluster(k, profile=True):
     return cluster, distributed.Client(cluster, set_as_default=False)
 
 
-def throughput(robot, n, clients):
-    """Requests per second of robot.ik_batch on each back end (printed, and returned)."""
+def throughput(robot, n):
+    """Requests per second of robot.ik_batch on each back end (printed, and returned).
+
+    One Dask cluster at a time: each is made, warmed, timed and closed before the next,
+    so that no idle cluster's event loops take CPU from the run being timed.
+    """
     rng = np.random.default_rng(0)
     T = [robot.fk(robot.random_q(rng)) for _ in range(n)]
     size = max(1, n // 8)
     robot.ik_batch(T[:50], rng=1)  # warm-up (restart bank)
-    runs = {"serial": {"backend": "serial"}}
+    runs = {"serial": ({"backend": "serial"}, None)}
     for k in (1, 2):
-        runs[f"processes, {k} worker(s)"] = {"backend": "processes", "workers": k}
-        runs[f"dask, {k} worker(s)"] = {"backend": "dask", "client": clients[k]}
-    runs["dask, 1 worker, no profiler"] = {"backend": "dask", "client": clients["1np"]}
+        runs[f"processes, {k} worker(s)"] = ({"backend": "processes", "workers": k}, None)
+        runs[f"dask, {k} worker(s)"] = ({"backend": "dask"}, (k, True))
+    runs["dask, 1 worker, no profiler"] = ({"backend": "dask"}, (1, False))
     rate = {}
-    for label, kw in runs.items():
+    for label, (kw, cluster) in runs.items():
         if kw["backend"] != "serial":
             kw["chunk_size"] = size
-        if kw["backend"] == "dask":  # the workers build the robot once
+        made = None
+        if cluster is not None:  # the workers build the robot once, before timing
+            made = _cluster(*cluster)
+            kw["client"] = made[1]
             robot.ik_batch(T[:200], rng=1, **{**kw, "chunk_size": 25})
         t0 = time.perf_counter()
         robot.ik_batch(T, rng=1, **kw)
         rate[label] = n / (time.perf_counter() - t0)
+        if made is not None:
+            made[1].close()
+            made[0].close()
         print(
             f"{robot.name:8s} {label:28s} {rate[label]:11.0f} {rate[label] / rate['serial']:9.2f}x"
         )
@@ -94,21 +105,20 @@ def main(n: int) -> None:
     from armkit.workspace.backends import run_chunks
 
     print(__doc__.split("Protocol", 1)[1].split("Targets")[0].rstrip())
-    made = {1: _cluster(1), 2: _cluster(2), "1np": _cluster(1, profile=False)}
-    clients = {k: c for k, (_, c) in made.items()}
     robots = {name: Robot.load(name) for name in ("ur5_dh", "panda")}
+    print(f"\n{'robot':8s} {'backend':28s} {'requests/s':>11s} {'vs serial':>10s}")
+    for robot in robots.values():
+        throughput(robot, n)
+    cluster, client = _cluster(2)
     try:
-        print(f"\n{'robot':8s} {'backend':28s} {'requests/s':>11s} {'vs serial':>10s}")
-        for robot in robots.values():
-            throughput(robot, n, clients)
         t0 = time.perf_counter()
-        run_chunks(_empty, list(range(64)), {}, backend="dask", client=clients[2], size=1)
+        run_chunks(_empty, list(range(64)), {}, backend="dask", client=client, size=1)
         print(f"dask overhead per chunk: {(time.perf_counter() - t0) / 64 * 1e3:.2f} ms")
         print(
             f"\n{'robot':8s} {'map':7s}  {'backend':16s} {'box':12s} {'requests':>10s} "
             f"{'saved':>10s} {'solved/s':>8s} {'wall':>11s}"
         )
-        dask2 = {"backend": "dask", "client": clients[2]}
+        dask2 = {"backend": "dask", "client": client}
         _, serial = one_map(robots["ur5_dh"], 0.10)
         _, on_dask = one_map(robots["ur5_dh"], 0.10, **dask2)
         print(f"ur5_dh 10 cm: dask (2 workers) vs serial {serial / on_dask:.2f}x")
@@ -117,9 +127,8 @@ def main(n: int) -> None:
         one_map(robots["panda"], 0.10, **dask2)
         one_map(robots["panda"], 0.05, **dask2)
     finally:
-        for cluster, client in made.values():
-            client.close()
-            cluster.close()
+        client.close()
+        cluster.close()
 
 
 if __name__ == "__main__":

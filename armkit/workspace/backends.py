@@ -257,10 +257,15 @@ def _dask(fn, chunks, starts, init, client, workers, bar, label, done) -> list:
 
             client = get_client()
         except ValueError:  # no client in this process: a LocalCluster for this call
+            import dask
+
             n = workers or os.cpu_count() or 1
-            cluster = LocalCluster(
-                n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None
-            )
+            # without a dashboard nobody sees the workers' statistical profiler, which costs
+            # 3-17 % of the throughput (benchmarks/reachability.py)
+            with dask.config.set({"distributed.worker.profile.enabled": False}):
+                cluster = LocalCluster(
+                    n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None
+                )
             client = own = Client(cluster)
     elif not isinstance(client, Client):
         raise InvalidInput(f"client must be a dask.distributed Client, got {type(client).__name__}")
