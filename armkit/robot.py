@@ -573,11 +573,11 @@ class Robot:
 
         progress = options.pop("progress", False)
         workers = options.pop("workers", None) or None
-        jobs = batch_jobs(self._km, targets, q0, options)
+        shared, jobs = batch_jobs(self._km, targets, q0, options)
         return run_chunks(
             ik_chunk,
             jobs,
-            self._km.init_args(),
+            {"model": self._km.init_args(), "options": shared},
             backend=backend or ("dask" if client is not None else "serial"),
             client=client,
             workers=workers,

@@ -92,13 +92,13 @@ def ik_batch(
     km = as_model(km)
     if not isinstance(workers, int) or isinstance(workers, bool) or workers < 0:
         raise InvalidInput(f"workers must be an integer >= 0, got {workers!r}")
-    jobs = batch_jobs(km, targets, q0, kwargs)
+    options, jobs = batch_jobs(km, targets, q0, kwargs)
     n = len(jobs)
     if workers == 0:
         bar = _Progress(n, progress)
         out = []
-        for T, s, kw in jobs:
-            out.append(solve_ik(km, SE3._trusted(T), s, **kw))
+        for T, s, seed in jobs:
+            out.append(solve_ik(km, SE3._trusted(T), s, **options, rng=seed))
             bar.update()
         return out
     from ..workspace.backends import ik_chunk, run_chunks  # the one process-pool runner
@@ -106,7 +106,7 @@ def ik_batch(
     return run_chunks(
         ik_chunk,
         jobs,
-        km.init_args(),
+        {"model": km.init_args(), "options": options},
         backend="processes",
         workers=workers,
         size=max(1, n // (workers * 20)),
@@ -117,11 +117,13 @@ def ik_batch(
 
 def batch_jobs(
     km: KinematicModel, targets: Sequence[SE3], q0: object, kwargs: dict[str, Any]
-) -> list[tuple[np.ndarray, Any, dict[str, Any]]]:
-    """Validated ``(T as a 4x4 array, q0 or None, solve_ik options)`` per target.
+) -> tuple[dict[str, Any], list[tuple[np.ndarray, Any, int]]]:
+    """The options every target shares, and ``(T as a 4x4 array, q0 or None, seed)`` each.
 
     ``rng`` must be an int seed (or None, 0): target k is solved with seed ``rng + k``, so
-    the results do not depend on how the batch is split or where it runs.
+    the results do not depend on how the batch is split or where it runs. The shared options
+    (the closed-form solver among them) are kept apart so that a back end ships them once
+    per chunk, not once per target.
 
     Raises:
         InvalidInput: Bad targets, q0 or rng.
@@ -143,9 +145,8 @@ def batch_jobs(
     if seed is not None and not isinstance(seed, (int, np.integer)):
         raise InvalidInput("ik_batch takes rng as an int seed (target k uses seed + k)")
     base = 0 if seed is None else int(seed)
-    return [
-        (T.as_matrix(), s, {**opts, "rng": base + k})
-        for k, (T, s) in enumerate(zip(Ts, starts, strict=True))
+    return opts, [
+        (T.as_matrix(), s, base + k) for k, (T, s) in enumerate(zip(Ts, starts, strict=True))
     ]
 
 

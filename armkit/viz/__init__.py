@@ -4,6 +4,6 @@ Robots, frames, ellipsoids, paths, trajectory animations, static HTML, and plana
 the mobile module.
 """
 
-from .meshcat_viewer import CAMERA_PRESETS, Viewer
+from .meshcat_viewer import CAMERA_PRESETS, StaticScene, Viewer
 
-__all__ = ["CAMERA_PRESETS", "Viewer"]
+__all__ = ["CAMERA_PRESETS", "StaticScene", "Viewer"]

@@ -660,6 +660,21 @@ class Viewer:
         """The live scene as a notebook cell output (an iframe onto the local server)."""
         return self._vis.jupyter_cell(height=height)
 
+    def embed(self, height: int = 420) -> StaticScene:
+        """The scene as it is now, as a notebook output that needs no server.
+
+        The static page (:meth:`static_html`, animation included) in an iframe: it turns in
+        the notebook, and in the notebook's rendered page on the documentation site, after
+        the kernel and the Meshcat server are gone.
+
+        Raises:
+            InvalidInput: A height that is not a positive number of pixels.
+        """
+        h = as_scalar(height, "height")
+        if not 50 <= h <= 5000:
+            raise InvalidInput(f"height must be in [50, 5000] pixels, got {h:g}")
+        return StaticScene(self.static_html(), int(h))
+
     def static_html(self) -> str:
         """The whole scene, animation included, as one self-contained HTML page."""
         self._check_open()
@@ -711,3 +726,27 @@ class Viewer:
         state = "closed" if self._closed else self.url
         name = self.robot.name if self.robot is not None else "no robot"
         return f"Viewer({name}, {state})"
+
+
+class StaticScene:
+    """A Meshcat scene frozen into one self-contained HTML page (see :meth:`Viewer.embed`).
+
+    Attributes:
+        html: The page.
+        height: The height [px] of the frame it is shown in.
+    """
+
+    def __init__(self, html: str, height: int = 420):
+        self.html = html
+        self.height = height
+
+    def _repr_html_(self) -> str:
+        import html
+
+        return (
+            f'<iframe class="armkit-scene" srcdoc="{html.escape(self.html, quote=True)}" '
+            f'style="width: 100%; height: {self.height}px; border: none"></iframe>'
+        )
+
+    def __repr__(self) -> str:
+        return f"StaticScene({len(self.html):,} characters, height={self.height})"

@@ -50,13 +50,18 @@ def worker_model(init: dict[str, Any]) -> Any:
     return km
 
 
-def ik_chunk(init: dict[str, Any], jobs: Sequence[tuple[Any, Any, dict[str, Any]]]) -> list:
-    """Solve one chunk of IK jobs ``(T as a 4x4 array, q0 or None, solve_ik options)``."""
+def ik_chunk(init: dict[str, Any], jobs: Sequence[tuple[Any, Any, int]]) -> list:
+    """Solve one chunk of IK jobs ``(T as a 4x4 array, q0 or None, seed)``.
+
+    ``init["options"]`` holds the :func:`~armkit.ik.solve_ik` options every job shares (the
+    closed-form solver among them), shipped once per chunk.
+    """
     from ..ik.numerical import solve_ik
     from ..spatial import SE3
 
-    km = worker_model(init)
-    return [solve_ik(km, SE3._trusted(T), q0, **kw) for T, q0, kw in jobs]
+    km = worker_model(init["model"])
+    options = init["options"]
+    return [solve_ik(km, SE3._trusted(T), q0, **options, rng=seed) for T, q0, seed in jobs]
 
 
 def reach_chunk(init: dict[str, Any], requests: Sequence[int]) -> list:
