@@ -1,4 +1,4 @@
-"""The README's code runs (so it cannot rot), and its two commands are what .ci/run executes."""
+"""The README's code runs (so it cannot rot), and its commands are what .ci/run executes."""
 
 import re
 from pathlib import Path
@@ -23,3 +23,10 @@ def test_two_commands_at_the_top_feed_ci():
     assert "pytest" in test.group(1)
     ci = (ROOT / ".ci" / "run").read_text()
     assert "readme_block install" in ci and "readme_block test" in ci
+
+
+def test_the_docs_command_builds_the_site_with_warnings_as_errors():
+    docs = re.search(r"<!-- ci:docs -->\n```bash\n(.+?)\n```", README)
+    assert docs and "sphinx" in docs.group(1) and " -W " in docs.group(1)
+    assert "docs docs/_build/html" in docs.group(1)
+    assert "readme_block docs" in (ROOT / ".ci" / "run").read_text()

@@ -101,5 +101,5 @@ def check(name: str, answer: object) -> Feedback:
             return Feedback(name, False, f"this looks like {mistake}. {ex.hint}")
     err = float(np.max(np.abs(a - expected[0])))
     return Feedback(
-        name, False, f"off by up to {err:.3g} from the expected {ex.answer_format}. {ex.hint}"
+        name, False, f"off by up to {err:.3g} from the right answer ({ex.answer_format}). {ex.hint}"
     )

@@ -84,7 +84,7 @@ class Vehicle:
     Args:
         V: (2, 2) covariance of the odometry noise on ``(δd, δθ)`` [m², rad²].
         rng: Seed or numpy Generator for the odometry noise (no global RNG).
-        speed_max: Largest |v| [m/s].
+        speed_max: Largest speed ``|v|`` [m/s].
     """
 
     def __init__(self, V: object = None, rng: object = None, speed_max: float = math.inf):
@@ -228,8 +228,8 @@ class Bicycle(Vehicle):
 
     Args:
         L: Wheelbase [m].
-        steer_max: Largest |γ| [rad], below π/2.
-        speed_max: Largest |v| [m/s].
+        steer_max: Largest steering angle ``|γ|`` [rad], below π/2.
+        speed_max: Largest speed ``|v|`` [m/s].
     """
 
     def __init__(
@@ -311,7 +311,7 @@ class DifferentialDrive(Vehicle):
 
     Args:
         W: Distance between the wheels [m].
-        speed_max: Largest |wheel speed| [m/s].
+        speed_max: Largest wheel speed (either wheel) [m/s].
     """
 
     def __init__(

@@ -281,7 +281,7 @@ class SE3:
         return out[0] if single else out
 
     def log(self) -> np.ndarray:
-        """Logarithm map: the twist ``[v; ω]`` (6,); ``SE3.exp(T.log()) == T``, |ω| in [0, π].
+        """Logarithm map: the twist ``[v; ω]`` (6,); ``SE3.exp(T.log()) == T``, ``|ω|`` in [0, π].
 
         ``ω`` is the rotation vector of R (through its unit quaternion), ``v = V⁻¹ t`` with
         ``V⁻¹ = I - ½[ω]x + D [ω]x²``, ``D = (1 - (θ/2) cot(θ/2)) / θ²`` (series below
