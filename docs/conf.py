@@ -110,7 +110,8 @@ def _entry(modname: str, name: str, obj) -> str:
         return f".. autofunction:: {target}\n"
     value = " ".join(repr(obj).split())
     value = value if len(value) <= 160 else value[:157] + "..."
-    return f".. py:data:: {target}\n   :value: {value}\n"  # the value; not its type's docstring
+    # the value, not its type's docstring; the name is short: ``.. module::`` gives the rest
+    return f".. py:data:: {name}\n   :value: {value}\n"
 
 
 def write_api() -> None:
