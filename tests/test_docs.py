@@ -9,9 +9,7 @@ import pytest
 matplotlib.use("Agg")
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
-PAGES = sorted(
-    p for p in DOCS.rglob("*.md") if not ({"_build", "notebooks", "api"} & set(p.parts))
-)
+PAGES = sorted(p for p in DOCS.rglob("*.md") if not ({"_build", "notebooks", "api"} & set(p.parts)))
 BLOCK = re.compile(r"^```python\n(.*?)^```", re.S | re.M)
 
 
