@@ -66,6 +66,8 @@ def exercise(name: str) -> dict[str, Any]:
 
 def _as_answer(answer: object, shape: tuple[int, ...]) -> tuple[np.ndarray | None, str]:
     """The answer as a float array of ``shape``, or None and what is wrong with it."""
+    if answer is None:
+        return None, "no answer yet (replace None with yours)"
     try:
         a = np.asarray(getattr(answer, "as_matrix", lambda: answer)(), dtype=float)
     except (TypeError, ValueError):
