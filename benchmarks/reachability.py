@@ -1,6 +1,6 @@
 """Reachability at scale: batch IK throughput on every back end, then maps (issue 15, item 5).
 
-Run: python benchmarks/reachability.py [N]      (default: 20000 IK targets per robot)
+Run: python benchmarks/reachability.py [N] [--no-maps]   (default: 20000 IK targets per robot)
 
 Protocol (fixed; printed with the results):
   * Robots: the UR5 from its DH table ("ur5_dh", closed form) and the Panda ("panda", from
@@ -8,8 +8,8 @@ Protocol (fixed; printed with the results):
   * Throughput: N targets from the FK of uniform random configurations (default_rng(0)),
     rng=1, default IK options, solved by robot.ik_batch on: serial (this process); a
     process pool of 1 and of 2 workers; Dask LocalClusters of 1 and of 2 worker processes
-    (one thread each); and a 1-worker cluster with Dask's statistical profiler switched off
-    (distributed.worker.profile.enabled = False). One cluster at a time: each is made,
+    (one thread each), with Dask's default settings and with armkit's QUIET_WORKERS (the
+    settings of the clusters armkit makes: no statistical profiler, 2 s ticks and monitors). One cluster at a time: each is made,
     warmed, timed and closed before the next (idle clusters' event loops took CPU from the
     runs being timed). Chunks of N / 8 targets. Before its timed run each Dask client solves 200 targets in 8 chunks, so that
     its workers have built the robot (once per worker); a process pool is started by each
@@ -17,7 +17,7 @@ Protocol (fixed; printed with the results):
     per second (wall time of the whole call), the scaling from 1 to 2 workers, and the Dask
     overhead per chunk (the wall time of 64 empty chunks on the 2-worker cluster / 64).
   * Maps: reachability_map(robot, resolution, n_orientations=50, n_spins=1, prune=True) with
-    the default extent (the arm's reach plus a voxel), on a 2-worker Dask cluster and, for
+    the default extent (the arm's reach plus a voxel), on a 2-worker quiet Dask cluster and, for
     the UR5 at 10 cm, also serially. Wall time of the whole call, the requests solved and
     those the flood fill saved. Every map is computed whole: nothing is extrapolated.
 Targets (issue 15): >= 1.8x from 1 to 2 workers; the 5 cm UR5 map in under 30 minutes.
@@ -35,11 +35,14 @@ def _empty(init, chunk):
     return list(chunk)
 
 
-def _cluster(k, profile=True):
+def _cluster(k, quiet=False):
+    """A LocalCluster of k workers (with armkit's QUIET_WORKERS settings if ``quiet``)."""
     import dask
     import distributed
 
-    with dask.config.set({"distributed.worker.profile.enabled": profile}):
+    from armkit.workspace.backends import QUIET_WORKERS
+
+    with dask.config.set(QUIET_WORKERS if quiet else {}):
         cluster = distributed.LocalCluster(
             n_workers=k, threads_per_worker=1, processes=True, dashboard_address=None
         )
@@ -59,8 +62,9 @@ def throughput(robot, n):
     runs = {"serial": ({"backend": "serial"}, None)}
     for k in (1, 2):
         runs[f"processes, {k} worker(s)"] = ({"backend": "processes", "workers": k}, None)
-        runs[f"dask, {k} worker(s)"] = ({"backend": "dask"}, (k, True))
-    runs["dask, 1 worker, no profiler"] = ({"backend": "dask"}, (1, False))
+        runs[f"dask, {k} worker(s)"] = ({"backend": "dask"}, (k, False))
+    for k in (1, 2):
+        runs[f"dask quiet, {k} worker(s)"] = ({"backend": "dask"}, (k, True))
     rate = {}
     for label, (kw, cluster) in runs.items():
         if kw["backend"] != "serial":
@@ -79,9 +83,13 @@ def throughput(robot, n):
         print(
             f"{robot.name:8s} {label:28s} {rate[label]:11.0f} {rate[label] / rate['serial']:9.2f}x"
         )
-    for kind in ("processes", "dask"):
+    for kind in ("processes", "dask", "dask quiet"):
         s = rate[f"{kind}, 2 worker(s)"] / rate[f"{kind}, 1 worker(s)"]
         print(f"{robot.name:8s} {kind}: 1 -> 2 workers {s:.2f}x (target >= 1.8)")
+    print(
+        f"{robot.name:8s} quiet vs default Dask workers, 1 worker: "
+        f"{rate['dask quiet, 1 worker(s)'] / rate['dask, 1 worker(s)']:.2f}x"
+    )
     return rate
 
 
@@ -109,11 +117,13 @@ def main(n: int) -> None:
     print(f"\n{'robot':8s} {'backend':28s} {'requests/s':>11s} {'vs serial':>10s}")
     for robot in robots.values():
         throughput(robot, n)
-    cluster, client = _cluster(2)
+    cluster, client = _cluster(2, quiet=True)
     try:
         t0 = time.perf_counter()
         run_chunks(_empty, list(range(64)), {}, backend="dask", client=client, size=1)
         print(f"dask overhead per chunk: {(time.perf_counter() - t0) / 64 * 1e3:.2f} ms")
+        if "--no-maps" in sys.argv:
+            return
         print(
             f"\n{'robot':8s} {'map':7s}  {'backend':16s} {'box':12s} {'requests':>10s} "
             f"{'saved':>10s} {'solved/s':>8s} {'wall':>11s}"
@@ -132,4 +142,5 @@ def main(n: int) -> None:
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 20000)
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    main(int(args[0]) if args else 20000)

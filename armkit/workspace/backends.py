@@ -35,6 +35,18 @@ CHUNK_MIN, CHUNK_MAX = 1_000, 100_000
 
 _MODELS: dict[str, Any] = {}  # in each worker: the models rebuilt so far, by URDF digest
 
+#: Dask settings of the LocalClusters armkit makes itself. A worker's event loop wakes every
+#: 20 ms for its tick, every 10 ms for its statistical profiler and every 0.1-0.5 s for its
+#: monitors; each wake-up takes the GIL from the solve running beside it, and together they
+#: cost a Python-heavy IK chunk about a quarter of its speed (benchmarks/reachability.py).
+#: Without a dashboard nobody reads what they measure.
+QUIET_WORKERS = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "2s",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.worker.memory.monitor-interval": "2s",
+}
+
 
 def worker_model(init: dict[str, Any]) -> Any:
     """The kinematic model described by ``init`` (``KinematicModel.init_args``).
@@ -265,9 +277,7 @@ def _dask(fn, chunks, starts, init, client, workers, bar, label, done) -> list:
             import dask
 
             n = workers or os.cpu_count() or 1
-            # without a dashboard nobody sees the workers' statistical profiler, which costs
-            # 3-17 % of the throughput (benchmarks/reachability.py)
-            with dask.config.set({"distributed.worker.profile.enabled": False}):
+            with dask.config.set(QUIET_WORKERS):
                 cluster = LocalCluster(
                     n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None
                 )
