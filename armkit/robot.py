@@ -569,14 +569,14 @@ class Robot:
             options["analytic"] = self._analytic_solver() or False
         if backend is None and client is None and chunk_size is None:
             return ik_batch(self._km, targets, q0, **options)
-        from .workspace.backends import ik_chunk, run_chunks
+        from .workspace.backends import ik_chunk, ik_rows, run_chunks
 
         progress = options.pop("progress", False)
         workers = options.pop("workers", None) or None
         shared, jobs = batch_jobs(self._km, targets, q0, options)
         return run_chunks(
             ik_chunk,
-            jobs,
+            ik_rows(jobs, self._km.nq),
             {"model": self._km.init_args(), "options": shared},
             backend=backend or ("dask" if client is not None else "serial"),
             client=client,

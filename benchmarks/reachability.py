@@ -1,6 +1,6 @@
 """Reachability at scale: batch IK throughput on every back end, then maps (issue 15, item 5).
 
-Run: python benchmarks/reachability.py [N] [--no-maps]   (default: 20000 IK targets per robot)
+Run: python benchmarks/reachability.py [N] [--no-maps | --maps-only]   (default N: 20000)
 
 Protocol (fixed; printed with the results):
   * Robots: the UR5 from its DH table ("ur5_dh", closed form) and the Panda ("panda", from
@@ -115,7 +115,7 @@ def main(n: int) -> None:
     print(__doc__.split("Protocol", 1)[1].split("Targets")[0].rstrip())
     robots = {name: Robot.load(name) for name in ("ur5_dh", "panda")}
     print(f"\n{'robot':8s} {'backend':28s} {'requests/s':>11s} {'vs serial':>10s}")
-    for robot in robots.values():
+    for robot in robots.values() if "--maps-only" not in sys.argv else ():
         throughput(robot, n)
     cluster, client = _cluster(2, quiet=True)
     try:

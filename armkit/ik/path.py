@@ -101,11 +101,11 @@ def ik_batch(
             out.append(solve_ik(km, SE3._trusted(T), s, **options, rng=seed))
             bar.update()
         return out
-    from ..workspace.backends import ik_chunk, run_chunks  # the one process-pool runner
+    from ..workspace.backends import ik_chunk, ik_rows, run_chunks  # the one pool runner
 
     return run_chunks(
         ik_chunk,
-        jobs,
+        ik_rows(jobs, km.nq),
         {"model": km.init_args(), "options": options},
         backend="processes",
         workers=workers,

@@ -69,6 +69,17 @@ class IKResult:
             f"restarts={self.restarts}, duration={1e3 * self.duration:.3g} ms)"
         )
 
+    def __reduce__(self):
+        # q as a list of floats (exact): a pickled batch of results is then one stream, not
+        # one out-of-band buffer per result (Dask ships those one by one, each with a header)
+        fields = (self.success, self.position_error, self.rotation_error, self.iterations,
+                  self.restarts, self.reason, self.duration, self.collisions)  # fmt: skip
+        return (_ik_result, (self.q.tolist(), *fields))
+
+
+def _ik_result(q: list[float], *fields) -> IKResult:
+    return IKResult(np.array(q, dtype=float), *fields)
+
 
 class AnalyticSolution(NamedTuple):
     """One closed-form IK solution.

@@ -62,8 +62,27 @@ def worker_model(init: dict[str, Any]) -> Any:
     return km
 
 
-def ik_chunk(init: dict[str, Any], jobs: Sequence[tuple[Any, Any, int]]) -> list:
-    """Solve one chunk of IK jobs ``(T as a 4x4 array, q0 or None, seed)``.
+def ik_rows(jobs: Sequence[tuple[Any, Any, int]], nq: int) -> Any:
+    """IK jobs ``(T 4x4, q0 or None, seed)`` packed as one float array, a row each.
+
+    Row: the 16 entries of T, a flag (1: q0 given), q0 (nq; zeros when not), the seed. Dask
+    ships one array as one buffer, but a list of small arrays one by one, with a header each
+    (measured: that cost more than the closed-form solves themselves).
+    """
+    import numpy as np
+
+    rows = np.zeros((len(jobs), 18 + nq))
+    for k, (T, q0, seed) in enumerate(jobs):
+        rows[k, :16] = np.asarray(T).ravel()
+        if q0 is not None:
+            rows[k, 16] = 1.0
+            rows[k, 17 : 17 + nq] = q0
+        rows[k, -1] = seed  # exact: seeds are ints far below 2**53
+    return rows
+
+
+def ik_chunk(init: dict[str, Any], rows: Any) -> list:
+    """Solve one chunk of IK jobs packed by :func:`ik_rows`.
 
     ``init["options"]`` holds the :func:`~armkit.ik.solve_ik` options every job shares (the
     closed-form solver among them), shipped once per chunk.
@@ -72,8 +91,13 @@ def ik_chunk(init: dict[str, Any], jobs: Sequence[tuple[Any, Any, int]]) -> list
     from ..spatial import SE3
 
     km = worker_model(init["model"])
-    options = init["options"]
-    return [solve_ik(km, SE3._trusted(T), q0, **options, rng=seed) for T, q0, seed in jobs]
+    options, nq = init["options"], km.nq
+    out = []
+    for row in rows:
+        q0 = row[17 : 17 + nq].copy() if row[16] else None
+        T = SE3._trusted(row[:16].reshape(4, 4).copy())
+        out.append(solve_ik(km, T, q0, **options, rng=int(row[-1])))
+    return out
 
 
 def reach_chunk(init: dict[str, Any], requests: Sequence[int]) -> list:
