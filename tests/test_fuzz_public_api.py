@@ -18,8 +18,10 @@ import importlib
 import inspect
 import math
 import numbers
+import tempfile
 import warnings
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -31,11 +33,12 @@ import armkit
 import armkit.collision
 import armkit.navigation as nav
 import armkit.planning
-from armkit import SE2, SE3, SO3, ArmkitError, DHLink, DHRobot, Robot, ik
+from armkit import SE2, SE3, SO3, ArmkitError, DHLink, DHRobot, Robot, course, ik
 from armkit import estimation as es
 from armkit import kinematics as kin
 from armkit import mobile as mo
 from armkit import trajectory as tj
+from armkit import workspace as ws
 
 SUBPACKAGES = (
     "spatial",
@@ -49,6 +52,8 @@ SUBPACKAGES = (
     "collision",
     "planning",
     "navigation",
+    "workspace",
+    "course",
 )
 
 PUMA = Robot.load("puma560")
@@ -71,6 +76,8 @@ SCENE.add_box("box", (0.2, 0.2, 0.2), SE3.Trans(1.0, 1.0, 0.0))
 OCC = np.zeros((12, 16), dtype=bool)
 OCC[3:9, 7] = True
 GRID = nav.OccupancyGrid(OCC, cell_size=0.5)
+RMAP = ws.reachability_map(P2, resolution=0.5, extent=2.5, n_orientations=2, progress=False)
+RMAP_FILE = str(RMAP.save(Path(tempfile.mkdtemp()) / "map.h5"))
 NAV_PATH = nav.AStarPlanner(GRID).query((1, 1), (14, 10))
 
 
@@ -511,6 +518,43 @@ CASES = [
     ),
     C("drive", nav.drive, GRID, NAV_PATH, mo.Unicycle(), speed=1.0, dt=0.1),
     C("house", nav.house, 0.2),
+    # ---------------------------------------------------------------- workspace
+    C(
+        "reachability_map",
+        lambda *a, **k: ws.reachability_map(*a, **k).index,  # manipulability is NaN where 0
+        P2,
+        resolution=1.0,
+        extent=1.0,
+        n_orientations=2,
+        progress=False,
+        rng=0,
+    ),
+    C("ReachabilityMap.index_at", RMAP.index_at, [0.1, 0.2, 0.0]),
+    C("ReachabilityMap.layer", RMAP.layer, "z", 0.1),
+    C("ReachabilityMap.poses", RMAP.poses, 0),
+    C("ReachabilityMap.load", lambda p: ws.ReachabilityMap.load(p).index, RMAP_FILE),
+    C("orientation_set", ws.orientation_set, 4, 2),
+    C("sphere_directions", ws.sphere_directions, 8),
+    C(
+        "base_placement",
+        ws.base_placement,
+        P2,
+        [SE3.Trans(1.2, 0.3, 0.0)],
+        rmap=RMAP,
+        n_candidates=2,
+        n_yaw=2,
+    ),
+    C(
+        "plot_placement",
+        lambda *a: ws.plot_placement(*a) is not None,
+        [ws.BaseCandidate(SE3(), 1, 10.0)],
+        [SE3.Trans(0.5, 0.0, 0.0)],
+    ),
+    C("run_chunks", ws.run_chunks, lambda init, c: [1.0] * len(c), [1.0, 2.0, 3.0], {}, size=2),
+    # ---------------------------------------------------------------- course
+    C("check", course.check, "turning_radius", 8.08),
+    C("exercise", course.exercise, "turning_radius"),
+    C("exercises", course.exercises),
 ]
 
 
@@ -539,6 +583,10 @@ NOT_FUZZED = {
     "AnalyticSolution",
     "NavPath",
     "Drive",
+    "StaticScene",  # Viewer.embed's output
+    "ReachabilityMap",  # reachability_map's output; its methods have cases
+    "BaseCandidate",
+    "Feedback",  # course.check's output
 }
 
 

@@ -69,9 +69,14 @@ def _as_answer(answer: object, shape: tuple[int, ...]) -> tuple[np.ndarray | Non
     if answer is None:
         return None, "no answer yet (replace None with yours)"
     try:
-        a = np.asarray(getattr(answer, "as_matrix", lambda: answer)(), dtype=float)
-    except (TypeError, ValueError):
+        raw = np.asarray(getattr(answer, "as_matrix", lambda: answer)())
+    except (TypeError, ValueError):  # ragged lists
+        raw = np.asarray([None])
+    if raw.dtype.kind == "c":
+        return None, "the answer should be real numbers, got complex ones"
+    if raw.dtype.kind not in "biuf":
         return None, f"the answer should be numbers, got {type(answer).__name__} {answer!r:.60}"
+    a = raw.astype(float)
     if a.shape != shape:
         if a.size == int(np.prod(shape)):
             a = a.reshape(shape)

@@ -188,11 +188,24 @@ def run_chunks(
     are made a multiple of it (so that a chunk never splits a group of that many items).
 
     Raises:
-        InvalidInput: An unknown back end, or bad ``workers``/``size``.
+        InvalidInput: An unknown back end, a ``fn`` that is not callable, ``items`` that are
+            not a sequence, or bad ``workers``/``size``/``align``.
         NotSupported: ``backend="dask"`` without dask installed.
         SolverError: A chunk failed twice (its request indices are in the message), or the
             worker processes could not start.
     """
+    if not callable(fn):
+        raise InvalidInput(f"fn must be a function fn(init, chunk), got {type(fn).__name__}")
+    if (
+        not hasattr(items, "__len__")
+        or not hasattr(items, "__getitem__")
+        or isinstance(items, (str, bytes, dict))
+    ):
+        raise InvalidInput(f"items must be a sequence (list or array), got {type(items).__name__}")
+    if not isinstance(align, int) or isinstance(align, bool) or not 1 <= align <= 10**9:
+        raise InvalidInput(f"align must be a positive integer, got {align!r:.80}")
+    if on_chunk is not None and not callable(on_chunk):
+        raise InvalidInput(f"on_chunk must be a function or None, got {type(on_chunk).__name__}")
     if not isinstance(backend, str) or backend not in BACKENDS:
         raise InvalidInput(f"backend must be one of {BACKENDS}, got {backend!r:.80}")
     if client is not None and backend != "dask":

@@ -63,13 +63,26 @@ def base_placement(
         rng: Int seed of the IK checks (task k with seed rng + k).
 
     Raises:
-        InvalidInput: No task poses, a map of another robot, or bad numbers.
+        InvalidInput: Not a Robot, no task poses, not a map (or a map of another robot), or
+            bad numbers.
     """
-    from .reachability import reachability_map
+    from .._validation import as_scalar
+    from ..robot import Robot
+    from .reachability import ReachabilityMap, reachability_map
 
-    tasks = list(task_poses)
+    if not isinstance(robot, Robot):
+        raise InvalidInput(f"robot must be an armkit Robot, got {type(robot).__name__}")
+    tasks = _listed(task_poses, "task_poses")
     if not tasks or not all(isinstance(T, SE3) for T in tasks):
         raise InvalidInput("task_poses must be a non-empty list of SE3 poses")
+    if rmap is not None and not isinstance(rmap, ReachabilityMap):
+        raise InvalidInput(f"rmap must be a ReachabilityMap or None, got {type(rmap).__name__}")
+    if not isinstance(rng, (int, np.integer)) or isinstance(rng, bool):
+        raise InvalidInput(f"rng must be an int seed, got {rng!r:.80}")
+    if resolution is not None:
+        resolution = as_scalar(resolution, "resolution")
+        if not 1e-3 <= resolution <= 10.0:
+            raise InvalidInput(f"resolution must be in [0.001, 10] m, got {resolution:g}")
     for name, v, hi in (("n_candidates", n_candidates, 10_000), ("n_yaw", n_yaw, 3600)):
         if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or not 1 <= v <= hi:
             raise InvalidInput(f"{name} must be an integer in [1, {hi}], got {v!r}")
@@ -110,15 +123,21 @@ def plot_placement(candidates: list[BaseCandidate], task_poses: list[SE3], ax: A
     ``reached/total``; the best is drawn larger, in red.
 
     Raises:
-        InvalidInput: No candidates.
+        InvalidInput: No candidates, or not base_placement's candidates and SE3 task poses.
     """
     import matplotlib.pyplot as plt
 
-    if not candidates:
+    cands, tasks = list(_listed(candidates, "candidates")), list(_listed(task_poses, "task_poses"))
+    if not cands:
         raise InvalidInput("candidates is empty: base_placement found no base")
+    if not all(isinstance(c, BaseCandidate) for c in cands):
+        raise InvalidInput("candidates must be the BaseCandidate list base_placement returns")
+    if not all(isinstance(T, SE3) for T in tasks):
+        raise InvalidInput("task_poses must be a list of SE3 poses")
+    candidates = cands
     if ax is None:
         _, ax = plt.subplots(figsize=(5.5, 5.5))
-    P = np.array([T.translation for T in task_poses]).reshape(-1, 3)
+    P = np.array([T.translation for T in tasks]).reshape(-1, 3)
     ax.plot(P[:, 0], P[:, 1], "x", color="black", ms=9, mew=2, label="task poses")
     for rank, c in reversed(list(enumerate(candidates))):  # the best drawn last, on top
         x, y = c.base.translation[:2]
@@ -134,3 +153,9 @@ def plot_placement(candidates: list[BaseCandidate], task_poses: list[SE3], ax: A
     ax.set_aspect("equal")
     ax.legend(loc="upper right")
     return ax
+
+
+def _listed(x: object, name: str) -> list:
+    if isinstance(x, (str, bytes)) or not hasattr(x, "__iter__"):
+        raise InvalidInput(f"{name} must be a list, got {type(x).__name__}")
+    return list(x)

@@ -43,9 +43,19 @@ from ..spatial._math import fibonacci_sphere
 MAX_REQUESTS = 200_000_000
 
 
+def _count(v: object, name: str, hi: int = 10_000) -> int:
+    if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or not 1 <= v <= hi:
+        raise InvalidInput(f"{name} must be an integer in [1, {hi}], got {v!r:.80}")
+    return int(v)
+
+
 def sphere_directions(n: int) -> np.ndarray:
-    """(n, 3) unit vectors spread uniformly over the sphere (the Fibonacci lattice)."""
-    return fibonacci_sphere(n)
+    """(n, 3) unit vectors spread uniformly over the sphere (the Fibonacci lattice).
+
+    Raises:
+        InvalidInput: ``n`` not an integer in [1, 1,000,000].
+    """
+    return fibonacci_sphere(_count(n, "n", 1_000_000))
 
 
 def orientation_set(n_orientations: int, n_spins: int, approach_axis: int = 2) -> np.ndarray:
@@ -53,7 +63,14 @@ def orientation_set(n_orientations: int, n_spins: int, approach_axis: int = 2) -
 
     The approach axis along each direction (pointing inwards: minus the lattice vector),
     turned about it by the spins.
+
+    Raises:
+        InvalidInput: Counts that are not integers in [1, 10,000], or an axis not 0, 1 or 2.
     """
+    n_orientations, n_spins = _count(n_orientations, "n_orientations"), _count(n_spins, "n_spins")
+    ok = isinstance(approach_axis, (int, np.integer)) and not isinstance(approach_axis, bool)
+    if not ok or approach_axis not in (0, 1, 2):
+        raise InvalidInput(f"approach_axis must be 0, 1 or 2 (x, y, z), got {approach_axis!r:.80}")
     out = []
     for d in -sphere_directions(n_orientations):
         # a right-handed frame with its third column along d
@@ -122,11 +139,12 @@ class ReachabilityMap:
         """
         P, single = as_points(point, 3, "point")
         n = self.shape[0]
-        k = np.floor((P + self.extent) / self.resolution).astype(np.int64)
-        inside = np.all((k >= 0) & (k < n), axis=1)
         out = np.zeros(len(P))
+        near = np.all(np.abs(P) <= self.extent, axis=1)  # far points never reach the division
+        k = np.floor((P[near] + self.extent) / self.resolution).astype(np.int64)
+        inside = np.all((k >= 0) & (k < n), axis=1)
         kk = k[inside]
-        out[inside] = self.index[(kk[:, 0] * n + kk[:, 1]) * n + kk[:, 2]]
+        out[np.flatnonzero(near)[inside]] = self.index[(kk[:, 0] * n + kk[:, 1]) * n + kk[:, 2]]
         return float(out[0]) if single else out
 
     def layer(self, axis: str = "z", value: float = 0.0) -> tuple[np.ndarray, tuple]:
@@ -140,11 +158,11 @@ class ReachabilityMap:
         Raises:
             InvalidInput: ``axis`` not one of x, y, z, or ``value`` outside the box.
         """
-        if axis not in ("x", "y", "z"):
+        if not isinstance(axis, str) or axis not in ("x", "y", "z"):
             raise InvalidInput(f"axis must be 'x', 'y' or 'z', got {axis!r}")
         v = as_scalar(value, "value")
         n, e = self.shape[0], self.extent
-        k = math.floor((v + e) / self.resolution)
+        k = math.floor((v + e) / self.resolution) if abs(v) <= e else -1
         if not 0 <= k < n:
             raise InvalidInput(f"value must be inside the box [{-e:g}, {e:g}) m, got {v:g}")
         grid = self.index.reshape(n, n, n)  # x, y, z
@@ -173,10 +191,14 @@ class ReachabilityMap:
         return ax
 
     def save(self, path: str | Path) -> Path:
-        """Write the map to an HDF5 file (the settings as attributes); returns the path."""
+        """Write the map to an HDF5 file (the settings as attributes); returns the path.
+
+        Raises:
+            InvalidInput: ``path`` is not a str or Path.
+        """
         import h5py
 
-        p = Path(path)
+        p = _as_path(path)
         with h5py.File(p, "w") as f:
             for name in ("centers", "index", "manipulability", "rotations"):
                 f.create_dataset(name, data=getattr(self, name), compression="gzip")
@@ -195,18 +217,25 @@ class ReachabilityMap:
         """
         import h5py
 
+        p = _as_path(path)
         try:
-            with h5py.File(Path(path), "r") as f:
+            with h5py.File(p, "r") as f:
                 data = {
                     k: np.array(f[k]) for k in ("centers", "index", "manipulability", "rotations")
                 }
                 attrs = dict(f.attrs)
-        except (OSError, KeyError) as e:
-            raise InvalidInput(f"cannot read a reachability map from {str(path)!r}: {e}") from e
-        res, ext = float(attrs.pop("resolution")), float(attrs.pop("extent"))
+            res, ext = float(attrs.pop("resolution")), float(attrs.pop("extent"))
+        except (OSError, KeyError, ValueError, TypeError) as e:
+            raise InvalidInput(f"cannot read a reachability map from {str(p)!r}: {e}") from e
         meta = {k: (v.item() if hasattr(v, "item") else v) for k, v in attrs.items()}
         return cls(data["centers"], data["index"], data["manipulability"], res, ext,
                    data["rotations"], meta)  # fmt: skip
+
+
+def _as_path(path: object) -> Path:
+    if not isinstance(path, (str, Path)) or not str(path):
+        raise InvalidInput(f"path must be a file path (str or Path), got {path!r:.80}")
+    return Path(path)
 
 
 def voxel_centers(resolution: float, extent: float) -> np.ndarray:
@@ -270,11 +299,16 @@ def reachability_map(
     res = as_scalar(resolution, "resolution")
     if not 1e-3 <= res <= 10.0:
         raise InvalidInput(f"resolution must be in [0.001, 10] m, got {res}")
-    for name, v in (("n_orientations", n_orientations), ("n_spins", n_spins)):
-        if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or not 1 <= v <= 10_000:
-            raise InvalidInput(f"{name} must be an integer in [1, 10000], got {v!r}")
+    n_orientations, n_spins = _count(n_orientations, "n_orientations"), _count(n_spins, "n_spins")
     if not isinstance(rng, (int, np.integer)) or isinstance(rng, bool):
-        raise InvalidInput(f"rng must be an int seed, got {rng!r}")
+        raise InvalidInput(f"rng must be an int seed, got {rng!r:.80}")
+    for name, v in (("progress", progress), ("prune", prune)):
+        if not isinstance(v, (bool, np.bool_)):
+            raise InvalidInput(f"{name} must be True or False, got {v!r:.80}")
+    if path is not None and not isinstance(path, (str, Path)):
+        raise InvalidInput(f"path must be a file path (str or Path) or None, got {path!r:.80}")
+    if ik_options is not None and not isinstance(ik_options, dict):
+        raise InvalidInput(f"ik_options must be a dict of solve_ik options, got {ik_options!r:.80}")
     ext = _extent(robot, res) if extent is None else as_scalar(extent, "extent")
     if not res <= ext <= 100.0:
         raise InvalidInput(f"extent must be in [resolution, 100] m, got {ext}")
