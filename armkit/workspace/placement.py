@@ -24,6 +24,8 @@ from ..spatial import SE3
 
 #: IK-checked bases per returned candidate (the score is a position-only screen).
 CHECKED = 5
+#: The most x-y base positions scored per heading.
+MAX_BASES = 250_000
 
 
 @dataclass(frozen=True)
@@ -63,8 +65,8 @@ def base_placement(
         rng: Int seed of the IK checks (task k with seed rng + k).
 
     Raises:
-        InvalidInput: Not a Robot, no task poses, not a map (or a map of another robot), or
-            bad numbers.
+        InvalidInput: Not a Robot, no task poses, not a map (or a map of another robot), a
+            grid of more than ``MAX_BASES`` positions, or bad numbers.
     """
     from .._validation import as_scalar
     from ..robot import Robot
@@ -95,6 +97,11 @@ def base_placement(
     centre, reach = P.mean(axis=0), rmap.extent
     xs = np.arange(centre[0] - reach, centre[0] + reach + 1e-9, step)
     ys = np.arange(centre[1] - reach, centre[1] + reach + 1e-9, step)
+    if len(xs) * len(ys) > MAX_BASES:
+        raise InvalidInput(
+            f"resolution {step:g} m gives {len(xs) * len(ys):,} base positions (at most "
+            f"{MAX_BASES:,}); use a coarser resolution"
+        )
     X, Y = (a.ravel() for a in np.meshgrid(xs, ys, indexing="ij"))
     scored = []
     for psi in np.arange(n_yaw) * (2.0 * math.pi / n_yaw):
