@@ -439,14 +439,26 @@ class Viewer:
         The robot stands at the scene origin on the first (best) candidate's base, posed at
         ``q`` (default: its IK solution of the first task pose it reaches); the task poses
         are drawn as targets, every candidate base as a triad on the floor (the best one
-        larger), and the world origin as a triad named ``world``.
+        larger), and the world origin as a triad named ``world``. The targets and frames
+        drawn before are replaced.
 
         Raises:
-            InvalidInput: No candidates, or a bad ``q``.
+            InvalidInput: No candidates, not base_placement's candidates or SE3 task poses,
+                or a bad ``q``.
         """
+        from ..workspace import BaseCandidate
+
         robot = self._need_robot()
+        try:
+            candidates, task_poses = list(candidates), list(task_poses)
+        except TypeError as e:
+            raise InvalidInput(f"candidates and task_poses must be lists: {e}") from e
         if not candidates:
             raise InvalidInput("candidates is empty: base_placement found no base")
+        if not all(isinstance(c, BaseCandidate) for c in candidates):
+            raise InvalidInput("candidates must be the BaseCandidate list base_placement returns")
+        if not all(isinstance(T, SE3) for T in task_poses):
+            raise InvalidInput("task_poses must be a list of SE3 poses")
         T_base_world = candidates[0].base.inverse()
         self.delete("targets")
         self.delete("frames")
