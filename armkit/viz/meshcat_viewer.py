@@ -446,19 +446,10 @@ class Viewer:
             InvalidInput: No candidates, not base_placement's candidates or SE3 task poses,
                 or a bad ``q``.
         """
-        from ..workspace import BaseCandidate
+        from ..workspace.placement import check_candidates
 
         robot = self._need_robot()
-        try:
-            candidates, task_poses = list(candidates), list(task_poses)
-        except TypeError as e:
-            raise InvalidInput(f"candidates and task_poses must be lists: {e}") from e
-        if not candidates:
-            raise InvalidInput("candidates is empty: base_placement found no base")
-        if not all(isinstance(c, BaseCandidate) for c in candidates):
-            raise InvalidInput("candidates must be the BaseCandidate list base_placement returns")
-        if not all(isinstance(T, SE3) for T in task_poses):
-            raise InvalidInput("task_poses must be a list of SE3 poses")
+        candidates, task_poses = check_candidates(candidates, task_poses)
         T_base_world = candidates[0].base.inverse()
         self.delete("targets")
         self.delete("frames")

@@ -69,14 +69,13 @@ def base_placement(
             grid of more than ``MAX_BASES`` positions, or bad numbers.
     """
     from .._validation import as_scalar
+    from ..ik.path import _targets
     from ..robot import Robot
-    from .reachability import ReachabilityMap, reachability_map
+    from .reachability import ReachabilityMap, _count, reachability_map
 
     if not isinstance(robot, Robot):
         raise InvalidInput(f"robot must be an armkit Robot, got {type(robot).__name__}")
-    tasks = _listed(task_poses, "task_poses")
-    if not tasks or not all(isinstance(T, SE3) for T in tasks):
-        raise InvalidInput("task_poses must be a non-empty list of SE3 poses")
+    tasks = _targets(task_poses, "task_poses")
     if rmap is not None and not isinstance(rmap, ReachabilityMap):
         raise InvalidInput(f"rmap must be a ReachabilityMap or None, got {type(rmap).__name__}")
     if not isinstance(rng, (int, np.integer)) or isinstance(rng, bool):
@@ -85,9 +84,7 @@ def base_placement(
         resolution = as_scalar(resolution, "resolution")
         if not 1e-3 <= resolution <= 10.0:
             raise InvalidInput(f"resolution must be in [0.001, 10] m, got {resolution:g}")
-    for name, v, hi in (("n_candidates", n_candidates, 10_000), ("n_yaw", n_yaw, 3600)):
-        if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or not 1 <= v <= hi:
-            raise InvalidInput(f"{name} must be an integer in [1, {hi}], got {v!r}")
+    n_candidates, n_yaw = _count(n_candidates, "n_candidates"), _count(n_yaw, "n_yaw", 3600)
     if rmap is None:
         rmap = reachability_map(robot, resolution=0.15, n_orientations=16, progress=False)
     elif rmap.meta.get("robot", robot.name) != robot.name:
@@ -134,14 +131,7 @@ def plot_placement(candidates: list[BaseCandidate], task_poses: list[SE3], ax: A
     """
     import matplotlib.pyplot as plt
 
-    cands, tasks = list(_listed(candidates, "candidates")), list(_listed(task_poses, "task_poses"))
-    if not cands:
-        raise InvalidInput("candidates is empty: base_placement found no base")
-    if not all(isinstance(c, BaseCandidate) for c in cands):
-        raise InvalidInput("candidates must be the BaseCandidate list base_placement returns")
-    if not all(isinstance(T, SE3) for T in tasks):
-        raise InvalidInput("task_poses must be a list of SE3 poses")
-    candidates = cands
+    candidates, tasks = check_candidates(candidates, task_poses)
     if ax is None:
         _, ax = plt.subplots(figsize=(5.5, 5.5))
     P = np.array([T.translation for T in tasks]).reshape(-1, 3)
@@ -162,7 +152,24 @@ def plot_placement(candidates: list[BaseCandidate], task_poses: list[SE3], ax: A
     return ax
 
 
-def _listed(x: object, name: str) -> list:
-    if isinstance(x, (str, bytes)) or not hasattr(x, "__iter__"):
-        raise InvalidInput(f"{name} must be a list, got {type(x).__name__}")
-    return list(x)
+def check_candidates(
+    candidates: object, task_poses: object
+) -> tuple[list[BaseCandidate], list[SE3]]:
+    """:func:`base_placement`'s candidates (non-empty) and the task poses, as lists.
+
+    Raises:
+        InvalidInput: Not lists, no candidates, or not BaseCandidates and SE3 poses.
+    """
+    if isinstance(candidates, (str, bytes)) or isinstance(task_poses, (str, bytes)):
+        raise InvalidInput("candidates and task_poses must be lists, not strings")
+    try:
+        cands, tasks = list(candidates), list(task_poses)  # type: ignore[call-overload]
+    except TypeError as e:
+        raise InvalidInput(f"candidates and task_poses must be lists: {e}") from e
+    if not cands:
+        raise InvalidInput("candidates is empty: base_placement found no base")
+    if not all(isinstance(c, BaseCandidate) for c in cands):
+        raise InvalidInput("candidates must be the BaseCandidate list base_placement returns")
+    if not all(isinstance(T, SE3) for T in tasks):
+        raise InvalidInput("task_poses must be a list of SE3 poses")
+    return cands, tasks

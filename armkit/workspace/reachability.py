@@ -309,7 +309,8 @@ def reachability_map(
         raise InvalidInput(f"path must be a file path (str or Path) or None, got {path!r:.80}")
     if ik_options is not None and not isinstance(ik_options, dict):
         raise InvalidInput(f"ik_options must be a dict of solve_ik options, got {ik_options!r:.80}")
-    ext = _extent(robot, res) if extent is None else as_scalar(extent, "extent")
+    tools = _tool_positions(robot) if extent is None or prune else None  # the fill seeds too
+    ext = _extent(tools, res) if extent is None else as_scalar(extent, "extent")
     if not res <= ext <= 100.0:
         raise InvalidInput(f"extent must be in [resolution, 100] m, got {ext}")
     ext = math.ceil(ext / res - 1e-9) * res  # whole voxels
@@ -360,7 +361,7 @@ def reachability_map(
     _checkpoint(path, settings, ok, best, done)  # the whole arrays once; then chunk rows
     n = round(2.0 * ext / res)
     if prune:  # the fill's closure does not depend on the order, so a resumed fill ends alike
-        seeds = _seeds(robot, res, ext)
+        seeds = _seeds(tools, res, ext)
         wave = np.union1d(seeds, _neighbours(np.flatnonzero(ok.any(axis=1) & done), n, done))
         wave = wave[~done[wave]]
         while len(wave):
@@ -450,10 +451,10 @@ def _tool_positions(robot: Any) -> np.ndarray:
     return robot.fk_batch(Q)[:, :3, 3]
 
 
-def _seeds(robot: Any, res: float, ext: float) -> np.ndarray:
-    """The voxels holding sampled tool positions: where the flood fill starts."""
+def _seeds(tools: np.ndarray, res: float, ext: float) -> np.ndarray:
+    """The voxels holding the sampled tool positions ``tools``: where the flood fill starts."""
     n = round(2.0 * ext / res)
-    k = np.floor((_tool_positions(robot) + ext) / res).astype(int)
+    k = np.floor((tools + ext) / res).astype(int)
     k = k[np.all((k >= 0) & (k < n), axis=1)]
     return np.unique((k[:, 0] * n + k[:, 1]) * n + k[:, 2])
 
@@ -470,6 +471,6 @@ def _neighbours(voxels: np.ndarray, n: int, done: np.ndarray) -> np.ndarray:
     return ids[~done[ids]]
 
 
-def _extent(robot: Any, res: float) -> float:
-    """The farthest tool position over 2,000 random configurations, plus one voxel."""
-    return float(np.max(np.linalg.norm(_tool_positions(robot), axis=1))) + res
+def _extent(tools: np.ndarray, res: float) -> float:
+    """The farthest of the sampled tool positions ``tools``, plus one voxel."""
+    return float(np.max(np.linalg.norm(tools, axis=1))) + res
