@@ -17,6 +17,9 @@ Protocol (fixed; printed with the results):
   * Costs: every planner's path cost against the baseline's distance at the start (and, after
     the block, against A* on the changed map), to 1e-9.
   * Times: wall time of one call each (time.perf_counter), median over the maps.
+  * A* and the D* Lite replan run on the compiled kernel (armkit.navigation._gridsearch)
+    when it is built, and again on their Python loops (the kernel's reference) in the same
+    run; the costs, cells and expansions of both must be identical.
 Targets (issue 14): D* Lite first plan <= 0.2 s, replan <= 20 ms, A* <= 0.1 s, distance
 transform <= 50 ms; costs equal A*'s optimum to 1e-9.
 """
@@ -31,6 +34,9 @@ import time
 
 import numpy as np
 
+import armkit.navigation.astar as astar_module
+import armkit.navigation.dstar_lite as dstar_module
+from armkit._native import compiled
 from armkit.navigation import (
     AStarPlanner,
     DistanceTransformPlanner,
@@ -67,10 +73,36 @@ def timed(fn):
     return out, time.perf_counter() - t0
 
 
+KERNEL = astar_module._C
+
+
+def use_loops(python: bool) -> None:
+    """Run A* and D* Lite on their Python loops (True) or on the C kernel when built."""
+    astar_module._C = dstar_module._C = None if python else KERNEL
+
+
+def replan(grid, start, goal):
+    """(first plan, replan after the block, the block, replan time) of a new D* Lite planner."""
+    ds = DStarLitePlanner(grid)
+    first = ds.query(start, goal)
+    cx, cy = (int(v) for v in first.cells[len(first.cells) // 2])
+    block = [(x, y) for x in range(cx - 10, cx + 10) for y in range(cy - 10, cy + 10)]
+    block = [c for c in block if c not in (start, goal)]
+    ds.set_occupied(block)
+    again, t = timed(lambda: ds.query(start))
+    return first, again, block, t
+
+
+def same(p, q) -> bool:
+    return p.cost == q.cost and p.expanded == q.expanded and np.array_equal(p.cells, q.cells)
+
+
 def main(seeds: int) -> None:
     print(__doc__.split("Protocol", 1)[1].split("Targets")[0].rstrip())
+    print(f"\ncompiled kernels: {compiled()}")
     DistanceTransformPlanner(OccupancyGrid(np.zeros((3, 3), bool))).plan((0, 0))  # imports
-    rows = {k: [] for k in ("baseline", "astar", "graph", "dt", "dstar", "replan")}
+    keys = ("baseline", "astar", "astar_py", "graph", "dt", "dstar", "replan", "replan_py")
+    rows = {k: [] for k in keys}
     for seed in range(seeds):
         grid = OccupancyGrid.random((400, 600), "clutter", 0.2, rng=seed)
         free = np.argwhere(~grid.occupied)
@@ -86,15 +118,18 @@ def main(seeds: int) -> None:
         _, t = timed(lambda: dt.plan(goal))
         rows["dt"].append(t)
         d_path = dt.query(start)
-        ds = DStarLitePlanner(grid)
-        first, t = timed(lambda: ds.query(start, goal))
+        _, t = timed(lambda: DStarLitePlanner(grid).query(start, goal))
         rows["dstar"].append(t)
-        cx, cy = (int(v) for v in first.cells[len(first.cells) // 2])
-        block = [(x, y) for x in range(cx - 10, cx + 10) for y in range(cy - 10, cy + 10)]
-        block = [c for c in block if c not in (start, goal)]
-        ds.set_occupied(block)
-        again, t = timed(lambda: ds.query(start))
+        first, again, block, t = replan(grid, start, goal)
         rows["replan"].append(t)
+        use_loops(python=True)
+        a_py, t = timed(lambda: AStarPlanner(grid).query(start, goal))
+        rows["astar_py"].append(t)
+        _, again_py, _, t = replan(grid, start, goal)
+        rows["replan_py"].append(t)
+        use_loops(python=False)
+        if not (same(a, a_py) and same(again, again_py)):
+            raise SystemExit("the C kernel and the Python loops disagree")
         changed = grid.occupied.copy()
         for x, y in block:
             changed[y, x] = True
@@ -109,10 +144,12 @@ def main(seeds: int) -> None:
     labels = {
         "baseline": "plain-Python Dijkstra (baseline)",
         "astar": "A* query",
+        "astar_py": "A* query, Python loop",
         "graph": "distance transform: move graph (once)",
         "dt": "distance transform: plan (wavefront)",
         "dstar": "D* Lite: first plan",
         "replan": "D* Lite: replan after a 20 x 20 block",
+        "replan_py": "D* Lite: the same replan, Python loop",
     }
     for key, label in labels.items():
         t = statistics.median(rows[key])

@@ -16,6 +16,9 @@ D* Lite's paths cost what A*'s do. The first plan computes every cell's distance
 with a compiled Dijkstra (:class:`~armkit.navigation.DistanceTransformPlanner`'s), which
 leaves every cell consistent and the queue empty -- a valid D* Lite state, from which each
 replanning is the incremental repair above.
+
+The repair loop (:class:`_Core`) also exists in C (``_gridsearch.c``, used when compiled); this
+Python one is its reference, with the same keys and tie-breaking.
 """
 
 from __future__ import annotations
@@ -26,11 +29,13 @@ from collections.abc import Callable, Iterable
 
 import numpy as np
 
+from .._native import kernel
 from ..errors import InvalidInput
 from .distance_transform import DistanceTransformPlanner
 from .grid import MOVES, STEP, OccupancyGrid, as_grid, padded_free
 from .path import NavPath, failure, from_cells
 
+_C = kernel("armkit.navigation._gridsearch")  # _Core in C, when compiled
 INF = math.inf
 _R2M1 = math.sqrt(2.0) - 1.0
 #: Decimals a key's first component is rounded to. The same sum of steps added in another order
@@ -39,6 +44,12 @@ _R2M1 = math.sqrt(2.0) - 1.0
 #: stopped searches one cell early and, on a map cut in two, raised distances step by step
 #: (hundreds of expansions per cell) instead of once.
 KEY_DECIMALS = 8
+
+
+def _octile(a: int, b: int, W: int) -> float:
+    """The octile distance between flat cells a and b of rows W wide (the heuristic h)."""
+    dx, dy = abs(a % W - b % W), abs(a // W - b // W)
+    return dx + _R2M1 * dy if dx > dy else dy + _R2M1 * dx
 
 
 def _key(m: float, h: float, km: float) -> tuple[float, float]:
@@ -57,10 +68,7 @@ class DStarLitePlanner:
     def __init__(self, grid: OccupancyGrid):
         self.grid = as_grid(grid)
         self._w, free = padded_free(grid.occupied)
-        self._free = bytearray(free.tobytes())
-        self._steps = [
-            (dy * self._w + dx, dx, dy, c) for (dx, dy), c in zip(MOVES, STEP, strict=True)
-        ]
+        self._free = bytearray(free.tobytes())  # shared with the core, which reads the changes
         self.goal: tuple[int, int] | None = None
         self._changed: set[int] = set()
 
@@ -105,15 +113,13 @@ class DStarLitePlanner:
         dist = dt.plan((gx, gy))
         padded = np.full((h + 2, w + 2), INF)
         padded[1:-1, 1:-1] = dist
-        self._g = padded.ravel().tolist()
-        self._rhs = list(self._g)
-        self._queue: list[tuple[float, float, int]] = []
-        self._key: dict[int, tuple[float, float]] = {}
+        self._goal = (gy + 1) * self._w + gx + 1
+        core = _Core if _C is None else _C.DStarLite
+        self._core = core(self._free, self._w, padded.ravel(), self._goal)
         self._km = 0.0
         self._last: int | None = None
         self._changed.clear()
         self.goal = (gx, gy)
-        self._goal = (gy + 1) * self._w + gx + 1
         self._initial = int(np.isfinite(dist).sum())
 
     def query(self, start: object, goal: object = None) -> NavPath:
@@ -137,16 +143,16 @@ class DStarLitePlanner:
         if not self._free[self._goal]:
             return failure(f"the goal {self.goal} has become occupied", expanded)
         if self._last is not None and s != self._last:
-            self._km += self._h(self._last, s)
+            self._km += _octile(self._last, s, self._w)
         self._last = s
-        for u in self._changed:
-            for v in self._around(u):
-                self._update(v, s)
+        core = self._core
+        core.update_around(self._changed, s, self._km)
         self._changed.clear()
-        expanded += self._compute(s)
-        if self._g[s] == INF:
+        expanded += core.compute(s, self._km)
+        if core.cost(s) == INF:
             return failure(f"no path from {(sx, sy)} to {self.goal}: not reachable", expanded)
-        return from_cells(self.grid, self._descend(s), expanded)
+        W = self._w
+        return from_cells(self.grid, [(u % W - 1, u // W - 1) for u in core.descend(s)], expanded)
 
     def follow(
         self,
@@ -179,17 +185,56 @@ class DStarLitePlanner:
             driven.append(cell)
         return failure("gave up: the step limit was reached", expanded)
 
-    # ----------------------------------------------------------------- D* Lite
+    # ----------------------------------------------------------------- helpers
     def _cell(self, cell: object, name: str) -> tuple[int, int]:
         x, y = self.grid.check_cell(cell, name, occupied_ok=True)
         if not self._free[(y + 1) * self._w + x + 1]:
             raise InvalidInput(f"{name} {(x, y)} is an occupied cell; choose a free one")
         return x, y
 
+    def __repr__(self) -> str:
+        return f"DStarLitePlanner({self.grid!r}, goal={self.goal})"
+
+
+class _Core:
+    """D* Lite's state and ComputeShortestPath on a padded grid (the C kernel's reference).
+
+    ``g`` and ``rhs`` per flat cell, the key of every queued cell, and the queue, which
+    persists between replans. ``free`` is the planner's bytearray, shared: the cells its
+    ``set_occupied`` changes are read by the next :meth:`update_around`.
+    """
+
+    def __init__(self, free: bytearray, W: int, g: Iterable[float], goal: int):
+        self._free, self._w, self._goal = free, W, goal
+        self._g = list(map(float, g))
+        self._rhs = list(self._g)
+        self._queue: list[tuple[float, float, int]] = []
+        self._key: dict[int, tuple[float, float]] = {}
+        self._km = 0.0
+        self._steps = [(dy * W + dx, dx, dy, c) for (dx, dy), c in zip(MOVES, STEP, strict=True)]
+
+    def update_around(self, cells: Iterable[int], s: int, km: float) -> None:
+        """UpdateVertex of every changed cell and its eight neighbours (start s)."""
+        self._km = km
+        for u in cells:
+            for v in self._around(u):
+                self._update(v, s)
+
+    def compute(self, s: int, km: float) -> int:
+        """ComputeShortestPath until the start s is consistent; returns the cells expanded."""
+        self._km = km
+        return self._compute(s)
+
+    def cost(self, u: int) -> float:
+        """The g of cell u: its distance to the goal (inf when there is none)."""
+        return self._g[u]
+
+    def descend(self, s: int) -> list[int]:
+        """The flat cells from s to the goal (see :meth:`_descend`)."""
+        return self._descend(s)
+
     def _h(self, a: int, b: int) -> float:
-        W = self._w
-        dx, dy = abs(a % W - b % W), abs(a // W - b // W)
-        return dx + _R2M1 * dy if dx > dy else dy + _R2M1 * dx
+        return _octile(a, b, self._w)
 
     def _around(self, u: int) -> list[int]:
         """``u`` and its eight neighbours: every cell whose moves a change of ``u`` affects.
@@ -285,12 +330,12 @@ class DStarLitePlanner:
             self._key[u] = key
             heapq.heappush(self._queue, (key[0], key[1], u))
 
-    def _descend(self, s: int) -> list[tuple[int, int]]:
+    def _descend(self, s: int) -> list[int]:
         """From the start, to the neighbour minimising step + g, to the goal."""
         free, g, W = self._free, self._g, self._w
         cells, u = [], s
         for _ in range(len(g)):
-            cells.append((u % W - 1, u // W - 1))
+            cells.append(u)
             if u == self._goal:
                 return cells
             best, nxt = INF, -1
@@ -302,6 +347,3 @@ class DStarLitePlanner:
                         best, nxt = t, v
             u = nxt
         raise AssertionError("descent did not reach the goal")  # pragma: no cover
-
-    def __repr__(self) -> str:
-        return f"DStarLitePlanner({self.grid!r}, goal={self.goal})"
