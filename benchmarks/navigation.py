@@ -17,6 +17,10 @@ Protocol (fixed; printed with the results):
   * Costs: every planner's path cost against the baseline's distance at the start (and, after
     the block, against A* on the changed map), to 1e-9.
   * Times: wall time of one call each (time.perf_counter), median over the maps.
+  * The RVC house (rvc_house(): the real 397 x 596 floor plan of RVC chapter 5, read from its
+    PNG; the book's example query, bedroom 3 to the kitchen): the same baseline, D* Lite's
+    first plan, and the replan after a 20 x 20 block appears on the path, 60 % of the way
+    (in the middle it would cut the house in two).
   * A* and the D* Lite replan run on the compiled kernel (armkit.navigation._gridsearch)
     when it is built, and again on their Python loops (the kernel's reference) in the same
     run; the costs, cells and expansions of both must be identical.
@@ -42,6 +46,7 @@ from armkit.navigation import (
     DistanceTransformPlanner,
     DStarLitePlanner,
     OccupancyGrid,
+    rvc_house,
 )
 
 
@@ -81,11 +86,12 @@ def use_loops(python: bool) -> None:
     astar_module._C = dstar_module._C = None if python else KERNEL
 
 
-def replan(grid, start, goal):
-    """(first plan, replan after the block, the block, replan time) of a new D* Lite planner."""
+def replan(grid, start, goal, where=0.5):
+    """(first plan, replan after the block, the block, replan time) of a new D* Lite planner;
+    the block is centred ``where`` of the way along the first plan."""
     ds = DStarLitePlanner(grid)
     first = ds.query(start, goal)
-    cx, cy = (int(v) for v in first.cells[len(first.cells) // 2])
+    cx, cy = (int(v) for v in first.cells[int(where * len(first.cells))])
     block = [(x, y) for x in range(cx - 10, cx + 10) for y in range(cy - 10, cy + 10)]
     block = [c for c in block if c not in (start, goal)]
     ds.set_occupied(block)
@@ -154,6 +160,30 @@ def main(seeds: int) -> None:
     for key, label in labels.items():
         t = statistics.median(rows[key])
         print(f"{label:44s} {t * 1e3:8.1f} ms {base / t:11.1f}x")
+    house_rows()
+
+
+def house_rows() -> None:
+    grid, places = rvc_house()
+    start, goal = grid.world_to_cell(places["br3"]), grid.world_to_cell(places["kitchen"])
+    ref, t_base = timed(lambda: dijkstra(grid.occupied, goal))
+    first, t_first = timed(lambda: DStarLitePlanner(grid).query(start, goal))
+    _, again, block, t_replan = replan(grid, start, goal, where=0.6)
+    changed = grid.occupied.copy()
+    for x, y in block:
+        changed[y, x] = True
+    best = AStarPlanner(OccupancyGrid(changed)).query(start, goal)
+    err = max(abs(first.cost - ref[start]), abs(again.cost - best.cost))
+    print(
+        f"\nRVC house {grid.shape[0]} x {grid.shape[1]}, br3 -> kitchen: {first.cost:.3f} cells, "
+        f"after the block {again.cost:.3f} ({again.expanded} expanded); cost error {err:.1e}"
+    )
+    print(f"{'plain-Python Dijkstra (baseline)':44s} {t_base * 1e3:8.1f} ms {1.0:11.1f}x")
+    print(f"{'D* Lite: first plan':44s} {t_first * 1e3:8.1f} ms {t_base / t_first:11.1f}x")
+    print(
+        f"{'D* Lite: replan after a 20 x 20 block':44s} {t_replan * 1e3:8.1f} ms "
+        f"{t_base / t_replan:11.1f}x"
+    )
 
 
 if __name__ == "__main__":

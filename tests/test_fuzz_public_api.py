@@ -518,6 +518,7 @@ CASES = [
     ),
     C("drive", nav.drive, GRID, NAV_PATH, mo.Unicycle(), speed=1.0, dt=0.1),
     C("house", nav.house, 0.2),
+    C("rvc_house", nav.rvc_house, 0.05),
     # ---------------------------------------------------------------- workspace
     C(
         "reachability_map",

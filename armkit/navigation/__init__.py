@@ -10,7 +10,7 @@ from .distance_transform import DistanceTransformPlanner
 from .dstar_lite import DStarLitePlanner
 from .follow import Drive, drive
 from .grid import OccupancyGrid
-from .maps import house
+from .maps import house, rvc_house
 from .path import NavPath
 from .prm import PRMPlanner
 from .rrt import RRTPlanner
@@ -27,4 +27,5 @@ __all__ = [
     "RRTPlanner",
     "drive",
     "house",
+    "rvc_house",
 ]

@@ -65,8 +65,9 @@ class OccupancyGrid:
     ) -> OccupancyGrid:
         """A grid from a ``.npy`` array, a MATLAB ``.mat`` file or a PNG image.
 
-        An image is occupied where it is dark (grey level below ``threshold`` of white);
-        its top row is the grid's last row (y up, as a map is drawn). A ``.mat`` file's
+        An image is occupied where it is dark (grey level below ``threshold`` of white;
+        transparent pixels count as white); its top row is the grid's last row (y up, as a
+        map is drawn), one pixel per cell. A ``.mat`` file's
         array is the variable ``key``, or its only 2-D variable.
 
         Raises:
@@ -329,18 +330,32 @@ def _mat_array(path: Path, key: str | None) -> np.ndarray:
     return next(iter(arrays.values()))
 
 
-def _image_occupied(path: Path, threshold: float) -> np.ndarray:
+def _image_occupied(path: Path, threshold: object) -> np.ndarray:
+    """Dark pixels of an image (grey below ``threshold``), transparent ones counted as white.
+
+    Colour is reduced to grey by the mean of R, G and B; an alpha channel composites the
+    image over white first (a floor plan exported with a transparent background is free
+    where nothing is drawn).
+    """
     import matplotlib.image as mpimg
 
+    t = as_scalar(threshold, "threshold")
+    if not 0.0 < t <= 1.0:
+        raise InvalidInput(f"threshold must be in (0, 1] (a fraction of white), got {t}")
     try:
         img = np.asarray(mpimg.imread(path), dtype=float)
     except (ValueError, SyntaxError) as e:
         raise InvalidInput(f"cannot read the image {str(path)!r}: {e}") from e
-    if img.ndim == 3:
-        img = img[..., :3].mean(axis=2)
     if img.max() > 1.0:
         img = img / 255.0
-    return np.flipud(img < threshold)
+    if img.ndim == 3:
+        channels = img.shape[2]
+        grey = img[..., : 3 if channels >= 3 else 1].mean(axis=2)
+        if channels in (2, 4):  # grey or colour with alpha: over a white background
+            alpha = img[..., -1]
+            grey = alpha * grey + (1.0 - alpha)
+        img = grey
+    return np.flipud(img < t)
 
 
 def _clutter(h: int, w: int, density: float, gen: np.random.Generator) -> np.ndarray:

@@ -1,12 +1,18 @@
-"""Built-in maps: a floor plan with named places, drawn in code (nothing is downloaded).
+"""Built-in maps with named places (shipped with armkit; nothing is downloaded).
 
-:func:`house` is a 16 m x 10 m single-storey plan at 0.1 m per cell: outer walls, seven
-rooms joined by 0.9 m doors off a hall (the kitchen also through the living room), and
-furniture. Its named places are points in the free space, in metres (the notebooks and the
-tests plan between them).
+:func:`house` is a 16 m x 10 m single-storey plan at 0.1 m per cell, drawn in code: outer
+walls, seven rooms joined by 0.9 m doors off a hall (the kitchen also through the living
+room), and furniture. Its named places are points in the free space, in metres (the notebooks
+and the tests plan between them).
+
+:func:`rvc_house` is a real floor plan, read from a PNG image: the 397 x 596 house of Corke's
+*Robotics, Vision and Control* (chapter 5), with the book's twelve named places
+(``data/README.md`` says where it comes from).
 """
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 
@@ -87,3 +93,39 @@ def house(cell_size: float = 0.1) -> tuple[OccupancyGrid, dict[str, tuple[float,
         "office": (14.0, 7.0),
     }
     return OccupancyGrid(occ, c, (0.5 * c, 0.5 * c)), places
+
+
+#: The named places of the RVC house, in cells (x = column, y = row; as in RVC's ``house.mat``).
+RVC_PLACES: dict[str, tuple[int, int]] = {
+    "kitchen": (320, 190),
+    "garage": (500, 150),
+    "br1": (50, 220),
+    "br2": (120, 50),
+    "br3": (50, 50),
+    "nook": (320, 280),
+    "mudroom": (320, 50),
+    "patio": (200, 350),
+    "study": (220, 50),
+    "garden": (100, 350),
+    "driveway": (500, 350),
+    "living": (220, 200),
+}
+
+
+def rvc_house(cell_size: float = 1.0) -> tuple[OccupancyGrid, dict[str, tuple[float, float]]]:
+    """(the RVC house's OccupancyGrid, {place name: (x, y) [m]}), read from its PNG image.
+
+    A real floor plan (Corke, *Robotics, Vision and Control*, chapter 5): 397 x 596 cells, one
+    per pixel of ``data/rvc_house.png`` (walls dark), loaded with
+    :meth:`OccupancyGrid.from_file` as any floor-plan image is. The book gives no scale;
+    ``cell_size`` sets one (default 1: metres and cells coincide). The grid's origin is the
+    centre of cell (0, 0), so place ``name`` is at ``RVC_PLACES[name] * cell_size``.
+
+    Raises:
+        InvalidInput: A bad cell size (as :class:`OccupancyGrid` says).
+    """
+    png = Path(__file__).with_name("data") / "rvc_house.png"
+    grid = OccupancyGrid.from_file(png, cell_size=cell_size)
+    c = grid.cell_size
+    places = {name: (x * c, y * c) for name, (x, y) in RVC_PLACES.items()}
+    return grid, places

@@ -318,3 +318,48 @@ def test_the_house_places_are_free_and_reachable():
         cell = plan.world_to_cell(point)
         assert not plan.occupied[cell[1], cell[0]], name
         assert astar.query(hall, cell).success, name
+
+
+def test_transparent_and_grey_alpha_pngs_are_free_where_nothing_is_drawn(tmp_path):
+    from PIL import Image
+
+    occ = np.zeros((6, 8), dtype=bool)
+    occ[2, 1:7] = True  # a wall
+    drawn = np.flipud(occ)
+    rgba = np.zeros((6, 8, 4), dtype=np.uint8)  # transparent black where nothing is drawn
+    rgba[drawn] = (20, 20, 20, 255)
+    Image.fromarray(rgba, "RGBA").save(tmp_path / "rgba.png")
+    la = np.zeros((6, 8, 2), dtype=np.uint8)
+    la[drawn] = (0, 255)
+    Image.fromarray(la, "LA").save(tmp_path / "la.png")
+    grey = np.where(drawn, 90, 230).astype(np.uint8)  # anti-aliased scans are not binary
+    Image.fromarray(grey, "L").save(tmp_path / "grey.png")
+    for name in ("rgba.png", "la.png", "grey.png"):
+        np.testing.assert_array_equal(OccupancyGrid.from_file(tmp_path / name).occupied, occ)
+    assert OccupancyGrid.from_file(tmp_path / "grey.png", threshold=0.3).occupied.sum() == 0
+    for bad in (0.0, 1.5, float("nan"), "dark"):
+        with pytest.raises(InvalidInput, match="threshold"):
+            OccupancyGrid.from_file(tmp_path / "grey.png", threshold=bad)
+
+
+def test_the_rvc_house_png_is_the_books_floor_plan_and_its_places_connect():
+    """Corke's RVC house (397 x 596 cells, 20,825 of them walls in the book's house.mat),
+    read from its PNG; every named place is free, and A*, D* Lite and the distance transform
+    reach each from the kitchen at the cost of the independent Dijkstra above."""
+    from armkit.navigation import rvc_house
+
+    grid, places = rvc_house(cell_size=0.05)
+    assert grid.shape == (397, 596) and int(grid.occupied.sum()) == 20825
+    assert grid.world_to_cell(places["kitchen"]) == (320, 190)
+    kitchen = grid.world_to_cell(places["kitchen"])
+    ref = reference_costs(grid.occupied, kitchen)
+    astar, dstar = AStarPlanner(grid), DStarLitePlanner(grid)
+    dt = DistanceTransformPlanner(grid)
+    dt.plan(kitchen)
+    for name, point in places.items():
+        cell = grid.world_to_cell(point)
+        assert not grid.is_occupied(cell), name
+        want = ref[cell] * grid.cell_size
+        for path in (astar.query(cell, kitchen), dstar.query(cell, kitchen), dt.query(cell)):
+            assert path.cost == pytest.approx(want, abs=1e-9), name
+            assert_valid_path(grid, path, cell, kitchen)
