@@ -26,6 +26,7 @@ from hatchling.builders.hooks.plugin.interface import BuildHookInterface
 #: Importable name -> C source, relative to the project root.
 KERNELS = {
     "armkit.navigation._gridsearch": "armkit/navigation/_gridsearch.c",
+    "armkit.ik._closedform": "armkit/ik/_closedform.c",
 }
 
 # -ffp-contract=off: no fused multiply-adds, so the C loops round as the Python ones do

@@ -25,6 +25,7 @@ from functools import partial
 
 import numpy as np
 
+from .._native import kernel
 from ..errors import InvalidInput, NotSupported
 from ..models.dh import DHRobot
 from ..models.model import KinematicModel, as_model
@@ -32,6 +33,7 @@ from ..spatial import SE3
 from .copies import copies_within_limits
 from .result import AnalyticSolution
 
+_C = kernel("armkit.ik._closedform")  # puma_rows and solve_rows in C, when compiled
 _TOL = 1e-9
 pi = math.pi
 _IDENTITY = SE3.identity()
@@ -140,8 +142,36 @@ def puma_rows(dh: DHRobot, T: np.ndarray) -> tuple[list[str], list[tuple[float, 
     The method is in the module docstring; ``T`` is the 4x4 matrix of the target.
 
     At a wrist singularity (q₅ = 0) only q₄ + q₆ is defined; q₄ is then 0. Angles are wrapped
-    into one turn; :func:`solve_analytic` lists every 2π copy inside the joint limits.
+    into one turn; :func:`solve_analytic` lists every 2π copy inside the joint limits. The C
+    kernel (``_closedform.c``) runs the same steps when compiled; this is its reference.
     """
+    if _C is not None:
+        return _C.puma_rows(_puma_packed(dh), _c_order(T))
+    return _puma_rows_py(dh, T)
+
+
+def _puma_packed(dh: DHRobot) -> np.ndarray:
+    """The constants of ``_closedform.c``'s puma_rows for ``dh`` (cached on it)."""
+    packed = dh.__dict__.get("_puma_packed")
+    if packed is None:
+        L = dh.links
+        base, tool = not _is_identity(dh.base), not _is_identity(dh.tool)
+        packed = np.concatenate(
+            [
+                [L[0].d, L[2].d, L[3].d, L[5].d, L[1].a, L[2].a, float(base), float(tool)],
+                dh.base.inverse()._T.ravel(),
+                dh.tool.inverse()._T.ravel(),
+            ]
+        )
+        dh._puma_packed = packed
+    return packed
+
+
+def _c_order(M: np.ndarray) -> np.ndarray:
+    return M if M.flags.c_contiguous and M.dtype == np.float64 else np.ascontiguousarray(M, float)
+
+
+def _puma_rows_py(dh: DHRobot, T: np.ndarray) -> tuple[list[str], list[tuple[float, ...]]]:
     L = dh.links
     d1, d3, d4, d6 = L[0].d, L[2].d, L[3].d, L[5].d
     a2, a3 = L[1].a, L[2].a
@@ -293,6 +323,34 @@ class ThreeParallelSolver:
         self.b = (bx, bz)
         self.A3, self.B3 = ax * bx + az * bz, ax * bz - az * bx
         self.ab2 = ax * ax + az * az + bx * bx + bz * bz
+        self._packed = np.array(  # the constants in the order _closedform.c's ur_rows reads
+            [
+                *Rc.ravel(),
+                *self.K.ravel(),
+                *self.p01,
+                *self.p6T,
+                *self.h6,
+                *(x for v in self._rot5_y for x in v),
+                *(x for v in self._rot5_x for x in v),
+                self.p12[0],
+                self.p12[2],
+                self.p4_6[0],
+                self.p4_6[2],
+                self.s3,
+                self.s4,
+                self.C5,
+                self.A5,
+                self.B5,
+                self.A3,
+                self.B3,
+                self.ab2,
+                ax,
+                az,
+                bx,
+                bz,
+                self.delta,
+            ]
+        )
 
     @classmethod
     def from_model(cls, km: KinematicModel, fid: int) -> ThreeParallelSolver | None:
@@ -355,8 +413,14 @@ class ThreeParallelSolver:
         floats (this runs in about 20 µs for all eight solutions). Rotations about the fixed
         axis h₅ of the fixed vectors x and y use precomputed Rodrigues terms
         ``rot(k, θ) v = cos θ (v - (k·v) k) + sin θ (k × v) + (k·v) k``, and subproblem 1
-        is ``atan2(k · (p × q), p · q - (k·p)(k·q))``.
+        is ``atan2(k · (p × q), p · q - (k·p)(k·q))``. The C kernel (``_closedform.c``) runs
+        the same steps when compiled; this is its reference.
         """
+        if _C is not None:
+            return _C.ur_rows(self._packed, _c_order(M))
+        return self._solve_rows_py(M)
+
+    def _solve_rows_py(self, M: np.ndarray) -> tuple[list[str], list[tuple[float, ...]]]:
         Rc = self.Rc
         (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = (Rc @ M[:3, :3] @ self.K).tolist()
         tx, ty, tz = (Rc @ M[:3, 3]).tolist()

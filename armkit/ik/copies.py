@@ -13,10 +13,13 @@ import math
 
 import numpy as np
 
+from .._native import kernel
 from .._validation import as_array
 from ..errors import InvalidInput
 from ..models.model import KinematicModel, as_model
 from ..spatial._math import TWO_PI
+
+_C = kernel("armkit.ik._closedform")  # nearest_row in C, when compiled
 
 #: A solution this close outside a limit (round-off of the closed form) counts as on it.
 LIMIT_SLACK = 1e-12
@@ -51,6 +54,7 @@ def nearest_copies(km: KinematicModel, Q: object, ref: np.ndarray) -> np.ndarray
 
 
 _INV_TWO_PI = 1.0 / TWO_PI
+_HUGE = 1e300
 
 
 def nearest_row(
@@ -60,8 +64,15 @@ def nearest_row(
 
     The same rule written on floats, for a closed form's handful of rows: about half the cost
     of the array version on eight rows of six joints, which matters on the hot path of
-    ``robot.ik``.
+    ``robot.ik``. The C kernel (``_closedform.c``) runs it when compiled; this is its
+    reference. ``ref`` is a float64 array of the model's size.
     """
+    if _C is not None:
+        packed = km.__dict__.get("_copy_spec_packed")
+        if packed is None:
+            packed = km._copy_spec_packed = np.column_stack([km.lower, km.upper, _turns(km)])
+        best_c = _C.nearest_row(rows, ref, packed)
+        return None if best_c is None else np.array(best_c)
     spec = km.__dict__.get("_copy_spec")
     if spec is None:
         spec = km._copy_spec = list(
@@ -73,6 +84,8 @@ def nearest_row(
         d = 0.0
         out = []
         for v, x, (lo, hi, turn) in zip(row, refl, spec):  # noqa: B905 (same length)
+            if not -_HUGE < v < _HUGE:  # NaN or infinite: no copy of this row
+                break
             c = v + turn * round((x - v) * _INV_TWO_PI) if turn else v
             if c < lo:
                 c += turn
