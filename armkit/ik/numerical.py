@@ -47,7 +47,7 @@ from ..models.model import KinematicModel, as_model
 from ..spatial import SE3
 from .analytic import RowsSolver, closed_form_rows, closed_form_solver, rows_form
 from .copies import nearest_copies, nearest_row
-from .qp import SOLVERS, bounded_step, check_solver, solve_box_qp
+from .qp import SOLVERS, bounded_step, check_solver, clip, solve_box_qp
 from .result import AnalyticSolution, IKResult
 from .seeds import BANK_RESTARTS, SEED_BANK_SIZE
 from .solver import FULL, Problem, is_far, window_after
@@ -358,8 +358,7 @@ def solve_ik(
     t_start = time.perf_counter()
     if km.__class__ is not KinematicModel:
         km = as_model(km)
-    if not isinstance(target, SE3):
-        raise InvalidInput(f"target must be an SE3 (T_world_target), got {type(target).__name__}")
+    _check_request(target, method, feasible)
     st = check_settings(
         km,
         mask=mask,
@@ -376,37 +375,31 @@ def solve_ik(
         solver=solver,
         rng=rng,
     )
+    prob = Problem(km, target, frame, st)
+    prob.feasible = feasible
+    q = prob.wrap(start_configuration(km, q0, allow_q0_outside_limits))
+    rows = _closed_form_of(km, prob, analytic)
+    if rows is None:  # 1. no closed form: iterate
+        return _iterate(km, prob, st, q, seeds, rng, t_start)
+    q_ref, starts = q.copy(), None
+    if method == "auto" and prob.simple and st.max_step is None:  # 2. the closed form answers
+        answer, starts = _closed_form_answer_or_starts(km, prob, st, rows, q_ref, t_start)
+        if answer is not None:
+            return answer
+    if starts:  # 3. none is on target (round-off, or a feasibility test): iterate from one
+        q = starts.pop(0)
+    return _iterate(
+        km, prob, st, q, _closed_form_first(km, prob, rows, q_ref, starts, seeds), rng, t_start
+    )
+
+
+def _check_request(target: object, method: object, feasible: object) -> None:
+    if not isinstance(target, SE3):
+        raise InvalidInput(f"target must be an SE3 (T_world_target), got {type(target).__name__}")
     if not isinstance(method, str) or method not in ("auto", "numerical"):
         raise InvalidInput(f"method must be 'auto' or 'numerical', got {method!r}")
     if feasible is not None and not callable(feasible):
         raise InvalidInput(f"feasible must be a function of q or None, got {feasible!r}")
-    prob = Problem(km, target, frame, st)
-    prob.feasible = feasible
-    q = prob.wrap(start_configuration(km, q0, allow_q0_outside_limits))
-    seed_source: Sequence[object] | Callable[[], Sequence[object]] = seeds
-    rows = _closed_form_of(km, prob, analytic)
-    if rows is not None:
-        q_ref = q.copy()
-        starts = None
-        if method == "auto" and prob.simple and st.max_step is None and feasible is None:
-            _, R = rows(target._T)
-            best = nearest_row(km, R, q_ref)
-            if best is not None:
-                answer = _closed_form_answer(prob, prob.wrap(best), st, t_start)
-                if answer is not None:
-                    return answer
-                starts = _closed_form_starts(km, prob, rows, q_ref)
-                q = starts.pop(0)  # not quite on target (tolerances below round-off): iterate
-        elif method == "auto" and prob.simple and st.max_step is None:
-            starts = [x for x in _closed_form_starts(km, prob, rows, q_ref) if feasible(x)]
-            for x in starts:  # nearest feasible first
-                answer = _closed_form_answer(prob, x, st, t_start)
-                if answer is not None:
-                    return answer
-            if starts:
-                q = starts.pop(0)
-        seed_source = _closed_form_first(km, prob, rows, q_ref, starts, seeds)
-    return _iterate(km, prob, st, q, seed_source, rng, t_start)
 
 
 # ------------------------------------------------------------------------- closed form first
@@ -439,6 +432,38 @@ def _closed_form_starts(
         Q = Q[np.isfinite(Q).all(axis=1)]
     C = nearest_copies(km, Q, q_ref)
     return [prob.wrap(x) for x in C] if km.any_continuous else list(C)
+
+
+def _closed_form_answer_or_starts(
+    km: KinematicModel,
+    prob: Problem,
+    st: Settings,
+    rows: RowsSolver,
+    q_ref: np.ndarray,
+    t_start: float,
+) -> tuple[IKResult | None, list[np.ndarray] | None]:
+    """(the answer, None) when a closed-form solution is on target, else (None, the starts).
+
+    Without a feasibility test: the solution nearest ``q_ref`` (:func:`nearest_row`, no
+    array work), the starts computed only if it misses (None if there is no solution inside
+    the limits: then they are left to the restarts). With one: the feasible solutions, nearest
+    first, the first on target answering.
+    """
+    if prob.feasible is None:
+        _, R = rows(prob.target._T)
+        best = nearest_row(km, R, q_ref)
+        if best is None:
+            return None, None
+        answer = _closed_form_answer(prob, prob.wrap(best), st, t_start)
+        if answer is not None:
+            return answer, None
+        return None, _closed_form_starts(km, prob, rows, q_ref)
+    starts = [x for x in _closed_form_starts(km, prob, rows, q_ref) if prob.feasible(x)]
+    for x in starts:  # nearest feasible first
+        answer = _closed_form_answer(prob, x, st, t_start)
+        if answer is not None:
+            return answer, starts
+    return None, starts
 
 
 def _closed_form_answer(
@@ -599,7 +624,7 @@ def _result(
     km: KinematicModel, prob: Problem, st: Settings, tally: _Tally, t_start: float
 ) -> IKResult:
     """The result, with success judged by an independent FK of the returned q."""
-    q_final = prob.wrap(tally.best_q.clip(km.lower, km.upper))
+    q_final = prob.wrap(clip(tally.best_q, km.lower, km.upper))
     pe, re = prob.errors(q_final)
     success = pe <= st.tol_p and re <= st.tol_r and km.within_limits(q_final)
     outcome = tally.outcome

@@ -15,6 +15,11 @@ from typing import Any
 import daqp
 import numpy as np
 
+try:  # the ufunc np.clip wraps: a third of its cost on the 7-vectors of an IK step
+    from numpy._core.umath import clip
+except ImportError:  # NumPy 1.x
+    from numpy.core.umath import clip
+
 from .._validation import as_matrix, as_vector
 from ..errors import InvalidInput, SolverError
 
@@ -126,7 +131,7 @@ def bounded_step(
     if not math.isfinite(float(dq.sum())):  # cannot happen for a damped H: a general solve
         dq = np.linalg.solve(H, g)
     x = q - dq
-    xc = x.clip(lo, hi)
+    xc = clip(x, lo, hi)
     if (xc == x).all():
         return xc
     if solver == "daqp":
@@ -134,10 +139,10 @@ def bounded_step(
         lob, hib = np.maximum(lo, -BIG), np.minimum(hi, BIG)
         sol, _, flag, _ = daqp.solve(H, g, _EMPTY[n], hib - q, lob - q, _SENSE[n])
         if flag == 1:
-            return (q + sol).clip(lo, hi)
+            return clip(q + sol, lo, hi)
         H = H.copy()  # ill-conditioned at tiny damping: retry better conditioned
         H.flat[:: n + 1] += 1e-6 * (1.0 + float(H.trace()) / n)
-    return (q + solve_box_qp(H, g, lo - q, hi - q, solver)).clip(lo, hi)
+    return clip(q + solve_box_qp(H, g, lo - q, hi - q, solver), lo, hi)
 
 
 class _Empty(dict):

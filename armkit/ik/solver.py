@@ -18,7 +18,7 @@ import pinocchio as pin
 from ..models.model import KinematicModel
 from ..spatial import SE3
 from ..spatial._math import TWO_PI
-from .qp import _EMPTY, _SENSE, _llt, bounded_step
+from .qp import _EMPTY, _SENSE, _llt, bounded_step, clip
 from .seeds import SeedBank, seed_bank
 
 _ALL3 = np.arange(3)
@@ -294,7 +294,7 @@ class Problem:
             added = lam
             llt.compute(H)  # no info() check (it costs as much as the solve): a failed
             x = q - llt.solve(g)  # factorisation gives a step whose cost is rejected below
-            xc = x.clip(lo, hi)
+            xc = clip(x, lo, hi)
             if xc.tobytes() != x.tobytes():  # a limit is active: the QP decides
                 sol = None
                 if use_daqp:
@@ -304,7 +304,7 @@ class Problem:
                 if sol is None:
                     x = bounded_step(H.copy(), g, q, lo, hi, solver)
                 else:
-                    x = (q + sol).clip(lo, hi)
+                    x = clip(q + sol, lo, hi)
             if wrap:
                 x = self.wrap(x)
             it += 1
