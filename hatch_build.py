@@ -27,6 +27,7 @@ from hatchling.builders.hooks.plugin.interface import BuildHookInterface
 KERNELS = {
     "armkit.navigation._gridsearch": "armkit/navigation/_gridsearch.c",
     "armkit.ik._closedform": "armkit/ik/_closedform.c",
+    "armkit.collision._spheres": "armkit/collision/_spheres.c",
 }
 
 # -ffp-contract=off: no fused multiply-adds, so the C loops round as the Python ones do

@@ -14,7 +14,7 @@ import os
 from types import ModuleType
 
 #: Importable names of the kernels (the build's list, ``hatch_build.KERNELS``).
-KERNELS = ("armkit.navigation._gridsearch", "armkit.ik._closedform")
+KERNELS = ("armkit.navigation._gridsearch", "armkit.ik._closedform", "armkit.collision._spheres")
 
 _DISABLED = bool(os.environ.get("ARMKIT_NO_NATIVE"))
 

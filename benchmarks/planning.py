@@ -7,9 +7,11 @@ Protocol (fixed; printed with the results):
   * Problems: benchmarks/mbm.py, MotionBenchMaker-style scene families (bookshelf, table_pick,
     table_under_pick, box, cage) generated with seeded randomness; problem k of a family is a
     function of (family, k); start at the ready configuration, a collision-free joint goal.
-  * Check rows (on the first bookshelf scene): mean wall time of robot.in_collision(q) over
-    2000 random configurations inside the limits (default_rng(0)), self only and with the
-    scene; the sphere model's cost per configuration in batches of 1000.
+  * Check rows (on the first bookshelf scene): mean wall time of one mesh check (coal's
+    broad phase and narrow phase on the meshes: the collision model's exact test) and of
+    robot.in_collision(q) (the sphere broad phase first when the C kernels are compiled)
+    over 2000 random configurations inside the limits (default_rng(0)), self only and with
+    the scene; the sphere model's cost per configuration in batches of 1000.
   * armkit: armkit.planning.plan(robot, start, goal, scene, rng=k, timeout=2.0), RRT-Connect,
     motion checks certified continuously at 1 cm resolution (armkit.collision.motion),
     planning_time: search and shortcutting, not the timing nor building the new scene's
@@ -40,6 +42,7 @@ import pinocchio as pin
 from mbm import FAMILIES, problems
 
 from armkit import Robot, Scene
+from armkit._native import compiled
 from armkit.planning import plan
 
 TIMEOUT = 2.0
@@ -59,13 +62,24 @@ def check_rows(robot: Robot, scene: Scene) -> None:
     mean_us(lambda q: cm.in_collision(q, scene), Q[:200])  # warm-up, builds the scene cache
     self_us = mean_us(cm.in_collision, Q)
     scene_us = mean_us(lambda q: cm.in_collision(q, scene), Q)
+    mesh_self, mesh_scene = cm._first_hit(None), cm._first_hit(scene)  # the meshes alone
+    mesh_self_us = mean_us(mesh_self, Q)
+    mesh_scene_us = mean_us(mesh_scene, Q)
     batches = Q.reshape(2, 1000, robot.nq)
     cm._sphere_candidates(batches[0], scene)
     t0 = time.perf_counter()
     for B in batches:
         cm._sphere_candidates(B, scene)
     sphere_us = (time.perf_counter() - t0) / Q.shape[0] * 1e6
-    print(f"mesh check per configuration: self {self_us:.1f} us, with the scene {scene_us:.1f} us")
+    print(f"compiled kernels: {compiled()}")
+    print(
+        f"mesh check per configuration: self {mesh_self_us:.1f} us, with the scene "
+        f"{mesh_scene_us:.1f} us"
+    )
+    print(
+        f"robot.in_collision (the sphere broad phase first, when compiled): self "
+        f"{self_us:.1f} us, with the scene {scene_us:.1f} us"
+    )
     print(f"sphere model: {sphere_us:.2f} us per configuration in batches of 1000")
 
 

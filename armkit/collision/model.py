@@ -265,7 +265,12 @@ class CollisionModel:
         """
         hit = self._first_hit(scene)
         if clearance == 0.0:
-            return (lambda q: True) if hit is None else (lambda q: not hit(q))
+            if hit is None:
+                return lambda q: True
+            clear = self._sphere_clear(scene)  # a state the spheres clear is free
+            if clear is None:
+                return lambda q: not hit(q)
+            return lambda q: clear(q, 0.0) or not hit(q)
 
         def free(q: np.ndarray) -> bool:
             if hit is not None and hit(q):
@@ -283,7 +288,10 @@ class CollisionModel:
         """
         qv = self.km.check_q(q)
         hit = self._first_hit(scene)
-        return False if hit is None else hit(qv)
+        if hit is None:
+            return False
+        clear = self._sphere_clear(scene)
+        return False if clear is not None and clear(qv, 0.0) else hit(qv)
 
     def collisions(self, q: object, scene: Scene | None = None) -> list[tuple[str, str]]:
         """Every checked pair in collision at ``q``, as (link or object, link or object) names.
@@ -327,8 +335,23 @@ class CollisionModel:
         """(N,) states the sphere model cannot clear, or None when it does not apply."""
         if scene is not None and any(o.attached_to is not None for o in scene):
             return None  # held parts are not in the sphere model
-        obs = self._entry(scene).obstacles(scene) if scene is not None else []
-        return self.spheres.candidates(Q, obs)
+        entry = self._entry(scene)
+        obs = entry.obstacles(scene) if scene is not None else []
+        return self.spheres.candidates(Q, obs, key=entry)
+
+    def _sphere_clear(self, scene: Scene | None) -> Callable[[np.ndarray, float], bool] | None:
+        """``(q, margin) -> True`` where the spheres certify every checked pair ``margin`` apart.
+
+        Then so is the geometry, which the spheres contain; False says nothing. None when the
+        test is not available (the C kernel is not compiled, or the scene holds parts the
+        spheres do not model). ``q`` is a validated float64 configuration, ``margin`` in m.
+        """
+        if scene is not None and any(o.attached_to is not None for o in scene):
+            return None
+        entry = self._entry(scene)
+        obs = entry.obstacles(scene) if scene is not None else []
+        checker = self.spheres.checker(entry, obs)
+        return None if checker is None else checker.clear
 
     def _reach(self, scene: Scene | None) -> np.ndarray:
         """Per joint, a bound on the distance from its axis to any geometry it moves."""
@@ -374,8 +397,14 @@ class CollisionModel:
         hit = self._first_hit(scene)
         if hit is None:
             return out
-        for i, q in enumerate(Qv):
-            out[i] = hit(q)
+        clear = self._sphere_clear(scene)
+        maybe = (  # states the spheres clear are free: only the others go to the meshes
+            np.arange(len(Qv))
+            if clear is None
+            else np.flatnonzero(self._sphere_candidates(Qv, scene))
+        )
+        for i in maybe:
+            out[i] = hit(Qv[i])
         return out
 
     def __repr__(self) -> str:

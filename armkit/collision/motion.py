@@ -18,7 +18,9 @@ most the motion bound of the interval. If at the interval's ends every checked p
 least :math:`\delta_a` and :math:`\delta_b` apart and the interval's bound is below
 :math:`\delta_a + \delta_b`, no pair touches anywhere inside it. "At least :math:`\delta`
 apart" is one broad-phase collision check with coal's security margin :math:`\delta` (a pair
-counts as colliding when closer than the margin), about as cheap as a plain check.
+counts as colliding when closer than the margin), about as cheap as a plain check; with the
+compiled sphere kernel, spheres that clear the margin certify it first (they contain the
+geometry), and only the states they do not clear are checked on the meshes.
 
 **Bisection.** The segment's ends are checked exactly; then intervals are bisected breadth
 first (the middle, the quarters, ...: a collision in the middle is found first). The midpoint
@@ -205,6 +207,7 @@ class _Tests:
         self.exact = cm._first_hit(scene)
         self.weights = np.where(cm.km.prismatic, 1.0, cm._reach(scene))
         self.by_margin = {m: cm._first_hit(scene, m) for m in self.rungs}
+        self.spheres = cm._sphere_clear(scene)  # (q, margin) -> certified by the spheres
 
     def test(self, margin: float) -> Any:
         fn = self.by_margin.get(margin)
@@ -233,6 +236,8 @@ class _Tests:
         closer than ``base``), or -1 (in collision).
         """
         margin = self.margin(need)
+        if self.spheres is not None and self.spheres(q, margin):
+            return margin, 1  # the spheres certify it (a microsecond): no mesh check needed
         if not self.test(margin)(q):
             return margin, 1
         checks = 1

@@ -10,18 +10,21 @@ lies inside the union of the spheres; coal checks surfaces, so a configuration t
 call free is free on the meshes too.
 
 **Checking.** Sphere centres move with their joints. For N configurations the batch kernel
-(:meth:`SphereModel.candidates`) runs one vectorised FK in float32
-(:func:`armkit.kinematics.batch.joint_placements`; radii grown by ``FLOAT32_SLACK`` to cover
-the rounding), places the centres coordinate-major, (3, N, S), so that every NumPy operation
-runs along a long axis, tests each geometry's bounding sphere first (against the other
-geometries of its checked pairs, and against each obstacle with exact sphere-box,
-sphere-sphere and sphere-cylinder signed distances) and the spheres of a geometry one by one
-only where its bounding sphere reaches something. The sphere model answers "free" finally and
-"collision" only as a candidate, to be confirmed on the meshes. It costs 5-10 µs per Panda
-configuration in batches of 1000 among 5-12 obstacles (benchmarks/planning.py): no less than
-one broad-phase check on the hulls of the meshes (:mod:`armkit.collision.hulls`, 7-9 µs) that
-gives the exact answer, so motion and batch checks use the latter; the sphere model serves
-distances (``robot.distance``, which never exceed the true ones).
+(:meth:`SphereModel.candidates`) places the spheres, tests each geometry's bounding sphere
+first (against the other geometries of its checked pairs, and against each obstacle with
+exact sphere-box, sphere-sphere and sphere-cylinder signed distances) and the spheres of a
+geometry one by one only where its bounding sphere reaches something. The sphere model
+answers "free" finally and "collision" only as a candidate, to be confirmed on the meshes.
+
+The kernel runs in C when armkit was built with a compiler (``_spheres.c``: float64, 0.8 µs
+per Panda configuration alone and 1.1 µs among eight obstacles, benchmarks/planning.py),
+else in NumPy (one vectorised FK in float32, :func:`armkit.kinematics.batch.joint_placements`,
+radii grown by ``FLOAT32_SLACK`` to cover the rounding; the centres coordinate-major,
+(3, N, S), so that every operation runs along a long axis: 5-10 µs). With the C kernel the
+spheres are the broad phase of every check: ``in_collision``, ``in_collision_batch``, the
+planner's state test and the motion checks' margin tests (a state whose spheres clear the
+margin needs no mesh check; the others go to coal, so every answer is the meshes'). Without
+it they serve distances only (``robot.distance``, which never exceed the true ones).
 """
 
 from __future__ import annotations
@@ -31,7 +34,10 @@ from typing import Any
 
 import numpy as np
 
+from .._native import kernel
 from ..spatial._math import fibonacci_sphere
+
+_C = kernel("armkit.collision._spheres")  # candidates() in C, when compiled
 
 #: Surface sampling spacing [m] used for fitting.
 SAMPLE_SPACING = 0.01
@@ -273,22 +279,55 @@ class SphereModel:
                     best = (float(d[k]), (names[self.owner[k]], o.name), pts)
         return Distance(*best)
 
-    def candidates(self, Q: np.ndarray, obstacles: list, placements: Any = None) -> np.ndarray:
+    def checker(self, key: object, obstacles: list) -> Any:
+        """The C kernel's ``Checker`` of this model with ``obstacles``, or None; one per key.
+
+        ``key`` is the collision model's cached scene entry the obstacles came from (kept
+        alive here, so that its ``id`` is not reused while the checker is cached). None when
+        the kernel is not compiled or does not model these joints.
+        """
+        packed = self._c_model() if _C is not None else None
+        if packed is None:
+            return None
+        cache = self.__dict__.setdefault("_c_checkers", {})
+        hit = cache.get(id(key))
+        if hit is None or hit[0] is not key:
+            if len(cache) > 16:
+                cache.clear()
+            hit = cache[id(key)] = (key, _C.Checker(*packed, _packed_obstacles(obstacles)))
+        return hit[1]
+
+    def candidates(
+        self, Q: np.ndarray, obstacles: list, placements: Any = None, key: object = None
+    ) -> np.ndarray:
         """(N,) configurations of a validated ``Q`` (N, nq) the spheres cannot clear.
 
         The batch kernel: one vectorised FK, the centres coordinate-major (3, N, S) so that
         every NumPy operation runs along a long axis, each geometry's bounding sphere tested
         first (against the other geometries of its checked pairs and against each free
         obstacle ``(shape, size, T)``), and only the spheres of geometries whose bounding
-        sphere reaches something tested one by one.
+        sphere reaches something tested one by one. The C kernel (``_spheres.c``) runs the
+        same test in float64 when compiled (this one, in float32 with grown radii, flags a
+        superset of its candidates).
         """
         from ..kinematics.batch import joint_placements
+
+        checker = self.checker(key if key is not None else obstacles, obstacles)
+        if checker is not None and placements is None:
+            flags = checker.candidates(np.ascontiguousarray(Q, dtype=float))
+            return np.frombuffer(flags, dtype=bool)
 
         out = np.zeros(len(Q), dtype=bool)
         for k in range(0, len(Q), CHUNK):  # chunks that stay in the cache
             R, p = joint_placements(self.cm.km, Q[k : k + CHUNK], dtype=np.float32)
             out[k : k + CHUNK] = self._chunk(R, p, obstacles)
         return out
+
+    def _c_model(self) -> tuple[np.ndarray, ...] | None:
+        """The model's arrays for ``_spheres.c``'s Checker (see its header), or None; once."""
+        if "_c_pack" not in self.__dict__:
+            self._c_pack = _pack_for_c(self)
+        return self._c_pack
 
     def _chunk(self, R: np.ndarray, p: np.ndarray, obstacles: list) -> np.ndarray:
         f = self._float32
@@ -313,6 +352,53 @@ class SphereModel:
             d = _signed3(shape, size, T, P).reshape(spheres.shape)
             hit[rows[(d < f["radii"][spheres]).any(axis=1)]] = True
         return hit
+
+
+def _pack_for_c(sm: SphereModel) -> tuple[np.ndarray, ...] | None:
+    """The sphere model as ``_spheres.c`` reads it, or None for joints it does not model."""
+    from ..kinematics.batch import _joint_axes
+
+    km = sm.cm.km
+    model = km.model
+    if model.nq != model.nv or any(model.joints[j].nq != 1 for j in range(1, model.njoints)):
+        return None  # (joints of several coordinates, e.g. unbounded ones as cos/sin)
+    axes = _joint_axes(km)
+    joints = np.zeros((model.njoints, 15))
+    jint = np.zeros((model.njoints, 3), dtype=np.int32)
+    for j in range(1, model.njoints):
+        M = model.jointPlacements[j]
+        kind, a = axes[j]
+        joints[j] = np.concatenate([np.ravel(M.rotation), M.translation, a])
+        jint[j] = (model.parents[j], 0 if kind == "R" else 1, model.joints[j].idx_q)
+    i32 = np.int32
+    by_owner = np.argsort(sm.owner, kind="stable")
+    n_geom = len(sm.coarse_radius)
+    return (
+        joints,
+        jint,
+        np.ascontiguousarray(np.c_[sm.centres, sm.radii]),
+        sm.joint.astype(i32),
+        np.ascontiguousarray(np.c_[sm.coarse_centre, sm.coarse_radius]),
+        sm.coarse_joint.astype(i32),
+        np.ascontiguousarray(np.c_[sm.ga, sm.gb], dtype=i32).reshape(-1, 2),
+        np.searchsorted(sm.gp, np.arange(len(sm.ga) + 1)).astype(i32),  # pairs grouped by gp
+        np.ascontiguousarray(np.c_[sm.ia, sm.ib], dtype=i32).reshape(-1, 2),
+        np.searchsorted(sm.owner[by_owner], np.arange(n_geom + 1)).astype(i32),
+        by_owner.astype(i32),
+    )
+
+
+_SHAPES = {"sphere": 0, "box": 1, "cylinder": 2}
+
+
+def _packed_obstacles(obstacles: list) -> np.ndarray:
+    """(O, 20) rows of shape code, size (3) and T_world_obstacle (16) for ``_spheres.c``."""
+    out = np.zeros((len(obstacles), 20))
+    for row, (shape, size, T) in zip(out, obstacles, strict=True):
+        row[0] = _SHAPES[shape]
+        row[1 : 1 + len(size)] = size
+        row[4:] = np.ravel(T)
+    return out
 
 
 def _place3(R: np.ndarray, p: np.ndarray, groups: list, count: int) -> np.ndarray:

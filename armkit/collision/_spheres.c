@@ -1,0 +1,344 @@
+/* The sphere model's batch check (armkit.collision.spheres.SphereModel.candidates) in C.
+ *
+ * Optional (see hatch_build.py); the NumPy kernel is the reference. The same test in float64
+ * (the NumPy kernel runs in float32 with radii grown by FLOAT32_SLACK to cover its rounding,
+ * so it flags a superset of these): per configuration, the joint placements
+ * oMj = oMparent · M_j · exp(ξ_j q_j), the sphere centres R_j c + p_j, then each checked
+ * geometry pair's bounding spheres first and their spheres only where those touch, then each
+ * free obstacle against each geometry's bounding sphere and, where it reaches, its spheres
+ * (exact signed distances to spheres, boxes and z-axis cylinders). A configuration is a
+ * candidate at its first pair closer than the margin (0: touching).
+ *
+ *   Checker(joints, jint, spheres, sjoint, coarse, cjoint, gpairs, pair_start, spairs,
+ *           geo_start, geo_spheres, obstacles)      the model with one scene's obstacles
+ *   .candidates(Q, margin=0) -> bytearray (N)     one byte per configuration, 1: a candidate
+ *   .clear(q, margin) -> bool                      q's spheres at least margin from all
+ *
+ *   Q (N, nq) float64; joints (nj, 15) float64: R (9, row-major), t (3), unit axis (3) of
+ *   M_j; jint (nj, 3) int32: parent, kind (0 revolute, 1 prismatic; row 0 the universe),
+ *   q index; spheres (S, 4) and coarse (G, 4) float64: centre in the joint frame, radius;
+ *   sjoint (S,), cjoint (G,) int32: their joints; gpairs (P, 2) int32 geometry pairs;
+ *   pair_start (P + 1) int32 offsets into spairs (K, 2) int32, their sphere pairs;
+ *   geo_start (G + 1) int32 offsets into geo_spheres, each geometry's spheres; obstacles
+ *   (O, 20) float64: shape (0 sphere, 1 box, 2 cylinder), size (radius; x, y, z; radius,
+ *   length), T_world_obstacle (16, row-major).
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_JOINTS 64
+
+typedef struct {
+    const double *joints, *spheres, *coarse, *obstacles;
+    double *reach; /* per obstacle, bounding_radius */
+    const int *jint, *sjoint, *cjoint, *gpairs, *pair_start, *spairs, *geo_start, *geo_spheres;
+    Py_ssize_t nq, nj, S, G, P, O;
+} Model;
+
+/* World placements of every joint at q: R (nj, 9), p (nj, 3). */
+static void placements(const Model *m, const double *q, double *R, double *p) {
+    static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    memcpy(R, I, sizeof I);
+    p[0] = p[1] = p[2] = 0.0;
+    for (Py_ssize_t j = 1; j < m->nj; j++) {
+        const double *J = m->joints + 15 * j, *MR = J, *Mt = J + 9, *a = J + 12;
+        const int *ji = m->jint + 3 * j;
+        const double *Rp = R + 9 * ji[0], *pp = p + 3 * ji[0];
+        double *Rj = R + 9 * j, *pj = p + 3 * j, T[9];
+        for (int r = 0; r < 3; r++) {
+            pj[r] = pp[r] + Rp[3 * r] * Mt[0] + Rp[3 * r + 1] * Mt[1] + Rp[3 * r + 2] * Mt[2];
+            for (int c = 0; c < 3; c++)
+                T[3 * r + c] = Rp[3 * r] * MR[c] + Rp[3 * r + 1] * MR[3 + c] + Rp[3 * r + 2] * MR[6 + c];
+        }
+        double qj = q[ji[2]];
+        if (ji[1] == 1) { /* prismatic: translate by q along the axis */
+            memcpy(Rj, T, sizeof T);
+            for (int r = 0; r < 3; r++) pj[r] += qj * (T[3 * r] * a[0] + T[3 * r + 1] * a[1] + T[3 * r + 2] * a[2]);
+            continue;
+        }
+        /* revolute: T · Rot(a, q), Rot = I + s [a]x + (1 - c) [a]x² (Rodrigues) */
+        double s = sin(qj), c = cos(qj), v = 1.0 - c;
+        double E[9] = {c + v * a[0] * a[0],        v * a[0] * a[1] - s * a[2], v * a[0] * a[2] + s * a[1],
+                       v * a[1] * a[0] + s * a[2], c + v * a[1] * a[1],        v * a[1] * a[2] - s * a[0],
+                       v * a[2] * a[0] - s * a[1], v * a[2] * a[1] + s * a[0], c + v * a[2] * a[2]};
+        for (int r = 0; r < 3; r++)
+            for (int k = 0; k < 3; k++)
+                Rj[3 * r + k] = T[3 * r] * E[k] + T[3 * r + 1] * E[3 + k] + T[3 * r + 2] * E[6 + k];
+    }
+}
+
+static void place(const double *R, const double *p, const double *local, int joint, double *out) {
+    const double *Rj = R + 9 * joint, *pj = p + 3 * joint;
+    for (int r = 0; r < 3; r++)
+        out[r] = pj[r] + Rj[3 * r] * local[0] + Rj[3 * r + 1] * local[1] + Rj[3 * r + 2] * local[2];
+}
+
+/* Signed distance from world point x to obstacle o (spheres._signed3). */
+static double signed_distance(const double *o, const double *x) {
+    const double *T = o + 4;
+    double d0 = x[0] - T[3], d1 = x[1] - T[7], d2 = x[2] - T[11];
+    double lx = T[0] * d0 + T[4] * d1 + T[8] * d2; /* Rᵀ (x - t) */
+    double ly = T[1] * d0 + T[5] * d1 + T[9] * d2;
+    double lz = T[2] * d0 + T[6] * d1 + T[10] * d2;
+    int shape = (int)o[0];
+    if (shape == 0) return sqrt(lx * lx + ly * ly + lz * lz) - o[1];
+    if (shape == 1) {
+        double qx = fabs(lx) - 0.5 * o[1], qy = fabs(ly) - 0.5 * o[2], qz = fabs(lz) - 0.5 * o[3];
+        double ox = fmax(qx, 0.0), oy = fmax(qy, 0.0), oz = fmax(qz, 0.0);
+        return sqrt(ox * ox + oy * oy + oz * oz) + fmin(fmax(fmax(qx, qy), qz), 0.0);
+    }
+    double radial = sqrt(lx * lx + ly * ly) - o[1], axial = fabs(lz) - 0.5 * o[2];
+    double ro = fmax(radial, 0.0), ao = fmax(axial, 0.0);
+    return sqrt(ro * ro + ao * ao) + fmin(fmax(radial, axial), 0.0);
+}
+
+/* Radius of a sphere about the obstacle's origin that holds it. */
+static double bounding_radius(const double *o) {
+    int shape = (int)o[0];
+    if (shape == 0) return o[1];
+    if (shape == 1) return 0.5 * sqrt(o[1] * o[1] + o[2] * o[2] + o[3] * o[3]);
+    return sqrt(o[1] * o[1] + 0.25 * o[2] * o[2]);
+}
+
+static int touches(const double *a, const double *b, double r) {
+    double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+    return dx * dx + dy * dy + dz * dz < r * r;
+}
+
+/* 1 if the spheres at q come closer than `margin` to something they are checked against. */
+static int candidate(const Model *m, const double *q, double margin, double *R, double *p, double *C,
+                     double *Gc) {
+    placements(m, q, R, p);
+    for (Py_ssize_t g = 0; g < m->G; g++) place(R, p, m->coarse + 4 * g, m->cjoint[g], Gc + 3 * g);
+    for (Py_ssize_t s = 0; s < m->S; s++) place(R, p, m->spheres + 4 * s, m->sjoint[s], C + 3 * s);
+    for (Py_ssize_t k = 0; k < m->P; k++) {
+        int ga = m->gpairs[2 * k], gb = m->gpairs[2 * k + 1];
+        if (!touches(Gc + 3 * ga, Gc + 3 * gb, m->coarse[4 * ga + 3] + m->coarse[4 * gb + 3] + margin)) continue;
+        for (int e = m->pair_start[k]; e < m->pair_start[k + 1]; e++) {
+            int a = m->spairs[2 * e], b = m->spairs[2 * e + 1];
+            if (touches(C + 3 * a, C + 3 * b, m->spheres[4 * a + 3] + m->spheres[4 * b + 3] + margin)) return 1;
+        }
+    }
+    for (Py_ssize_t o = 0; o < m->O; o++) {
+        const double *ob = m->obstacles + 20 * o, centre[3] = {ob[7], ob[11], ob[15]};
+        for (Py_ssize_t g = 0; g < m->G; g++) {
+            double Rg = m->coarse[4 * g + 3] + margin;
+            if (!touches(Gc + 3 * g, centre, Rg + m->reach[o])) continue; /* far: no sqrt */
+            if (signed_distance(ob, Gc + 3 * g) >= Rg) continue;
+            for (int e = m->geo_start[g]; e < m->geo_start[g + 1]; e++) {
+                int s = m->geo_spheres[e];
+                if (signed_distance(ob, C + 3 * s) < m->spheres[4 * s + 3] + margin) return 1;
+            }
+        }
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------ the Checker type */
+typedef struct {
+    Py_buffer v;
+    int held;
+} Buf;
+
+#define NBUF 12 /* the model's 11 arrays and the obstacles */
+
+typedef struct {
+    PyObject_HEAD
+    Buf b[NBUF];
+    Model m;
+    double *work; /* R, p, C, Gc, reach */
+} Checker;
+
+static int take(PyObject *o, Buf *b, const char *fmt, Py_ssize_t item, Py_ssize_t width, Py_ssize_t *rows,
+                const char *what) {
+    if (PyObject_GetBuffer(o, &b->v, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return -1;
+    b->held = 1;
+    const char *f = b->v.format ? b->v.format : "B";
+    int ok = b->v.itemsize == item && strcmp(f, fmt) == 0;
+    if (!ok || b->v.len % (item * width)) {
+        PyErr_Format(PyExc_ValueError, "%s must be contiguous rows of %zd %s", what, width,
+                     item == 8 ? "float64" : "int32");
+        return -1;
+    }
+    *rows = b->v.len / (item * width);
+    return 0;
+}
+
+static int in_range(const int *x, Py_ssize_t n, Py_ssize_t hi, const char *what) {
+    for (Py_ssize_t i = 0; i < n; i++)
+        if (x[i] < 0 || x[i] >= hi) {
+            PyErr_Format(PyExc_ValueError, "%s holds %d, outside [0, %zd)", what, x[i], hi);
+            return -1;
+        }
+    return 0;
+}
+
+static int offsets_ok(const int *start, Py_ssize_t n, Py_ssize_t total, const char *what) {
+    if (start[0] != 0 || start[n] != total) goto bad;
+    for (Py_ssize_t i = 0; i < n; i++)
+        if (start[i + 1] < start[i]) goto bad;
+    return 0;
+bad:
+    PyErr_Format(PyExc_ValueError, "%s must rise from 0 to %zd", what, total);
+    return -1;
+}
+
+static void checker_dealloc(Checker *c) {
+    for (int i = 0; i < NBUF; i++)
+        if (c->b[i].held) PyBuffer_Release(&c->b[i].v);
+    free(c->work);
+    Py_TYPE(c)->tp_free((PyObject *)c);
+}
+
+static int checker_init(Checker *c, PyObject *args, PyObject *kw) {
+    PyObject *o[NBUF];
+    if (c->work) {
+        PyErr_SetString(PyExc_RuntimeError, "a Checker is initialised once");
+        return -1;
+    }
+    if (!PyArg_ParseTuple(args, "OOOOOOOOOOOO", &o[0], &o[1], &o[2], &o[3], &o[4], &o[5], &o[6], &o[7], &o[8],
+                          &o[9], &o[10], &o[11]))
+        return -1;
+    Buf *b = c->b;
+    Model *m = &c->m;
+    Py_ssize_t nj, nj2, S, S2, G, G2, P, P1, K, G1, E, O;
+    if (take(o[0], &b[0], "d", 8, 15, &nj, "joints") || take(o[1], &b[1], "i", 4, 3, &nj2, "jint") ||
+        take(o[2], &b[2], "d", 8, 4, &S, "spheres") || take(o[3], &b[3], "i", 4, 1, &S2, "sjoint") ||
+        take(o[4], &b[4], "d", 8, 4, &G, "coarse") || take(o[5], &b[5], "i", 4, 1, &G2, "cjoint") ||
+        take(o[6], &b[6], "i", 4, 2, &P, "gpairs") || take(o[7], &b[7], "i", 4, 1, &P1, "pair_start") ||
+        take(o[8], &b[8], "i", 4, 2, &K, "spairs") || take(o[9], &b[9], "i", 4, 1, &G1, "geo_start") ||
+        take(o[10], &b[10], "i", 4, 1, &E, "geo_spheres") || take(o[11], &b[11], "d", 8, 20, &O, "obstacles"))
+        return -1;
+    if (nj != nj2 || nj < 1 || nj > MAX_JOINTS || S2 != S || G2 != G || P1 != P + 1 || G1 != G + 1) {
+        PyErr_SetString(PyExc_ValueError, "the sphere model's arrays do not fit together");
+        return -1;
+    }
+    m->joints = b[0].v.buf;
+    m->jint = b[1].v.buf;
+    m->spheres = b[2].v.buf;
+    m->sjoint = b[3].v.buf;
+    m->coarse = b[4].v.buf;
+    m->cjoint = b[5].v.buf;
+    m->gpairs = b[6].v.buf;
+    m->pair_start = b[7].v.buf;
+    m->spairs = b[8].v.buf;
+    m->geo_start = b[9].v.buf;
+    m->geo_spheres = b[10].v.buf;
+    m->obstacles = b[11].v.buf;
+    m->nj = nj;
+    m->S = S;
+    m->G = G;
+    m->P = P;
+    m->O = O;
+    m->nq = 0;
+    for (Py_ssize_t j = 1; j < nj; j++) {
+        const int *ji = m->jint + 3 * j;
+        if (ji[0] < 0 || ji[0] >= j || ji[2] < 0 || ji[1] < 0 || ji[1] > 1) {
+            PyErr_SetString(PyExc_ValueError, "jint: every joint's parent must come before it");
+            return -1;
+        }
+        if (ji[2] + 1 > m->nq) m->nq = ji[2] + 1;
+    }
+    if (in_range(m->sjoint, S, nj, "sjoint") || in_range(m->cjoint, G, nj, "cjoint") ||
+        in_range(m->gpairs, 2 * P, G, "gpairs") || in_range(m->spairs, 2 * K, S, "spairs") ||
+        in_range(m->geo_spheres, E, S, "geo_spheres") || offsets_ok(m->pair_start, P, K, "pair_start") ||
+        offsets_ok(m->geo_start, G, E, "geo_start"))
+        return -1;
+    c->work = malloc((12 * nj + 3 * S + 3 * G + O + 1) * sizeof(double));
+    if (!c->work) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    m->reach = c->work + 12 * nj + 3 * S + 3 * G;
+    for (Py_ssize_t k = 0; k < O; k++) m->reach[k] = bounding_radius(m->obstacles + 20 * k);
+    return 0;
+}
+
+static int parse_margin(double margin) {
+    if (!(margin >= 0.0 && margin < 1e3)) {
+        PyErr_Format(PyExc_ValueError, "margin must be in [0, 1000) m, got %g", margin);
+        return -1;
+    }
+    return 0;
+}
+
+#define SCRATCH(c) double *R = (c)->work, *p = R + 9 * (c)->m.nj, *C = p + 3 * (c)->m.nj, *Gc = C + 3 * (c)->m.S
+
+static PyObject *checker_candidates(Checker *c, PyObject *args) {
+    PyObject *qo;
+    double margin = 0.0;
+    if (!PyArg_ParseTuple(args, "O|d", &qo, &margin) || parse_margin(margin)) return NULL;
+    Buf q = {{0}};
+    Py_ssize_t N;
+    if (take(qo, &q, "d", 8, c->m.nq ? c->m.nq : 1, &N, "Q")) {
+        if (q.held) PyBuffer_Release(&q.v);
+        return NULL;
+    }
+    PyObject *out = PyByteArray_FromStringAndSize(NULL, N);
+    if (out) {
+        char *flags = PyByteArray_AS_STRING(out);
+        const double *Q = q.v.buf;
+        SCRATCH(c);
+        for (Py_ssize_t i = 0; i < N; i++) flags[i] = (char)candidate(&c->m, Q + c->m.nq * i, margin, R, p, C, Gc);
+    }
+    PyBuffer_Release(&q.v);
+    return out;
+}
+
+static PyObject *checker_clear(Checker *c, PyObject *args) {
+    PyObject *qo;
+    double margin;
+    if (!PyArg_ParseTuple(args, "Od", &qo, &margin) || parse_margin(margin)) return NULL;
+    Buf q = {{0}};
+    Py_ssize_t N;
+    if (take(qo, &q, "d", 8, c->m.nq ? c->m.nq : 1, &N, "q") || N != 1) {
+        if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "q must be one configuration");
+        if (q.held) PyBuffer_Release(&q.v);
+        return NULL;
+    }
+    SCRATCH(c);
+    int hit = candidate(&c->m, q.v.buf, margin, R, p, C, Gc);
+    PyBuffer_Release(&q.v);
+    return PyBool_FromLong(!hit);
+}
+
+static PyMethodDef checker_methods[] = {
+    {"candidates", (PyCFunction)checker_candidates, METH_VARARGS,
+     "candidates(Q, margin=0) -> bytearray: 1 where the spheres come closer than margin"},
+    {"clear", (PyCFunction)checker_clear, METH_VARARGS,
+     "clear(q, margin) -> bool: every checked sphere pair and obstacle at least margin apart"},
+    {NULL, NULL, 0, NULL},
+};
+
+static PyTypeObject CheckerType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "armkit.collision._spheres.Checker",
+    .tp_doc = PyDoc_STR("Checker(joints, jint, spheres, sjoint, coarse, cjoint, gpairs, pair_start, "
+                        "spairs, geo_start, geo_spheres, obstacles): a sphere model with a scene"),
+    .tp_basicsize = sizeof(Checker),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)checker_init,
+    .tp_dealloc = (destructor)checker_dealloc,
+    .tp_methods = checker_methods,
+};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "_spheres", "armkit.collision's sphere-model checks in C (optional).", -1, NULL,
+};
+
+PyMODINIT_FUNC PyInit__spheres(void) {
+    if (PyType_Ready(&CheckerType) < 0) return NULL;
+    PyObject *mod = PyModule_Create(&module);
+    if (!mod) return NULL;
+    Py_INCREF(&CheckerType);
+    if (PyModule_AddObject(mod, "Checker", (PyObject *)&CheckerType) < 0) {
+        Py_DECREF(&CheckerType);
+        Py_DECREF(mod);
+        return NULL;
+    }
+    return mod;
+}

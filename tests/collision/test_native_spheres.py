@@ -1,0 +1,144 @@
+"""The C sphere-model check (collision/_spheres.c) against an independent brute force.
+
+The brute force here places every sphere with Pinocchio's own forward kinematics and tests
+every checked sphere pair and every sphere against every obstacle, in float64, with no
+bounding-sphere shortcut. The C kernel must flag exactly the configurations it flags (but for
+configurations within 1e-9 m of touching), and the NumPy float32 kernel, whose radii are grown
+by FLOAT32_SLACK, a superset of them.
+"""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import armkit.collision.spheres as spheres_module
+from armkit import SE3, Robot, Scene
+from armkit._native import kernel
+
+C = kernel("armkit.collision._spheres")
+pytestmark = pytest.mark.skipif(
+    C is None, reason="the C sphere check is not in use (not compiled, or ARMKIT_NO_NATIVE is set)"
+)
+
+
+def signed_distance(shape, size, T, x):
+    local = T[:3, :3].T @ (x - T[:3, 3])
+    if shape == "sphere":
+        return np.linalg.norm(local) - size[0]
+    if shape == "box":
+        q = np.abs(local) - 0.5 * np.asarray(size)
+        return np.linalg.norm(np.maximum(q, 0.0)) + min(q.max(), 0.0)
+    radial, axial = np.hypot(local[0], local[1]) - size[0], abs(local[2]) - 0.5 * size[1]
+    return np.hypot(max(radial, 0.0), max(axial, 0.0)) + min(max(radial, axial), 0.0)
+
+
+def brute_force_margin(robot, sm, obstacles, q):
+    """The smallest (gap between checked spheres or to an obstacle, minus radii) at q."""
+    model, data = robot.model.model, robot.model.model.createData()
+    pin.forwardKinematics(model, data, q)
+    centres = np.array([data.oMi[int(j)].act(c) for j, c in zip(sm.joint, sm.centres, strict=True)])
+    gaps = [
+        np.linalg.norm(centres[a] - centres[b]) - sm.radii[a] - sm.radii[b]
+        for a, b in zip(sm.ia, sm.ib, strict=True)
+    ]
+    for shape, size, T in obstacles:
+        gaps += [
+            signed_distance(shape, size, T, x) - r for x, r in zip(centres, sm.radii, strict=True)
+        ]
+    return min(gaps)
+
+
+def scene():
+    s = Scene()
+    s.add_box("table", (0.6, 1.0, 0.05), SE3.Trans(0.5, 0.0, 0.1) @ SE3.Rz(0.3))
+    s.add_sphere("ball", 0.12, SE3.Trans(0.3, -0.3, 0.5))
+    s.add_cylinder("post", 0.05, 1.0, SE3.Trans(-0.3, 0.3, 0.5) @ SE3.Rx(0.4))
+    return s
+
+
+@pytest.mark.parametrize(
+    "name", ["kr5", "puma560", "stanford", pytest.param("panda", marks=pytest.mark.erd)]
+)
+def test_c_flags_exactly_what_the_brute_force_finds(name, monkeypatch):
+    if name == "panda":
+        pytest.importorskip("example_robot_data")
+    robot = Robot.load(name)
+    cm, sm = robot.collision, robot.collision.spheres
+    s = scene()
+    obstacles = cm._entry(s).obstacles(s)
+    rng = np.random.default_rng(21)
+    Q = np.array([robot.random_q(rng) for _ in range(300)])
+    fast = cm._sphere_candidates(Q, s)
+    margins = np.array([brute_force_margin(robot, sm, obstacles, q) for q in Q])
+    clear = np.abs(margins) > 1e-9
+    np.testing.assert_array_equal(fast[clear], margins[clear] < 0)
+    assert 0.05 < fast.mean() < 0.95  # both answers occur
+    monkeypatch.setattr(spheres_module, "_C", None)
+    slow = cm._sphere_candidates(Q, s)  # the float32 kernel, radii grown: a superset
+    assert not np.any(fast & ~slow)
+    assert np.all(margins[slow & ~fast] < 1e-4)
+
+
+def test_c_checks_the_robot_alone_and_an_empty_batch():
+    robot = Robot.load("ur5_dh")
+    cm, sm = robot.collision, robot.collision.spheres
+    rng = np.random.default_rng(22)
+    Q = np.array([robot.random_q(rng) for _ in range(200)])
+    fast = cm._sphere_candidates(Q, None)
+    margins = np.array([brute_force_margin(robot, sm, [], q) for q in Q])
+    clear = np.abs(margins) > 1e-9
+    np.testing.assert_array_equal(fast[clear], margins[clear] < 0)
+    assert cm._sphere_candidates(Q[:0], None).shape == (0,)
+
+
+def test_the_kernel_refuses_arrays_that_do_not_fit():
+    robot = Robot.load("ur5_dh")
+    packed = list(robot.collision.spheres._c_model())
+    Q = np.zeros((2, robot.nq))
+    checker = C.Checker(*packed, np.zeros((0, 20)))
+    assert len(checker.candidates(Q)) == 2
+    bad = list(packed)
+    bad[3] = np.full_like(packed[3], 99)  # a sphere on a joint that does not exist
+    with pytest.raises(ValueError, match="sjoint"):
+        C.Checker(*bad, np.zeros((0, 20)))
+    with pytest.raises(ValueError, match="obstacles"):
+        C.Checker(*packed, np.zeros((1, 7)))
+    with pytest.raises(ValueError, match="float64"):
+        checker.candidates(Q.astype(np.float32))
+    with pytest.raises(ValueError, match="margin"):
+        checker.clear(Q[0], -1.0)
+    with pytest.raises(ValueError, match="one configuration"):
+        checker.clear(Q, 0.0)
+
+
+def test_sphere_clearance_certifies_the_margin_on_the_meshes():
+    """Where the spheres clear a margin, coal's distance on the geometry is at least that."""
+    robot = Robot.load("puma560")
+    cm = robot.collision
+    s = scene()
+    clear = cm._sphere_clear(s)
+    rng = np.random.default_rng(23)
+    certified = 0
+    for _ in range(150):
+        q = robot.random_q(rng)
+        for margin in (0.0, 0.01, 0.05):
+            if clear(q, margin):
+                certified += 1
+                assert cm.distance(q, s, "meshes").distance >= margin - 1e-9
+    assert certified > 50
+
+
+def test_batch_and_single_checks_agree_with_the_meshes_alone(monkeypatch):
+    """The sphere broad phase changes no answer of in_collision(_batch)."""
+    robot = Robot.load("kr5")
+    s = scene()
+    rng = np.random.default_rng(24)
+    Q = np.array([robot.random_q(rng) for _ in range(200)])
+    fast = robot.in_collision_batch(Q, s)
+    single = [robot.in_collision(q, s) for q in Q]
+    monkeypatch.setattr(spheres_module, "_C", None)
+    robot2 = Robot.load("kr5")  # a fresh collision model, without the kernel
+    slow = np.array([robot2.collision._first_hit(s)(q) for q in Q])
+    np.testing.assert_array_equal(fast, slow)
+    np.testing.assert_array_equal(single, slow)
+    assert 0 < slow.sum() < len(Q)
