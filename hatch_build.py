@@ -28,6 +28,8 @@ KERNELS = {
     "armkit.navigation._gridsearch": "armkit/navigation/_gridsearch.c",
     "armkit.ik._closedform": "armkit/ik/_closedform.c",
     "armkit.collision._spheres": "armkit/collision/_spheres.c",
+    "armkit.ik._bank": "armkit/ik/_bank.c",
+    "armkit.ik._cholesky": "armkit/ik/_cholesky.c",
 }
 
 # -ffp-contract=off: no fused multiply-adds, so the C loops round as the Python ones do

@@ -14,7 +14,13 @@ import os
 from types import ModuleType
 
 #: Importable names of the kernels (the build's list, ``hatch_build.KERNELS``).
-KERNELS = ("armkit.navigation._gridsearch", "armkit.ik._closedform", "armkit.collision._spheres")
+KERNELS = (
+    "armkit.navigation._gridsearch",
+    "armkit.ik._closedform",
+    "armkit.collision._spheres",
+    "armkit.ik._bank",
+    "armkit.ik._cholesky",
+)
 
 _DISABLED = bool(os.environ.get("ARMKIT_NO_NATIVE"))
 

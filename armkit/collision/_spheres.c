@@ -30,6 +30,7 @@
 #include <string.h>
 
 #define MAX_JOINTS 64
+#define MAX_GEOMETRIES 1024
 
 typedef struct {
     const double *joints, *spheres, *coarse, *obstacles;
@@ -108,15 +109,29 @@ static int touches(const double *a, const double *b, double r) {
     return dx * dx + dy * dy + dz * dz < r * r;
 }
 
+/* Place geometry g's spheres, once per configuration (only those of geometries whose bounding
+   sphere reaches something are ever placed). */
+static void place_geometry(const Model *m, int g, const double *R, const double *p, double *C, char *placed) {
+    if (placed[g]) return;
+    placed[g] = 1;
+    for (int e = m->geo_start[g]; e < m->geo_start[g + 1]; e++) {
+        int s = m->geo_spheres[e];
+        place(R, p, m->spheres + 4 * s, m->sjoint[s], C + 3 * s);
+    }
+}
+
 /* 1 if the spheres at q come closer than `margin` to something they are checked against. */
 static int candidate(const Model *m, const double *q, double margin, double *R, double *p, double *C,
                      double *Gc) {
+    char placed[MAX_GEOMETRIES];
+    memset(placed, 0, (size_t)m->G);
     placements(m, q, R, p);
     for (Py_ssize_t g = 0; g < m->G; g++) place(R, p, m->coarse + 4 * g, m->cjoint[g], Gc + 3 * g);
-    for (Py_ssize_t s = 0; s < m->S; s++) place(R, p, m->spheres + 4 * s, m->sjoint[s], C + 3 * s);
     for (Py_ssize_t k = 0; k < m->P; k++) {
         int ga = m->gpairs[2 * k], gb = m->gpairs[2 * k + 1];
         if (!touches(Gc + 3 * ga, Gc + 3 * gb, m->coarse[4 * ga + 3] + m->coarse[4 * gb + 3] + margin)) continue;
+        place_geometry(m, ga, R, p, C, placed);
+        place_geometry(m, gb, R, p, C, placed);
         for (int e = m->pair_start[k]; e < m->pair_start[k + 1]; e++) {
             int a = m->spairs[2 * e], b = m->spairs[2 * e + 1];
             if (touches(C + 3 * a, C + 3 * b, m->spheres[4 * a + 3] + m->spheres[4 * b + 3] + margin)) return 1;
@@ -128,6 +143,7 @@ static int candidate(const Model *m, const double *q, double margin, double *R, 
             double Rg = m->coarse[4 * g + 3] + margin;
             if (!touches(Gc + 3 * g, centre, Rg + m->reach[o])) continue; /* far: no sqrt */
             if (signed_distance(ob, Gc + 3 * g) >= Rg) continue;
+            place_geometry(m, (int)g, R, p, C, placed);
             for (int e = m->geo_start[g]; e < m->geo_start[g + 1]; e++) {
                 int s = m->geo_spheres[e];
                 if (signed_distance(ob, C + 3 * s) < m->spheres[4 * s + 3] + margin) return 1;
@@ -212,7 +228,8 @@ static int checker_init(Checker *c, PyObject *args, PyObject *kw) {
         take(o[8], &b[8], "i", 4, 2, &K, "spairs") || take(o[9], &b[9], "i", 4, 1, &G1, "geo_start") ||
         take(o[10], &b[10], "i", 4, 1, &E, "geo_spheres") || take(o[11], &b[11], "d", 8, 20, &O, "obstacles"))
         return -1;
-    if (nj != nj2 || nj < 1 || nj > MAX_JOINTS || S2 != S || G2 != G || P1 != P + 1 || G1 != G + 1) {
+    if (nj != nj2 || nj < 1 || nj > MAX_JOINTS || S2 != S || G2 != G || G > MAX_GEOMETRIES || P1 != P + 1 ||
+        G1 != G + 1) {
         PyErr_SetString(PyExc_ValueError, "the sphere model's arrays do not fit together");
         return -1;
     }

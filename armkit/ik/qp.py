@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Callable
 from typing import Any
 
 import daqp
@@ -20,8 +21,11 @@ try:  # the ufunc np.clip wraps: a third of its cost on the 7-vectors of an IK s
 except ImportError:  # NumPy 1.x
     from numpy.core.umath import clip
 
+from .._native import kernel
 from .._validation import as_matrix, as_vector
 from ..errors import InvalidInput, SolverError
+
+_C = kernel("armkit.ik._cholesky")  # the Cholesky solve in C, when compiled
 
 #: QP solvers armkit accepts by name (those installed are usable).
 SOLVERS = ("daqp", "osqp", "proxqp", "quadprog")
@@ -125,9 +129,7 @@ def bounded_step(
     The Newton step when it stays inside the limits (then it *is* the QP's solution), the
     box-constrained QP otherwise.
     """
-    llt = _llt(len(q))
-    llt.compute(H)
-    dq = llt.solve(g)
+    dq = cholesky(len(q))(np.ascontiguousarray(H), g)
     if not math.isfinite(float(dq.sum())):  # cannot happen for a damped H: a general solve
         dq = np.linalg.solve(H, g)
     x = q - dq
@@ -159,19 +161,40 @@ class _Sense(dict):
         return v
 
 
-class _LLTs(dict):
-    def __missing__(self, n: int) -> Any:
-        import eigenpy  # 4 ms to import: only when an IK request first iterates
+class _CholeskySolvers(dict):
+    """n -> ``solve(H, g) = H⁻¹ g`` for a symmetric positive definite (n, n) float64 H.
 
-        v = eigenpy.LLT(n)
-        self[n] = v
-        return v
+    The C kernel (``_cholesky.c``: 0.3 µs at n = 7, no import cost) when compiled, else
+    Eigen's LLT through eigenpy, which comes with Pinocchio (0.75 µs for compute + solve, but
+    4-5 ms to import, paid by a robot's first IK request), both below LAPACK's dposv through
+    scipy, whose import alone costs 0.2 s. One per size; like Pinocchio's Data, not for
+    concurrent use from several threads. A failed factorisation gives a step that is not
+    finite (NaN from the kernel), which the callers reject.
+    """
+
+    def __missing__(self, n: int) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+        if _C is not None:
+            solve_into, empty = _C.solve_into, np.empty
+
+            def solve(H: np.ndarray, g: np.ndarray) -> np.ndarray:
+                x = empty(n)
+                solve_into(H, g, x)
+                return x
+
+        else:
+            import eigenpy  # 4 ms to import: only when an IK request first iterates
+
+            llt = eigenpy.LLT(n)
+
+            def solve(H: np.ndarray, g: np.ndarray) -> np.ndarray:
+                llt.compute(H)
+                return llt.solve(g)
+
+        self[n] = solve
+        return solve
 
 
 _EMPTY = _Empty()
 _SENSE = _Sense()
-# Cholesky solvers by size (Eigen's LLT through eigenpy, which comes with Pinocchio: 0.75 µs
-# for compute + solve at n = 7, below LAPACK's dposv through scipy, whose import alone costs
-# 0.2 s). One per size; like Pinocchio's Data, not for concurrent use from several threads.
-_LLT = _LLTs()
-_llt = _LLT.__getitem__
+_CHOLESKY = _CholeskySolvers()
+cholesky = _CHOLESKY.__getitem__

@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pinocchio as pin
 
+from .._native import kernel
 from ..kinematics.batch import chain_placements
 from ..models.model import KinematicModel
 from .qp import BIG
@@ -27,6 +28,8 @@ _BANK_CANDIDATES = 128  # bank configurations nearest the target position, ranke
 # the UR5, 25 % fewer on the Puma560, than with equal weights.
 _POSITION_WEIGHT = 1.3
 _ROT_WEIGHT = 0.1  # weight of orientation against position when picking restart seeds
+_C = kernel("armkit.ik._bank")  # nearest() on a grid in C, when compiled
+_PER_CELL = 4  # bank configurations per grid cell, on average, for the C query
 
 
 class SeedBank:
@@ -71,6 +74,7 @@ class SeedBank:
         self.lo_s, self.hi_s = km.lower * self.q_scale, km.upper * self.q_scale
         self.lob_s = np.maximum(self.lo_s, -BIG)
         self.hib_s = np.minimum(self.hi_s, BIG)
+        self._grid = _grid(P, self.R) if _C is not None else None
 
     def nearest(self, T: np.ndarray, k: int) -> np.ndarray:
         """Indices of (up to) k bank configurations nearest to pose T, nearest first.
@@ -82,7 +86,12 @@ class SeedBank:
         restart on the Panda and UR5 than with equal weights (1 m like a half turn). The
         candidates are the ``_BANK_CANDIDATES`` nearest by position (one float32
         matrix-vector product and a partition: 19 µs for 8000, as fast as a k-d tree query).
+        The C kernel (``_bank.c``) answers the same on a grid of the positions, visiting a
+        few hundred of them (2-5 µs) when compiled; this is its reference. The two differ
+        only in the order of seeds at equal distances (to float32 rounding).
         """
+        if self._grid is not None:
+            return _C.nearest(*self._grid, T, k, _BANK_CANDIDATES, _ROT_WEIGHT)
         p = T[:3, 3].astype(np.float32)
         d = self.P2 - self.P @ (2.0 * p)  # |P - p|² - |p|²
         m = min(_BANK_CANDIDATES, len(d))
@@ -91,6 +100,20 @@ class SeedBank:
         full = d[idx] + _ROT_WEIGHT * (3.0 - self.R.take(idx, axis=0) @ Rt)
         order = np.argsort(full, kind="stable")[:k]
         return idx[order]
+
+
+def _grid(P: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The bank's poses bucketed in a uniform grid, as ``_bank.c`` reads them (see there)."""
+    lo, hi = P.min(axis=0).astype(float), P.max(axis=0).astype(float)
+    g = max(1, round((len(P) / _PER_CELL) ** (1.0 / 3.0)))
+    h = np.maximum(hi - lo, 1e-9) / g
+    cell = np.clip(np.floor((P - lo) / h), 0, g - 1).astype(np.int64)
+    flat = (cell[:, 0] * g + cell[:, 1]) * g + cell[:, 2]
+    order = np.argsort(flat, kind="stable")
+    start = np.searchsorted(flat[order], np.arange(g**3 + 1)).astype(np.int32)
+    P_sorted = np.ascontiguousarray(P[order], dtype=np.float32)
+    R_sorted = np.ascontiguousarray(R[order], dtype=np.float32)
+    return P_sorted, R_sorted, order.astype(np.int32), start, np.r_[lo, h, g].astype(float)
 
 
 def seed_bank(km: KinematicModel, fid: int) -> SeedBank:

@@ -18,7 +18,7 @@ import pinocchio as pin
 from ..models.model import KinematicModel
 from ..spatial import SE3
 from ..spatial._math import TWO_PI
-from .qp import _EMPTY, _SENSE, _llt, bounded_step, clip
+from .qp import _EMPTY, _SENSE, bounded_step, cholesky, clip
 from .seeds import SeedBank, seed_bank
 
 _ALL3 = np.arange(3)
@@ -242,7 +242,7 @@ class Problem:
         solver = self.solver
         use_daqp = solver == "daqp"
         empty, sense = _EMPTY[n], _SENSE[n]
-        llt = _llt(n)
+        chol = cholesky(n)
         sqrt = math.sqrt
         perf = time.perf_counter
         wrap = self.any_cont
@@ -292,8 +292,7 @@ class Problem:
             else:
                 Hd += (lam - added) * damp_diag
             added = lam
-            llt.compute(H)  # no info() check (it costs as much as the solve): a failed
-            x = q - llt.solve(g)  # factorisation gives a step whose cost is rejected below
+            x = q - chol(H, g)  # a failed factorisation gives a step rejected below
             xc = clip(x, lo, hi)
             if xc.tobytes() != x.tobytes():  # a limit is active: the QP decides
                 sol = None

@@ -1,0 +1,181 @@
+/* The restart bank's nearest-seed query (armkit.ik.seeds.SeedBank.nearest) in C, on a grid.
+ *
+ * Optional (see hatch_build.py); the NumPy method, which scans all N positions, is the
+ * reference. The same definition: the `m` bank configurations whose frame position is nearest
+ * the target's, ranked by |p - p_t|² + w · ½|R - R_t|²_F, the first `k` returned, nearest first.
+ * Here the positions are bucketed in a uniform grid (SeedBank builds it: `order` sorts the bank
+ * by cell, `start` gives each cell's range), and the query visits the cells ring by ring around
+ * the target's, keeping the m nearest so far, until no unvisited cell can hold a nearer point:
+ * a few hundred distances instead of N. Distances are summed in float64 from the bank's float32
+ * poses (NumPy sums them in float32), and equal distances are ordered by bank index, so the two
+ * differ only in the order of seeds equally near to within float32 rounding.
+ *
+ *   nearest(P, R, order, start, grid, T, k, m, w) -> list of bank indices
+ *     P (N, 3), R (N, 9) float32 positions and row-major rotations in cell order; order (N)
+ *     int32 bank index of each; start (g³ + 1) int32; grid (7) float64: lower corner (3),
+ *     cell size (3), g; T the 4x4 float64 target pose.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+    double d;
+    int i; /* bank index */
+    int j; /* position in cell order */
+} Cand;
+
+static int worse(const Cand *a, const Cand *b) { return a->d > b->d || (a->d == b->d && a->i > b->i); }
+
+static void sift_down(Cand *h, int n, int i) {
+    Cand x = h[i];
+    for (;;) {
+        int c = 2 * i + 1;
+        if (c >= n) break;
+        if (c + 1 < n && worse(&h[c + 1], &h[c])) c++;
+        if (!worse(&h[c], &x)) break;
+        h[i] = h[c];
+        i = c;
+    }
+    h[i] = x;
+}
+
+static void sift_up(Cand *h, int i) {
+    Cand x = h[i];
+    while (i > 0) {
+        int p = (i - 1) / 2;
+        if (!worse(&x, &h[p])) break;
+        h[i] = h[p];
+        i = p;
+    }
+    h[i] = x;
+}
+
+static int by_distance(const void *a, const void *b) {
+    const Cand *x = a, *y = b;
+    if (x->d != y->d) return x->d < y->d ? -1 : 1;
+    return (x->i > y->i) - (x->i < y->i);
+}
+
+static int get(PyObject *o, Py_buffer *v, const char *fmt, Py_ssize_t item, const char *what) {
+    if (PyObject_GetBuffer(o, v, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return -1;
+    if (v->itemsize != item || (v->format && strcmp(v->format, fmt) != 0)) {
+        PyErr_Format(PyExc_ValueError, "%s must be contiguous %s", what,
+                     fmt[0] == 'f' ? "float32" : fmt[0] == 'd' ? "float64" : "int32");
+        PyBuffer_Release(v);
+        return -1;
+    }
+    return 0;
+}
+
+static PyObject *nearest(PyObject *self, PyObject *args) {
+    PyObject *o[6];
+    Py_ssize_t k, m;
+    double w;
+    if (!PyArg_ParseTuple(args, "OOOOOOnnd", &o[0], &o[1], &o[2], &o[3], &o[4], &o[5], &k, &m, &w)) return NULL;
+    static const char *fmt[6] = {"f", "f", "i", "i", "d", "d"};
+    static const Py_ssize_t size[6] = {4, 4, 4, 4, 8, 8};
+    static const char *what[6] = {"P", "R", "order", "start", "grid", "T"};
+    Py_buffer b[6];
+    int held = 0;
+    PyObject *out = NULL;
+    Cand *heap = NULL;
+    for (; held < 6; held++)
+        if (get(o[held], &b[held], fmt[held], size[held], what[held])) goto done;
+    const float *P = b[0].buf, *R = b[1].buf;
+    const int *order = b[2].buf, *start = b[3].buf;
+    const double *grid = b[4].buf, *T = b[5].buf;
+    Py_ssize_t N = b[0].len / 12;
+    int g = b[4].len == 7 * 8 ? (int)grid[6] : 0;
+    if (b[1].len != 36 * N || b[2].len != 4 * N || g < 1 || g > 1024 ||
+        b[3].len != 4 * ((Py_ssize_t)g * g * g + 1) || b[5].len != 128 || k < 0 || m < 1 ||
+        start[0] != 0 || start[(Py_ssize_t)g * g * g] != N) {
+        PyErr_SetString(PyExc_ValueError, "nearest: the bank's grid arrays do not fit together");
+        goto done;
+    }
+    if (m > N) m = N;
+    heap = malloc((m ? m : 1) * sizeof(Cand));
+    if (!heap) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    const double p[3] = {T[3], T[7], T[11]}, *lo = grid, *h = grid + 3;
+    int pc[3];
+    for (int a = 0; a < 3; a++) {
+        double c = floor((p[a] - lo[a]) / h[a]);
+        pc[a] = c < 0 ? 0 : c > g - 1 ? g - 1 : (int)c;
+    }
+    int n = 0;
+    for (int r = 0; r < g; r++) {
+        int a0 = pc[0] - r < 0 ? 0 : pc[0] - r, a1 = pc[0] + r > g - 1 ? g - 1 : pc[0] + r;
+        int b0 = pc[1] - r < 0 ? 0 : pc[1] - r, b1 = pc[1] + r > g - 1 ? g - 1 : pc[1] + r;
+        int c0 = pc[2] - r < 0 ? 0 : pc[2] - r, c1 = pc[2] + r > g - 1 ? g - 1 : pc[2] + r;
+        for (int x = a0; x <= a1; x++)
+            for (int y = b0; y <= b1; y++)
+                for (int z = c0; z <= c1; z++) {
+                    int ring = abs(x - pc[0]);
+                    if (abs(y - pc[1]) > ring) ring = abs(y - pc[1]);
+                    if (abs(z - pc[2]) > ring) ring = abs(z - pc[2]);
+                    if (ring != r) continue; /* an inner ring, visited before */
+                    Py_ssize_t cell = ((Py_ssize_t)x * g + y) * g + z;
+                    for (int j = start[cell]; j < start[cell + 1]; j++) {
+                        double dx = P[3 * j] - p[0], dy = P[3 * j + 1] - p[1], dz = P[3 * j + 2] - p[2];
+                        Cand c = {dx * dx + dy * dy + dz * dz, order[j], j};
+                        if (n < m) {
+                            heap[n] = c;
+                            sift_up(heap, n++);
+                        } else if (worse(&heap[0], &c)) {
+                            heap[0] = c;
+                            sift_down(heap, n, 0);
+                        }
+                    }
+                }
+        /* every point not yet visited lies beyond a side of the visited box that is not the
+           grid's edge: at least that side's distance from p */
+        double bound = INFINITY;
+        int lows[3] = {a0, b0, c0}, highs[3] = {a1, b1, c1};
+        for (int a = 0; a < 3; a++) {
+            if (lows[a] > 0) bound = fmin(bound, fmax(p[a] - (lo[a] + lows[a] * h[a]), 0.0));
+            if (highs[a] < g - 1) bound = fmin(bound, fmax(lo[a] + (highs[a] + 1) * h[a] - p[a], 0.0));
+        }
+        if (bound == INFINITY) break; /* the whole grid is visited */
+        if (n == m && heap[0].d <= bound * bound) break;
+    }
+    float Rt[9];
+    for (int a = 0; a < 3; a++)
+        for (int c = 0; c < 3; c++) Rt[3 * a + c] = (float)T[4 * a + c];
+    for (int j = 0; j < n; j++) { /* + w (3 - tr(R_tᵀ R)) = w · ½|R - R_t|²_F */
+        const float *Ri = R + 9 * heap[j].j;
+        double dot = 0.0;
+        for (int e = 0; e < 9; e++) dot += (double)Ri[e] * Rt[e];
+        heap[j].d += w * (3.0 - dot);
+    }
+    qsort(heap, n, sizeof(Cand), by_distance);
+    if (k > n) k = n;
+    out = PyList_New(k);
+    for (Py_ssize_t j = 0; out && j < k; j++) {
+        PyObject *x = PyLong_FromLong(heap[j].i);
+        if (!x) {
+            Py_CLEAR(out);
+            break;
+        }
+        PyList_SET_ITEM(out, j, x);
+    }
+done:
+    free(heap);
+    for (int i = 0; i < held; i++) PyBuffer_Release(&b[i]);
+    return out;
+}
+
+static PyMethodDef methods[] = {
+    {"nearest", nearest, METH_VARARGS, "nearest(P, R, order, start, grid, T, k, m, w) -> indices"},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "_bank", "armkit.ik's restart-bank query in C (optional).", -1, methods,
+};
+
+PyMODINIT_FUNC PyInit__bank(void) { return PyModule_Create(&module); }
