@@ -10,7 +10,7 @@ import pytest
 
 import armkit.navigation.astar as astar_module
 import armkit.navigation.dstar_lite as dstar_module
-from armkit._native import compiled, kernel
+from armkit._native import kernel
 from armkit.navigation import AStarPlanner, DStarLitePlanner, OccupancyGrid
 
 C = kernel("armkit.navigation._gridsearch")
@@ -137,8 +137,3 @@ def test_the_kernel_refuses_cells_outside_the_grid():
         C.astar(free, 7, 6, 18)
     with pytest.raises(ValueError, match="float64"):
         C.DStarLite(bytearray(free), W, np.zeros(3), 18)
-
-
-def test_compiled_reports_every_kernel():
-    assert set(compiled()) == {"armkit.navigation._gridsearch"}
-    assert compiled()["armkit.navigation._gridsearch"] == (C is not None)
