@@ -29,6 +29,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../_chain.h"
+
 #define MAX_JOINTS 64
 #define MAX_GEOMETRIES 1024
 
@@ -38,38 +40,6 @@ typedef struct {
     const int *jint, *sjoint, *cjoint, *gpairs, *pair_start, *spairs, *geo_start, *geo_spheres;
     Py_ssize_t nq, nj, S, G, P, O;
 } Model;
-
-/* World placements of every joint at q: R (nj, 9), p (nj, 3). */
-static void placements(const Model *m, const double *q, double *R, double *p) {
-    static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    memcpy(R, I, sizeof I);
-    p[0] = p[1] = p[2] = 0.0;
-    for (Py_ssize_t j = 1; j < m->nj; j++) {
-        const double *J = m->joints + 15 * j, *MR = J, *Mt = J + 9, *a = J + 12;
-        const int *ji = m->jint + 3 * j;
-        const double *Rp = R + 9 * ji[0], *pp = p + 3 * ji[0];
-        double *Rj = R + 9 * j, *pj = p + 3 * j, T[9];
-        for (int r = 0; r < 3; r++) {
-            pj[r] = pp[r] + Rp[3 * r] * Mt[0] + Rp[3 * r + 1] * Mt[1] + Rp[3 * r + 2] * Mt[2];
-            for (int c = 0; c < 3; c++)
-                T[3 * r + c] = Rp[3 * r] * MR[c] + Rp[3 * r + 1] * MR[3 + c] + Rp[3 * r + 2] * MR[6 + c];
-        }
-        double qj = q[ji[2]];
-        if (ji[1] == 1) { /* prismatic: translate by q along the axis */
-            memcpy(Rj, T, sizeof T);
-            for (int r = 0; r < 3; r++) pj[r] += qj * (T[3 * r] * a[0] + T[3 * r + 1] * a[1] + T[3 * r + 2] * a[2]);
-            continue;
-        }
-        /* revolute: T · Rot(a, q), Rot = I + s [a]x + (1 - c) [a]x² (Rodrigues) */
-        double s = sin(qj), c = cos(qj), v = 1.0 - c;
-        double E[9] = {c + v * a[0] * a[0],        v * a[0] * a[1] - s * a[2], v * a[0] * a[2] + s * a[1],
-                       v * a[1] * a[0] + s * a[2], c + v * a[1] * a[1],        v * a[1] * a[2] - s * a[0],
-                       v * a[2] * a[0] - s * a[1], v * a[2] * a[1] + s * a[0], c + v * a[2] * a[2]};
-        for (int r = 0; r < 3; r++)
-            for (int k = 0; k < 3; k++)
-                Rj[3 * r + k] = T[3 * r] * E[k] + T[3 * r + 1] * E[3 + k] + T[3 * r + 2] * E[6 + k];
-    }
-}
 
 static void place(const double *R, const double *p, const double *local, int joint, double *out) {
     const double *Rj = R + 9 * joint, *pj = p + 3 * joint;
@@ -125,7 +95,7 @@ static int candidate(const Model *m, const double *q, double margin, double *R, 
                      double *Gc) {
     char placed[MAX_GEOMETRIES];
     memset(placed, 0, (size_t)m->G);
-    placements(m, q, R, p);
+    chain_placements(m->joints, m->jint, m->nj, q, R, p);
     for (Py_ssize_t g = 0; g < m->G; g++) place(R, p, m->coarse + 4 * g, m->cjoint[g], Gc + 3 * g);
     for (Py_ssize_t k = 0; k < m->P; k++) {
         int ga = m->gpairs[2 * k], gb = m->gpairs[2 * k + 1];

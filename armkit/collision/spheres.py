@@ -356,26 +356,16 @@ class SphereModel:
 
 def _pack_for_c(sm: SphereModel) -> tuple[np.ndarray, ...] | None:
     """The sphere model as ``_spheres.c`` reads it, or None for joints it does not model."""
-    from ..kinematics.batch import _joint_axes
+    from ..kinematics.batch import chain_arrays
 
-    km = sm.cm.km
-    model = km.model
-    if model.nq != model.nv or any(model.joints[j].nq != 1 for j in range(1, model.njoints)):
+    chain = chain_arrays(sm.cm.km)
+    if chain is None:
         return None  # (joints of several coordinates, e.g. unbounded ones as cos/sin)
-    axes = _joint_axes(km)
-    joints = np.zeros((model.njoints, 15))
-    jint = np.zeros((model.njoints, 3), dtype=np.int32)
-    for j in range(1, model.njoints):
-        M = model.jointPlacements[j]
-        kind, a = axes[j]
-        joints[j] = np.concatenate([np.ravel(M.rotation), M.translation, a])
-        jint[j] = (model.parents[j], 0 if kind == "R" else 1, model.joints[j].idx_q)
     i32 = np.int32
     by_owner = np.argsort(sm.owner, kind="stable")
     n_geom = len(sm.coarse_radius)
     return (
-        joints,
-        jint,
+        *chain,
         np.ascontiguousarray(np.c_[sm.centres, sm.radii]),
         sm.joint.astype(i32),
         np.ascontiguousarray(np.c_[sm.coarse_centre, sm.coarse_radius]),

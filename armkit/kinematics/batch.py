@@ -45,6 +45,32 @@ def _joint_axes(km: KinematicModel) -> list[tuple[str, np.ndarray]]:
     return out
 
 
+def chain_arrays(km: KinematicModel) -> tuple[np.ndarray, np.ndarray] | None:
+    """The model's joints as armkit's C kernels read them (``armkit/_chain.h``), or None.
+
+    ``joints`` (nj, 15) float64: each joint placement's rotation (row-major) and translation
+    and the joint's unit axis; ``jint`` (nj, 3) int32: parent, kind (0 revolute, 1
+    prismatic), q index. None when a joint has more than one coordinate (the kernels model
+    1-DoF joints only). Cached on the model.
+    """
+    if "_chain_arrays" in km.__dict__:
+        return km._chain_arrays
+    model = km.model
+    out = None
+    if model.nq == model.nv and all(model.joints[j].nq == 1 for j in range(1, model.njoints)):
+        axes = _joint_axes(km)
+        joints = np.zeros((model.njoints, 15))
+        jint = np.zeros((model.njoints, 3), dtype=np.int32)
+        for j in range(1, model.njoints):
+            M = model.jointPlacements[j]
+            kind, a = axes[j]
+            joints[j] = np.concatenate([np.ravel(M.rotation), M.translation, a])
+            jint[j] = (model.parents[j], 0 if kind == "R" else 1, model.joints[j].idx_q)
+        out = (joints, jint)
+    km._chain_arrays = out
+    return out
+
+
 def _basis_to(a: np.ndarray) -> np.ndarray:
     """A rotation B with B e_z = a (the identity for a = e_z), so Rot(a, q) = B Rz(q) Bᵀ."""
     z = np.array([0.0, 0.0, 1.0])
