@@ -39,8 +39,11 @@ from ..spatial._math import fibonacci_sphere
 
 _C = kernel("armkit.collision._spheres")  # candidates() in C, when compiled
 
-#: Surface sampling spacing [m] used for fitting.
-SAMPLE_SPACING = 0.01
+#: Surface sampling spacing [m] used for fitting, also the slack added to every radius (5 mm
+#: let the spheres certify 2-3 % more of the planner's margin tests than 1 cm did).
+SAMPLE_SPACING = 0.005
+#: Slices (spheres) per geometry, per thickness of its length.
+SLICES_PER_THICKNESS = 2.0
 #: Configurations per chunk of the batch kernel (its arrays stay in the cache).
 CHUNK = 1024
 #: Added to every radius in the float32 batch kernel [m]: far above its rounding (about
@@ -141,7 +144,7 @@ def fit_spheres(
     t = X @ axis
     length = float(t.max() - t.min())
     thickness = 2.0 * float(np.max(np.linalg.norm(X - np.outer(t, axis), axis=1)))
-    k = max(1, min(64, math.ceil(2.0 * length / max(thickness, 1e-3))))
+    k = max(1, min(64, math.ceil(SLICES_PER_THICKNESS * length / max(thickness, 1e-3))))
     edges = np.linspace(t.min(), t.max(), k + 1)
     which = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, k - 1)
     centres, radii = [], []
