@@ -87,23 +87,16 @@ def dstar_runs(seed):
 
 @needs_kernel
 @pytest.mark.parametrize("seed", range(6))
-def test_c_and_python_astar_give_the_same_paths_and_expansions(seed, implementation):
+@pytest.mark.parametrize("runs", [astar_runs, dstar_runs], ids=["astar", "dstar_lite"])
+def test_c_and_python_grid_searches_agree_exactly(runs, seed, implementation):
     implementation("c")
-    fast = astar_runs(seed)
+    fast = runs(seed)
     implementation("python")
-    assert fast == astar_runs(seed)
-    assert sum(ok for ok, *_ in fast) >= 4
-
-
-@needs_kernel
-@pytest.mark.parametrize("seed", range(6))
-def test_c_and_python_dstar_lite_repair_plans_identically(seed, implementation):
-    implementation("c")
-    fast = dstar_runs(seed)
-    implementation("python")
-    slow = dstar_runs(seed)
-    assert fast == slow
-    assert sum(expanded for *_, expanded in fast[1:]) > 100  # the replans did repair work
+    assert fast == runs(seed)
+    if runs is astar_runs:
+        assert sum(ok for ok, *_ in fast) >= 4  # most queries found a path
+    else:
+        assert sum(expanded for *_, expanded in fast[1:]) > 100  # the replans repaired things
 
 
 @needs_kernel
