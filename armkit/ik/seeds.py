@@ -76,7 +76,7 @@ class SeedBank:
         self.hib_s = np.minimum(self.hi_s, BIG)
         self._grid = _grid(P, self.R) if _C is not None else None
 
-    def nearest(self, T: np.ndarray, k: int) -> np.ndarray:
+    def nearest(self, T: np.ndarray, k: int) -> np.ndarray | list[int]:
         """Indices of (up to) k bank configurations nearest to pose T, nearest first.
 
         Distance: ``|p - p_t|² + _ROT_WEIGHT · ½ |R - R_t|²_F``, where ``½ |R - R_t|²_F =
@@ -91,7 +91,12 @@ class SeedBank:
         only in the order of seeds at equal distances (to float32 rounding).
         """
         if self._grid is not None:
-            return _C.nearest(*self._grid, T, k, _BANK_CANDIDATES, _ROT_WEIGHT)
+            Tc = (
+                T
+                if T.flags.c_contiguous and T.dtype == np.float64
+                else np.ascontiguousarray(T, float)
+            )
+            return _C.nearest(*self._grid, Tc, k, _BANK_CANDIDATES, _ROT_WEIGHT)
         p = T[:3, 3].astype(np.float32)
         d = self.P2 - self.P @ (2.0 * p)  # |P - p|² - |p|²
         m = min(_BANK_CANDIDATES, len(d))
