@@ -181,10 +181,11 @@ static void checker_dealloc(Checker *c) {
 
 static int checker_init(Checker *c, PyObject *args, PyObject *kw) {
     PyObject *o[NBUF];
-    if (c->work) {
-        PyErr_SetString(PyExc_RuntimeError, "a Checker is initialised once");
-        return -1;
-    }
+    for (int i = 0; i < NBUF; i++)
+        if (c->work || c->b[i].held) {
+            PyErr_SetString(PyExc_RuntimeError, "a Checker is initialised once");
+            return -1;
+        }
     if (!PyArg_ParseTuple(args, "OOOOOOOOOOOO", &o[0], &o[1], &o[2], &o[3], &o[4], &o[5], &o[6], &o[7], &o[8],
                           &o[9], &o[10], &o[11]))
         return -1;
