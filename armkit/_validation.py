@@ -205,3 +205,22 @@ def as_rng(rng: object) -> np.random.Generator:
     raise InvalidInput(
         f"rng must be a seed (int), a numpy Generator or None, got {type(rng).__name__}"
     )
+
+
+def as_seed(rng: object, name: str = "rng", default: int | None = None) -> int:
+    """An int seed >= 0 (``default`` for None when given), for work split into seeded parts.
+
+    Batches and maps seed part k with ``seed + k``, so they take a seed, not a Generator.
+
+    Raises:
+        InvalidInput: Not an int (bools are refused), negative, or None without a default.
+    """
+    if rng is None and default is not None:
+        return default
+    if not isinstance(rng, (int, np.integer)) or isinstance(rng, (bool, np.bool_)):
+        raise InvalidInput(
+            f"{name} must be an int seed (part k of the work uses seed + k), got {rng!r:.80}"
+        )
+    if rng < 0:
+        raise InvalidInput(f"{name} seed must be an integer >= 0, got {rng}")
+    return int(rng)

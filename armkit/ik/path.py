@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_array, as_scalar
+from .._validation import as_array, as_scalar, as_seed
 from ..errors import InvalidInput
 from ..models.model import KinematicModel, as_model
 from ..spatial import SE3
@@ -141,10 +141,7 @@ def batch_jobs(
         else:
             raise InvalidInput(f"q0 must be ({km.nq},) or ({n}, {km.nq}), got shape {arr.shape}")
     opts = dict(kwargs)
-    seed = opts.pop("rng", None)
-    if seed is not None and not isinstance(seed, (int, np.integer)):
-        raise InvalidInput("ik_batch takes rng as an int seed (target k uses seed + k)")
-    base = 0 if seed is None else int(seed)
+    base = as_seed(opts.pop("rng", None), default=0)
     return opts, [
         (T.as_matrix(), s, base + k) for k, (T, s) in enumerate(zip(Ts, starts, strict=True))
     ]

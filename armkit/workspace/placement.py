@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from .._validation import as_scalar, as_seed
 from ..errors import InvalidInput
 from ..spatial import SE3
 
@@ -68,7 +69,6 @@ def base_placement(
         InvalidInput: Not a Robot, no task poses, not a map (or a map of another robot), a
             grid of more than ``MAX_BASES`` positions, or bad numbers.
     """
-    from .._validation import as_scalar
     from ..ik.path import _targets
     from ..robot import Robot
     from .reachability import ReachabilityMap, _count, reachability_map
@@ -78,8 +78,7 @@ def base_placement(
     tasks = _targets(task_poses, "task_poses")
     if rmap is not None and not isinstance(rmap, ReachabilityMap):
         raise InvalidInput(f"rmap must be a ReachabilityMap or None, got {type(rmap).__name__}")
-    if not isinstance(rng, (int, np.integer)) or isinstance(rng, bool):
-        raise InvalidInput(f"rng must be an int seed, got {rng!r:.80}")
+    as_seed(rng)
     if resolution is not None:
         resolution = as_scalar(resolution, "resolution")
         if not 1e-3 <= resolution <= 10.0:

@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_points, as_scalar
+from .._validation import as_points, as_scalar, as_seed
 from ..errors import InvalidInput
 from ..spatial import SE3
 from ..spatial._math import fibonacci_sphere
@@ -300,8 +300,7 @@ def reachability_map(
     if not 1e-3 <= res <= 10.0:
         raise InvalidInput(f"resolution must be in [0.001, 10] m, got {res}")
     n_orientations, n_spins = _count(n_orientations, "n_orientations"), _count(n_spins, "n_spins")
-    if not isinstance(rng, (int, np.integer)) or isinstance(rng, bool):
-        raise InvalidInput(f"rng must be an int seed, got {rng!r:.80}")
+    as_seed(rng)
     for name, v in (("progress", progress), ("prune", prune)):
         if not isinstance(v, (bool, np.bool_)):
             raise InvalidInput(f"{name} must be True or False, got {v!r:.80}")
