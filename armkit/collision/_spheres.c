@@ -254,6 +254,7 @@ static int parse_margin(double margin) {
 }
 
 #define SCRATCH(c) double *R = (c)->work, *p = R + 9 * (c)->m.nj, *C = p + 3 * (c)->m.nj, *Gc = C + 3 * (c)->m.S
+#define SCRATCH_W(c) double *Rw = (c)->work, *pw = Rw + 9 * (c)->m.nj, *C = pw + 3 * (c)->m.nj, *Gc = C + 3 * (c)->m.S
 
 static PyObject *checker_candidates(Checker *c, PyObject *args) {
     PyObject *qo;
@@ -293,7 +294,115 @@ static PyObject *checker_clear(Checker *c, PyObject *args) {
     return PyBool_FromLong(!hit);
 }
 
+/* motion._Tests.margin: the ladder's rung that certifies `need`, or a halving of the base. */
+static double ladder(const double *rungs, Py_ssize_t R, double need, double min_step) {
+    if (need >= rungs[0]) {
+        for (Py_ssize_t i = 0; i < R; i++)
+            if (rungs[i] > need) return rungs[i];
+        return rungs[R - 1];
+    }
+    double margin = rungs[0];
+    while (margin * 0.5 > need && margin > min_step) margin *= 0.5;
+    return margin;
+}
+
+typedef struct {
+    double lo, hi, left, right;
+} Interval;
+
+/* motion.segment's bisection (breadth first), the spheres first at every state and the
+   meshes through `mesh(margin) -> (certified margin, checks)`, which reads the state from
+   `qbuf`, only where the spheres do not clear the margin. Returns (1, 0, count) when the
+   segment is certified free, (0, s, count) for a collision at s, (2, s, count) for a motion
+   still grazing below min_step at s. */
+static PyObject *checker_segment(Checker *c, PyObject *args) {
+    PyObject *ao, *bo, *ro, *qo, *mesh;
+    double moved, min_step, left0, right0;
+    if (!PyArg_ParseTuple(args, "OOdOdddOO", &ao, &bo, &moved, &ro, &min_step, &left0, &right0, &qo, &mesh))
+        return NULL;
+    Buf a = {{0}}, b = {{0}}, r = {{0}}, qb = {{0}};
+    Py_ssize_t na, nb, R, nq_buf, nq = c->m.nq ? c->m.nq : 1;
+    PyObject *out = NULL;
+    Interval *queue = NULL;
+    if (take(ao, &a, "d", 8, nq, &na, "a") || take(bo, &b, "d", 8, nq, &nb, "b") ||
+        take(ro, &r, "d", 8, 1, &R, "rungs") || take(qo, &qb, "d", 8, nq, &nq_buf, "qbuf"))
+        goto done;
+    if (na != 1 || nb != 1 || nq_buf != 1 || R < 1 || qb.v.readonly || !PyCallable_Check(mesh) ||
+        !(moved >= 0.0) || !(min_step > 0.0)) {
+        PyErr_SetString(PyExc_ValueError, "segment: one configuration each, rungs, a writable qbuf, a callable");
+        goto done;
+    }
+    const double *qa = a.v.buf, *qbv = b.v.buf, *rungs = r.v.buf;
+    double *q = qb.v.buf, d[MAX_JOINTS];
+    for (Py_ssize_t i = 0; i < c->m.nq; i++) d[i] = qbv[i] - qa[i];
+    size_t cap = 256, head = 0, n = 1;
+    queue = malloc(cap * sizeof(Interval));
+    if (!queue) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    queue[0] = (Interval){0.0, 1.0, left0, right0};
+    long long count = 0;
+    SCRATCH_W(c);
+    while (n) {
+        Interval iv = queue[head];
+        head = (head + 1) % cap;
+        n--;
+        double m = (iv.hi - iv.lo) * moved;
+        if (iv.left + iv.right > m) continue;
+        double mid = 0.5 * (iv.lo + iv.hi);
+        for (Py_ssize_t i = 0; i < c->m.nq; i++) q[i] = qa[i] + mid * d[i];
+        double margin = ladder(rungs, R, 0.5 * m, min_step), certified;
+        long long checks;
+        if (!candidate(&c->m, q, margin, Rw, pw, C, Gc)) {
+            certified = margin; /* the spheres clear it: so do the meshes */
+            checks = 1;
+        } else {
+            PyObject *res = PyObject_CallFunction(mesh, "d", margin);
+            if (!res) goto done;
+            int ok = PyArg_ParseTuple(res, "dL", &certified, &checks);
+            Py_DECREF(res);
+            if (!ok) goto done;
+        }
+        count += checks;
+        if (certified < 0.0) {
+            out = Py_BuildValue("(idL)", 0, mid, count);
+            goto done;
+        }
+        if (certified == 0.0 && m < min_step) {
+            out = Py_BuildValue("(idL)", 2, mid, count);
+            goto done;
+        }
+        if (n + 2 > cap) { /* grow the ring, unrolled from head */
+            Interval *bigger = malloc(2 * cap * sizeof(Interval));
+            if (!bigger) {
+                PyErr_NoMemory();
+                goto done;
+            }
+            for (size_t k = 0; k < n; k++) bigger[k] = queue[(head + k) % cap];
+            free(queue);
+            queue = bigger;
+            cap *= 2;
+            head = 0;
+        }
+        queue[(head + n) % cap] = (Interval){iv.lo, mid, iv.left, certified};
+        n++;
+        queue[(head + n) % cap] = (Interval){mid, iv.hi, certified, iv.right};
+        n++;
+    }
+    out = Py_BuildValue("(idL)", 1, 0.0, count);
+done:
+    free(queue);
+    if (a.held) PyBuffer_Release(&a.v);
+    if (b.held) PyBuffer_Release(&b.v);
+    if (r.held) PyBuffer_Release(&r.v);
+    if (qb.held) PyBuffer_Release(&qb.v);
+    return out;
+}
+
 static PyMethodDef checker_methods[] = {
+    {"segment", (PyCFunction)checker_segment, METH_VARARGS,
+     "segment(a, b, moved, rungs, min_step, left, right, qbuf, mesh) -> (status, s, checks)"},
     {"candidates", (PyCFunction)checker_candidates, METH_VARARGS,
      "candidates(Q, margin=0) -> bytearray: 1 where the spheres come closer than margin"},
     {"clear", (PyCFunction)checker_clear, METH_VARARGS,

@@ -346,12 +346,16 @@ class CollisionModel:
         test is not available (the C kernel is not compiled, or the scene holds parts the
         spheres do not model). ``q`` is a validated float64 configuration, ``margin`` in m.
         """
+        checker = self._sphere_checker(scene)
+        return None if checker is None else checker.clear
+
+    def _sphere_checker(self, scene: Scene | None) -> Any:
+        """The C kernel's sphere ``Checker`` for ``scene`` (see :meth:`_sphere_clear`), or None."""
         if scene is not None and any(o.attached_to is not None for o in scene):
             return None
         entry = self._entry(scene)
         obs = entry.obstacles(scene) if scene is not None else []
-        checker = self.spheres.checker(entry, obs)
-        return None if checker is None else checker.clear
+        return self.spheres.checker(entry, obs)
 
     def _reach(self, scene: Scene | None) -> np.ndarray:
         """Per joint, a bound on the distance from its axis to any geometry it moves."""

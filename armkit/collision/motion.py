@@ -20,7 +20,9 @@ least :math:`\delta_a` and :math:`\delta_b` apart and the interval's bound is be
 apart" is one broad-phase collision check with coal's security margin :math:`\delta` (a pair
 counts as colliding when closer than the margin), about as cheap as a plain check; with the
 compiled sphere kernel, spheres that clear the margin certify it first (they contain the
-geometry), and only the states they do not clear are checked on the meshes.
+geometry), and only the states they do not clear are checked on the meshes. The kernel also
+runs the bisection below (``_spheres.c``'s ``Checker.segment``, calling back the mesh checks),
+state for state as this module's Python loop does: the same verdicts, states and counts.
 
 **Bisection.** The segment's ends are checked exactly; then intervals are bisected breadth
 first (the middle, the quarters, ...: a collision in the middle is found first). The midpoint
@@ -148,6 +150,13 @@ def segment(
             count += 1
             if t.exact(a + s * d):
                 return _collision(cm, scene, a + s * d, s, count, pairs)
+    if t.native is not None:  # the same bisection in C, the spheres first at every state
+        status, s, more = t.native(a, b, moved, *margins)
+        count += more
+        if status == 1:
+            return MotionCheck(True, None, None, count)
+        grazing = MIN_STEP if status == 2 else 0.0
+        return _collision(cm, scene, a + s * d, s, count, pairs, grazing)
     todo = deque([(0.0, 1.0, *margins)])  # (lo, hi, margin certified at lo, at hi)
     while todo:  # breadth first: the middle, the quarters, ... (van der Corput order)
         lo, hi, left, right = todo.popleft()
@@ -208,6 +217,19 @@ class _Tests:
         self.weights = np.where(cm.km.prismatic, 1.0, cm._reach(scene))
         self.by_margin = {m: cm._first_hit(scene, m) for m in self.rungs}
         self.spheres = cm._sphere_clear(scene)  # (q, margin) -> certified by the spheres
+        self.native = None  # segment's bisection in C, when the sphere kernel is there
+        checker = cm._sphere_checker(scene) if self.exact is not None else None
+        if checker is not None:
+            q = np.empty(cm.km.nq)  # the C loop writes each state here for the meshes
+            rungs = np.array(self.rungs)
+
+            def mesh(margin: float) -> tuple[float, int]:
+                return self.meshes(q, margin)
+
+            def native(a: np.ndarray, b: np.ndarray, moved: float, left: float, right: float):
+                return checker.segment(a, b, moved, rungs, MIN_STEP, left, right, q, mesh)
+
+            self.native = native
 
     def test(self, margin: float) -> Any:
         fn = self.by_margin.get(margin)
@@ -238,6 +260,10 @@ class _Tests:
         margin = self.margin(need)
         if self.spheres is not None and self.spheres(q, margin):
             return margin, 1  # the spheres certify it (a microsecond): no mesh check needed
+        return self.meshes(q, margin)
+
+    def meshes(self, q: np.ndarray, margin: float) -> tuple[float, int]:
+        """:meth:`clearance` on the meshes at ``margin`` (the ladder's rung for the need)."""
         if not self.test(margin)(q):
             return margin, 1
         checks = 1

@@ -142,3 +142,36 @@ def test_batch_and_single_checks_agree_with_the_meshes_alone(monkeypatch):
     np.testing.assert_array_equal(fast, slow)
     np.testing.assert_array_equal(single, slow)
     assert 0 < slow.sum() < len(Q)
+
+
+@pytest.mark.parametrize("name", ["kr5", "puma560", "stanford"])
+def test_the_c_bisection_checks_motions_exactly_as_the_python_one(name):
+    """Same verdict, first colliding state, pairs and number of checks, state for state."""
+    from armkit.collision.motion import _tests, segment
+
+    robot = Robot.load(name)
+    cm, s = robot.collision, scene()
+    rng = np.random.default_rng(25)
+    verdicts = set()
+    for _ in range(60):
+        a = robot.random_q(rng)
+        b = a + rng.uniform(0.05, 0.6) * (robot.random_q(rng) - a)
+        for res, ends in ((0.01, False), (0.002, True)):
+            t = _tests(cm, s, res)
+            fast = segment(cm, a, b, s, res, ends=ends)
+            native, t.native = t.native, None
+            try:
+                slow = segment(cm, a, b, s, res, ends=ends)
+            finally:
+                t.native = native
+            assert native is not None
+            assert (fast.free, fast.s, fast.states, fast.pairs) == (
+                slow.free,
+                slow.s,
+                slow.states,
+                slow.pairs,
+            )
+            if fast.q is not None:
+                np.testing.assert_array_equal(fast.q, slow.q)
+            verdicts.add(fast.free)
+    assert verdicts == {True, False}
