@@ -16,8 +16,8 @@ exact sphere-box, sphere-sphere and sphere-cylinder signed distances) and the sp
 geometry one by one only where its bounding sphere reaches something. The sphere model
 answers "free" finally and "collision" only as a candidate, to be confirmed on the meshes.
 
-The kernel runs in C when armkit was built with a compiler (``_spheres.c``: float64, 0.8 µs
-per Panda configuration alone and 1.1 µs among eight obstacles, benchmarks/planning.py),
+The kernel runs in C when armkit was built with a compiler (``_spheres.c``: float64, 0.7 µs
+per Panda configuration alone and 1.0-1.3 µs among eight obstacles, benchmarks/planning.py),
 else in NumPy (one vectorised FK in float32, :func:`armkit.kinematics.batch.joint_placements`,
 radii grown by ``FLOAT32_SLACK`` to cover the rounding; the centres coordinate-major,
 (3, N, S), so that every operation runs along a long axis: 5-10 µs). With the C kernel the
