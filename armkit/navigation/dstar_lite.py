@@ -138,6 +138,9 @@ class DStarLitePlanner:
                 raise InvalidInput("no goal: call plan(goal) first or pass goal=")
             self.plan(goal)
             expanded = self._initial
+        elif "_core" not in self.__dict__:  # unpickled without its C core: plan again
+            self.plan(self.goal)
+            expanded = self._initial
         sx, sy = self._cell(start, "start")
         s = (sy + 1) * self._w + sx + 1
         if not self._free[self._goal]:
@@ -191,6 +194,13 @@ class DStarLitePlanner:
         if not self._free[(y + 1) * self._w + x + 1]:
             raise InvalidInput(f"{name} {(x, y)} is an occupied cell; choose a free one")
         return x, y
+
+    def __getstate__(self) -> dict:
+        """Pickled without a C core (it does not pickle); the next query plans again."""
+        state = self.__dict__.copy()
+        if not isinstance(state.get("_core", _Core), _Core):
+            del state["_core"]
+        return state
 
     def __repr__(self) -> str:
         return f"DStarLitePlanner({self.grid!r}, goal={self.goal})"

@@ -130,3 +130,19 @@ def test_the_kernel_refuses_cells_outside_the_grid():
         C.astar(free, 7, 6, 18)
     with pytest.raises(ValueError, match="float64"):
         C.DStarLite(bytearray(free), W, np.zeros(3), 18)
+
+
+def test_a_planned_dstar_lite_planner_pickles_and_plans_on():
+    import pickle
+
+    grid = OccupancyGrid.random((30, 40), "clutter", 0.2, rng=8)
+    rng = np.random.default_rng(8)
+    start, goal = random_free(grid, rng), random_free(grid, rng)
+    planner = DStarLitePlanner(grid)
+    first = planner.query(start, goal)
+    planner.set_occupied([tuple(int(v) for v in first.cells[len(first.cells) // 2])])
+    copy = pickle.loads(pickle.dumps(planner))
+    again, copied = planner.query(start), copy.query(start)
+    assert copied.success == again.success
+    assert copied.cost == pytest.approx(again.cost, abs=1e-9)  # a fresh plan, the same optimum
+    np.testing.assert_array_equal(copy.occupied, planner.occupied)
