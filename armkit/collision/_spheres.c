@@ -29,6 +29,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../_buffer.h"
 #include "../_chain.h"
 
 #define MAX_JOINTS 64
@@ -138,13 +139,12 @@ typedef struct {
     double *work; /* R, p, C, Gc, reach */
 } Checker;
 
-static int take(PyObject *o, Buf *b, const char *fmt, Py_ssize_t item, Py_ssize_t width, Py_ssize_t *rows,
-                const char *what) {
-    if (PyObject_GetBuffer(o, &b->v, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return -1;
+/* A buffer of rows of `width` items (see get_buffer), held in b (released by the caller). */
+static int take(PyObject *o, Buf *b, const char *fmt, Py_ssize_t width, Py_ssize_t *rows, const char *what) {
+    if (get_buffer(o, &b->v, fmt, 0, what)) return -1;
     b->held = 1;
-    const char *f = b->v.format ? b->v.format : "B";
-    int ok = b->v.itemsize == item && strcmp(f, fmt) == 0;
-    if (!ok || b->v.len % (item * width)) {
+    Py_ssize_t item = b->v.itemsize;
+    if (b->v.len % (item * width)) {
         PyErr_Format(PyExc_ValueError, "%s must be contiguous rows of %zd %s", what, width,
                      item == 8 ? "float64" : "int32");
         return -1;
@@ -192,12 +192,12 @@ static int checker_init(Checker *c, PyObject *args, PyObject *kw) {
     Buf *b = c->b;
     Model *m = &c->m;
     Py_ssize_t nj, nj2, S, S2, G, G2, P, P1, K, G1, E, O;
-    if (take(o[0], &b[0], "d", 8, 15, &nj, "joints") || take(o[1], &b[1], "i", 4, 3, &nj2, "jint") ||
-        take(o[2], &b[2], "d", 8, 4, &S, "spheres") || take(o[3], &b[3], "i", 4, 1, &S2, "sjoint") ||
-        take(o[4], &b[4], "d", 8, 4, &G, "coarse") || take(o[5], &b[5], "i", 4, 1, &G2, "cjoint") ||
-        take(o[6], &b[6], "i", 4, 2, &P, "gpairs") || take(o[7], &b[7], "i", 4, 1, &P1, "pair_start") ||
-        take(o[8], &b[8], "i", 4, 2, &K, "spairs") || take(o[9], &b[9], "i", 4, 1, &G1, "geo_start") ||
-        take(o[10], &b[10], "i", 4, 1, &E, "geo_spheres") || take(o[11], &b[11], "d", 8, 20, &O, "obstacles"))
+    if (take(o[0], &b[0], "d", 15, &nj, "joints") || take(o[1], &b[1], "i", 3, &nj2, "jint") ||
+        take(o[2], &b[2], "d", 4, &S, "spheres") || take(o[3], &b[3], "i", 1, &S2, "sjoint") ||
+        take(o[4], &b[4], "d", 4, &G, "coarse") || take(o[5], &b[5], "i", 1, &G2, "cjoint") ||
+        take(o[6], &b[6], "i", 2, &P, "gpairs") || take(o[7], &b[7], "i", 1, &P1, "pair_start") ||
+        take(o[8], &b[8], "i", 2, &K, "spairs") || take(o[9], &b[9], "i", 1, &G1, "geo_start") ||
+        take(o[10], &b[10], "i", 1, &E, "geo_spheres") || take(o[11], &b[11], "d", 20, &O, "obstacles"))
         return -1;
     if (nj != nj2 || nj < 1 || nj > MAX_JOINTS || S2 != S || G2 != G || G > MAX_GEOMETRIES || P1 != P + 1 ||
         G1 != G + 1) {
@@ -254,7 +254,6 @@ static int parse_margin(double margin) {
 }
 
 #define SCRATCH(c) double *R = (c)->work, *p = R + 9 * (c)->m.nj, *C = p + 3 * (c)->m.nj, *Gc = C + 3 * (c)->m.S
-#define SCRATCH_W(c) double *Rw = (c)->work, *pw = Rw + 9 * (c)->m.nj, *C = pw + 3 * (c)->m.nj, *Gc = C + 3 * (c)->m.S
 
 static PyObject *checker_candidates(Checker *c, PyObject *args) {
     PyObject *qo;
@@ -262,7 +261,7 @@ static PyObject *checker_candidates(Checker *c, PyObject *args) {
     if (!PyArg_ParseTuple(args, "O|d", &qo, &margin) || parse_margin(margin)) return NULL;
     Buf q = {{0}};
     Py_ssize_t N;
-    if (take(qo, &q, "d", 8, c->m.nq ? c->m.nq : 1, &N, "Q")) {
+    if (take(qo, &q, "d", c->m.nq ? c->m.nq : 1, &N, "Q")) {
         if (q.held) PyBuffer_Release(&q.v);
         return NULL;
     }
@@ -283,7 +282,7 @@ static PyObject *checker_clear(Checker *c, PyObject *args) {
     if (!PyArg_ParseTuple(args, "Od", &qo, &margin) || parse_margin(margin)) return NULL;
     Buf q = {{0}};
     Py_ssize_t N;
-    if (take(qo, &q, "d", 8, c->m.nq ? c->m.nq : 1, &N, "q") || N != 1) {
+    if (take(qo, &q, "d", c->m.nq ? c->m.nq : 1, &N, "q") || N != 1) {
         if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "q must be one configuration");
         if (q.held) PyBuffer_Release(&q.v);
         return NULL;
@@ -295,11 +294,11 @@ static PyObject *checker_clear(Checker *c, PyObject *args) {
 }
 
 /* motion._Tests.margin: the ladder's rung that certifies `need`, or a halving of the base. */
-static double ladder(const double *rungs, Py_ssize_t R, double need, double min_step) {
+static double ladder(const double *rungs, Py_ssize_t n_rungs, double need, double min_step) {
     if (need >= rungs[0]) {
-        for (Py_ssize_t i = 0; i < R; i++)
+        for (Py_ssize_t i = 0; i < n_rungs; i++)
             if (rungs[i] > need) return rungs[i];
-        return rungs[R - 1];
+        return rungs[n_rungs - 1];
     }
     double margin = rungs[0];
     while (margin * 0.5 > need && margin > min_step) margin *= 0.5;
@@ -321,13 +320,13 @@ static PyObject *checker_segment(Checker *c, PyObject *args) {
     if (!PyArg_ParseTuple(args, "OOdOdddOO", &ao, &bo, &moved, &ro, &min_step, &left0, &right0, &qo, &mesh))
         return NULL;
     Buf a = {{0}}, b = {{0}}, r = {{0}}, qb = {{0}};
-    Py_ssize_t na, nb, R, nq_buf, nq = c->m.nq ? c->m.nq : 1;
+    Py_ssize_t na, nb, n_rungs, nq_buf, nq = c->m.nq ? c->m.nq : 1;
     PyObject *out = NULL;
     Interval *queue = NULL;
-    if (take(ao, &a, "d", 8, nq, &na, "a") || take(bo, &b, "d", 8, nq, &nb, "b") ||
-        take(ro, &r, "d", 8, 1, &R, "rungs") || take(qo, &qb, "d", 8, nq, &nq_buf, "qbuf"))
+    if (take(ao, &a, "d", nq, &na, "a") || take(bo, &b, "d", nq, &nb, "b") ||
+        take(ro, &r, "d", 1, &n_rungs, "rungs") || take(qo, &qb, "d", nq, &nq_buf, "qbuf"))
         goto done;
-    if (na != 1 || nb != 1 || nq_buf != 1 || R < 1 || qb.v.readonly || !PyCallable_Check(mesh) ||
+    if (na != 1 || nb != 1 || nq_buf != 1 || n_rungs < 1 || qb.v.readonly || !PyCallable_Check(mesh) ||
         !(moved >= 0.0) || !(min_step > 0.0)) {
         PyErr_SetString(PyExc_ValueError, "segment: one configuration each, rungs, a writable qbuf, a callable");
         goto done;
@@ -343,7 +342,7 @@ static PyObject *checker_segment(Checker *c, PyObject *args) {
     }
     queue[0] = (Interval){0.0, 1.0, left0, right0};
     long long count = 0;
-    SCRATCH_W(c);
+    SCRATCH(c);
     while (n) {
         Interval iv = queue[head];
         head = (head + 1) % cap;
@@ -352,9 +351,9 @@ static PyObject *checker_segment(Checker *c, PyObject *args) {
         if (iv.left + iv.right > m) continue;
         double mid = 0.5 * (iv.lo + iv.hi);
         for (Py_ssize_t i = 0; i < c->m.nq; i++) q[i] = qa[i] + mid * d[i];
-        double margin = ladder(rungs, R, 0.5 * m, min_step), certified;
+        double margin = ladder(rungs, n_rungs, 0.5 * m, min_step), certified;
         long long checks;
-        if (!candidate(&c->m, q, margin, Rw, pw, C, Gc)) {
+        if (!candidate(&c->m, q, margin, R, p, C, Gc)) {
             certified = margin; /* the spheres clear it: so do the meshes */
             checks = 1;
         } else {

@@ -21,6 +21,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../_buffer.h"
+
 typedef struct {
     double d;
     int i; /* bank index */
@@ -59,31 +61,19 @@ static int by_distance(const void *a, const void *b) {
     return (x->i > y->i) - (x->i < y->i);
 }
 
-static int get(PyObject *o, Py_buffer *v, const char *fmt, Py_ssize_t item, const char *what) {
-    if (PyObject_GetBuffer(o, v, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return -1;
-    if (v->itemsize != item || (v->format && strcmp(v->format, fmt) != 0)) {
-        PyErr_Format(PyExc_ValueError, "%s must be contiguous %s", what,
-                     fmt[0] == 'f' ? "float32" : fmt[0] == 'd' ? "float64" : "int32");
-        PyBuffer_Release(v);
-        return -1;
-    }
-    return 0;
-}
-
 static PyObject *nearest(PyObject *self, PyObject *args) {
     PyObject *o[6];
     Py_ssize_t k, m;
     double w;
     if (!PyArg_ParseTuple(args, "OOOOOOnnd", &o[0], &o[1], &o[2], &o[3], &o[4], &o[5], &k, &m, &w)) return NULL;
     static const char *fmt[6] = {"f", "f", "i", "i", "d", "d"};
-    static const Py_ssize_t size[6] = {4, 4, 4, 4, 8, 8};
     static const char *what[6] = {"P", "R", "order", "start", "grid", "T"};
     Py_buffer b[6];
     int held = 0;
     PyObject *out = NULL;
     Cand *heap = NULL;
     for (; held < 6; held++)
-        if (get(o[held], &b[held], fmt[held], size[held], what[held])) goto done;
+        if (get_buffer(o[held], &b[held], fmt[held], 0, what[held])) goto done;
     const float *P = b[0].buf, *R = b[1].buf;
     const int *order = b[2].buf, *start = b[3].buf;
     const double *grid = b[4].buf, *T = b[5].buf;

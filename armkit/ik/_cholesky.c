@@ -15,18 +15,9 @@
 #include <math.h>
 #include <string.h>
 
-#define MAX_N 64
+#include "../_buffer.h"
 
-static int view(PyObject *o, Py_buffer *v, int writable, const char *what) {
-    int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0);
-    if (PyObject_GetBuffer(o, v, flags) < 0) return -1;
-    if (v->itemsize != 8 || (v->format && strcmp(v->format, "d") != 0)) {
-        PyErr_Format(PyExc_ValueError, "%s must be contiguous float64", what);
-        PyBuffer_Release(v);
-        return -1;
-    }
-    return 0;
-}
+#define MAX_N 64
 
 /* x = H⁻¹ g for SPD H (n x n); returns 0, or -1 (x all NaN) when a pivot is not positive. */
 static int cholesky_solve(const double *H, const double *g, double *x, int n) {
@@ -63,12 +54,12 @@ static PyObject *solve_into(PyObject *self, PyObject *args) {
     PyObject *ho, *go, *oo;
     if (!PyArg_ParseTuple(args, "OOO", &ho, &go, &oo)) return NULL;
     Py_buffer h, g, out;
-    if (view(ho, &h, 0, "H")) return NULL;
-    if (view(go, &g, 0, "g")) {
+    if (get_buffer(ho, &h, "d", 0, "H")) return NULL;
+    if (get_buffer(go, &g, "d", 0, "g")) {
         PyBuffer_Release(&h);
         return NULL;
     }
-    if (view(oo, &out, 1, "out")) {
+    if (get_buffer(oo, &out, "d", 1, "out")) {
         PyBuffer_Release(&h);
         PyBuffer_Release(&g);
         return NULL;

@@ -18,6 +18,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "../_buffer.h"
+
 #define TOL 1e-9 /* analytic._TOL */
 #define PI 3.141592653589793
 #define TWO_PI 6.283185307179586
@@ -60,9 +62,8 @@ static int cos_sin(double A, double B, double C, double out[2]) {
 }
 
 static int get_doubles(PyObject *obj, Py_buffer *view, Py_ssize_t n, const char *what) {
-    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return -1;
-    if (view->len != n * (Py_ssize_t)sizeof(double) ||
-        (view->format && strcmp(view->format, "d") != 0)) {
+    if (get_buffer(obj, view, "d", 0, what)) return -1;
+    if (view->len != n * (Py_ssize_t)sizeof(double)) {
         PyErr_Format(PyExc_ValueError, "%s must be %zd contiguous float64 values", what, n);
         PyBuffer_Release(view);
         return -1;
@@ -269,9 +270,9 @@ static PyObject *nearest_row(PyObject *self, PyObject *args) {
     PyObject *rows, *ref_obj, *spec_obj;
     if (!PyArg_ParseTuple(args, "OOO", &rows, &ref_obj, &spec_obj)) return NULL;
     Py_buffer rb, sb;
-    if (PyObject_GetBuffer(ref_obj, &rb, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return NULL;
+    if (get_buffer(ref_obj, &rb, "d", 0, "ref")) return NULL;
     Py_ssize_t nq = rb.len / (Py_ssize_t)sizeof(double);
-    if ((rb.format && strcmp(rb.format, "d") != 0) || nq > 64) {
+    if (nq > 64) {
         PyBuffer_Release(&rb);
         PyErr_SetString(PyExc_ValueError, "ref must be at most 64 contiguous float64 values");
         return NULL;

@@ -164,7 +164,7 @@ static PyObject *astar(PyObject *self, PyObject *args) {
     }
     Moves m;
     moves_init(&m, W);
-    Py_ssize_t gx1 = g % W, gy1 = g / W, expanded = 0;
+    Py_ssize_t expanded = 0;
     int found = 0, oom = 0;
     Py_BEGIN_ALLOW_THREADS;
     for (Py_ssize_t i = 0; i < n; i++) cost[i] = INFINITY;
@@ -188,10 +188,7 @@ static PyObject *astar(PyObject *self, PyObject *args) {
             if (nc < cost[v]) {
                 cost[v] = nc;
                 parent[v] = u;
-                double ex = (double)llabs((long long)(v % W - gx1));
-                double ey = (double)llabs((long long)(v / W - gy1));
-                double h = ex > ey ? ex + m.r2m1 * ey : ey + m.r2m1 * ex;
-                if (heap_push(&heap, nc + h, nc, v)) {
+                if (heap_push(&heap, nc + octile(&m, v, g), nc, v)) {
                     oom = 1;
                     break;
                 }
