@@ -13,6 +13,8 @@ import importlib
 import os
 from types import ModuleType
 
+import numpy as np
+
 #: Importable names of the kernels (the build's list, ``hatch_build.KERNELS``).
 KERNELS = (
     "armkit.navigation._gridsearch",
@@ -33,6 +35,11 @@ def kernel(name: str) -> ModuleType | None:
         return importlib.import_module(name)
     except ImportError:
         return None
+
+
+def c_float64(x: np.ndarray) -> np.ndarray:
+    """``x`` as the C-contiguous float64 array the kernels read (itself when it already is)."""
+    return x if x.flags.c_contiguous and x.dtype == np.float64 else np.ascontiguousarray(x, float)
 
 
 def compiled() -> dict[str, bool]:

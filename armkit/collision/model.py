@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from .._native import c_float64
 from .._validation import as_rng, as_scalar
 from ..errors import InvalidInput, ModelError
 from ..models.model import KinematicModel, as_model
@@ -331,12 +332,22 @@ class CollisionModel:
             self._spheres = sm
         return sm
 
+    def _sphere_obstacles(self, scene: Scene | None) -> tuple[_Checker, list] | None:
+        """(the scene's cached entry, its free objects for the spheres), or None.
+
+        None for a scene that holds parts: they are not in the sphere model.
+        """
+        if scene is not None and any(o.attached_to is not None for o in scene):
+            return None
+        entry = self._entry(scene)
+        return entry, entry.obstacles(scene) if scene is not None else []
+
     def _sphere_candidates(self, Q: np.ndarray, scene: Scene | None) -> np.ndarray | None:
         """(N,) states the sphere model cannot clear, or None when it does not apply."""
-        if scene is not None and any(o.attached_to is not None for o in scene):
-            return None  # held parts are not in the sphere model
-        entry = self._entry(scene)
-        obs = entry.obstacles(scene) if scene is not None else []
+        found = self._sphere_obstacles(scene)
+        if found is None:
+            return None
+        entry, obs = found
         return self.spheres.candidates(Q, obs, key=entry)
 
     def _sphere_clear(self, scene: Scene | None) -> Callable[[np.ndarray, float], bool] | None:
@@ -351,11 +362,8 @@ class CollisionModel:
 
     def _sphere_checker(self, scene: Scene | None) -> Any:
         """The C kernel's sphere ``Checker`` for ``scene`` (see :meth:`_sphere_clear`), or None."""
-        if scene is not None and any(o.attached_to is not None for o in scene):
-            return None
-        entry = self._entry(scene)
-        obs = entry.obstacles(scene) if scene is not None else []
-        return self.spheres.checker(entry, obs)
+        found = self._sphere_obstacles(scene)
+        return None if found is None else self.spheres.checker(*found)
 
     def _reach(self, scene: Scene | None) -> np.ndarray:
         """Per joint, a bound on the distance from its axis to any geometry it moves."""
@@ -401,11 +409,11 @@ class CollisionModel:
         hit = self._first_hit(scene)
         if hit is None:
             return out
-        clear = self._sphere_clear(scene)
+        checker = self._sphere_checker(scene)
         maybe = (  # states the spheres clear are free: only the others go to the meshes
             np.arange(len(Qv))
-            if clear is None
-            else np.flatnonzero(self._sphere_candidates(Qv, scene))
+            if checker is None
+            else np.flatnonzero(np.frombuffer(checker.candidates(c_float64(Qv)), dtype=bool))
         )
         for i in maybe:
             out[i] = hit(Qv[i])

@@ -216,10 +216,10 @@ class _Tests:
         self.exact = cm._first_hit(scene)
         self.weights = np.where(cm.km.prismatic, 1.0, cm._reach(scene))
         self.by_margin = {m: cm._first_hit(scene, m) for m in self.rungs}
-        self.spheres = cm._sphere_clear(scene)  # (q, margin) -> certified by the spheres
+        checker = cm._sphere_checker(scene)  # the C kernel's spheres, or None
+        self.spheres = None if checker is None else checker.clear  # (q, margin) -> certified
         self.native = None  # segment's bisection in C, when the sphere kernel is there
-        checker = cm._sphere_checker(scene) if self.exact is not None else None
-        if checker is not None:
+        if checker is not None and self.exact is not None:
             q = np.empty(cm.km.nq)  # the C loop writes each state here for the meshes
             rungs = np.array(self.rungs)
 

@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from .._native import kernel
+from .._native import c_float64, kernel
 from ..spatial._math import fibonacci_sphere
 
 _C = kernel("armkit.collision._spheres")  # candidates() in C, when compiled
@@ -317,7 +317,7 @@ class SphereModel:
 
         checker = self.checker(key if key is not None else obstacles, obstacles)
         if checker is not None and placements is None:
-            flags = checker.candidates(np.ascontiguousarray(Q, dtype=float))
+            flags = checker.candidates(c_float64(Q))
             return np.frombuffer(flags, dtype=bool)
 
         out = np.zeros(len(Q), dtype=bool)

@@ -25,7 +25,7 @@ from functools import partial
 
 import numpy as np
 
-from .._native import kernel
+from .._native import c_float64, kernel
 from ..errors import InvalidInput, NotSupported
 from ..models.dh import DHRobot
 from ..models.model import KinematicModel, as_model
@@ -146,7 +146,7 @@ def puma_rows(dh: DHRobot, T: np.ndarray) -> tuple[list[str], list[tuple[float, 
     kernel (``_closedform.c``) runs the same steps when compiled; this is its reference.
     """
     if _C is not None:
-        return _C.puma_rows(_puma_packed(dh), _c_order(T))
+        return _C.puma_rows(_puma_packed(dh), c_float64(T))
     return _puma_rows_py(dh, T)
 
 
@@ -165,10 +165,6 @@ def _puma_packed(dh: DHRobot) -> np.ndarray:
         )
         dh._puma_packed = packed
     return packed
-
-
-def _c_order(M: np.ndarray) -> np.ndarray:
-    return M if M.flags.c_contiguous and M.dtype == np.float64 else np.ascontiguousarray(M, float)
 
 
 def _puma_rows_py(dh: DHRobot, T: np.ndarray) -> tuple[list[str], list[tuple[float, ...]]]:
@@ -417,7 +413,7 @@ class ThreeParallelSolver:
         the same steps when compiled; this is its reference.
         """
         if _C is not None:
-            return _C.ur_rows(self._packed, _c_order(M))
+            return _C.ur_rows(self._packed, c_float64(M))
         return self._solve_rows_py(M)
 
     def _solve_rows_py(self, M: np.ndarray) -> tuple[list[str], list[tuple[float, ...]]]:

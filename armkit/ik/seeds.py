@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from .._native import kernel
+from .._native import c_float64, kernel
 from ..kinematics.batch import chain_placements
 from ..models.model import KinematicModel
 from .qp import BIG
@@ -91,12 +91,7 @@ class SeedBank:
         only in the order of seeds at equal distances (to float32 rounding).
         """
         if self._grid is not None:
-            Tc = (
-                T
-                if T.flags.c_contiguous and T.dtype == np.float64
-                else np.ascontiguousarray(T, float)
-            )
-            return _C.nearest(*self._grid, Tc, k, _BANK_CANDIDATES, _ROT_WEIGHT)
+            return _C.nearest(*self._grid, c_float64(T), k, _BANK_CANDIDATES, _ROT_WEIGHT)
         p = T[:3, 3].astype(np.float32)
         d = self.P2 - self.P @ (2.0 * p)  # |P - p|² - |p|²
         m = min(_BANK_CANDIDATES, len(d))

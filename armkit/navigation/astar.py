@@ -15,7 +15,7 @@ import math
 from collections.abc import Sequence
 
 from .._native import kernel
-from .grid import MOVES, STEP, OccupancyGrid, as_grid, padded_free
+from .grid import MOVES, STEP, OccupancyGrid, as_grid, padded_cells, padded_free, padded_index
 from .path import NavPath, failure, from_cells
 
 _C = kernel("armkit.navigation._gridsearch")  # the same search in C, when compiled
@@ -45,14 +45,14 @@ class AStarPlanner:
         sx, sy = self.grid.check_cell(start, "start")
         gx, gy = self.grid.check_cell(goal, "goal")
         W = self._w
-        s, g = (sy + 1) * W + sx + 1, (gy + 1) * W + gx + 1
+        s, g = padded_index(sx, sy, W), padded_index(gx, gy, W)
         search = _search if _C is None else _C.astar
         found, expanded = search(self._free, W, s, g)
         if found is None:
             return failure(
                 f"no path from {(sx, sy)} to {(gx, gy)}: the goal is not reachable", expanded
             )
-        return from_cells(self.grid, [(u % W - 1, u // W - 1) for u in found], expanded)
+        return from_cells(self.grid, padded_cells(found, W), expanded)
 
 
 def _search(free: Sequence[int], W: int, s: int, g: int) -> tuple[list[int] | None, int]:

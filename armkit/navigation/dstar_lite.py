@@ -32,7 +32,7 @@ import numpy as np
 from .._native import kernel
 from ..errors import InvalidInput
 from .distance_transform import DistanceTransformPlanner
-from .grid import MOVES, STEP, OccupancyGrid, as_grid, padded_free
+from .grid import MOVES, STEP, OccupancyGrid, as_grid, padded_cells, padded_free, padded_index
 from .path import NavPath, failure, from_cells
 
 _C = kernel("armkit.navigation._gridsearch")  # _Core in C, when compiled
@@ -95,7 +95,7 @@ class DStarLitePlanner:
             ) from None
         for cell in cells:
             x, y = self.grid.check_cell(cell, "cell", occupied_ok=True)
-            u = (y + 1) * W + x + 1
+            u = padded_index(x, y, W)
             if self._free[u] != value:
                 self._free[u] = value
                 self._changed.add(u)
@@ -113,7 +113,7 @@ class DStarLitePlanner:
         dist = dt.plan((gx, gy))
         padded = np.full((h + 2, w + 2), INF)
         padded[1:-1, 1:-1] = dist
-        self._goal = (gy + 1) * self._w + gx + 1
+        self._goal = padded_index(gx, gy, self._w)
         core = _Core if _C is None else _C.DStarLite
         self._core = core(self._free, self._w, padded.ravel(), self._goal)
         self._km = 0.0
@@ -142,7 +142,7 @@ class DStarLitePlanner:
             self.plan(self.goal)
             expanded = self._initial
         sx, sy = self._cell(start, "start")
-        s = (sy + 1) * self._w + sx + 1
+        s = padded_index(sx, sy, self._w)
         if not self._free[self._goal]:
             return failure(f"the goal {self.goal} has become occupied", expanded)
         if self._last is not None and s != self._last:
@@ -154,8 +154,7 @@ class DStarLitePlanner:
         expanded += core.compute(s, self._km)
         if core.cost(s) == INF:
             return failure(f"no path from {(sx, sy)} to {self.goal}: not reachable", expanded)
-        W = self._w
-        return from_cells(self.grid, [(u % W - 1, u // W - 1) for u in core.descend(s)], expanded)
+        return from_cells(self.grid, padded_cells(core.descend(s), self._w), expanded)
 
     def follow(
         self,
@@ -191,7 +190,7 @@ class DStarLitePlanner:
     # ----------------------------------------------------------------- helpers
     def _cell(self, cell: object, name: str) -> tuple[int, int]:
         x, y = self.grid.check_cell(cell, name, occupied_ok=True)
-        if not self._free[(y + 1) * self._w + x + 1]:
+        if not self._free[padded_index(x, y, self._w)]:
             raise InvalidInput(f"{name} {(x, y)} is an occupied cell; choose a free one")
         return x, y
 

@@ -18,6 +18,7 @@ kernel.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -245,6 +246,16 @@ def padded_free(occupied: np.ndarray) -> tuple[int, np.ndarray]:
     free = np.zeros((h + 2, w + 2), dtype=bool)
     free[1:-1, 1:-1] = ~occupied
     return w + 2, free.ravel()
+
+
+def padded_index(x: int, y: int, W: int) -> int:
+    """The flat index of cell (x, y) in a :func:`padded_free` grid of padded row width W."""
+    return (y + 1) * W + x + 1
+
+
+def padded_cells(indices: Iterable[int], W: int) -> list[tuple[int, int]]:
+    """The (x, y) cells of flat :func:`padded_free` indices, in order."""
+    return [(u % W - 1, u // W - 1) for u in indices]
 
 
 def moves(free: np.ndarray) -> list[tuple[int, int, float, np.ndarray]]:
