@@ -13,6 +13,10 @@
  *           geo_start, geo_spheres, obstacles)      the model with one scene's obstacles
  *   .candidates(Q, margin=0) -> bytearray (N)     one byte per configuration, 1: a candidate
  *   .clear(q, margin) -> bool                      q's spheres at least margin from all
+ *   .uncleared(q, margin, pairs) -> n              the n checked pairs closer than margin,
+ *                                                  their codes written into pairs (int32)
+ *   .segment(a, b, moved, rungs, min_step, left, right, qbuf, pairs, mesh)
+ *                                                  motion.segment's bisection (see below)
  *
  *   Q (N, nq) float64; joints (nj, 15) float64: R (9, row-major), t (3), unit axis (3) of
  *   M_j; jint (nj, 3) int32: parent, kind (0 revolute, 1 prismatic; row 0 the universe),
@@ -91,10 +95,14 @@ static void place_geometry(const Model *m, int g, const double *R, const double 
     }
 }
 
-/* 1 if the spheres at q come closer than `margin` to something they are checked against. */
-static int candidate(const Model *m, const double *q, double margin, double *R, double *p, double *C,
-                     double *Gc) {
+/* The checked pairs whose spheres at q come closer than `margin` (0: touching). With `out`,
+   their codes are written there and counted: k for the k-th geometry pair, P + o G + g for
+   geometry g against obstacle o (the scene checker's pair order, model._with_scene). With
+   out NULL, 1 at the first such pair, else 0. */
+static int uncleared(const Model *m, const double *q, double margin, double *R, double *p, double *C,
+                     double *Gc, int *out) {
     char placed[MAX_GEOMETRIES];
+    int found = 0;
     memset(placed, 0, (size_t)m->G);
     chain_placements(m->joints, m->jint, m->nj, q, R, p);
     for (Py_ssize_t g = 0; g < m->G; g++) place(R, p, m->coarse + 4 * g, m->cjoint[g], Gc + 3 * g);
@@ -105,7 +113,11 @@ static int candidate(const Model *m, const double *q, double margin, double *R, 
         place_geometry(m, gb, R, p, C, placed);
         for (int e = m->pair_start[k]; e < m->pair_start[k + 1]; e++) {
             int a = m->spairs[2 * e], b = m->spairs[2 * e + 1];
-            if (touches(C + 3 * a, C + 3 * b, m->spheres[4 * a + 3] + m->spheres[4 * b + 3] + margin)) return 1;
+            if (touches(C + 3 * a, C + 3 * b, m->spheres[4 * a + 3] + m->spheres[4 * b + 3] + margin)) {
+                if (!out) return 1;
+                out[found++] = (int)k;
+                break;
+            }
         }
     }
     for (Py_ssize_t o = 0; o < m->O; o++) {
@@ -117,11 +129,21 @@ static int candidate(const Model *m, const double *q, double margin, double *R, 
             place_geometry(m, (int)g, R, p, C, placed);
             for (int e = m->geo_start[g]; e < m->geo_start[g + 1]; e++) {
                 int s = m->geo_spheres[e];
-                if (signed_distance(ob, C + 3 * s) < m->spheres[4 * s + 3] + margin) return 1;
+                if (signed_distance(ob, C + 3 * s) < m->spheres[4 * s + 3] + margin) {
+                    if (!out) return 1;
+                    out[found++] = (int)(m->P + o * m->G + g);
+                    break;
+                }
             }
         }
     }
-    return 0;
+    return found;
+}
+
+/* 1 if the spheres at q come closer than `margin` to something they are checked against. */
+static int candidate(const Model *m, const double *q, double margin, double *R, double *p, double *C,
+                     double *Gc) {
+    return uncleared(m, q, margin, R, p, C, Gc, NULL);
 }
 
 /* ------------------------------------------------------------------ the Checker type */
@@ -293,6 +315,38 @@ static PyObject *checker_clear(Checker *c, PyObject *args) {
     return PyBool_FromLong(!hit);
 }
 
+/* A writable int32 buffer for every pair code (P + O G), held in b. */
+static int take_codes(const Checker *c, PyObject *o, Buf *b) {
+    Py_ssize_t n;
+    if (take(o, b, "i", 1, &n, "pairs")) return -1;
+    if (b->v.readonly || n < c->m.P + c->m.O * c->m.G) {
+        PyErr_Format(PyExc_ValueError, "pairs must be a writable int32 buffer of at least %zd items",
+                     c->m.P + c->m.O * c->m.G);
+        return -1;
+    }
+    return 0;
+}
+
+static PyObject *checker_uncleared(Checker *c, PyObject *args) {
+    PyObject *qo, *po;
+    double margin;
+    if (!PyArg_ParseTuple(args, "OdO", &qo, &margin, &po) || parse_margin(margin)) return NULL;
+    Buf q = {{0}}, pairs = {{0}};
+    Py_ssize_t N;
+    PyObject *out = NULL;
+    if (take(qo, &q, "d", c->m.nq ? c->m.nq : 1, &N, "q") || take_codes(c, po, &pairs)) goto done;
+    if (N != 1) {
+        PyErr_SetString(PyExc_ValueError, "q must be one configuration");
+        goto done;
+    }
+    SCRATCH(c);
+    out = PyLong_FromLong(uncleared(&c->m, q.v.buf, margin, R, p, C, Gc, pairs.v.buf));
+done:
+    if (q.held) PyBuffer_Release(&q.v);
+    if (pairs.held) PyBuffer_Release(&pairs.v);
+    return out;
+}
+
 /* motion._Tests.margin: the ladder's rung that certifies `need`, or a halving of the base. */
 static double ladder(const double *rungs, Py_ssize_t n_rungs, double need, double min_step) {
     if (need >= rungs[0]) {
@@ -310,21 +364,24 @@ typedef struct {
 } Interval;
 
 /* motion.segment's bisection (breadth first), the spheres first at every state and the
-   meshes through `mesh(margin) -> (certified margin, checks)`, which reads the state from
-   `qbuf`, only where the spheres do not clear the margin. Returns (1, 0, count) when the
+   meshes through `mesh(margin, n) -> (certified margin, checks)`, which reads the state from
+   `qbuf` and the codes of the n pairs the spheres do not clear from `pairs` (see uncleared),
+   only where there are such pairs. Returns (1, 0, count) when the
    segment is certified free, (0, s, count) for a collision at s, (2, s, count) for a motion
    still grazing below min_step at s. */
 static PyObject *checker_segment(Checker *c, PyObject *args) {
-    PyObject *ao, *bo, *ro, *qo, *mesh;
+    PyObject *ao, *bo, *ro, *qo, *po, *mesh;
     double moved, min_step, left0, right0;
-    if (!PyArg_ParseTuple(args, "OOdOdddOO", &ao, &bo, &moved, &ro, &min_step, &left0, &right0, &qo, &mesh))
+    if (!PyArg_ParseTuple(args, "OOdOdddOOO", &ao, &bo, &moved, &ro, &min_step, &left0, &right0, &qo, &po,
+                          &mesh))
         return NULL;
-    Buf a = {{0}}, b = {{0}}, r = {{0}}, qb = {{0}};
+    Buf a = {{0}}, b = {{0}}, r = {{0}}, qb = {{0}}, pairs = {{0}};
     Py_ssize_t na, nb, n_rungs, nq_buf, nq = c->m.nq ? c->m.nq : 1;
     PyObject *out = NULL;
     Interval *queue = NULL;
     if (take(ao, &a, "d", nq, &na, "a") || take(bo, &b, "d", nq, &nb, "b") ||
-        take(ro, &r, "d", 1, &n_rungs, "rungs") || take(qo, &qb, "d", nq, &nq_buf, "qbuf"))
+        take(ro, &r, "d", 1, &n_rungs, "rungs") || take(qo, &qb, "d", nq, &nq_buf, "qbuf") ||
+        take_codes(c, po, &pairs))
         goto done;
     if (na != 1 || nb != 1 || nq_buf != 1 || n_rungs < 1 || qb.v.readonly || !PyCallable_Check(mesh) ||
         !(moved >= 0.0) || !(min_step > 0.0)) {
@@ -353,11 +410,12 @@ static PyObject *checker_segment(Checker *c, PyObject *args) {
         for (Py_ssize_t i = 0; i < c->m.nq; i++) q[i] = qa[i] + mid * d[i];
         double margin = ladder(rungs, n_rungs, 0.5 * m, min_step), certified;
         long long checks;
-        if (!candidate(&c->m, q, margin, R, p, C, Gc)) {
+        int n_pairs = uncleared(&c->m, q, margin, R, p, C, Gc, pairs.v.buf);
+        if (!n_pairs) {
             certified = margin; /* the spheres clear it: so do the meshes */
             checks = 1;
         } else {
-            PyObject *res = PyObject_CallFunction(mesh, "d", margin);
+            PyObject *res = PyObject_CallFunction(mesh, "di", margin, n_pairs);
             if (!res) goto done;
             int ok = PyArg_ParseTuple(res, "dL", &certified, &checks);
             Py_DECREF(res);
@@ -396,12 +454,15 @@ done:
     if (b.held) PyBuffer_Release(&b.v);
     if (r.held) PyBuffer_Release(&r.v);
     if (qb.held) PyBuffer_Release(&qb.v);
+    if (pairs.held) PyBuffer_Release(&pairs.v);
     return out;
 }
 
 static PyMethodDef checker_methods[] = {
     {"segment", (PyCFunction)checker_segment, METH_VARARGS,
-     "segment(a, b, moved, rungs, min_step, left, right, qbuf, mesh) -> (status, s, checks)"},
+     "segment(a, b, moved, rungs, min_step, left, right, qbuf, pairs, mesh) -> (status, s, checks)"},
+    {"uncleared", (PyCFunction)checker_uncleared, METH_VARARGS,
+     "uncleared(q, margin, pairs) -> n: the codes of the n pairs closer than margin, into pairs"},
     {"candidates", (PyCFunction)checker_candidates, METH_VARARGS,
      "candidates(Q, margin=0) -> bytearray: 1 where the spheres come closer than margin"},
     {"clear", (PyCFunction)checker_clear, METH_VARARGS,

@@ -32,6 +32,7 @@ from .._validation import as_rng, as_scalar
 from ..errors import InvalidInput, ModelError
 from ..models.model import KinematicModel, as_model
 from .motion import MotionCheck, check_motion, joint_reach
+from .narrow import PairTests
 from .scene import Scene, SceneObject
 from .spheres import SphereModel, obstacles
 
@@ -222,10 +223,7 @@ class CollisionModel:
         by ``margin``) on them is so on the meshes; an exact collision found on them is
         confirmed on the meshes, so the answer is always the meshes'.
         """
-        if c.fast is None:
-            from .hulls import fast_geometry
-
-            c.fast, c.hulled = fast_geometry(c.geom, self._hulls, len(self._link))
+        self._fast(c)
         data = _data_with_margin(c.fast, margin)
         manager = pin.BroadPhaseManager_NaiveCollisionManager(self.km.model, c.fast, data)
         model, mdata, cc = self.km.model, self._model_data, pin.computeCollisions
@@ -243,6 +241,13 @@ class CollisionModel:
             )
 
         return confirmed
+
+    def _fast(self, c: _Checker) -> None:
+        """Give the cached checker its checking geometry (hulls of nearly convex meshes)."""
+        if c.fast is None:
+            from .hulls import fast_geometry
+
+            c.fast, c.hulled = fast_geometry(c.geom, self._hulls, len(self._link))
 
     def _pairs_at(self, q: np.ndarray, scene: Scene | None, margin: float = 0.0) -> list:
         """The checked pairs in collision at validated ``q``, or closer than ``margin`` [m]."""
@@ -268,10 +273,8 @@ class CollisionModel:
         if clearance == 0.0:
             if hit is None:
                 return lambda q: True
-            clear = self._sphere_clear(scene)  # a state the spheres clear is free
-            if clear is None:
-                return lambda q: not hit(q)
-            return lambda q: clear(q, 0.0) or not hit(q)
+            narrowed = self._narrowed(scene)
+            return (lambda q: not hit(q)) if narrowed is None else (lambda q: not narrowed(q))
 
         def free(q: np.ndarray) -> bool:
             if hit is not None and hit(q):
@@ -291,8 +294,8 @@ class CollisionModel:
         hit = self._first_hit(scene)
         if hit is None:
             return False
-        clear = self._sphere_clear(scene)
-        return False if clear is not None and clear(qv, 0.0) else hit(qv)
+        narrowed = self._narrowed(scene)
+        return hit(qv) if narrowed is None else narrowed(qv)
 
     def collisions(self, q: object, scene: Scene | None = None) -> list[tuple[str, str]]:
         """Every checked pair in collision at ``q``, as (link or object, link or object) names.
@@ -350,20 +353,52 @@ class CollisionModel:
         entry, obs = found
         return self.spheres.candidates(Q, obs, key=entry)
 
-    def _sphere_clear(self, scene: Scene | None) -> Callable[[np.ndarray, float], bool] | None:
-        """``(q, margin) -> True`` where the spheres certify every checked pair ``margin`` apart.
-
-        Then so is the geometry, which the spheres contain; False says nothing. None when the
-        test is not available (the C kernel is not compiled, or the scene holds parts the
-        spheres do not model). ``q`` is a validated float64 configuration, ``margin`` in m.
-        """
-        checker = self._sphere_checker(scene)
-        return None if checker is None else checker.clear
-
     def _sphere_checker(self, scene: Scene | None) -> Any:
-        """The C kernel's sphere ``Checker`` for ``scene`` (see :meth:`_sphere_clear`), or None."""
+        """The C kernel's sphere ``Checker`` for ``scene``, or None.
+
+        Its ``clear(q, margin)`` is True where the spheres certify every checked pair
+        ``margin`` [m] apart (then so is the geometry, which the spheres contain; False says
+        nothing), ``uncleared`` lists the pairs they do not certify (:mod:`.narrow`). None when
+        the C kernel is not compiled, or the scene holds parts the spheres do not model.
+        """
         found = self._sphere_obstacles(scene)
         return None if found is None else self.spheres.checker(*found)
+
+    def _pair_tests(self, scene: Scene | None) -> tuple[Any, PairTests] | None:
+        """(the sphere ``Checker``, coal's narrow phase on its uncleared pairs), or None.
+
+        None where the spheres do not apply (see :meth:`_sphere_checker`) or nothing is
+        checked; both built once per cached checker.
+        """
+        checker = self._sphere_checker(scene)
+        c = self._entry(scene)
+        if checker is None or not c.names:
+            return None
+        if c.pair_tests is None:
+            self._fast(c)
+            c.pair_tests = PairTests(self.km.model, c.fast, c.geom, c.hulled, len(c.names))
+        return checker, c.pair_tests
+
+    def _narrowed(self, scene: Scene | None) -> Callable[[np.ndarray], bool] | None:
+        """``q -> in collision?`` on the spheres, then coal on the pairs they do not clear.
+
+        The same answer as :meth:`_first_hit` (see :mod:`armkit.collision.narrow`); None
+        where :meth:`_pair_tests` is.
+        """
+        found = self._pair_tests(scene)
+        if found is None:
+            return None
+        checker, tests = found
+        uncleared, codes = checker.uncleared, tests.codes
+
+        def hit(q: np.ndarray) -> bool:
+            n = uncleared(q, 0.0, codes)
+            if not n:
+                return False
+            tests.place(q)
+            return tests.hit(n, 0.0)
+
+        return hit
 
     def _reach(self, scene: Scene | None) -> np.ndarray:
         """Per joint, a bound on the distance from its axis to any geometry it moves."""
@@ -410,13 +445,14 @@ class CollisionModel:
         if hit is None:
             return out
         checker = self._sphere_checker(scene)
-        maybe = (  # states the spheres clear are free: only the others go to the meshes
-            np.arange(len(Qv))
-            if checker is None
-            else np.flatnonzero(np.frombuffer(checker.candidates(c_float64(Qv)), dtype=bool))
-        )
-        for i in maybe:
-            out[i] = hit(Qv[i])
+        if checker is None:
+            for i in range(len(Qv)):
+                out[i] = hit(Qv[i])
+            return out
+        narrowed = self._narrowed(scene)
+        # states the spheres clear are free: only the others go to the meshes
+        for i in np.flatnonzero(np.frombuffer(checker.candidates(c_float64(Qv)), dtype=bool)):
+            out[i] = narrowed(Qv[i])
         return out
 
     def __repr__(self) -> str:
@@ -439,6 +475,7 @@ class _Checker:
     hits: dict = field(default_factory=dict)  # margin -> broad-phase test
     reach: np.ndarray | None = None
     fast: Any = None  # the geometry with hulls (armkit.collision.hulls)
+    pair_tests: Any = None  # coal on the pairs the spheres do not clear (narrow.py)
     tests: dict = field(default_factory=dict)  # resolution -> motion.py's _Tests
     _obstacles: list | None = None
 

@@ -20,9 +20,10 @@ least :math:`\delta_a` and :math:`\delta_b` apart and the interval's bound is be
 apart" is one broad-phase collision check with coal's security margin :math:`\delta` (a pair
 counts as colliding when closer than the margin), about as cheap as a plain check; with the
 compiled sphere kernel, spheres that clear the margin certify it first (they contain the
-geometry), and only the states they do not clear are checked on the meshes. The kernel also
-runs the bisection below (``_spheres.c``'s ``Checker.segment``, calling back the mesh checks),
-state for state as this module's Python loop does: the same verdicts, states and counts.
+geometry), and only the pairs they do not clear are checked on the meshes
+(:mod:`armkit.collision.narrow`). The kernel also runs the bisection below (``_spheres.c``'s
+``Checker.segment``, calling back the mesh checks), state for state as this module's Python
+loop does: the same verdicts, states and counts.
 
 **Bisection.** The segment's ends are checked exactly; then intervals are bisected breadth
 first (the middle, the quarters, ...: a collision in the middle is found first). The midpoint
@@ -215,19 +216,22 @@ class _Tests:
             margin *= 2.0
         self.exact = cm._first_hit(scene)
         self.weights = np.where(cm.km.prismatic, 1.0, cm._reach(scene))
-        self.by_margin = {m: cm._first_hit(scene, m) for m in self.rungs}
-        checker = cm._sphere_checker(scene)  # the C kernel's spheres, or None
-        self.spheres = None if checker is None else checker.clear  # (q, margin) -> certified
+        found = cm._pair_tests(scene)  # the C kernel's spheres and coal on the rest, or None
+        # without the kernel: the broad phase at each margin
+        self.by_margin = {} if found else {m: cm._first_hit(scene, m) for m in self.rungs}
+        self.uncleared = self.pairs = None
         self.native = None  # segment's bisection in C, when the sphere kernel is there
-        if checker is not None and self.exact is not None:
+        if found is not None and self.exact is not None:
+            checker, self.pairs = found
+            self.uncleared = checker.uncleared  # (q, margin, codes) -> pairs not cleared
             q = np.empty(cm.km.nq)  # the C loop writes each state here for the meshes
-            rungs = np.array(self.rungs)
+            rungs, codes = np.array(self.rungs), self.pairs.codes
 
-            def mesh(margin: float) -> tuple[float, int]:
-                return self.meshes(q, margin)
+            def mesh(margin: float, n: int) -> tuple[float, int]:
+                return self.meshes(q, margin, n)
 
             def native(a: np.ndarray, b: np.ndarray, moved: float, left: float, right: float):
-                return checker.segment(a, b, moved, rungs, MIN_STEP, left, right, q, mesh)
+                return checker.segment(a, b, moved, rungs, MIN_STEP, left, right, q, codes, mesh)
 
             self.native = native
 
@@ -258,20 +262,37 @@ class _Tests:
         closer than ``base``), or -1 (in collision).
         """
         margin = self.margin(need)
-        if self.spheres is not None and self.spheres(q, margin):
+        if self.uncleared is None:
+            return self.meshes(q, margin)
+        n = self.uncleared(q, margin, self.pairs.codes)
+        if not n:
             return margin, 1  # the spheres certify it (a microsecond): no mesh check needed
-        return self.meshes(q, margin)
+        return self.meshes(q, margin, n)
 
-    def meshes(self, q: np.ndarray, margin: float) -> tuple[float, int]:
-        """:meth:`clearance` on the meshes at ``margin`` (the ladder's rung for the need)."""
-        if not self.test(margin)(q):
+    def meshes(self, q: np.ndarray, margin: float, n: int | None = None) -> tuple[float, int]:
+        """:meth:`clearance` on the meshes at ``margin`` (the ladder's rung for the need).
+
+        With ``n``, only the n pairs listed in ``pairs.codes`` (those whose spheres do not
+        clear ``margin``; the others are at least that far apart: the same answer).
+        """
+        if n is None:
+
+            def hit(m: float) -> bool:
+                return self.test(m)(q)
+        else:
+            self.pairs.place(q)
+
+            def hit(m: float) -> bool:
+                return self.pairs.hit(n, m)
+
+        if not hit(margin):
             return margin, 1
         checks = 1
         if margin > self.base:
             checks += 1
-            if not self.by_margin[self.base](q):
+            if not hit(self.base):
                 return self.base, checks
-        return (0.0, checks + 1) if not self.exact(q) else (-1.0, checks + 1)
+        return (0.0, checks + 1) if not hit(0.0) else (-1.0, checks + 1)
 
 
 def _tests(cm: Any, scene: Any, res: float) -> _Tests:

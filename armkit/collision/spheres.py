@@ -23,8 +23,9 @@ radii grown by ``FLOAT32_SLACK`` to cover the rounding; the centres coordinate-m
 (3, N, S), so that every operation runs along a long axis: 5-10 µs). With the C kernel the
 spheres are the broad phase of every check: ``in_collision``, ``in_collision_batch``, the
 planner's state test and the motion checks' margin tests (a state whose spheres clear the
-margin needs no mesh check; the others go to coal, so every answer is the meshes'). Without
-it they serve distances only (``robot.distance``, which never exceed the true ones).
+margin needs no mesh check; the pairs they do not clear go to coal,
+:mod:`armkit.collision.narrow`, so every answer is the meshes'). Without it they serve
+distances only (``robot.distance``, which never exceed the true ones).
 """
 
 from __future__ import annotations

@@ -116,7 +116,7 @@ def test_sphere_clearance_certifies_the_margin_on_the_meshes():
     robot = Robot.load("puma560")
     cm = robot.collision
     s = scene()
-    clear = cm._sphere_clear(s)
+    clear = cm._sphere_checker(s).clear
     rng = np.random.default_rng(23)
     certified = 0
     for _ in range(150):
@@ -175,3 +175,50 @@ def test_the_c_bisection_checks_motions_exactly_as_the_python_one(name):
                 np.testing.assert_array_equal(fast.q, slow.q)
             verdicts.add(fast.free)
     assert verdicts == {True, False}
+
+
+def test_uncleared_lists_every_pair_the_meshes_find_within_the_margin():
+    """Checker.uncleared's codes name each pair closer than the margin on the geometry."""
+    robot = Robot.load("puma560")
+    cm, s = robot.collision, scene()
+    checker, tests = cm._pair_tests(s)
+    names = cm._checker(s)[2]
+    rng = np.random.default_rng(26)
+    listed = 0
+    for _ in range(150):
+        q = robot.random_q(rng)
+        for margin in (0.0, 0.01, 0.05):
+            n = checker.uncleared(q, margin, tests.codes)
+            codes = tests.codes[:n].tolist()
+            assert len(set(codes)) == n and all(0 <= k < len(names) for k in codes)
+            assert set(cm._pairs_at(q, s, margin)) <= {names[k] for k in codes}
+            assert (n == 0) == checker.clear(q, margin)
+            listed += n
+    assert listed > 50
+    with pytest.raises(ValueError, match="writable int32"):
+        checker.uncleared(q, 0.0, np.zeros(1, dtype=np.int32))
+
+
+@pytest.mark.parametrize("name", ["kr5", "puma560"])
+def test_motion_checks_on_the_uncleared_pairs_equal_the_broad_phase(name, monkeypatch):
+    """coal on the pairs the spheres leave (C bisection) = the broad phase on all (Python)."""
+    from armkit.collision.motion import _tests, segment
+
+    robot, plain = Robot.load(name), Robot.load(name)
+    s = scene()
+    cm = robot.collision
+    monkeypatch.setattr(plain.collision, "_pair_tests", lambda scene: None)
+    assert _tests(cm, s, 0.01).native is not None
+    assert _tests(plain.collision, s, 0.01).native is None
+    rng = np.random.default_rng(27)
+    for _ in range(40):
+        a = robot.random_q(rng)
+        b = a + rng.uniform(0.05, 0.6) * (robot.random_q(rng) - a)
+        fast = segment(cm, a, b, s, 0.01)
+        slow = segment(plain.collision, a, b, s, 0.01)
+        assert (fast.free, fast.s, fast.states, fast.pairs) == (
+            slow.free,
+            slow.s,
+            slow.states,
+            slow.pairs,
+        )
