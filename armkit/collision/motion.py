@@ -87,7 +87,7 @@ def joint_reach(model: Any, geom: Any) -> np.ndarray:
         g = o.geometry
         g.computeLocalAABB()
         corners = np.abs(np.array([g.aabb_local.min_, g.aabb_local.max_])).max(axis=0)
-        radius = float(np.linalg.norm(corners * np.asarray(o.meshScale)))
+        radius = float(np.linalg.norm(corners))  # coal's geometry is scaled already
         reach = float(np.linalg.norm(o.placement.translation)) + radius
         rho[o.parentJoint] = max(rho[o.parentJoint], reach)
     r = np.zeros(model.njoints)

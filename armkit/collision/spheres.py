@@ -172,7 +172,7 @@ class SphereModel:
         self.padding = float(padding)
         centres, radii, joint, owner = [], [], [], []
         for g, o in enumerate(cm.geometry.geometryObjects):
-            P = surface_points(o.geometry) * np.asarray(o.meshScale)
+            P = surface_points(o.geometry)  # coal's geometry is scaled already (meshScale)
             M = o.placement
             P = P @ np.asarray(M.rotation).T + np.asarray(M.translation)  # in the joint frame
             c, r = fit_spheres(P, SAMPLE_SPACING, self.padding)

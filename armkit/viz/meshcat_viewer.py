@@ -174,8 +174,8 @@ class Viewer:
                 continue
             geom = obj.geometry
             geom.computeLocalAABB()
-            lo = np.asarray(geom.aabb_local.min_) * obj.meshScale
-            hi = np.asarray(geom.aabb_local.max_) * obj.meshScale
+            lo = np.asarray(geom.aabb_local.min_)  # coal's geometry is scaled already
+            hi = np.asarray(geom.aabb_local.max_)
             T = viz.visual_data.oMg[k].homogeneous.copy()
             T[:3, 3] = T[:3, :3] @ (0.5 * (lo + hi)) + T[:3, 3]
             node = root[f"g{k}"]
@@ -490,8 +490,8 @@ class Viewer:
         for gid, obj in enumerate(viz.visual_model.geometryObjects):
             geom = obj.geometry
             geom.computeLocalAABB()
-            lo = np.asarray(geom.aabb_local.min_) * obj.meshScale
-            hi = np.asarray(geom.aabb_local.max_) * obj.meshScale
+            lo = np.asarray(geom.aabb_local.min_)  # coal's geometry is scaled already
+            hi = np.asarray(geom.aabb_local.max_)
             M = viz.visual_data.oMg[gid]
             pts.append((lo + corners * (hi - lo)) @ M.rotation.T + M.translation)
         if not pts:  # a robot without visual geometry: its joint origins

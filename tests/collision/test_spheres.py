@@ -44,7 +44,7 @@ def test_every_surface_point_is_inside_the_spheres(name):
     sm = SphereModel(cm)
     rng = np.random.default_rng(15)
     for g, o in enumerate(cm.geometry.geometryObjects):
-        P = random_surface_points(o.geometry, rng) * np.asarray(o.meshScale)
+        P = random_surface_points(o.geometry, rng)  # coal's vertices carry the URDF's scale
         P = P @ np.asarray(o.placement.rotation).T + np.asarray(o.placement.translation)
         mine = sm.owner == g
         d = np.linalg.norm(P[:, None] - sm.centres[mine][None], axis=2) - sm.radii[mine][None]
