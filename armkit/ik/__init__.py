@@ -6,15 +6,17 @@ from typing import TYPE_CHECKING, Any
 from .analytic import solve_analytic
 from .copies import copies_within_limits, nearest_copies
 from .numerical import SOLVERS, parse_mask, pose_error, solve_box_qp, solve_ik
-from .result import REASONS, AnalyticSolution, IKPathResult, IKResult
+from .result import REASONS, AnalyticSolution, IKResult
 
 if TYPE_CHECKING:
     from .path import ik_batch, ik_path
+    from .path_result import IKPathResult
     from .rrmc import ResolvedRateController, RRMCResult, RRMCStep
 
 # paths, batches and resolved-rate control load on first use: robot.ik's first call waits for
 # less (PEP 562)
 _LAZY = {
+    "IKPathResult": ".path_result",
     "ik_batch": ".path",
     "ik_path": ".path",
     "ResolvedRateController": ".rrmc",

@@ -14,6 +14,9 @@
  *     P (N, 3), R (N, 9) float32 positions and row-major rotations in cell order; order (N)
  *     int32 bank index of each; start (g³ + 1) int32; grid (7) float64: lower corner (3),
  *     cell size (3), g; T the 4x4 float64 target pose.
+ *   bucket(P, R, grid, P_out, R_out, order, start)   builds the grid: the bank (P, R in bank
+ *     order) sorted by cell into P_out, R_out, order and start (all written), by counting
+ *     cells: the cells and the order of seeds.py's _grid, its reference (a stable argsort).
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -159,8 +162,65 @@ done:
     return out;
 }
 
+
+/* The cell of a float32 position, as seeds._grid computes it: clip(floor((p - lo) / h), 0, g-1). */
+static Py_ssize_t cell_of(const float *x, const double *lo, const double *h, int g) {
+    Py_ssize_t c[3];
+    for (int a = 0; a < 3; a++) {
+        double f = floor(((double)x[a] - lo[a]) / h[a]);
+        c[a] = f < 0.0 ? 0 : f > g - 1 ? g - 1 : (Py_ssize_t)f;
+    }
+    return (c[0] * g + c[1]) * g + c[2];
+}
+
+static PyObject *bucket(PyObject *self, PyObject *args) {
+    PyObject *o[7];
+    if (!PyArg_ParseTuple(args, "OOOOOOO", &o[0], &o[1], &o[2], &o[3], &o[4], &o[5], &o[6])) return NULL;
+    static const char *fmt[7] = {"f", "f", "d", "f", "f", "i", "i"};
+    static const char *what[7] = {"P", "R", "grid", "P_out", "R_out", "order", "start"};
+    Py_buffer b[7];
+    int held = 0;
+    PyObject *out = NULL;
+    int *count = NULL;
+    for (; held < 7; held++)
+        if (get_buffer(o[held], &b[held], fmt[held], held >= 3, what[held])) goto done;
+    Py_ssize_t N = b[0].len / 12;
+    const double *grid = b[2].buf;
+    double gd = b[2].len == 7 * 8 ? grid[6] : 0.0;
+    int g = (int)gd;
+    Py_ssize_t cells = (Py_ssize_t)g * g * g;
+    if (b[0].len != 12 * N || b[1].len != 36 * N || b[2].len != 7 * 8 || !(gd >= 1.0 && gd <= 1024.0 && gd == g) ||
+        b[3].len != b[0].len || b[4].len != b[1].len || b[5].len != 4 * N || b[6].len != 4 * (cells + 1)) {
+        PyErr_SetString(PyExc_ValueError, "bucket: P (N, 3), R (N, 9), grid (7: lo, h, g), outputs to match");
+        goto done;
+    }
+    const float *P = b[0].buf, *R = b[1].buf;
+    float *Po = b[3].buf, *Ro = b[4].buf;
+    int *order = b[5].buf, *start = b[6].buf;
+    count = calloc((size_t)cells + 1, sizeof(int));
+    if (!count) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    for (Py_ssize_t i = 0; i < N; i++) count[cell_of(P + 3 * i, grid, grid + 3, g) + 1]++;
+    for (Py_ssize_t c = 0; c < cells; c++) count[c + 1] += count[c];
+    memcpy(start, count, (size_t)(cells + 1) * sizeof(int));
+    for (Py_ssize_t i = 0; i < N; i++) { /* in bank order within each cell: stable */
+        Py_ssize_t j = count[cell_of(P + 3 * i, grid, grid + 3, g)]++;
+        memcpy(Po + 3 * j, P + 3 * i, 3 * sizeof(float));
+        memcpy(Ro + 9 * j, R + 9 * i, 9 * sizeof(float));
+        order[j] = (int)i;
+    }
+    out = Py_NewRef(Py_None);
+done:
+    free(count);
+    for (int i = 0; i < held; i++) PyBuffer_Release(&b[i]);
+    return out;
+}
+
 static PyMethodDef methods[] = {
     {"nearest", nearest, METH_VARARGS, "nearest(P, R, order, start, grid, T, k, m, w) -> indices"},
+    {"bucket", bucket, METH_VARARGS, "bucket(P, R, grid, P_out, R_out, order, start): the grid, by cell"},
     {NULL, NULL, 0, NULL},
 };
 

@@ -16,7 +16,8 @@ from ..errors import InvalidInput
 from ..models.model import KinematicModel, as_model
 from ..spatial import SE3
 from .numerical import solve_ik
-from .result import IKPathResult, IKResult
+from .path_result import IKPathResult
+from .result import IKResult
 
 
 def _targets(poses: object, name: str) -> list[SE3]:

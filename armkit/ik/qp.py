@@ -13,7 +13,6 @@ import warnings
 from collections.abc import Callable
 from typing import Any
 
-import daqp
 import numpy as np
 
 try:  # the ufunc np.clip wraps: a third of its cost on the 7-vectors of an IK step
@@ -26,6 +25,18 @@ from .._validation import as_matrix, as_vector
 from ..errors import InvalidInput, SolverError
 
 _C = kernel("armkit.ik._cholesky")  # the Cholesky solve in C, when compiled
+
+
+def _daqp_solve(*args: Any) -> tuple:
+    """``daqp.solve``, daqp imported on the first step that needs the QP.
+
+    (Importing it up front cost 1.5-2 ms of a robot's first IK request; most steps stay
+    inside the limits and never call it. After the first call the import is a lookup.)
+    """
+    import daqp
+
+    return daqp.solve(*args)
+
 
 #: QP solvers armkit accepts by name (those installed are usable).
 SOLVERS = ("daqp", "osqp", "proxqp", "quadprog")
@@ -79,7 +90,7 @@ def solve_box_qp(
     ubq = np.minimum(ub, BIG)
     if solver == "daqp":
         Hs = H
-        x, _, flag, info = daqp.solve(H, g, _EMPTY[len(g)], ubq, lbq, _SENSE[len(g)])
+        x, _, flag, info = _daqp_solve(H, g, _EMPTY[len(g)], ubq, lbq, _SENSE[len(g)])
         ok = flag == 1
         details: dict[str, Any] = {"exitflag": flag, "info": info}
     else:
@@ -139,7 +150,7 @@ def bounded_step(
     if solver == "daqp":
         n = len(q)
         lob, hib = np.maximum(lo, -BIG), np.minimum(hi, BIG)
-        sol, _, flag, _ = daqp.solve(H, g, _EMPTY[n], hib - q, lob - q, _SENSE[n])
+        sol, _, flag, _ = _daqp_solve(H, g, _EMPTY[n], hib - q, lob - q, _SENSE[n])
         if flag == 1:
             return clip(q + sol, lo, hi)
         H = H.copy()  # ill-conditioned at tiny damping: retry better conditioned

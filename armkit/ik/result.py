@@ -1,8 +1,8 @@
-"""Result records of the IK solvers."""
+"""Result records of the IK solvers (a path's: :mod:`armkit.ik.path_result`)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
@@ -24,7 +24,7 @@ REASONS: dict[str, str] = {
 }
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)  # its own __repr__ (and no generated one to build)
 class IKResult:
     """The outcome of one IK request.
 
@@ -91,33 +91,3 @@ class AnalyticSolution(NamedTuple):
 
     name: str
     q: np.ndarray
-
-
-@dataclass(frozen=True)
-class IKPathResult:
-    """IK along a sequence of poses, each solve warm-started from the previous solution.
-
-    Attributes:
-        q: (N, nq) joint coordinates, one row per pose.
-        success: (N,) bool, per pose.
-        results: The per-pose :class:`IKResult`.
-        jumps: Indices k where ``max|q[k] - q[k-1]|`` exceeds ``jump_threshold`` (a branch
-            change or a discontinuity a controller cannot follow).
-        jump_threshold: The threshold used [rad or m].
-        collision_index: With a scene: the first pose whose every solution was in collision,
-            or None.
-        collision_pairs: The colliding pairs at that pose's returned q.
-    """
-
-    q: np.ndarray
-    success: np.ndarray
-    results: tuple[IKResult, ...] = field(repr=False)
-    jumps: tuple[int, ...]
-    jump_threshold: float
-    collision_index: int | None = None
-    collision_pairs: tuple[tuple[str, str], ...] = ()
-
-    @property
-    def all_success(self) -> bool:
-        """True if every pose was solved."""
-        return bool(np.all(self.success))

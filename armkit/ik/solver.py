@@ -11,13 +11,13 @@ import time
 from functools import cached_property
 from typing import Any
 
-import daqp
 import numpy as np
 import pinocchio as pin
 
 from ..models.model import KinematicModel
 from ..spatial import SE3
 from ..spatial._math import TWO_PI
+from . import qp as _qp
 from .qp import _EMPTY, _SENSE, bounded_step, cholesky, clip
 from .seeds import SeedBank, seed_bank
 
@@ -297,7 +297,7 @@ class Problem:
             if xc.tobytes() != x.tobytes():  # a limit is active: the QP decides
                 sol = None
                 if use_daqp:
-                    sol, _, flag, _ = daqp.solve(H, g, empty, hib - q, lob - q, sense)
+                    sol, _, flag, _ = _qp._daqp_solve(H, g, empty, hib - q, lob - q, sense)
                     if flag != 1:
                         sol = None
                 if sol is None:

@@ -94,40 +94,66 @@ def chain_placements(
     every product with a constant matrix is one BLAS call on the stacked (3N, 3) rotations
     (NumPy's batched matmul of small matrices is slow).
     """
-    model = km.model
     N = Q.shape[0]
-    frame = model.frames[fid]
-    chain = []  # the joints from the root to the frame's parent joint
-    j = frame.parentJoint
-    while j > 0:
-        chain.append(j)
-        j = model.parents[j]
-    axes = _joint_axes(km)
+    chain, F_rot, F_trans = _chain_to(km, fid, dtype)
     R = np.tile(np.eye(3, dtype=dtype), (N, 1, 1))
     p = np.zeros((N, 3), dtype=dtype)
-    for j in reversed(chain):
-        M = model.jointPlacements[j]
-        joint = model.joints[j]
-        kind, a = axes[j]
-        q = Q[:, joint.idx_q].astype(dtype)
+    for i_q, prismatic, t, MB, Bt, a in chain:
+        q = Q[:, i_q].astype(dtype)
         Rs = R.reshape(3 * N, 3)
-        p += (Rs @ M.translation.astype(dtype)).reshape(N, 3)
-        if kind == "P":
-            R = (Rs @ M.rotation.astype(dtype)).reshape(N, 3, 3)
-            p += q[:, None] * (R.reshape(3 * N, 3) @ a.astype(dtype)).reshape(N, 3)
+        p += (Rs @ t).reshape(N, 3)
+        R = (Rs @ MB).reshape(N, 3, 3)  # R M (B), and for a revolute joint Rz(q), Bᵀ
+        if prismatic:
+            p += q[:, None] * (R.reshape(3 * N, 3) @ a).reshape(N, 3)
             continue
-        B = _basis_to(a)
-        R = (Rs @ (M.rotation @ B).astype(dtype)).reshape(N, 3, 3)  # R M B, Rz(q), Bᵀ
         c, s = np.cos(q)[:, None], np.sin(q)[:, None]
         x, y = R[:, :, 0].copy(), R[:, :, 1]
         R[:, :, 0] = c * x + s * y
         R[:, :, 1] = c * y - s * x
-        if not np.array_equal(B, np.eye(3)):
-            R = (R.reshape(3 * N, 3) @ B.T.astype(dtype)).reshape(N, 3, 3)
-    F = frame.placement
+        if Bt is not None:
+            R = (R.reshape(3 * N, 3) @ Bt).reshape(N, 3, 3)
     Rs = R.reshape(3 * N, 3)
-    R_out = (Rs @ F.rotation.astype(dtype)).reshape(N, 3, 3)
-    return R_out, p + (Rs @ F.translation.astype(dtype)).reshape(N, 3)
+    return (Rs @ F_rot).reshape(N, 3, 3), p + (Rs @ F_trans).reshape(N, 3)
+
+
+def _chain_to(km: KinematicModel, fid: int, dtype: type) -> tuple[list, np.ndarray, np.ndarray]:
+    """The constants of :func:`chain_placements` for frame ``fid`` in ``dtype``, cached.
+
+    Per joint from the root to the frame's parent joint: (q index, prismatic, placement
+    translation, rotation times the axis basis B (just the rotation for a prismatic joint),
+    Bᵀ or None when B = I, axis); then the frame's placement in its joint.
+    """
+    cache = km.__dict__.setdefault("_chain_to", {})
+    key = (fid, np.dtype(dtype).str)
+    found = cache.get(key)
+    if found is not None:
+        return found
+    model = km.model
+    frame = model.frames[fid]
+    joints = []  # the joints from the root to the frame's parent joint
+    j = frame.parentJoint
+    while j > 0:
+        joints.append(j)
+        j = model.parents[j]
+    axes = _joint_axes(km)
+    chain = []
+    for j in reversed(joints):
+        M = model.jointPlacements[j]
+        kind, a = axes[j]
+        B = np.eye(3) if kind == "P" else _basis_to(a)
+        chain.append(
+            (
+                model.joints[j].idx_q,
+                kind == "P",
+                M.translation.astype(dtype),
+                (M.rotation @ B).astype(dtype),
+                None if np.array_equal(B, np.eye(3)) else B.T.astype(dtype),
+                a.astype(dtype),
+            )
+        )
+    F = frame.placement
+    found = cache[key] = (chain, F.rotation.astype(dtype), F.translation.astype(dtype))
+    return found
 
 
 def fk_many(km: KinematicModel, Q: np.ndarray, fid: int) -> np.ndarray:

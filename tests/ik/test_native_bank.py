@@ -69,3 +69,26 @@ def test_the_grid_query_refuses_arrays_that_do_not_fit():
         C.nearest(P[:-1], R, order, start, grid, T, 5, 128, 0.1)
     with pytest.raises(ValueError, match="float32"):
         C.nearest(P.astype(float), R, order, start, grid, T, 5, 128, 0.1)
+
+
+@pytest.mark.parametrize("name", ["puma560", "ur5_dh", "kr5"])
+def test_the_c_grid_is_the_stable_argsort_of_the_cells(name):
+    """bucket's counting sort gives _grid_numpy's arrays exactly (cells, order, start)."""
+    from armkit.ik.seeds import _grid, _grid_numpy
+
+    robot = Robot.load(name)
+    bank = SeedBank(robot.model, robot.model.model.nframes - 1)
+    rng = np.random.default_rng(5)
+    for P, R in ((bank.P, bank.R), (bank.P[:37], bank.R[:37])):
+        P = P.copy()
+        P[rng.integers(0, len(P), 5)] = P[0]  # ties: equal cells keep the bank order
+        for fast, slow in zip(_grid(P, R), _grid_numpy(P, R), strict=True):
+            np.testing.assert_array_equal(fast, slow)
+    with pytest.raises(ValueError, match="bucket"):
+        C.bucket(
+            bank.P,
+            bank.R,
+            np.zeros(7),
+            *[np.empty(1, np.float32)] * 2,
+            *[np.empty(1, np.int32)] * 2,
+        )
