@@ -88,3 +88,12 @@ def fast_geometry(geom: Any, cache: dict[int, Any], shared: int) -> tuple[Any, b
     for pair in geom.collisionPairs:
         fast.addCollisionPair(pair)
     return fast, replaced
+
+
+def robot_hulls(cm: Any) -> list[Any | None]:
+    """The hull (or None) of each robot geometry of a collision model, cached on it."""
+    objects = cm.geometry.geometryObjects
+    for k, o in enumerate(objects):
+        if k not in cm._hulls:
+            cm._hulls[k] = hull_of(o.geometry)
+    return [cm._hulls[k] for k in range(len(objects))]

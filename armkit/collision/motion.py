@@ -20,8 +20,9 @@ least :math:`\delta_a` and :math:`\delta_b` apart and the interval's bound is be
 apart" is one broad-phase collision check with coal's security margin :math:`\delta` (a pair
 counts as colliding when closer than the margin), about as cheap as a plain check; with the
 compiled sphere kernel, spheres that clear the margin certify it first (they contain the
-geometry), and only the pairs they do not clear are checked on the meshes
-(:mod:`armkit.collision.narrow`). The kernel also runs the bisection below (``_spheres.c``'s
+geometry), the pairs they do not clear go to GJK in C, and only those it leaves undecided to
+coal (:mod:`armkit.collision.narrow`): one pass per state decides the whole ladder below when
+it can (``Checker.state``). The kernel also runs the bisection below (``_spheres.c``'s
 ``Checker.segment``, calling back the mesh checks), state for state as this module's Python
 loop does: the same verdicts, states and counts.
 
@@ -219,11 +220,11 @@ class _Tests:
         found = cm._pair_tests(scene)  # the C kernel's spheres and coal on the rest, or None
         # without the kernel: the broad phase at each margin
         self.by_margin = {} if found else {m: cm._first_hit(scene, m) for m in self.rungs}
-        self.uncleared = self.pairs = None
+        self.state = self.pairs = None
         self.native = None  # segment's bisection in C, when the sphere kernel is there
         if found is not None and self.exact is not None:
             checker, self.pairs = found
-            self.uncleared = checker.uncleared  # (q, margin, codes) -> pairs not cleared
+            self.state = checker.state  # the ladder on the spheres and GJK, where they decide
             q = np.empty(cm.km.nq)  # the C loop writes each state here for the meshes
             rungs, codes = np.array(self.rungs), self.pairs.codes
 
@@ -262,12 +263,12 @@ class _Tests:
         closer than ``base``), or -1 (in collision).
         """
         margin = self.margin(need)
-        if self.uncleared is None:
+        if self.state is None:
             return self.meshes(q, margin)
-        n = self.uncleared(q, margin, self.pairs.codes)
-        if not n:
-            return margin, 1  # the spheres certify it (a microsecond): no mesh check needed
-        return self.meshes(q, margin, n)
+        decided, certified, k = self.state(q, margin, self.base, self.pairs.codes)
+        if decided:  # the spheres and GJK (a microsecond or two): no mesh check needed
+            return certified, k
+        return self.meshes(q, margin, k)  # coal on the k pairs they leave
 
     def meshes(self, q: np.ndarray, margin: float, n: int | None = None) -> tuple[float, int]:
         """:meth:`clearance` on the meshes at ``margin`` (the ladder's rung for the need).

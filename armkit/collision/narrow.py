@@ -1,19 +1,25 @@
-r"""coal's narrow phase on the pairs the sphere model does not clear.
+r"""The narrow phase on the pairs the sphere model does not clear: GJK in C, then coal.
 
 The spheres contain every collision geometry (:mod:`armkit.collision.spheres`), so a checked
 pair whose spheres are at least a margin apart is at least that far apart on the meshes too.
-Only the other pairs need coal: the C kernel's ``Checker.uncleared`` lists them (by their
-index in the scene checker's pairs, see :func:`armkit.collision.model._with_scene`), and this
-module places the geometry once and runs coal's narrow phase on just those pairs
-(``pinocchio.computeCollision`` on one pair, with the margin's collision request), instead of
-the broad phase over every geometry (an axis-aligned box update for each and a test for each
-pair of boxes). On the Panda among a table's boxes: 0.7 µs to place the geometry and about
-0.3 µs a pair, against 7-8 µs for the broad phase (benchmarks/planning.py).
+Only the other pairs need a narrow phase. The C kernel runs GJK (Gilbert, Johnson and
+Keerthi's distance algorithm) on them first, on the checking geometry itself (the hulls of
+nearly convex meshes, boxes, cylinders, the scene's primitives): it bounds each pair's distance
+from below (a separating direction) and from above (a pair of points), exactly whatever the
+iteration does, so "at least the margin apart" and "closer than the margin" are both decided
+where the bounds allow (``_spheres.c``'s GJK section). What it leaves -- touching pairs, a
+distance within round-off of the margin, shapes it does not model (concave meshes,
+capsules, mesh obstacles) -- comes here: ``Checker.uncleared`` lists those pairs by their
+index in the scene checker's pairs (see :func:`armkit.collision.model._with_scene`), and
+this module places the geometry once and runs coal's narrow phase on just them
+(``pinocchio.computeCollision`` on one pair, with the margin's collision request) instead of
+the broad phase over every geometry.
 
 The answer is the broad phase's: every pair it could find colliding (or closer than the
-margin) is either listed or certified apart by its spheres. As there, the checks run on the
-hulls of nearly convex meshes (:mod:`armkit.collision.hulls`) and an exact collision found on a
-hull is confirmed on that pair's meshes.
+margin) is either listed or certified apart by its spheres or by GJK. As there, the checks
+run on the hulls of nearly convex meshes (:mod:`armkit.collision.hulls`) and an exact
+collision found on a hull is confirmed on that pair's meshes (GJK never decides a collision:
+touching pairs always come here).
 """
 
 from __future__ import annotations

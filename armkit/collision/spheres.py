@@ -23,7 +23,7 @@ radii grown by ``FLOAT32_SLACK`` to cover the rounding; the centres coordinate-m
 (3, N, S), so that every operation runs along a long axis: 5-10 µs). With the C kernel the
 spheres are the broad phase of every check: ``in_collision``, ``in_collision_batch``, the
 planner's state test and the motion checks' margin tests (a state whose spheres clear the
-margin needs no mesh check; the pairs they do not clear go to coal,
+margin needs no mesh check; the pairs they do not clear go to GJK and coal,
 :mod:`armkit.collision.narrow`, so every answer is the meshes'). Without it they serve
 distances only (``robot.distance``, which never exceed the true ones).
 """
@@ -365,6 +365,7 @@ def _pack_for_c(sm: SphereModel) -> tuple[np.ndarray, ...] | None:
     chain = chain_arrays(sm.cm.km)
     if chain is None:
         return None  # (joints of several coordinates, e.g. unbounded ones as cos/sin)
+    shapes, verts, adj_start, adj = _convex_shapes(sm.cm)
     i32 = np.int32
     by_owner = np.argsort(sm.owner, kind="stable")
     n_geom = len(sm.coarse_radius)
@@ -379,10 +380,72 @@ def _pack_for_c(sm: SphereModel) -> tuple[np.ndarray, ...] | None:
         np.ascontiguousarray(np.c_[sm.ia, sm.ib], dtype=i32).reshape(-1, 2),
         np.searchsorted(sm.owner[by_owner], np.arange(n_geom + 1)).astype(i32),
         by_owner.astype(i32),
+        shapes,
+        verts,
+        adj_start,
+        adj,
     )
 
 
-_SHAPES = {"sphere": 0, "box": 1, "cylinder": 2}
+def _convex_shapes(cm: Any) -> tuple[np.ndarray, ...]:
+    """(shapes (G, 11), verts (V, 3), adj_start (V + 1,), adj): the robot's geometry for GJK.
+
+    Each geometry as ``_spheres.c``'s GJK sees it, in its joint's frame: the vertices of its
+    hull (:mod:`armkit.collision.hulls`; a nearly convex mesh is checked as its hull) with the
+    hull's edges (vertex i's neighbours, as indices among the geometry's vertices, are
+    ``adj[adj_start[i]:adj_start[i + 1]]``), or a box's corners; a sphere or cylinder by
+    centre, axis, radius and half length; anything else (a concave mesh, a capsule, ...) as
+    kind 0, left to coal. A row: kind (0 none, 1 vertices, 2 sphere, 3 cylinder), first vertex,
+    count, radius, half length, centre (3), axis (3).
+    """
+    from scipy.spatial import ConvexHull
+
+    from .hulls import robot_hulls
+
+    shapes, verts, adj, degree = [], [], [], []
+    start = 0
+    for o, hull in zip(cm.geometry.geometryObjects, robot_hulls(cm), strict=True):
+        R, t = np.asarray(o.placement.rotation), np.asarray(o.placement.translation)
+        g, kind = o.geometry, type(o.geometry).__name__
+        row = np.zeros(11)
+        row[5:8], row[8:11] = t, R[:, 2]
+        if hull is not None:
+            points = np.asarray(hull.points(), dtype=float)
+            qh = ConvexHull(points)
+            local = points[qh.vertices]  # the extreme points only, each on the hull's edges
+            index = {int(v): k for k, v in enumerate(qh.vertices)}
+            nbrs: list[set[int]] = [set() for _ in local]
+            for tri in qh.simplices:
+                a, b, c = (index[int(v)] for v in tri)
+                nbrs[a] |= {b, c}
+                nbrs[b] |= {a, c}
+                nbrs[c] |= {a, b}
+            adj += [sorted(n) for n in nbrs]
+        elif kind == "Box":
+            corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
+            local = corners * np.asarray(g.halfSide)
+            adj += [[] for _ in local]  # few enough to look at all
+        else:
+            local = None
+            if kind == "Sphere":
+                row[0], row[3] = 2, float(g.radius)
+            elif kind == "Cylinder":
+                row[0], row[3], row[4] = 3, float(g.radius), float(g.halfLength)
+        if local is not None:
+            verts.append(local @ R.T + t)
+            row[:3] = (1, start, len(local))
+            start += len(local)
+        shapes.append(row)
+    degree = [len(n) for n in adj]
+    adj_start = np.concatenate([[0], np.cumsum(degree)]).astype(np.int32)
+    flat = np.array([k for n in adj for k in n], dtype=np.int32)
+    V = np.vstack(verts) if verts else np.zeros((0, 3))
+    return np.array(shapes).reshape(-1, 11), np.ascontiguousarray(V), adj_start, flat
+
+
+#: ``_spheres.c``'s obstacle codes; a mesh is its bounding box for the spheres (and left to
+#: coal by GJK).
+_SHAPES = {"sphere": 0, "box": 1, "cylinder": 2, "mesh": 3}
 
 
 def _packed_obstacles(obstacles: list) -> np.ndarray:
@@ -411,7 +474,7 @@ def _signed3(shape: str, size: Any, T: np.ndarray, P: np.ndarray) -> np.ndarray:
     x, y, z = R.T @ (P - t)  # in the obstacle's frame
     if shape == "sphere":
         return np.sqrt(x * x + y * y + z * z) - size[0]
-    if shape == "box":
+    if shape in ("box", "mesh"):  # a mesh as its bounding box
         hx, hy, hz = 0.5 * np.asarray(size, dtype=float)
         qx, qy, qz = np.abs(x) - hx, np.abs(y) - hy, np.abs(z) - hz
         ox, oy, oz = np.maximum(qx, 0.0), np.maximum(qy, 0.0), np.maximum(qz, 0.0)
@@ -436,7 +499,8 @@ def _place(R: np.ndarray, p: np.ndarray, groups: list, count: int) -> np.ndarray
 def obstacles(scene: Any) -> list[tuple[str, tuple[float, ...], np.ndarray]]:
     """The free objects of a scene as (shape, size, T_world_object) for :class:`SphereModel`.
 
-    A mesh is checked as its bounding box (conservative).
+    A mesh is checked as its bounding box (conservative): ("mesh", the box's size, the box's
+    pose).
     """
     out = []
     for o in scene:
@@ -451,7 +515,7 @@ def obstacles(scene: Any) -> list[tuple[str, tuple[float, ...], np.ndarray]]:
             lo, hi = np.asarray(g.aabb_local.min_), np.asarray(g.aabb_local.max_)
             box = np.eye(4)
             box[:3, 3] = 0.5 * (lo + hi)
-            out.append(("box", tuple((hi - lo).tolist()), T @ box))
+            out.append(("mesh", tuple((hi - lo).tolist()), T @ box))  # as its box
         else:
             out.append((o.shape, o.size, T))
     return out
@@ -462,7 +526,7 @@ def _nearest_on(shape: str, size: tuple, P: np.ndarray) -> np.ndarray:
     if shape == "sphere":
         n = np.linalg.norm(P, axis=1, keepdims=True)
         return P / np.maximum(n, 1e-12) * size[0]
-    if shape == "box":
+    if shape in ("box", "mesh"):  # a mesh as its bounding box
         h = 0.5 * np.asarray(size)
         Q = np.clip(P, -h, h)
         inside = np.all(np.abs(P) < h, axis=1)
@@ -494,6 +558,6 @@ def _nearest_on(shape: str, size: tuple, P: np.ndarray) -> np.ndarray:
 def _inside(shape: str, size: tuple, P: np.ndarray) -> np.ndarray:
     if shape == "sphere":
         return np.linalg.norm(P, axis=1) < size[0]
-    if shape == "box":
+    if shape in ("box", "mesh"):  # a mesh as its bounding box
         return np.all(np.abs(P) < 0.5 * np.asarray(size), axis=1)
     return (np.linalg.norm(P[:, :2], axis=1) < size[0]) & (np.abs(P[:, 2]) < 0.5 * size[1])

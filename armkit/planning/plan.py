@@ -40,6 +40,13 @@ from ..spatial import SE3
 #: about 9 % for a third to a half more planning time; 10 attempts by 12 % for twice the time.
 SHORTCUT_ATTEMPTS = 4
 
+#: The extension step of the planners that take one (RRT-Connect, RRT, RRT*, KPIECE, ...), as
+#: a fraction of the joint box's diagonal: OMPL's own default is 0.2 (3.1 rad on the Panda).
+#: Half of it, 1.5 rad on the Panda, cuts the collision checks per plan by 28 % on the
+#: MotionBenchMaker-style problems of benchmarks/planning.py (by 31 % in the cage, where
+#: long extensions mostly fail); 0.065 and 0.13 did worse (benchmarks/RESULTS.md).
+RANGE_FRACTION = 0.1
+
 #: Planners by name (OMPL's geometric planners).
 PLANNERS = {
     "rrtconnect": "RRTConnect",
@@ -284,7 +291,10 @@ def _solve(robot, cm, scene, qs, goals, name, budget, seed, resolution):
             kept.append(st)
         ss.setStartState(start)
         ss.setGoal(goal_states)
-        ss.setPlanner(getattr(og, PLANNERS[name])(si))
+        planner = getattr(og, PLANNERS[name])(si)
+        if hasattr(planner, "setRange"):
+            planner.setRange(RANGE_FRACTION * space.getMaximumExtent())
+        ss.setPlanner(planner)
         ss.solve(budget)
         if not ss.haveExactSolutionPath():
             return np.zeros((0, n)), count[0], False

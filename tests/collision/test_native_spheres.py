@@ -178,7 +178,10 @@ def test_the_c_bisection_checks_motions_exactly_as_the_python_one(name):
 
 
 def test_uncleared_lists_every_pair_the_meshes_find_within_the_margin():
-    """Checker.uncleared's codes name each pair closer than the margin on the geometry."""
+    """Checker.uncleared's codes name each pair closer than the margin on the geometry.
+
+    (The pairs the spheres do not clear, less those GJK finds at least the margin apart.)
+    """
     robot = Robot.load("puma560")
     cm, s = robot.collision, scene()
     checker, tests = cm._pair_tests(s)
@@ -192,7 +195,8 @@ def test_uncleared_lists_every_pair_the_meshes_find_within_the_margin():
             codes = tests.codes[:n].tolist()
             assert len(set(codes)) == n and all(0 <= k < len(names) for k in codes)
             assert set(cm._pairs_at(q, s, margin)) <= {names[k] for k in codes}
-            assert (n == 0) == checker.clear(q, margin)
+            if checker.clear(q, margin):  # GJK may clear more pairs than the spheres
+                assert n == 0
             listed += n
     assert listed > 50
     with pytest.raises(ValueError, match="writable int32"):
@@ -222,3 +226,59 @@ def test_motion_checks_on_the_uncleared_pairs_equal_the_broad_phase(name, monkey
             slow.states,
             slow.pairs,
         )
+
+
+@pytest.mark.parametrize("name", ["puma560", "kr5", pytest.param("panda", marks=pytest.mark.erd)])
+def test_gjk_verdicts_agree_with_coal_distances(name):
+    """GJK's "apart" and "closer" on every checked pair against coal's distance on the checking
+    geometry (hulls, boxes, cylinders; and the scene's box, sphere and cylinder)."""
+    robot = Robot.load(name)
+    cm, s = robot.collision, scene()
+    checker, tests = cm._pair_tests(s)
+    fast = cm._entry(s).fast
+    data = fast.createData()
+    model, mdata = robot.model.model, robot.model.model.createData()
+    rng = np.random.default_rng(28)
+    decided = total = 0
+    for _ in range(40):
+        q = robot.random_q(rng)
+        pin.updateGeometryPlacements(model, mdata, fast, data, q)
+        for k in range(len(fast.collisionPairs)):
+            d = pin.computeDistance(fast, data, k).min_distance
+            for margin in (0.0, 0.004, 0.02, 0.05):
+                verdict = checker.verdict(q, k, margin)
+                total += 1
+                decided += verdict != 0
+                if verdict == 1:
+                    assert d >= margin - 1e-6, (k, margin, d)
+                elif verdict == -1:
+                    assert margin > 0 and d < margin + 1e-6, (k, margin, d)
+    assert decided > 0.95 * total
+
+
+@pytest.mark.erd
+def test_hill_climbing_supports_are_the_farthest_hull_vertices():
+    """GJK's support on a hull (hill climbing on its edges) is the brute-force farthest vertex."""
+    from armkit.collision.spheres import _convex_shapes
+
+    robot = Robot.load("panda")
+    cm = robot.collision
+    checker = cm._sphere_checker(None)
+    shapes, verts, _, _ = _convex_shapes(cm)
+    model, data = robot.model.model, robot.model.model.createData()
+    rng = np.random.default_rng(29)
+    climbed = 0
+    for _ in range(30):
+        q = robot.random_q(rng)
+        pin.forwardKinematics(model, data, q)
+        for g, row in enumerate(shapes):
+            if row[0] != 1:
+                continue
+            M = data.oMi[int(cm.geometry.geometryObjects[g].parentJoint)]
+            local = verts[int(row[1]) : int(row[1] + row[2])]
+            world = local @ np.asarray(M.rotation).T + np.asarray(M.translation)
+            for u in rng.normal(size=(10, 3)):
+                x = np.asarray(checker.support(q, g, tuple(u)))
+                assert x @ u >= (world @ u).max() - 1e-12
+                climbed += row[2] > 16
+    assert climbed > 1000
