@@ -43,8 +43,10 @@ SHORTCUT_ATTEMPTS = 4
 #: The extension step of the planners that take one (RRT-Connect, RRT, RRT*, KPIECE, ...), as
 #: a fraction of the joint box's diagonal: OMPL's own default is 0.2 (3.1 rad on the Panda).
 #: Half of it, 1.5 rad on the Panda, cuts the collision checks per plan by 28 % on the
-#: MotionBenchMaker-style problems of benchmarks/planning.py (by 31 % in the cage, where
-#: long extensions mostly fail); 0.065 and 0.13 did worse (benchmarks/RESULTS.md).
+#: MotionBenchMaker-style problems of benchmarks/planning.py: by 32 % in the cage, where long
+#: extensions mostly fail, while the open scenes take up to 30 % more (under-table) or fewer
+#: (bookshelf). Of 0.065, 0.1, 0.125, 0.15 and 0.2, 0.1 needs the fewest checks in all
+#: (benchmarks/RESULTS.md).
 RANGE_FRACTION = 0.1
 
 #: Planners by name (OMPL's geometric planners).
@@ -134,7 +136,8 @@ def plan(
         goal: (nq,) goal configuration, a list of them (any one will do), or an SE3 (then
             several collision-free IK solutions become goal states).
         scene: Obstacles (:class:`~armkit.Scene`), or None for self-collision only.
-        planner: One of ``PLANNERS``.
+        planner: One of ``PLANNERS`` (those that take an extension step, RRT-Connect, RRT,
+            RRT* and KPIECE, extend by ``RANGE_FRACTION`` of the joint box's diagonal).
         timeout: Planning time budget [s].
         rng: Seed (int) or Generator: equal seeds give equal plans.
         simplify: Shortcut the path (:mod:`armkit.planning.shortcut`).
