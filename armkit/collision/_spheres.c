@@ -634,14 +634,23 @@ static PyObject *checker_candidates(Checker *c, PyObject *args) {
     return out;
 }
 
+/* One configuration q (a buffer of nq float64), held in b (released by the caller). */
+static int take_q(const Checker *c, PyObject *o, Buf *b) {
+    Py_ssize_t N;
+    if (take(o, b, "d", c->m.nq ? c->m.nq : 1, &N, "q")) return -1;
+    if (N != 1) {
+        PyErr_SetString(PyExc_ValueError, "q must be one configuration");
+        return -1;
+    }
+    return 0;
+}
+
 static PyObject *checker_clear(Checker *c, PyObject *args) {
     PyObject *qo;
     double margin;
     if (!PyArg_ParseTuple(args, "Od", &qo, &margin) || parse_margin(margin)) return NULL;
     Buf q = {{0}};
-    Py_ssize_t N;
-    if (take(qo, &q, "d", c->m.nq ? c->m.nq : 1, &N, "q") || N != 1) {
-        if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "q must be one configuration");
+    if (take_q(c, qo, &q)) {
         if (q.held) PyBuffer_Release(&q.v);
         return NULL;
     }
@@ -668,13 +677,8 @@ static PyObject *checker_uncleared(Checker *c, PyObject *args) {
     double margin;
     if (!PyArg_ParseTuple(args, "OdO", &qo, &margin, &po) || parse_margin(margin)) return NULL;
     Buf q = {{0}}, pairs = {{0}};
-    Py_ssize_t N;
     PyObject *out = NULL;
-    if (take(qo, &q, "d", c->m.nq ? c->m.nq : 1, &N, "q") || take_codes(c, po, &pairs)) goto done;
-    if (N != 1) {
-        PyErr_SetString(PyExc_ValueError, "q must be one configuration");
-        goto done;
-    }
+    if (take_q(c, qo, &q) || take_codes(c, po, &pairs)) goto done;
     SCRATCH(c);
     out = PyLong_FromLong(uncleared(&c->m, q.v.buf, margin, margin, R, p, C, Gc, pairs.v.buf, c->lb, c->ub));
 done:
@@ -732,13 +736,8 @@ static PyObject *checker_state(Checker *c, PyObject *args) {
     if (!PyArg_ParseTuple(args, "OddO", &qo, &margin, &base, &po) || parse_margin(margin) || parse_margin(base))
         return NULL;
     Buf q = {{0}}, pairs = {{0}};
-    Py_ssize_t N;
     PyObject *out = NULL;
-    if (take(qo, &q, "d", c->m.nq ? c->m.nq : 1, &N, "q") || take_codes(c, po, &pairs)) goto done;
-    if (N != 1) {
-        PyErr_SetString(PyExc_ValueError, "q must be one configuration");
-        goto done;
-    }
+    if (take_q(c, qo, &q) || take_codes(c, po, &pairs)) goto done;
     SCRATCH(c);
     double certified;
     long long checks;
@@ -766,9 +765,7 @@ static PyObject *checker_verdict(Checker *c, PyObject *args) {
         return NULL;
     }
     Buf q = {{0}};
-    Py_ssize_t N;
-    if (take(qo, &q, "d", m->nq ? m->nq : 1, &N, "q") || N != 1) {
-        if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "q must be one configuration");
+    if (take_q(c, qo, &q)) {
         if (q.held) PyBuffer_Release(&q.v);
         return NULL;
     }
@@ -912,9 +909,7 @@ static PyObject *checker_support(Checker *c, PyObject *args) {
         return NULL;
     }
     Buf q = {{0}};
-    Py_ssize_t N;
-    if (take(qo, &q, "d", m->nq ? m->nq : 1, &N, "q") || N != 1) {
-        if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "q must be one configuration");
+    if (take_q(c, qo, &q)) {
         if (q.held) PyBuffer_Release(&q.v);
         return NULL;
     }
