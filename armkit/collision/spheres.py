@@ -402,7 +402,7 @@ def _convex_shapes(cm: Any) -> tuple[np.ndarray, ...]:
 
     from .hulls import robot_hulls
 
-    shapes, verts, adj, degree = [], [], [], []
+    shapes, verts, adj = [], [], []
     start = 0
     for o, hull in zip(cm.geometry.geometryObjects, robot_hulls(cm), strict=True):
         R, t = np.asarray(o.placement.rotation), np.asarray(o.placement.translation)

@@ -83,3 +83,24 @@ def test_the_viewer_frames_a_scaled_mesh_at_its_size(tmp_path):
         pts = v._visual_corners(np.zeros(robot.nq))
     arm = pts[np.abs(pts[:, 0] - 0.6) < 0.3 + 1e-9]  # the cube's corners, around x = 0.6
     np.testing.assert_allclose(arm.max(axis=0) - arm.min(axis=0), 0.5, atol=1e-9)
+
+
+def test_a_mesh_obstacle_is_checked_on_its_mesh(tmp_path):
+    """A scene's mesh: the spheres see its box, GJK leaves it to coal, the answers are coal's."""
+    import pinocchio as pin
+
+    from armkit import SE3, Scene
+
+    cube_urdf(tmp_path, 1.0)  # writes cube.stl
+    robot = Robot.load("puma560")
+    scene = Scene()
+    scene.add_mesh("block", tmp_path / "cube.stl", SE3.Trans(0.45, 0.0, 0.3), scale=0.3)
+    cm = robot.collision
+    geom, gdata, _ = cm._checker(scene)
+    model, mdata = robot.model.model, robot.model.model.createData()
+    rng = np.random.default_rng(4)
+    Q = np.array([robot.random_q(rng) for _ in range(300)])
+    truth = [pin.computeCollisions(model, mdata, geom, gdata, q, True) for q in Q]
+    assert 0 < sum(truth) < len(Q)
+    assert [robot.in_collision(q, scene) for q in Q] == truth
+    np.testing.assert_array_equal(robot.in_collision_batch(Q, scene), truth)
