@@ -15,9 +15,10 @@
 #include <math.h>
 #include <string.h>
 
-/* World placements of every joint at q: R (nj, 9), p (nj, 3). */
-static void chain_placements(const double *joints, const int *jint, Py_ssize_t nj, const double *q, double *R,
-                             double *p) {
+/* World placements of every joint at q: R (nj, 9), p (nj, 3); with cq and sq (cos q and sin q,
+   by q index, e.g. computed for a whole batch at once) instead of computing them, else NULL. */
+static void chain_placements_trig(const double *joints, const int *jint, Py_ssize_t nj, const double *q,
+                                  const double *cq, const double *sq, double *R, double *p) {
     static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     memcpy(R, I, sizeof I);
     p[0] = p[1] = p[2] = 0.0;
@@ -38,7 +39,7 @@ static void chain_placements(const double *joints, const int *jint, Py_ssize_t n
             continue;
         }
         /* revolute: T · Rot(a, q), Rot = I + s [a]x + (1 - c) [a]x² (Rodrigues) */
-        double s = sin(qj), c = cos(qj), v = 1.0 - c;
+        double s = sq ? sq[ji[2]] : sin(qj), c = cq ? cq[ji[2]] : cos(qj), v = 1.0 - c;
         double E[9] = {c + v * a[0] * a[0],        v * a[0] * a[1] - s * a[2], v * a[0] * a[2] + s * a[1],
                        v * a[1] * a[0] + s * a[2], c + v * a[1] * a[1],        v * a[1] * a[2] - s * a[0],
                        v * a[2] * a[0] - s * a[1], v * a[2] * a[1] + s * a[0], c + v * a[2] * a[2]};
@@ -46,6 +47,12 @@ static void chain_placements(const double *joints, const int *jint, Py_ssize_t n
             for (int k = 0; k < 3; k++)
                 Rj[3 * r + k] = T[3 * r] * E[k] + T[3 * r + 1] * E[3 + k] + T[3 * r + 2] * E[6 + k];
     }
+}
+
+/* World placements of every joint at q: R (nj, 9), p (nj, 3). */
+static inline void chain_placements(const double *joints, const int *jint, Py_ssize_t nj, const double *q, double *R,
+                                    double *p) {
+    chain_placements_trig(joints, jint, nj, q, NULL, NULL, R, p);
 }
 
 #endif

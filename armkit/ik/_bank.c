@@ -17,6 +17,12 @@
  *   bucket(P, R, grid, P_out, R_out, order, start)   builds the grid: the bank (P, R in bank
  *     order) sorted by cell into P_out, R_out, order and start (all written), by counting
  *     cells: the cells and the order of seeds.py's _grid, its reference (a stable argsort).
+ *   poses(joints, jint, Q, CQ, SQ, joint, F, R_out, P_out)   the bank's frame poses: for each
+ *     row of Q (N, nq) float64, with CQ, SQ its cosines and sines (NumPy computes those for
+ *     the whole bank at once, many times faster than one call per joint here), oMjoint · F
+ *     (F: 12 float64, the frame's rotation row-major and translation in that joint) into
+ *     R_out (N, 9) and P_out (N, 3) float32, by _chain.h's FK in float64
+ *     (kinematics.batch.chain_placements in NumPy is the reference).
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -25,6 +31,7 @@
 #include <string.h>
 
 #include "../_buffer.h"
+#include "../_chain.h"
 
 typedef struct {
     double d;
@@ -218,9 +225,68 @@ done:
     return out;
 }
 
+static PyObject *poses(PyObject *self, PyObject *args) {
+    PyObject *o[8];
+    int joint;
+    if (!PyArg_ParseTuple(args, "OOOOOiOOO", &o[0], &o[1], &o[2], &o[3], &o[4], &joint, &o[5], &o[6], &o[7]))
+        return NULL;
+    static const char *fmt[8] = {"d", "i", "d", "d", "d", "d", "f", "f"};
+    static const char *what[8] = {"joints", "jint", "Q", "CQ", "SQ", "F", "R_out", "P_out"};
+    Py_buffer b[8];
+    int held = 0;
+    PyObject *out = NULL;
+    double *work = NULL;
+    for (; held < 8; held++)
+        if (get_buffer(o[held], &b[held], fmt[held], held >= 6, what[held])) goto done;
+    Py_ssize_t nj = b[0].len / (15 * 8), nq = 0;
+    const int *jint = b[1].buf;
+    if (b[0].len != nj * 15 * 8 || b[1].len != nj * 3 * 4 || nj < 1 || joint < 0 || joint >= nj || b[5].len != 12 * 8) {
+        PyErr_SetString(PyExc_ValueError, "poses: joints (nj, 15), jint (nj, 3), a joint in range, F (12)");
+        goto done;
+    }
+    for (Py_ssize_t j = 1; j < nj; j++) {
+        const int *ji = jint + 3 * j;
+        if (ji[0] < 0 || ji[0] >= j || ji[1] < 0 || ji[1] > 1 || ji[2] < 0) {
+            PyErr_SetString(PyExc_ValueError, "jint: every joint's parent must come before it");
+            goto done;
+        }
+        if (ji[2] + 1 > nq) nq = ji[2] + 1;
+    }
+    Py_ssize_t N = nq ? b[2].len / (8 * nq) : 0;
+    if (!nq || b[2].len != N * nq * 8 || b[3].len != b[2].len || b[4].len != b[2].len || b[6].len != N * 9 * 4 ||
+        b[7].len != N * 3 * 4) {
+        PyErr_SetString(PyExc_ValueError, "poses: Q, CQ, SQ (N, nq), R_out (N, 9), P_out (N, 3)");
+        goto done;
+    }
+    work = malloc((size_t)nj * 12 * sizeof(double));
+    if (!work) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    const double *Q = b[2].buf, *CQ = b[3].buf, *SQ = b[4].buf, *F = b[5].buf;
+    float *Ro = b[6].buf, *Po = b[7].buf;
+    double *R = work, *p = work + 9 * nj;
+    for (Py_ssize_t i = 0; i < N; i++) {
+        /* joints come parents first: those after `joint` do not move it */
+        chain_placements_trig(b[0].buf, jint, joint + 1, Q + nq * i, CQ + nq * i, SQ + nq * i, R, p);
+        const double *Rj = R + 9 * joint, *pj = p + 3 * joint;
+        for (int r = 0; r < 3; r++) {
+            Po[3 * i + r] = (float)(pj[r] + Rj[3 * r] * F[9] + Rj[3 * r + 1] * F[10] + Rj[3 * r + 2] * F[11]);
+            for (int c = 0; c < 3; c++)
+                Ro[9 * i + 3 * r + c] = (float)(Rj[3 * r] * F[c] + Rj[3 * r + 1] * F[3 + c] + Rj[3 * r + 2] * F[6 + c]);
+        }
+    }
+    out = Py_NewRef(Py_None);
+done:
+    free(work);
+    for (int i = 0; i < held; i++) PyBuffer_Release(&b[i]);
+    return out;
+}
+
 static PyMethodDef methods[] = {
     {"nearest", nearest, METH_VARARGS, "nearest(P, R, order, start, grid, T, k, m, w) -> indices"},
     {"bucket", bucket, METH_VARARGS, "bucket(P, R, grid, P_out, R_out, order, start): the grid, by cell"},
+    {"poses", poses, METH_VARARGS, "poses(joints, jint, Q, CQ, SQ, joint, F, R_out, P_out): the frame's poses"},
     {NULL, NULL, 0, NULL},
 };
 

@@ -13,7 +13,7 @@ import numpy as np
 import pinocchio as pin
 
 from .._native import c_float64, kernel
-from ..kinematics.batch import chain_placements
+from ..kinematics.batch import chain_arrays, chain_placements
 from ..models.model import KinematicModel
 from .qp import BIG
 
@@ -45,7 +45,7 @@ class SeedBank:
         lo = np.where(km.continuous, -math.pi, km.lower)
         hi = np.where(km.continuous, math.pi, km.upper)
         self.Q = Q = np.random.default_rng(12345).uniform(lo, hi, (SEED_BANK_SIZE, km.nq))
-        R, P = chain_placements(km, Q, fid, np.float32)
+        R, P = _poses(km, Q, fid)
         self.P = P  # (N, 3) float32 positions
         self.P2 = np.einsum("ij,ij->i", P, P)  # |P|², for |P - p|² = |P|² - 2 P·p + |p|²
         self.R = R.reshape(len(Q), 9)
@@ -100,6 +100,26 @@ class SeedBank:
         full = d[idx] + _ROT_WEIGHT * (3.0 - self.R.take(idx, axis=0) @ Rt)
         order = np.argsort(full, kind="stable")[:k]
         return idx[order]
+
+
+def _poses(km: KinematicModel, Q: np.ndarray, fid: int) -> tuple[np.ndarray, np.ndarray]:
+    """The frame's rotations (N, 3, 3) and positions (N, 3), float32, for the bank ``Q``.
+
+    In C when compiled (``_bank.c``'s ``poses``: ``armkit/_chain.h``'s FK in float64 on the
+    cosines and sines NumPy computes in float32 for the whole bank at once, to 1e-7), else
+    :func:`~armkit.kinematics.batch.chain_placements` in float32.
+    """
+    chain = chain_arrays(km) if _C is not None else None
+    if chain is None:
+        return chain_placements(km, Q, fid, np.float32)
+    frame = km.model.frames[fid]
+    F = np.r_[np.ravel(frame.placement.rotation), frame.placement.translation]
+    R = np.empty((len(Q), 3, 3), dtype=np.float32)
+    P = np.empty((len(Q), 3), dtype=np.float32)
+    q32 = Q.astype(np.float32)  # NumPy's float32 sin and cos are vectorised: 10 times faster
+    cq, sq = np.cos(q32).astype(float), np.sin(q32).astype(float)
+    _C.poses(*chain, c_float64(Q), cq, sq, int(frame.parentJoint), F, R, P)
+    return R, P
 
 
 def _grid(P: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, ...]:

@@ -92,3 +92,22 @@ def test_the_c_grid_is_the_stable_argsort_of_the_cells(name):
             *[np.empty(1, np.float32)] * 2,
             *[np.empty(1, np.int32)] * 2,
         )
+
+
+@pytest.mark.parametrize(
+    "name", ["puma560", "ur5_dh", "stanford", pytest.param("panda", marks=pytest.mark.erd)]
+)
+def test_the_c_bank_poses_are_the_chain_fk(name):
+    """poses (C, float64 FK on float32 sines and cosines) against chain_placements in float64."""
+    from armkit.ik.seeds import _poses
+    from armkit.kinematics.batch import chain_placements
+
+    robot = Robot.load(name)
+    km = robot.model
+    fid = km.model.nframes - 1
+    Q = np.random.default_rng(6).uniform(km.lower, km.upper, (500, km.nq))
+    R, P = _poses(km, Q, fid)
+    R0, P0 = chain_placements(km, Q, fid)
+    assert R.dtype == P.dtype == np.float32
+    np.testing.assert_allclose(R, R0, atol=2e-6)
+    np.testing.assert_allclose(P, P0, atol=2e-6)
