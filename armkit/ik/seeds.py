@@ -49,7 +49,7 @@ class SeedBank:
         self.P = P  # (N, 3) float32 positions
         self.P2 = np.einsum("ij,ij->i", P, P)  # |P|², for |P - p|² = |P|² - 2 P·p + |p|²
         self.R = R.reshape(len(Q), 9)
-        Pt = P.T.astype(float)  # (3, N), contiguous: fast reductions
+        Pt = np.ascontiguousarray(P.T, dtype=float)  # (3, N) contiguous: fast reductions
         spread = math.sqrt(float(((Pt - Pt.mean(axis=1, keepdims=True)) ** 2).sum(axis=0).mean()))
         #: Weight of position errors [1/m] against rotation errors [rad] in the IK cost.
         self.position_weight = w = _POSITION_WEIGHT / spread if spread > 1e-6 else 1.0
