@@ -217,7 +217,7 @@ class _Tests:
             margin *= 2.0
         self.exact = cm._first_hit(scene)
         self.weights = np.where(cm.km.prismatic, 1.0, cm._reach(scene))
-        found = cm._pair_tests(scene)  # the C kernel's spheres and coal on the rest, or None
+        found = cm._pair_tests(scene)  # the C kernel (spheres, GJK), coal on the rest; or None
         # without the kernel: the broad phase at each margin
         self.by_margin = {} if found else {m: cm._first_hit(scene, m) for m in self.rungs}
         self.state = self.pairs = None
@@ -273,8 +273,8 @@ class _Tests:
     def meshes(self, q: np.ndarray, margin: float, n: int | None = None) -> tuple[float, int]:
         """:meth:`clearance` on the meshes at ``margin`` (the ladder's rung for the need).
 
-        With ``n``, only the n pairs listed in ``pairs.codes`` (those whose spheres do not
-        clear ``margin``; the others are at least that far apart: the same answer).
+        With ``n``, only the n pairs listed in ``pairs.codes`` (those neither their spheres nor
+        GJK find ``margin`` apart; the others are at least that far apart: the same answer).
         """
         if n is None:
 
