@@ -15,6 +15,21 @@
 #include <math.h>
 #include <string.h>
 
+/* The coordinates a chain reads (1 + its largest q index), or -1 with a ValueError when jint
+   does not number every joint after its parent, or holds a kind other than 0 and 1. */
+static inline Py_ssize_t chain_nq(const int *jint, Py_ssize_t nj) {
+    Py_ssize_t nq = 0;
+    for (Py_ssize_t j = 1; j < nj; j++) {
+        const int *ji = jint + 3 * j;
+        if (ji[0] < 0 || ji[0] >= j || ji[1] < 0 || ji[1] > 1 || ji[2] < 0) {
+            PyErr_SetString(PyExc_ValueError, "jint: every joint's parent must come before it");
+            return -1;
+        }
+        if (ji[2] + 1 > nq) nq = ji[2] + 1;
+    }
+    return nq;
+}
+
 /* World placements of every joint at q: R (nj, 9), p (nj, 3); with cq and sq (cos q and sin q,
    by q index, e.g. computed for a whole batch at once) instead of computing them, else NULL. */
 static void chain_placements_trig(const double *joints, const int *jint, Py_ssize_t nj, const double *q,

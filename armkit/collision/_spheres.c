@@ -536,15 +536,8 @@ static int checker_init(Checker *c, PyObject *args, PyObject *kw) {
     m->G = G;
     m->P = P;
     m->O = O;
-    m->nq = 0;
-    for (Py_ssize_t j = 1; j < nj; j++) {
-        const int *ji = m->jint + 3 * j;
-        if (ji[0] < 0 || ji[0] >= j || ji[2] < 0 || ji[1] < 0 || ji[1] > 1) {
-            PyErr_SetString(PyExc_ValueError, "jint: every joint's parent must come before it");
-            return -1;
-        }
-        if (ji[2] + 1 > m->nq) m->nq = ji[2] + 1;
-    }
+    m->nq = chain_nq(m->jint, nj);
+    if (m->nq < 0) return -1;
     if (in_range(m->sjoint, S, nj, "sjoint") || in_range(m->cjoint, G, nj, "cjoint") ||
         in_range(m->gpairs, 2 * P, G, "gpairs") || in_range(m->spairs, 2 * K, S, "spairs") ||
         in_range(m->geo_spheres, E, S, "geo_spheres") || offsets_ok(m->pair_start, P, K, "pair_start") ||
@@ -932,7 +925,7 @@ static PyMethodDef checker_methods[] = {
     {"verdict", (PyCFunction)checker_verdict, METH_VARARGS,
      "verdict(q, code, margin) -> GJK's 1 (apart), -1 (closer) or 0 (undecided) on one pair"},
     {"uncleared", (PyCFunction)checker_uncleared, METH_VARARGS,
-     "uncleared(q, margin, pairs) -> n: the codes of the n pairs closer than margin, into pairs"},
+     "uncleared(q, margin, pairs) -> n: the codes of the n pairs the spheres and GJK leave, into pairs"},
     {"candidates", (PyCFunction)checker_candidates, METH_VARARGS,
      "candidates(Q, margin=0) -> bytearray: 1 where the spheres come closer than margin"},
     {"clear", (PyCFunction)checker_clear, METH_VARARGS,

@@ -74,12 +74,7 @@ def fast_geometry(geom: Any, cache: dict[int, Any], shared: int) -> tuple[Any, b
     fast = pin.GeometryModel()
     replaced = False
     for k, o in enumerate(geom.geometryObjects):
-        if k < shared:
-            if k not in cache:
-                cache[k] = hull_of(o.geometry)
-            hull = cache[k]
-        else:
-            hull = hull_of(o.geometry)
+        hull = _cached_hull(cache, k, o.geometry) if k < shared else hull_of(o.geometry)
         if hull is not None:
             o = o.copy()
             o.geometry = hull
@@ -93,7 +88,11 @@ def fast_geometry(geom: Any, cache: dict[int, Any], shared: int) -> tuple[Any, b
 def robot_hulls(cm: Any) -> list[Any | None]:
     """The hull (or None) of each robot geometry of a collision model, cached on it."""
     objects = cm.geometry.geometryObjects
-    for k, o in enumerate(objects):
-        if k not in cm._hulls:
-            cm._hulls[k] = hull_of(o.geometry)
-    return [cm._hulls[k] for k in range(len(objects))]
+    return [_cached_hull(cm._hulls, k, o.geometry) for k, o in enumerate(objects)]
+
+
+def _cached_hull(cache: dict[int, Any], k: int, geometry: Any) -> Any | None:
+    """:func:`hull_of` the robot's k-th geometry, computed once per collision model."""
+    if k not in cache:
+        cache[k] = hull_of(geometry)
+    return cache[k]

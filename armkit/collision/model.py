@@ -358,8 +358,9 @@ class CollisionModel:
 
         Its ``clear(q, margin)`` is True where the spheres certify every checked pair
         ``margin`` [m] apart (then so is the geometry, which the spheres contain; False says
-        nothing), ``uncleared`` lists the pairs they do not certify (:mod:`.narrow`). None when
-        the C kernel is not compiled, or the scene holds parts the spheres do not model.
+        nothing), ``uncleared`` lists the pairs neither they nor GJK certify (:mod:`.narrow`).
+        None when the C kernel is not compiled, or the scene holds parts the spheres do not
+        model.
         """
         found = self._sphere_obstacles(scene)
         return None if found is None else self.spheres.checker(*found)
@@ -380,7 +381,7 @@ class CollisionModel:
         return checker, c.pair_tests
 
     def _narrowed(self, scene: Scene | None) -> Callable[[np.ndarray], bool] | None:
-        """``q -> in collision?`` on the spheres, then coal on the pairs they do not clear.
+        """``q -> in collision?`` on the spheres and GJK, then coal on the pairs they leave.
 
         The same answer as :meth:`_first_hit` (see :mod:`armkit.collision.narrow`); None
         where :meth:`_pair_tests` is.

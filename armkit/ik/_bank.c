@@ -238,20 +238,14 @@ static PyObject *poses(PyObject *self, PyObject *args) {
     double *work = NULL;
     for (; held < 8; held++)
         if (get_buffer(o[held], &b[held], fmt[held], held >= 6, what[held])) goto done;
-    Py_ssize_t nj = b[0].len / (15 * 8), nq = 0;
+    Py_ssize_t nj = b[0].len / (15 * 8);
     const int *jint = b[1].buf;
     if (b[0].len != nj * 15 * 8 || b[1].len != nj * 3 * 4 || nj < 1 || joint < 0 || joint >= nj || b[5].len != 12 * 8) {
         PyErr_SetString(PyExc_ValueError, "poses: joints (nj, 15), jint (nj, 3), a joint in range, F (12)");
         goto done;
     }
-    for (Py_ssize_t j = 1; j < nj; j++) {
-        const int *ji = jint + 3 * j;
-        if (ji[0] < 0 || ji[0] >= j || ji[1] < 0 || ji[1] > 1 || ji[2] < 0) {
-            PyErr_SetString(PyExc_ValueError, "jint: every joint's parent must come before it");
-            goto done;
-        }
-        if (ji[2] + 1 > nq) nq = ji[2] + 1;
-    }
+    Py_ssize_t nq = chain_nq(jint, nj);
+    if (nq < 0) goto done;
     Py_ssize_t N = nq ? b[2].len / (8 * nq) : 0;
     if (!nq || b[2].len != N * nq * 8 || b[3].len != b[2].len || b[4].len != b[2].len || b[6].len != N * 9 * 4 ||
         b[7].len != N * 3 * 4) {
