@@ -377,7 +377,7 @@ class CollisionModel:
             return None
         if c.pair_tests is None:
             self._fast(c)
-            c.pair_tests = PairTests(self.km.model, c.fast, c.geom, c.hulled, len(c.names))
+            c.pair_tests = PairTests(self.km.model, c.fast, c.geom, c.data, c.hulled, len(c.names))
         return checker, c.pair_tests
 
     def _narrowed(self, scene: Scene | None) -> Callable[[np.ndarray], bool] | None:

@@ -37,14 +37,17 @@ class PairTests:
         model: The Pinocchio model.
         fast: The checking geometry (hulls where they apply), pairs in the checker's order.
         meshes: The collision geometry itself, with the same pairs (the truth).
+        mesh_data: Its GeometryData (the cached checker's: every user places it first).
         hulled: Some meshes of ``fast`` are hulls: exact collisions need confirming.
         codes: How many pair codes the sphere ``Checker`` may write.
     """
 
-    def __init__(self, model: Any, fast: Any, meshes: Any, hulled: bool, codes: int):
+    def __init__(
+        self, model: Any, fast: Any, meshes: Any, mesh_data: Any, hulled: bool, codes: int
+    ):
         self.model, self.mdata = model, model.createData()
         self.fast, self.fdata = fast, fast.createData()
-        self.meshes, self.mesh_data = meshes, meshes.createData()
+        self.meshes, self.mesh_data = meshes, mesh_data
         self.hulled = hulled
         self.codes = np.zeros(max(codes, 1), dtype=np.int32)  # the Checker writes codes here
         self._template = self.fdata.collisionRequests[0].saveToString() if codes else ""
