@@ -30,10 +30,11 @@ static inline Py_ssize_t chain_nq(const int *jint, Py_ssize_t nj) {
     return nq;
 }
 
-/* World placements of every joint at q: R (nj, 9), p (nj, 3); with cq and sq (cos q and sin q,
-   by q index, e.g. computed for a whole batch at once) instead of computing them, else NULL. */
+/* World placements of every joint at q: R (nj, 9), p (nj, 3); with cq and sq (cos q and sin q
+   in float32, by q index, e.g. computed by NumPy for a whole batch at once) instead of
+   computing them, else NULL. */
 static void chain_placements_trig(const double *joints, const int *jint, Py_ssize_t nj, const double *q,
-                                  const double *cq, const double *sq, double *R, double *p) {
+                                  const float *cq, const float *sq, double *R, double *p) {
     static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     memcpy(R, I, sizeof I);
     p[0] = p[1] = p[2] = 0.0;
@@ -55,6 +56,15 @@ static void chain_placements_trig(const double *joints, const int *jint, Py_ssiz
         }
         /* revolute: T · Rot(a, q), Rot = I + s [a]x + (1 - c) [a]x² (Rodrigues) */
         double s = sq ? sq[ji[2]] : sin(qj), c = cq ? cq[ji[2]] : cos(qj), v = 1.0 - c;
+        if (a[0] == 0.0 && a[1] == 0.0 && a[2] == 1.0) { /* about z (most arms' joints): Rot = Rz(q) */
+            for (int r = 0; r < 3; r++) {
+                const double *Tr = T + 3 * r;
+                Rj[3 * r] = c * Tr[0] + s * Tr[1];
+                Rj[3 * r + 1] = c * Tr[1] - s * Tr[0];
+                Rj[3 * r + 2] = Tr[2];
+            }
+            continue;
+        }
         double E[9] = {c + v * a[0] * a[0],        v * a[0] * a[1] - s * a[2], v * a[0] * a[2] + s * a[1],
                        v * a[1] * a[0] + s * a[2], c + v * a[1] * a[1],        v * a[1] * a[2] - s * a[0],
                        v * a[2] * a[0] - s * a[1], v * a[2] * a[1] + s * a[0], c + v * a[2] * a[2]};
