@@ -5,8 +5,9 @@ Run: python benchmarks/cold_start.py [repeats]
 Every figure is the median over ``repeats`` (default 5) fresh subprocesses:
 - ``import armkit`` + ``Robot.load`` of a bundled DH robot, wall time of the whole process;
 - the first ``robot.ik`` on a freshly loaded robot (Panda, UR5, Puma560), timed inside the
-  process around that one call (the target is the FK of a seeded random configuration, q0 the
-  robot's neutral configuration);
+  process around that one call (the target is the FK of a configuration drawn by Python's
+  ``random`` with a seed, q0 the robot's neutral configuration; the script checks that the call
+  did not import ``numpy.random``, which NumPy 2 loads on first use in 20 ms);
 - ``armkit ik puma560 --xyz 0.4 0.1 0.3``, wall time of the command.
 Beside them, in the same run: the interpreter alone, ``import numpy`` and ``import pinocchio``
 (the floor under any Pinocchio-based load), and the second ``robot.ik`` in the same process.
@@ -25,15 +26,16 @@ import sys
 import time
 
 FIRST_IK = """
-import time, numpy as np
+import random, sys, time
 from armkit import Robot
 r = Robot.load({name!r})
-rng = np.random.default_rng({seed})
-T = r.fk(r.random_q(rng))
-T2 = r.fk(r.random_q(rng))
+gen = random.Random({seed})  # not numpy.random: its import (20 ms) is not armkit's to pay
+lo, hi = r.qlim
+T, T2 = (r.fk([gen.uniform(a, b) for a, b in zip(lo, hi)]) for _ in range(2))
 t0 = time.perf_counter(); res = r.ik(T, r.neutral()); t1 = time.perf_counter()
 res2 = r.ik(T2, r.neutral()); t2 = time.perf_counter()
 assert res.success and res2.success, (res, res2)
+assert "numpy.random" not in sys.modules, "robot.ik imported numpy.random"
 print(t1 - t0, t2 - t1)
 """
 

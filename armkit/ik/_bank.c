@@ -18,15 +18,20 @@
  *     order) sorted by cell into P_out, R_out, order and start (all written), by counting
  *     cells: the cells and the order of seeds.py's _grid, its reference (a stable argsort).
  *   poses(joints, jint, Q, CQ, SQ, joint, F, R_out, P_out)   the bank's frame poses: for each
- *     row of Q (N, nq) float64, with CQ, SQ its cosines and sines (NumPy computes those for
+ *     row of Q (N, nq) float64, with CQ, SQ its cosines and sines in float32 (NumPy computes those for
  *     the whole bank at once, many times faster than one call per joint here), oMjoint · F
  *     (F: 12 float64, the frame's rotation row-major and translation in that joint) into
  *     R_out (N, 9) and P_out (N, 3) float32, by _chain.h's FK in float64
  *     (kinematics.batch.chain_placements in NumPy is the reference).
+ *   uniform(seed, lo, hi, Q_out)   the bank's configurations: Q_out (N, n) float64 row by row,
+ *     Q[i, j] = lo[j] + (hi[j] - lo[j]) u_k (k = n i + j), u_k = (z_k >> 11) 2⁻⁵³ for z_k the
+ *     k-th (1-based) output of SplitMix64 (Steele, Lea & Flood, "Fast splittable pseudorandom
+ *     number generators", OOPSLA 2014) from `seed`; seeds.py's _uniform_numpy is its reference.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -230,7 +235,7 @@ static PyObject *poses(PyObject *self, PyObject *args) {
     int joint;
     if (!PyArg_ParseTuple(args, "OOOOOiOOO", &o[0], &o[1], &o[2], &o[3], &o[4], &joint, &o[5], &o[6], &o[7]))
         return NULL;
-    static const char *fmt[8] = {"d", "i", "d", "d", "d", "d", "f", "f"};
+    static const char *fmt[8] = {"d", "i", "d", "f", "f", "d", "f", "f"};
     static const char *what[8] = {"joints", "jint", "Q", "CQ", "SQ", "F", "R_out", "P_out"};
     Py_buffer b[8];
     int held = 0;
@@ -247,7 +252,7 @@ static PyObject *poses(PyObject *self, PyObject *args) {
     Py_ssize_t nq = chain_nq(jint, nj);
     if (nq < 0) goto done;
     Py_ssize_t N = nq ? b[2].len / (8 * nq) : 0;
-    if (!nq || b[2].len != N * nq * 8 || b[3].len != b[2].len || b[4].len != b[2].len || b[6].len != N * 9 * 4 ||
+    if (!nq || b[2].len != N * nq * 8 || b[3].len != N * nq * 4 || b[4].len != b[3].len || b[6].len != N * 9 * 4 ||
         b[7].len != N * 3 * 4) {
         PyErr_SetString(PyExc_ValueError, "poses: Q, CQ, SQ (N, nq), R_out (N, 9), P_out (N, 3)");
         goto done;
@@ -257,7 +262,8 @@ static PyObject *poses(PyObject *self, PyObject *args) {
         PyErr_NoMemory();
         goto done;
     }
-    const double *Q = b[2].buf, *CQ = b[3].buf, *SQ = b[4].buf, *F = b[5].buf;
+    const double *Q = b[2].buf, *F = b[5].buf;
+    const float *CQ = b[3].buf, *SQ = b[4].buf;
     float *Ro = b[6].buf, *Po = b[7].buf;
     double *R = work, *p = work + 9 * nj;
     for (Py_ssize_t i = 0; i < N; i++) {
@@ -277,7 +283,44 @@ done:
     return out;
 }
 
+static uint64_t splitmix64(uint64_t seed, uint64_t k) {
+    uint64_t z = seed + k * UINT64_C(0x9E3779B97F4A7C15);
+    z = (z ^ (z >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
+    z = (z ^ (z >> 27)) * UINT64_C(0x94D049BB133111EB);
+    return z ^ (z >> 31);
+}
+
+static PyObject *uniform(PyObject *self, PyObject *args) {
+    unsigned long long seed;
+    PyObject *o[3];
+    if (!PyArg_ParseTuple(args, "KOOO", &seed, &o[0], &o[1], &o[2])) return NULL;
+    static const char *what[3] = {"lo", "hi", "Q_out"};
+    Py_buffer b[3];
+    int held = 0;
+    PyObject *out = NULL;
+    for (; held < 3; held++)
+        if (get_buffer(o[held], &b[held], "d", held == 2, what[held])) goto done;
+    Py_ssize_t n = b[0].len / 8;
+    if (!n || b[1].len != b[0].len || b[2].len % b[0].len) {
+        PyErr_SetString(PyExc_ValueError, "uniform: lo, hi (n), Q_out (N, n)");
+        goto done;
+    }
+    const double *lo = b[0].buf, *hi = b[1].buf;
+    double *Q = b[2].buf;
+    Py_ssize_t total = b[2].len / 8;
+    for (Py_ssize_t k = 0; k < total; k++) {
+        double u = (double)(splitmix64(seed, (uint64_t)k + 1) >> 11) * 0x1.0p-53;
+        double range = hi[k % n] - lo[k % n], step = range * u; /* two roundings, as NumPy's */
+        Q[k] = lo[k % n] + step;
+    }
+    out = Py_NewRef(Py_None);
+done:
+    for (int i = 0; i < held; i++) PyBuffer_Release(&b[i]);
+    return out;
+}
+
 static PyMethodDef methods[] = {
+    {"uniform", uniform, METH_VARARGS, "uniform(seed, lo, hi, Q_out): SplitMix64 uniforms in [lo, hi)"},
     {"nearest", nearest, METH_VARARGS, "nearest(P, R, order, start, grid, T, k, m, w) -> indices"},
     {"bucket", bucket, METH_VARARGS, "bucket(P, R, grid, P_out, R_out, order, start): the grid, by cell"},
     {"poses", poses, METH_VARARGS, "poses(joints, jint, Q, CQ, SQ, joint, F, R_out, P_out): the frame's poses"},

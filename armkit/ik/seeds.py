@@ -28,6 +28,7 @@ _BANK_CANDIDATES = 128  # bank configurations nearest the target position, ranke
 # the UR5, 25 % fewer on the Puma560, than with equal weights.
 _POSITION_WEIGHT = 1.3
 _ROT_WEIGHT = 0.1  # weight of orientation against position when picking restart seeds
+_BANK_SEED = 12345
 _C = kernel("armkit.ik._bank")  # nearest() on a grid in C, when compiled
 _PER_CELL = 4  # bank configurations per grid cell, on average, for the C query
 
@@ -44,7 +45,7 @@ class SeedBank:
     def __init__(self, km: KinematicModel, fid: int):
         lo = np.where(km.continuous, -math.pi, km.lower)
         hi = np.where(km.continuous, math.pi, km.upper)
-        self.Q = Q = np.random.default_rng(12345).uniform(lo, hi, (SEED_BANK_SIZE, km.nq))
+        self.Q = Q = _uniform(_BANK_SEED, lo, hi, SEED_BANK_SIZE)
         R, P = _poses(km, Q, fid)
         self.P = P  # (N, 3) float32 positions
         self.P2 = np.einsum("ij,ij->i", P, P)  # |P|², for |P - p|² = |P|² - 2 P·p + |p|²
@@ -102,6 +103,39 @@ class SeedBank:
         return idx[order]
 
 
+def _uniform(seed: int, lo: np.ndarray, hi: np.ndarray, n: int) -> np.ndarray:
+    """(n, len(lo)) configurations uniform in [lo, hi), from SplitMix64 (see :func:`_splitmix64`).
+
+    Not ``numpy.random``: NumPy 2 imports it on first use, 20 ms that a user's first
+    ``robot.ik`` would otherwise wait for. In C when compiled (``_bank.c``'s ``uniform``,
+    0.1 ms for the bank), the same values as :func:`_uniform_numpy`, its reference.
+    """
+    lo, hi = np.ascontiguousarray(lo, dtype=float), np.ascontiguousarray(hi, dtype=float)
+    if _C is None:
+        return _uniform_numpy(seed, lo, hi, n)
+    Q = np.empty((n, len(lo)))
+    _C.uniform(seed, lo, hi, Q)
+    return Q
+
+
+def _uniform_numpy(seed: int, lo: np.ndarray, hi: np.ndarray, n: int) -> np.ndarray:
+    """:func:`_uniform` in NumPy: ``lo + (hi - lo) u``, u = the 53 high bits of SplitMix64 / 2⁵³."""
+    u = (_splitmix64(seed, n * len(lo)) >> np.uint64(11)).astype(float) * 2.0**-53
+    return lo + (hi - lo) * u.reshape(n, len(lo))
+
+
+def _splitmix64(seed: int, n: int) -> np.ndarray:
+    """The first n outputs of SplitMix64 from ``seed`` (Steele, Lea & Flood, OOPSLA 2014).
+
+    Output k (1-based) is a hash of the counter ``seed + k·0x9E3779B97F4A7C15`` (mod 2⁶⁴), so
+    the whole sequence is a few vectorised uint64 operations (NumPy wraps them mod 2⁶⁴).
+    """
+    z = np.uint64(seed) + np.arange(1, n + 1, dtype=np.uint64) * np.uint64(0x9E3779B97F4A7C15)
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return z ^ (z >> np.uint64(31))
+
+
 def _poses(km: KinematicModel, Q: np.ndarray, fid: int) -> tuple[np.ndarray, np.ndarray]:
     """The frame's rotations (N, 3, 3) and positions (N, 3), float32, for the bank ``Q``.
 
@@ -117,8 +151,7 @@ def _poses(km: KinematicModel, Q: np.ndarray, fid: int) -> tuple[np.ndarray, np.
     R = np.empty((len(Q), 3, 3), dtype=np.float32)
     P = np.empty((len(Q), 3), dtype=np.float32)
     q32 = Q.astype(np.float32)  # NumPy's float32 sin and cos are vectorised: 10 times faster
-    cq, sq = np.cos(q32).astype(float), np.sin(q32).astype(float)
-    _C.poses(*chain, c_float64(Q), cq, sq, int(frame.parentJoint), F, R, P)
+    _C.poses(*chain, c_float64(Q), np.cos(q32), np.sin(q32), int(frame.parentJoint), F, R, P)
     return R, P
 
 
