@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import FrozenInstanceError, dataclass
 from typing import NamedTuple
 
 import numpy as np
@@ -24,7 +24,9 @@ REASONS: dict[str, str] = {
 }
 
 
-@dataclass(frozen=True, repr=False)  # its own __repr__ (and no generated one to build)
+# A dataclass (fields(), replace()) whose methods are written out: generating them costs 0.8 ms
+# at import, which a user's first robot.ik would wait for.
+@dataclass(init=False, repr=False, eq=False)
 class IKResult:
     """The outcome of one IK request.
 
@@ -56,8 +58,44 @@ class IKResult:
     duration: float
     collisions: tuple[tuple[str, str], ...] = ()
 
-    def __post_init__(self) -> None:
-        self.q.flags.writeable = False
+    def __init__(
+        self,
+        q: np.ndarray,
+        success: bool,
+        position_error: float,
+        rotation_error: float,
+        iterations: int,
+        restarts: int,
+        reason: str,
+        duration: float,
+        collisions: tuple[tuple[str, str], ...] = (),
+    ) -> None:
+        set_ = object.__setattr__  # frozen: __setattr__ refuses
+        set_(self, "q", q)
+        set_(self, "success", success)
+        set_(self, "position_error", position_error)
+        set_(self, "rotation_error", rotation_error)
+        set_(self, "iterations", iterations)
+        set_(self, "restarts", restarts)
+        set_(self, "reason", reason)
+        set_(self, "duration", duration)
+        set_(self, "collisions", collisions)
+        q.flags.writeable = False
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise FrozenInstanceError(f"cannot assign to field {name!r} (IKResult is frozen)")
+
+    def __delattr__(self, name: str) -> None:
+        raise FrozenInstanceError(f"cannot delete field {name!r} (IKResult is frozen)")
+
+    def __eq__(self, other: object) -> bool:
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        return np.array_equal(self.q, other.q) and all(
+            getattr(self, f) == getattr(other, f) for f in _SCALAR_FIELDS
+        )
+
+    __hash__ = None  # type: ignore[assignment]  # q is an array
 
     def __repr__(self) -> str:
         shown = np.where(np.abs(self.q) < 5e-5, 0.0, self.q)  # no "-0." from round-off
@@ -75,6 +113,10 @@ class IKResult:
         fields = (self.success, self.position_error, self.rotation_error, self.iterations,
                   self.restarts, self.reason, self.duration, self.collisions)  # fmt: skip
         return (_ik_result, (self.q.tolist(), *fields))
+
+
+_SCALAR_FIELDS = ("success", "position_error", "rotation_error", "iterations", "restarts",
+                  "reason", "duration", "collisions")  # fmt: skip
 
 
 def _ik_result(q: list[float], *fields) -> IKResult:
