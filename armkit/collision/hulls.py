@@ -1,18 +1,13 @@
-r"""Convex hulls of nearly convex collision meshes: a faster, conservative checking geometry.
+r"""Convex hulls of nearly convex collision meshes: the shapes the C kernel's GJK runs on.
 
-coal tests two convex shapes with GJK/EPA on their vertices, but a triangle mesh through a
-bounding-volume hierarchy of its triangles -- and with a security margin (the clearance
-tests of :mod:`armkit.collision.motion`) that traversal costs about three times more (27 µs
-against 10 µs per Panda configuration among twelve obstacles, benchmarks/planning.py).
-
-Many arms ship convex collision meshes already (the Panda's are: every vertex is on the hull
-and the hull's volume exceeds the mesh's by under 0.04 %). For a closed mesh whose volume is
-at least ``CONVEX_RATIO`` of its hull's, this module substitutes the hull (qhull, through
-coal's ``buildConvexHull``). The hull contains the mesh, so a state free on the hulls is
-free on the meshes, and a margin cleared on the hulls is cleared on the meshes; a collision
-found on the hulls is confirmed on the meshes, which remain the truth
-(:meth:`armkit.collision.CollisionModel._first_hit`). Concave meshes, primitives and open
-meshes are kept as they are.
+GJK (:mod:`armkit.collision.narrow`) bounds the distance of two convex shapes from their
+support points; a triangle mesh is not convex, but many arms ship meshes that are (the
+Panda's are: every vertex is on the hull and the hull's volume exceeds the mesh's by under
+0.04 %). For a closed mesh whose volume is at least ``CONVEX_RATIO`` of its hull's, this
+module gives the hull (qhull, through coal's ``buildConvexHull``). The hull contains the
+mesh, so a pair GJK finds a margin apart on the hulls is that far apart on the meshes; any
+other verdict is left to coal on the meshes, which remain the truth. Concave meshes,
+primitives and open meshes get no hull (GJK leaves them to coal).
 """
 
 from __future__ import annotations
@@ -20,11 +15,10 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 
 from .spheres import mesh_arrays
 
-#: A closed mesh at least this fraction of its hull's volume is checked as its hull.
+#: A closed mesh at least this fraction of its hull's volume gets its hull for GJK.
 CONVEX_RATIO = 0.99
 
 
@@ -63,26 +57,6 @@ def hull_of(g: Any) -> Any | None:
         return None
     g.buildConvexHull(False, "Qt")
     return g.convex
-
-
-def fast_geometry(geom: Any, cache: dict[int, Any], shared: int) -> tuple[Any, bool]:
-    """(a GeometryModel with nearly convex meshes as hulls and the same pairs, any replaced).
-
-    The first ``shared`` objects are the robot's own (first in every scene's model too):
-    their hulls (or None) are kept in ``cache`` by index.
-    """
-    fast = pin.GeometryModel()
-    replaced = False
-    for k, o in enumerate(geom.geometryObjects):
-        hull = _cached_hull(cache, k, o.geometry) if k < shared else hull_of(o.geometry)
-        if hull is not None:
-            o = o.copy()
-            o.geometry = hull
-            replaced = True
-        fast.addGeometryObject(o)
-    for pair in geom.collisionPairs:
-        fast.addCollisionPair(pair)
-    return fast, replaced
 
 
 def robot_hulls(cm: Any) -> list[Any | None]:

@@ -11,10 +11,13 @@ bodies, minus bodies joined by one joint (adjacent links always touch at the joi
 pairs an SRDF disables (example-robot-data ships one for the Panda, UR and other arms), minus
 the pairs :meth:`CollisionModel.disable_pairs_by_sampling` finds always or never colliding.
 
-Checks run through coal's broad phase on a checking copy in which nearly convex meshes are
-replaced by their convex hulls (:mod:`armkit.collision.hulls`): a state free on the hulls is
-free on the meshes, and a collision found on the hulls is confirmed on the meshes, so every
-answer is the meshes'.
+Checks run, when the C kernels are compiled, on the sphere model and GJK first (their "apart"
+is certified: :mod:`armkit.collision.narrow`), and coal's narrow phase on the meshes decides
+the pairs they leave; without the kernels (or with held parts), through coal's broad phase on
+the meshes. Every answer is the meshes'. coal never decides on the convex hulls of the
+meshes: its GJK (coal 3.0.3) can call a hull clear of a box or cylinder that passes through
+one of its faces, depending on the initial search direction left by the previous query
+(tests/collision/test_coal_hull_gjk.py keeps such a case).
 """
 
 from __future__ import annotations
@@ -217,37 +220,15 @@ class CollisionModel:
         return fn
 
     def _hit_function(self, c: _Checker, margin: float) -> Callable[[np.ndarray], bool]:
-        """The broad-phase test of one margin, on the hulls of nearly convex meshes.
-
-        The hulls contain the meshes (:mod:`armkit.collision.hulls`): a state free (or clear
-        by ``margin``) on them is so on the meshes; an exact collision found on them is
-        confirmed on the meshes, so the answer is always the meshes'.
-        """
-        self._fast(c)
-        data = _data_with_margin(c.fast, margin)
-        manager = pin.BroadPhaseManager_NaiveCollisionManager(self.km.model, c.fast, data)
+        """The broad-phase test of one margin on the meshes (its own GeometryData)."""
+        data = _data_with_margin(c.geom, margin)
+        manager = pin.BroadPhaseManager_NaiveCollisionManager(self.km.model, c.geom, data)
         model, mdata, cc = self.km.model, self._model_data, pin.computeCollisions
-        if margin or not c.hulled:
 
-            def hit(q: np.ndarray, _keep: tuple = (c, data)) -> bool:  # _keep: the geometry
-                return bool(cc(model, mdata, manager, q, True))  # the manager points into
+        def hit(q: np.ndarray, _keep: tuple = (c, data)) -> bool:  # _keep: the geometry
+            return bool(cc(model, mdata, manager, q, True))  # the manager points into
 
-            return hit
-        meshes = pin.BroadPhaseManager_NaiveCollisionManager(self.km.model, c.geom, c.data)
-
-        def confirmed(q: np.ndarray, _keep: tuple = (c, data)) -> bool:
-            return bool(cc(model, mdata, manager, q, True)) and bool(
-                cc(model, mdata, meshes, q, True)
-            )
-
-        return confirmed
-
-    def _fast(self, c: _Checker) -> None:
-        """Give the cached checker its checking geometry (hulls of nearly convex meshes)."""
-        if c.fast is None:
-            from .hulls import fast_geometry
-
-            c.fast, c.hulled = fast_geometry(c.geom, self._hulls, len(self._link))
+        return hit
 
     def _pairs_at(self, q: np.ndarray, scene: Scene | None, margin: float = 0.0) -> list:
         """The checked pairs in collision at validated ``q``, or closer than ``margin`` [m]."""
@@ -376,8 +357,7 @@ class CollisionModel:
         if checker is None or not c.names:
             return None
         if c.pair_tests is None:
-            self._fast(c)
-            c.pair_tests = PairTests(self.km.model, c.fast, c.geom, c.data, c.hulled, len(c.names))
+            c.pair_tests = PairTests(self.km.model, c.geom, c.data, len(c.names))
         return checker, c.pair_tests
 
     def _narrowed(self, scene: Scene | None) -> Callable[[np.ndarray], bool] | None:
@@ -475,7 +455,6 @@ class _Checker:
     names: list[tuple[str, str]]
     hits: dict = field(default_factory=dict)  # margin -> broad-phase test
     reach: np.ndarray | None = None
-    fast: Any = None  # the geometry with hulls (armkit.collision.hulls)
     pair_tests: Any = None  # coal on the pairs the spheres do not clear (narrow.py)
     tests: dict = field(default_factory=dict)  # resolution -> motion.py's _Tests
     _obstacles: list | None = None
@@ -485,8 +464,6 @@ class _Checker:
         if self._obstacles is None:
             self._obstacles = obstacles(scene)
         return self._obstacles
-
-    hulled: bool = False  # any mesh replaced by its hull
 
 
 def _data_with_margin(geom: Any, margin: float) -> Any:

@@ -16,10 +16,11 @@ this module places the geometry once and runs coal's narrow phase on just them
 the broad phase over every geometry.
 
 The answer is the broad phase's: every pair it could find colliding (or closer than the
-margin) is either listed or certified apart by its spheres or by GJK. As there, the checks
-run on the hulls of nearly convex meshes (:mod:`armkit.collision.hulls`) and an exact
-collision found on a hull is confirmed on that pair's meshes (GJK never decides a collision:
-touching pairs always come here).
+margin) is either listed or certified apart by its spheres or by GJK. GJK runs on the convex
+hulls of nearly convex meshes (:mod:`armkit.collision.hulls`), which contain them, so its
+"apart" holds for the meshes; coal, here, always runs on the meshes themselves (GJK never
+decides a collision: touching pairs always come here). Not on the hulls: coal's own GJK on a
+hull can miss a box or cylinder through one of its faces (see :mod:`armkit.collision.model`).
 """
 
 from __future__ import annotations
@@ -31,27 +32,24 @@ import pinocchio as pin
 
 
 class PairTests:
-    """The narrow phase of one cached checker (the robot alone or with one scene).
+    """coal's narrow phase on the listed pairs of one cached checker, on its meshes.
+
+    A cached checker is the robot alone or with one scene.
 
     Args:
         model: The Pinocchio model.
-        fast: The checking geometry (hulls where they apply), pairs in the checker's order.
-        meshes: The collision geometry itself, with the same pairs (the truth).
-        mesh_data: Its GeometryData (the cached checker's: every user places it first).
-        hulled: Some meshes of ``fast`` are hulls: exact collisions need confirming.
+        meshes: The collision geometry (the truth), pairs in the checker's order.
+        data: Its GeometryData (the cached checker's: every user places it first).
         codes: How many pair codes the sphere ``Checker`` may write.
     """
 
-    def __init__(
-        self, model: Any, fast: Any, meshes: Any, mesh_data: Any, hulled: bool, codes: int
-    ):
+    def __init__(self, model: Any, meshes: Any, data: Any, codes: int):
         self.model, self.mdata = model, model.createData()
-        self.fast, self.fdata = fast, fast.createData()
-        self.meshes, self.mesh_data = meshes, mesh_data
-        self.hulled = hulled
+        self.meshes, self.data = meshes, data
         self.codes = np.zeros(max(codes, 1), dtype=np.int32)  # the Checker writes codes here
-        self._template = self.fdata.collisionRequests[0].saveToString() if codes else ""
+        self._template = data.collisionRequests[0].saveToString() if codes else ""
         self._requests: dict[float, Any] = {}
+        self._guess = np.array([1.0, 0.0, 0.0])
 
     def request(self, margin: float) -> Any:
         """The collision request of the geometry's pairs, with security margin ``margin``."""
@@ -68,22 +66,23 @@ class PairTests:
         return r
 
     def place(self, q: np.ndarray) -> None:
-        """Place the checking geometry at the validated configuration ``q``."""
-        pin.updateGeometryPlacements(self.model, self.mdata, self.fast, self.fdata, q)
+        """Place the geometry at the validated configuration ``q``."""
+        pin.updateGeometryPlacements(self.model, self.mdata, self.meshes, self.data, q)
 
     def hit(self, n: int, margin: float) -> bool:
         """Is any of the first ``n`` listed pairs closer than ``margin`` (0: colliding)?
 
-        At the configuration of the last :meth:`place`; an exact hit on a hull is confirmed on
-        the pair's meshes.
+        At the configuration of the last :meth:`place`. With a margin, through a request of
+        this object's whose GJK starting direction coal overwrites after each query: it is
+        reset first, so that the answer does not depend on earlier queries (the pairs' own
+        requests, at margin 0, are left as they are).
         """
-        request, fast, fdata = self.request(margin), self.fast, self.fdata
-        check = pin.computeCollision
+        meshes, data, check = self.meshes, self.data, pin.computeCollision
+        if not margin:
+            return any(check(meshes, data, k) for k in self.codes[:n].tolist())
+        request, guess = self.request(margin), self._guess
         for k in self.codes[:n].tolist():
-            if check(fast, fdata, k, request) and (margin or not self.hulled or self._on_meshes(k)):
+            request.cached_gjk_guess = guess
+            if check(meshes, data, k, request):
                 return True
         return False
-
-    def _on_meshes(self, k: int) -> bool:
-        pin.updateGeometryPlacements(self.model, self.mdata, self.meshes, self.mesh_data)
-        return bool(pin.computeCollision(self.meshes, self.mesh_data, k))

@@ -1,5 +1,5 @@
-"""Hulls of nearly convex meshes: chosen only for convex closed meshes, and the checks made on
-them give the meshes' answers (exact) or conservative ones (margins)."""
+"""Hulls of nearly convex meshes (GJK's shapes): chosen only for convex closed meshes, and
+containing them; the checks give the meshes' answers."""
 
 import coal
 import numpy as np
@@ -74,7 +74,26 @@ def test_a_convex_closed_mesh_gets_its_hull_and_others_do_not():
 
 
 @pytest.mark.erd
-def test_checks_on_the_hulls_give_the_meshes_answers():
+def test_every_panda_mesh_gets_a_hull_that_contains_it():
+    """GJK's "apart" on a hull holds for its mesh only if the hull contains every vertex."""
+    from scipy.spatial import ConvexHull
+
+    from armkit.collision.hulls import robot_hulls
+    from armkit.collision.spheres import mesh_arrays
+
+    cm = Robot.load("panda").collision
+    meshes = [(o, h) for o, h in zip(cm.geometry.geometryObjects, robot_hulls(cm), strict=True)
+              if hasattr(o.geometry, "num_tris")]  # fmt: skip
+    assert len(meshes) == 9 and all(h is not None for _, h in meshes)  # links 0-7 and the hand
+    for o, h in meshes:
+        V, _ = mesh_arrays(o.geometry)
+        P = np.asarray(h.points(), dtype=float)
+        eq = ConvexHull(P).equations  # n . x + d <= 0 inside
+        assert np.max(V @ eq[:, :3].T + eq[:, 3]) <= 1e-9, o.name
+
+
+@pytest.mark.erd
+def test_checks_give_the_meshes_answers():
     robot = Robot.load("panda")
     cm = robot.collision
     scene = Scene()
@@ -84,12 +103,11 @@ def test_checks_on_the_hulls_give_the_meshes_answers():
     data = model.createData()
     geom, gdata, _ = cm._checker(scene)
     rng = np.random.default_rng(21)
-    exact = cm._first_hit(scene)
     padded = cm._first_hit(scene, 0.02)
-    assert cm._entry(scene).hulled  # the Panda's meshes are convex: checked as hulls
     for k in range(600):
         q = robot.random_q(rng)
         truth = pin.computeCollisions(model, data, geom, gdata, q, True)
-        assert exact(q) == truth
-        if k < 40 and not truth and not padded(q):  # clear by 2 cm on the hulls
+        assert cm.in_collision(q, scene) == truth
+        assert cm._first_hit(scene)(q) == truth
+        if k < 40 and not truth and not padded(q):  # clear by 2 cm
             assert cm.distance(q, scene, "meshes").distance >= 0.02 - 1e-9

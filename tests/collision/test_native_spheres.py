@@ -228,6 +228,23 @@ def test_motion_checks_on_the_uncleared_pairs_equal_the_broad_phase(name, monkey
         )
 
 
+def checking_geometry(cm, s):
+    """The scene checker's geometry with each robot mesh replaced by its hull (GJK's shapes)."""
+    from armkit.collision.hulls import robot_hulls
+
+    geom = cm._checker(s)[0]
+    hulls = robot_hulls(cm)
+    out = pin.GeometryModel()
+    for k, o in enumerate(geom.geometryObjects):
+        if k < len(hulls) and hulls[k] is not None:
+            o = o.copy()
+            o.geometry = hulls[k]
+        out.addGeometryObject(o)
+    for pair in geom.collisionPairs:
+        out.addCollisionPair(pair)
+    return out
+
+
 @pytest.mark.parametrize("name", ["puma560", "kr5", pytest.param("panda", marks=pytest.mark.erd)])
 def test_gjk_verdicts_agree_with_coal_distances(name):
     """GJK's "apart" and "closer" on every checked pair against coal's distance on the checking
@@ -235,7 +252,7 @@ def test_gjk_verdicts_agree_with_coal_distances(name):
     robot = Robot.load(name)
     cm, s = robot.collision, scene()
     checker, tests = cm._pair_tests(s)
-    fast = cm._entry(s).fast
+    fast = checking_geometry(cm, s)
     data = fast.createData()
     model, mdata = robot.model.model, robot.model.model.createData()
     rng = np.random.default_rng(28)
