@@ -17,13 +17,22 @@ boxes and cylinders in the Panda's base frame (x forward, z up, metres):
 Every problem starts at the Panda's ready configuration and ends at a joint goal, an IK solution
 of the target pose that is free of collision on the meshes (armkit's collision-aware IK); a
 problem whose target has none within a few restarts is drawn again. Problem k of a family is
-a function of (family, k) only.
+a function of (family, k) and of armkit's IK (which of a redundant arm's solutions it finds
+depends on its restart bank): so that the problems do not move when the IK changes, the first
+100 of each family are stored as generated at commit f615a20 (``mbm_problems.json.gz``:
+scenes and goals) and read from there, each goal re-checked free. Writing the file anew:
+``python benchmarks/mbm.py --write``.
 """
 
 from __future__ import annotations
 
+import gzip
+import json
 import math
+import sys
 from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
 
 import numpy as np
 
@@ -175,5 +184,47 @@ def problem(robot: Robot, family: str, index: int) -> Problem:
     raise RuntimeError(f"no feasible {family} problem for index {index}")
 
 
+STORED = Path(__file__).with_name("mbm_problems.json.gz")
+STORED_PER_FAMILY = 100
+
+
 def problems(robot: Robot, family: str, n: int) -> list[Problem]:
-    return [problem(robot, family, k) for k in range(n)]
+    """The first n problems of a family: the stored ones, then any more generated."""
+    stored = _stored().get(family, [])
+    out = []
+    for k in range(n):
+        if k >= len(stored):
+            out.append(problem(robot, family, k))
+            continue
+        scene, goal = Scene.from_dict(stored[k]["scene"]), np.array(stored[k]["goal"])
+        if robot.in_collision(READY, scene) or robot.in_collision(goal, scene):
+            raise RuntimeError(f"stored {family} problem {k}: start or goal in collision")
+        out.append(Problem(family, k, scene, READY.copy(), goal))
+    return out
+
+
+@cache
+def _stored() -> dict:
+    if not STORED.is_file():
+        return {}
+    with gzip.open(STORED, "rt", encoding="utf-8") as f:
+        return json.load(f)
+
+
+def write_stored(robot: Robot) -> None:
+    """Generate the first STORED_PER_FAMILY problems of every family and store them."""
+    data = {
+        family: [
+            {"scene": p.scene.to_dict(), "goal": p.q_goal.tolist()}
+            for p in (problem(robot, family, k) for k in range(STORED_PER_FAMILY))
+        ]
+        for family in FAMILIES
+    }
+    with gzip.open(STORED, "wt", encoding="utf-8") as f:
+        json.dump(data, f, separators=(",", ":"))
+
+
+if __name__ == "__main__":
+    if sys.argv[1:] != ["--write"]:
+        sys.exit("usage: python benchmarks/mbm.py --write")
+    write_stored(Robot.load("panda"))

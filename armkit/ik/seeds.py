@@ -108,7 +108,7 @@ def _uniform(seed: int, lo: np.ndarray, hi: np.ndarray, n: int) -> np.ndarray:
 
     Not ``numpy.random``: NumPy 2 imports it on first use, 20 ms that a user's first
     ``robot.ik`` would otherwise wait for. In C when compiled (``_bank.c``'s ``uniform``,
-    0.1 ms for the bank), the same values as :func:`_uniform_numpy`, its reference.
+    0.4 ms for a Panda's bank, cold), the same values as :func:`_uniform_numpy`, its reference.
     """
     lo, hi = np.ascontiguousarray(lo, dtype=float), np.ascontiguousarray(hi, dtype=float)
     if _C is None:
