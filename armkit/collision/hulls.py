@@ -60,13 +60,10 @@ def hull_of(g: Any) -> Any | None:
 
 
 def robot_hulls(cm: Any) -> list[Any | None]:
-    """The hull (or None) of each robot geometry of a collision model, cached on it."""
+    """The hull (or None) of each robot geometry of a collision model, computed once, on it."""
+    cache = cm._hulls
     objects = cm.geometry.geometryObjects
-    return [_cached_hull(cm._hulls, k, o.geometry) for k, o in enumerate(objects)]
-
-
-def _cached_hull(cache: dict[int, Any], k: int, geometry: Any) -> Any | None:
-    """:func:`hull_of` the robot's k-th geometry, computed once per collision model."""
-    if k not in cache:
-        cache[k] = hull_of(geometry)
-    return cache[k]
+    for k, o in enumerate(objects):
+        if k not in cache:
+            cache[k] = hull_of(o.geometry)
+    return [cache[k] for k in range(len(objects))]
