@@ -621,7 +621,9 @@ static PyObject *checker_candidates(Checker *c, PyObject *args) {
         char *flags = PyByteArray_AS_STRING(out);
         const double *Q = q.v.buf;
         SCRATCH(c);
+        Py_BEGIN_ALLOW_THREADS; /* the buffers are this Checker's; a Checker serves one thread */
         for (Py_ssize_t i = 0; i < N; i++) flags[i] = (char)candidate(&c->m, Q + c->m.nq * i, margin, R, p, C, Gc);
+        Py_END_ALLOW_THREADS;
     }
     PyBuffer_Release(&q.v);
     return out;

@@ -23,6 +23,7 @@ one of its faces, depending on the initial search direction left by the previous
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -124,11 +125,17 @@ class CollisionModel:
             geom.addCollisionPair(pin.CollisionPair(i, j))
         self._pairs = pairs
         self._version = getattr(self, "_version", 0) + 1
-        self.data = geom.createData()
-        self._model_data = self.km.model.createData()
-        self._alone = _Checker(geom, self.data, self.pairs)
-        self._scenes: dict[int, _Checker] = {}  # by Scene._state
+        self._ws = _Workspace(self.km.model, geom, self.pairs)  # each thread's, made on use
         self._hulls: dict[int, Any] = getattr(self, "_hulls", {})  # robot geometry -> hull
+
+    @property
+    def data(self) -> Any:
+        """The calling thread's ``pinocchio.GeometryData`` of :attr:`geometry`."""
+        return self._ws.alone.data
+
+    @property
+    def _model_data(self) -> Any:
+        return self._ws.model_data
 
     @property
     def pairs(self) -> list[tuple[str, str]]:
@@ -186,15 +193,16 @@ class CollisionModel:
 
     def _entry(self, scene: Scene | None) -> _Checker:
         """The cached checker of the robot alone or with a scene in its present state."""
+        ws = self._ws
         if scene is None:
-            return self._alone
+            return ws.alone
         if not isinstance(scene, Scene):
             raise InvalidInput(f"scene must be an armkit Scene or None, got {type(scene).__name__}")
-        cached = self._scenes.get(scene._state)
+        cached = ws.scenes.get(scene._state)
         if cached is None:
-            if len(self._scenes) > 8:
-                self._scenes.clear()
-            cached = self._scenes[scene._state] = _Checker(*_with_scene(self, scene))
+            if len(ws.scenes) > 8:
+                ws.scenes.clear()
+            cached = ws.scenes[scene._state] = _Checker(*_with_scene(self, scene))
         return cached
 
     def _first_hit(
@@ -441,6 +449,21 @@ class CollisionModel:
             f"CollisionModel({self.km.name!r}, {len(self._link)} geometries, "
             f"{len(self._pairs)} pairs checked)"
         )
+
+
+class _Workspace(threading.local):
+    """One thread's scratch of a collision model: Pinocchio's and coal's data, the checkers.
+
+    Everything a query writes lives here (GeometryData, broad-phase managers, the sphere
+    kernel's buffers, which are keyed by the checker entry): ``__init__`` runs again in each
+    thread that reads it, so the threads sharing one model never share a buffer. The
+    geometry and the pairs (read only while checking) are shared.
+    """
+
+    def __init__(self, model: Any, geom: Any, names: list[tuple[str, str]]):
+        self.model_data = model.createData()
+        self.alone = _Checker(geom, geom.createData(), names)
+        self.scenes: dict[int, _Checker] = {}  # by Scene._state
 
 
 @dataclass

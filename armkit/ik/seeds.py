@@ -14,7 +14,7 @@ import pinocchio as pin
 
 from .._native import c_float64, kernel
 from ..kinematics.batch import chain_arrays, chain_placements
-from ..models.model import KinematicModel
+from ..models.model import KinematicModel, PerThreadData
 from .qp import BIG
 
 #: Configurations in the restart bank of each model (and frame).
@@ -67,7 +67,7 @@ class SeedBank:
             f = ms.frames[i]
             f.placement = pin.SE3(f.placement.rotation, w * f.placement.translation)
             ms.frames[i] = f
-        self.scaled_model, self.scaled_data = ms, ms.createData()
+        self.scaled_model, self._scaled = ms, PerThreadData(ms)
         self.any_prismatic = bool(km.prismatic.any())
         self.q_scale = np.where(km.prismatic, w, 1.0)
         # damping λ|δq|² in scaled coordinates is λ δq_sᵀ diag(1/q_scale²) δq_s
@@ -76,6 +76,11 @@ class SeedBank:
         self.lob_s = np.maximum(self.lo_s, -BIG)
         self.hib_s = np.minimum(self.hi_s, BIG)
         self._grid = _grid(P, self.R) if _C is not None else None
+
+    @property
+    def scaled_data(self) -> pin.Data:
+        """The calling thread's ``pinocchio.Data`` of the scaled model."""
+        return self._scaled.data
 
     def nearest(self, T: np.ndarray, k: int) -> np.ndarray | list[int]:
         """Indices of (up to) k bank configurations nearest to pose T, nearest first.

@@ -13,6 +13,7 @@ would use a (cos, sin) pair).
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -32,7 +33,8 @@ class KinematicModel:
 
     Attributes:
         model: The ``pinocchio.Model``.
-        data: Its ``pinocchio.Data`` (work space; not thread-safe: use one model per thread).
+        data: Its ``pinocchio.Data``: the work space of the thread that reads it (each thread
+            gets its own on first use, so one model serves any number of threads).
         name: Robot name.
         urdf: The URDF text the model was built from (after armkit's normalisation).
         package_dirs: Directories used to resolve ``package://`` mesh paths.
@@ -99,7 +101,7 @@ class KinematicModel:
                     "serial chains of 1-DoF joints"
                 )
         self.model = model
-        self.data = model.createData()
+        self._per_thread = PerThreadData(model)
         self.name = prepared.name
         self.urdf = prepared.text
         self.urdf_path = urdf_path
@@ -135,6 +137,11 @@ class KinematicModel:
         self.nv = int(model.nv)
         self._shape = (self.nq,)
         self._pin = pin
+
+    @property
+    def data(self) -> Any:
+        """The calling thread's ``pinocchio.Data`` of :attr:`model` (made on its first read)."""
+        return self._per_thread.data
 
     def init_args(self) -> dict[str, Any]:
         """Keyword arguments that rebuild this model (e.g. in a worker process)."""
@@ -317,6 +324,13 @@ class KinematicModel:
         return any(
             inert.mass > 0 or np.any(inert.inertia != 0) for inert in self.model.inertias[1:]
         )
+
+
+class PerThreadData(threading.local):
+    """A ``pinocchio.Data`` per thread: ``__init__`` runs again in each thread that reads it."""
+
+    def __init__(self, model: Any):
+        self.data = model.createData()
 
 
 def as_model(km: object) -> KinematicModel:

@@ -15,6 +15,7 @@ import math
 from collections.abc import Sequence
 
 from .._native import kernel
+from .._threads import serialized
 from .grid import MOVES, STEP, OccupancyGrid, as_grid, padded_cells, padded_free, padded_index
 from .path import NavPath, failure, from_cells
 
@@ -33,9 +34,11 @@ class AStarPlanner:
         self._w, free = padded_free(grid.occupied)
         self._free = free.tobytes() if _C is not None else free.tolist()
 
+    @serialized
     def plan(self) -> None:
         """Nothing to prepare: A* searches per query (kept for the common planner interface)."""
 
+    @serialized
     def query(self, start: object, goal: object) -> NavPath:
         """The shortest path from ``start`` to ``goal`` (x-y cells).
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 
+from .._threads import serialized
 from .grid import OccupancyGrid, as_grid
 from .path import NavPath, failure, from_cells
 
@@ -63,9 +64,11 @@ class Bug2:
         as_grid(grid)
         self.grid = grid
 
+    @serialized
     def plan(self) -> None:
         """Nothing to prepare: Bug2 is reactive (kept for the common planner interface)."""
 
+    @serialized
     def query(self, start: object, goal: object) -> NavPath:
         """Drive from ``start`` to ``goal``; ``expanded`` counts the cells driven through.
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._threads import serialized
 from ..errors import InvalidInput
 from .grid import OccupancyGrid, as_grid, moves
 from .path import NavPath, failure, from_cells
@@ -42,6 +43,7 @@ class DistanceTransformPlanner:
         self._moves = moves(~grid.occupied)[: 8 if metric == "euclidean" else 4]
         self._graph = None
 
+    @serialized
     def plan(self, goal: object) -> np.ndarray:
         """The (H, W) distances [cells] of every cell to ``goal`` (inf: unreachable, occupied).
 
@@ -56,6 +58,7 @@ class DistanceTransformPlanner:
         self.goal, self.distance = (gx, gy), d.reshape(h, w)
         return self.distance
 
+    @serialized
     def query(self, start: object, goal: object = None) -> NavPath:
         """The path from ``start`` to ``goal`` (default: the planned goal), by steepest descent.
 

@@ -30,6 +30,7 @@ from collections.abc import Callable, Iterable
 import numpy as np
 
 from .._native import kernel
+from .._threads import serialized
 from ..errors import InvalidInput
 from .distance_transform import DistanceTransformPlanner
 from .grid import MOVES, STEP, OccupancyGrid, as_grid, padded_cells, padded_free, padded_index
@@ -80,6 +81,7 @@ class DStarLitePlanner:
         a = np.frombuffer(bytes(self._free), dtype=bool).reshape(h + 2, w + 2)
         return ~a[1:-1, 1:-1]
 
+    @serialized
     def set_occupied(self, cells: Iterable[object], occupied: bool = True) -> None:
         """Mark (x, y) cells occupied (or free); the next :meth:`query` replans around them.
 
@@ -101,6 +103,7 @@ class DStarLitePlanner:
                 self._changed.add(u)
 
     # ----------------------------------------------------------------- planning
+    @serialized
     def plan(self, goal: object) -> None:
         """Distances of every cell to ``goal`` on the current map (all cells consistent).
 
@@ -122,6 +125,7 @@ class DStarLitePlanner:
         self.goal = (gx, gy)
         self._initial = int(np.isfinite(dist).sum())
 
+    @serialized
     def query(self, start: object, goal: object = None) -> NavPath:
         """The shortest path from ``start`` to ``goal`` on the current map.
 
@@ -156,6 +160,7 @@ class DStarLitePlanner:
             return failure(f"no path from {(sx, sy)} to {self.goal}: not reachable", expanded)
         return from_cells(self.grid, padded_cells(core.descend(s), self._w), expanded)
 
+    @serialized
     def follow(
         self,
         start: object,

@@ -21,6 +21,7 @@ import math
 
 import numpy as np
 
+from .._threads import serialized
 from .._validation import as_rng
 from ..errors import InvalidInput
 from .grid import OccupancyGrid, as_grid
@@ -77,6 +78,7 @@ class PRMPlanner:
         self.nodes: np.ndarray | None = None  # (n, 2) in cell coordinates
         self.edges: list[tuple[int, int]] = []
 
+    @serialized
     def plan(self) -> None:
         """Sample the roadmap and join its nodes."""
         from scipy.spatial import cKDTree
@@ -101,6 +103,7 @@ class PRMPlanner:
                     edges.add((a, b))
         self.edges = sorted(edges)
 
+    @serialized
     def query(self, start: object, goal: object) -> NavPath:
         """The shortest way through the roadmap from ``start`` to ``goal`` (x-y cells).
 

@@ -22,6 +22,8 @@ from typing import Any
 
 import numpy as np
 
+from .._ompl import session as ompl_session
+from .._threads import serialized
 from .._validation import as_rng, as_scalar, as_vector
 from ..errors import InvalidInput
 from ..spatial import SE2
@@ -78,9 +80,11 @@ class RRTPlanner:
         self.grid, self.reverse = grid, bool(reverse)
         self._rng = as_rng(rng)
 
+    @serialized
     def plan(self) -> None:
         """Nothing to prepare: each query grows its own tree (the common planner interface)."""
 
+    @serialized
     def query(self, start: object, goal: object) -> NavPath:
         """A drivable path between two poses (SE2, or (x, y, theta) in metres).
 
@@ -116,12 +120,8 @@ def _solve(planner: RRTPlanner, a, b, seed: int):
     """OMPL's RRT, all of it in this scope: (poses, checks, length [m]) or (None, checks, 0)."""
     from ompl import base as ob
     from ompl import geometric as og
-    from ompl import util as ou
 
-    level = ou.getLogLevel()
-    ou.setLogLevel(ou.LogLevel.LOG_NONE)
-    try:
-        ou.RNG.setSeed(seed)
+    with ompl_session(seed):
         R, grid = planner.turning_radius, planner.grid
         space = ob.ReedsSheppStateSpace(R) if planner.reverse else ob.DubinsStateSpace(R)
         bounds = ob.RealVectorBounds(2)
@@ -180,5 +180,3 @@ def _solve(planner: RRTPlanner, a, b, seed: int):
         ss.clear()
         del motion
         return poses, count[0], float(length)
-    finally:
-        ou.setLogLevel(level)

@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from .._ompl import session as ompl_session
 from .._validation import as_array, as_rng, as_scalar
 from ..errors import InvalidInput
 from ..spatial import SE3
@@ -234,80 +235,82 @@ def _shortcut(cm, scene, path, resolution, gen):
 
 
 def _solve(robot, cm, scene, qs, goals, name, budget, seed, resolution):
-    """OMPL's solve, everything in this scope; returns (path (K, nq), checks, solved)."""
+    """OMPL's solve, everything in this scope; returns (path (K, nq), checks, solved).
+
+    Under :func:`armkit._ompl.session`: one OMPL search at a time in the process.
+    """
+    with ompl_session(seed):
+        return _solve_seeded(robot, cm, scene, qs, goals, name, budget, resolution)
+
+
+def _solve_seeded(robot, cm, scene, qs, goals, name, budget, resolution):
+    """:func:`_solve` in its OMPL session."""
     from ompl import base as ob
     from ompl import geometric as og
-    from ompl import util as ou
 
     from ..collision.motion import segment
 
     n = robot.nq
-    level = ou.getLogLevel()
-    ou.setLogLevel(ou.LogLevel.LOG_NONE)
-    try:
-        ou.RNG.setSeed(seed)  # before any of this plan's OMPL objects (and their RNGs) exist
-        space = ob.RealVectorStateSpace(n)
-        bounds = ob.RealVectorBounds(n)
-        lo = np.where(robot.continuous, -np.pi, robot.qlim[0])
-        hi = np.where(robot.continuous, np.pi, robot.qlim[1])
-        for i in range(n):
-            bounds.setLow(i, float(lo[i]))
-            bounds.setHigh(i, float(hi[i]))
-        space.setBounds(bounds)
-        ss = og.SimpleSetup(space)
-        si = ss.getSpaceInformation()
-        count = [0]
+    space = ob.RealVectorStateSpace(n)
+    bounds = ob.RealVectorBounds(n)
+    lo = np.where(robot.continuous, -np.pi, robot.qlim[0])
+    hi = np.where(robot.continuous, np.pi, robot.qlim[1])
+    for i in range(n):
+        bounds.setLow(i, float(lo[i]))
+        bounds.setHigh(i, float(hi[i]))
+    space.setBounds(bounds)
+    ss = og.SimpleSetup(space)
+    si = ss.getSpaceInformation()
+    count = [0]
 
-        def as_q(s: Any) -> np.ndarray:
-            return np.array([s[i] for i in range(n)])
+    def as_q(s: Any) -> np.ndarray:
+        return np.array([s[i] for i in range(n)])
 
-        free = cm._free_test(scene)
+    free = cm._free_test(scene)
 
-        def valid(s: Any) -> bool:
+    def valid(s: Any) -> bool:
+        count[0] += 1
+        return free(as_q(s))
+
+    class Motion(ob.MotionValidator):
+        def checkMotion(self, s1: Any, s2: Any) -> bool:
+            # s1 is a tree state (valid); RRT-Connect leaves s2 to this check
+            b = as_q(s2)
             count[0] += 1
-            return free(as_q(s))
+            if not free(b):
+                return False
+            check = segment(cm, as_q(s1), b, scene, resolution, ends=False, pairs=False)
+            count[0] += check.states
+            return check.free
 
-        class Motion(ob.MotionValidator):
-            def checkMotion(self, s1: Any, s2: Any) -> bool:
-                # s1 is a tree state (valid); RRT-Connect leaves s2 to this check
-                b = as_q(s2)
-                count[0] += 1
-                if not free(b):
-                    return False
-                check = segment(cm, as_q(s1), b, scene, resolution, ends=False, pairs=False)
-                count[0] += check.states
-                return check.free
-
-        ss.setStateValidityChecker(valid)
-        motion = Motion(si)
-        si.setMotionValidator(motion)
-        start = space.allocState()
+    ss.setStateValidityChecker(valid)
+    motion = Motion(si)
+    si.setMotionValidator(motion)
+    start = space.allocState()
+    for i in range(n):
+        start[i] = float(qs[i])
+    goal_states = ob.GoalStates(si)
+    kept = []
+    for g in goals:
+        st = space.allocState()
         for i in range(n):
-            start[i] = float(qs[i])
-        goal_states = ob.GoalStates(si)
-        kept = []
-        for g in goals:
-            st = space.allocState()
-            for i in range(n):
-                st[i] = float(g[i])
-            goal_states.addState(st)
-            kept.append(st)
-        ss.setStartState(start)
-        ss.setGoal(goal_states)
-        planner = getattr(og, PLANNERS[name])(si)
-        if hasattr(planner, "setRange"):
-            planner.setRange(RANGE_FRACTION * space.getMaximumExtent())
-        ss.setPlanner(planner)
-        ss.solve(budget)
-        if not ss.haveExactSolutionPath():
-            return np.zeros((0, n)), count[0], False
-        sol = ss.getSolutionPath()
-        path = np.array([as_q(sol.getState(i)) for i in range(sol.getStateCount())])
-        ss.clear()
-        del motion, kept
-        return path, count[0], True
-    finally:
-        ou.setLogLevel(level)
+            st[i] = float(g[i])
+        goal_states.addState(st)
+        kept.append(st)
+    ss.setStartState(start)
+    ss.setGoal(goal_states)
+    planner = getattr(og, PLANNERS[name])(si)
+    if hasattr(planner, "setRange"):
+        planner.setRange(RANGE_FRACTION * space.getMaximumExtent())
+    ss.setPlanner(planner)
+    ss.solve(budget)
+    if not ss.haveExactSolutionPath():
+        return np.zeros((0, n)), count[0], False
+    sol = ss.getSolutionPath()
+    path = np.array([as_q(sol.getState(i)) for i in range(sol.getStateCount())])
+    ss.clear()
+    del motion, kept
+    return path, count[0], True
 
 
 def _timed(robot, cm, scene, path, resolution, vmax, amax, jmax):
