@@ -14,8 +14,9 @@ Protocol (fixed; printed with the results):
     the scene; the sphere model's cost per configuration in batches of 1000.
   * armkit: armkit.planning.plan(robot, start, goal, scene, rng=k, timeout=2.0), RRT-Connect,
     motion checks certified continuously at 1 cm resolution (armkit.collision.motion),
-    planning_time: search and shortcutting, not the timing nor building the new scene's
-    collision structures (the wall time of the whole call is printed too).
+    planning_time: the whole call (since issue 24: validation, goal IK, the new scene's
+    collision structures, search, shortcutting and timing; before it, search and
+    shortcutting only).
   * Baseline, in the same run: plain OMPL (the same wheel) as a user writes it from OMPL's
     Python tutorial: SimpleSetup on a RealVectorStateSpace, a validity checker calling
     pinocchio.computeCollisions on the same GeometryModel and scene (pair loop),

@@ -75,7 +75,7 @@ def main() -> None:
     targets = [SE3(T) for T in robot.fk_batch(np.array([robot.random_q(g) for _ in range(n)]))]
     q0 = 0.5 * (robot.qlim[0] + robot.qlim[1])
     cases = {
-        "in_collision_batch": ([Q[k : k + 1000] for k in range(0, n, 1000)], 
+        "in_collision_batch": ([Q[k : k + 1000] for k in range(0, n, 1000)],
                                lambda B: robot.in_collision_batch(B, sc), n),
         "ik": (targets[: n // 10], lambda T: robot.ik(T, q0, timeout=None), n // 10),
     }  # fmt: skip

@@ -50,6 +50,9 @@ SHORTCUT_ATTEMPTS = 4
 #: (benchmarks/RESULTS.md).
 RANGE_FRACTION = 0.1
 
+#: The most one goal IK solve may take [s] (robot.ik's default budget), within the plan's.
+_IK_TIMEOUT = 0.05
+
 #: Planners by name (OMPL's geometric planners).
 PLANNERS = {
     "rrtconnect": "RRTConnect",
@@ -76,9 +79,9 @@ class PlanResult:
             "timeout", with the colliding pair when there is one.
         path: (K, nq) waypoints from start to goal (empty on failure).
         trajectory: The Ruckig-timed :class:`~armkit.trajectory.Trajectory`, or None.
-        planning_time: Wall time of the search (straight segment, then OMPL) and the
-            shortcutting [s]; not included are building a new scene's collision structures
-            (once per scene, a few ms) and the timing.
+        planning_time: Wall time of the whole call [s]: validation, the goal's IK, building
+            a new scene's collision structures (once per scene), the search (straight
+            segment, then OMPL), the shortcuts and the timing.
         checks: Collision checks made (states, including those of edges).
         planner: The planner's name.
         retimed: True if the blended trajectory collided and was re-timed to stop at every
@@ -95,12 +98,22 @@ class PlanResult:
     retimed: bool = False
 
 
-def _goal_states(robot: Any, goal: object, scene: Any, rng: np.random.Generator) -> list:
-    """Goal configurations: the given one(s), or collision-free IK solutions of an SE3."""
+def _goal_states(
+    robot: Any, goal: object, scene: Any, rng: np.random.Generator, deadline: float
+) -> list:
+    """Goal configurations: the given one(s), or collision-free IK solutions of an SE3.
+
+    The IK solves share the time left before ``deadline`` (``time.perf_counter``); none
+    starts after it.
+    """
     if isinstance(goal, SE3):
         found = []
         for k in range(8):
-            res = robot.ik(goal, robot.random_q(rng) if k else None, scene=scene, rng=k)
+            left = deadline - time.perf_counter()
+            if left <= 0.0:
+                break
+            q0 = robot.random_q(rng) if k else None
+            res = robot.ik(goal, q0, scene=scene, rng=k, timeout=min(left, _IK_TIMEOUT))
             if res.success and not any(np.allclose(res.q, f, atol=1e-6) for f in found):
                 found.append(np.array(res.q))
         return found
@@ -139,7 +152,10 @@ def plan(
         scene: Obstacles (:class:`~armkit.Scene`), or None for self-collision only.
         planner: One of ``PLANNERS`` (those that take an extension step, RRT-Connect, RRT,
             RRT* and KPIECE, extend by ``RANGE_FRACTION`` of the joint box's diagonal).
-        timeout: Planning time budget [s].
+        timeout: Time budget of the whole call [s]: the goal's IK solves, the search, the
+            shortcuts and the timing. The search and the IK solves stop at it; the shortcuts
+            are skipped past it (the path stays certified); the timing of a path found
+            is always done (a few milliseconds).
         rng: Seed (int) or Generator: equal seeds give equal plans.
         simplify: Shortcut the path (:mod:`armkit.planning.shortcut`).
         resolution: Motion-check resolution [m] (see :mod:`armkit.collision.motion`).
@@ -161,50 +177,59 @@ def plan(
         raise InvalidInput(f"robot must be an armkit Robot, got {type(robot).__name__}")
     if not isinstance(planner, str) or planner.lower() not in PLANNERS:
         raise InvalidInput(f"planner must be one of {sorted(PLANNERS)}, got {planner!r}")
+    t_call = time.perf_counter()
     budget = as_scalar(timeout, "timeout")
     if not 0.0 < budget <= 3600.0:
         raise InvalidInput(f"timeout must be in (0, 3600] s, got {budget}")
+    deadline = t_call + budget
     gen = as_rng(rng)
     cm = robot.collision
     cm._checker(scene)  # validates the scene
     qs = robot.model.check_q(q_start, "q_start")
     empty = np.zeros((0, robot.nq))
     hit = cm.collisions(qs, scene)
+
+    def since() -> float:
+        return time.perf_counter() - t_call
+
     if hit or not robot.within_limits(qs):
         why = f"start in collision: {hit[0]}" if hit else "start outside the joint limits"
-        return PlanResult(False, why, empty, None, 0.0, 1, planner)
-    goals = _goal_states(robot, goal, scene, gen)
+        return PlanResult(False, why, empty, None, since(), 1, planner)
+    goals = _goal_states(robot, goal, scene, gen, deadline)
     free_goals = [g for g in goals if robot.within_limits(g) and not cm.in_collision(g, scene)]
     if not free_goals:
         if goals:
             pair = cm.collisions(goals[0], scene)
             why = f"goal in collision: {pair[0]}" if pair else "goal outside the joint limits"
+        elif time.perf_counter() >= deadline:
+            why = f"timeout: no goal configuration found in {budget:g} s"
         else:
             why = "no valid goal: no collision-free IK solution of the target pose"
-        return PlanResult(False, why, empty, None, 0.0, 1 + len(goals), planner)
+        return PlanResult(False, why, empty, None, since(), 1 + len(goals), planner)
     from ..collision.motion import prepare
 
     prepare(cm, scene, resolution)  # the scene's collision structures, once per scene
-    t0 = time.perf_counter()
     path, checks, solved = _search(
-        robot, cm, scene, qs, free_goals, planner.lower(), budget, gen, resolution
+        robot, cm, scene, qs, free_goals, planner.lower(), deadline, gen, resolution
     )
-    if solved and simplify:
-        path, more = _shortcut(cm, scene, path, resolution, gen)
-        checks += more
-    elapsed = time.perf_counter() - t0
     if not solved:
         return PlanResult(
-            False, f"timeout: no plan in {budget:g} s", empty, None, elapsed, checks, planner
+            False, f"timeout: no plan in {budget:g} s", empty, None, since(), checks, planner
         )
+    if simplify:
+        path, more = _shortcut(cm, scene, path, resolution, gen, deadline)
+        checks += more
     traj, retimed = _timed(
         robot, cm, scene, path, resolution, max_velocity, max_acceleration, max_jerk
     )
-    return PlanResult(True, "planned", path, traj, elapsed, checks, planner, retimed)
+    return PlanResult(True, "planned", path, traj, since(), checks, planner, retimed)
 
 
-def _search(robot, cm, scene, qs, goals, name, budget, gen, resolution):
-    """The straight segment to a goal if it is free, else OMPL's search: (path, checks, solved)."""
+def _search(robot, cm, scene, qs, goals, name, deadline, gen, resolution):
+    """The straight segment to a goal if it is free, else OMPL's search: (path, checks, solved).
+
+    OMPL searches for the time left before ``deadline``; none left, no search.
+    """
     from ..collision.motion import segment
 
     checks = 0
@@ -214,18 +239,27 @@ def _search(robot, cm, scene, qs, goals, name, budget, gen, resolution):
         if check.free:
             return np.array([qs, g]), checks, True
     seed = int(gen.integers(1, 2**31 - 1))
-    path, more, solved = _solve(robot, cm, scene, qs, goals, name, budget, seed, resolution)
+    left = deadline - time.perf_counter()
+    if left <= 0.0:
+        return np.zeros((0, robot.nq)), checks, False
+    path, more, solved = _solve(robot, cm, scene, qs, goals, name, left, seed, resolution)
     return path, checks + more, solved
 
 
-def _shortcut(cm, scene, path, resolution, gen):
-    """Greedy, then seeded random shortcuts (:mod:`armkit.planning.shortcut`): (path, checks)."""
+def _shortcut(cm, scene, path, resolution, gen, deadline):
+    """Greedy, then seeded random shortcuts (:mod:`armkit.planning.shortcut`): (path, checks).
+
+    Past ``deadline`` no new edge is tried (each counts as blocked): the path keeps the
+    certified edges it has.
+    """
     from ..collision.motion import segment
     from .shortcut import greedy, random_shortcuts
 
     count = [0]
 
     def free(a: np.ndarray, b: np.ndarray) -> bool:
+        if time.perf_counter() > deadline:
+            return False
         check = segment(cm, a, b, scene, resolution, ends=False, pairs=False)
         count[0] += check.states
         return check.free

@@ -124,3 +124,41 @@ def test_the_fallback_timing_follows_the_straight_segments_within_the_limits():
     qdd = np.diff(qd, axis=0) / dt
     assert np.all(np.abs(qd) <= v * (1 + 1e-6) + 1e-9)
     assert np.all(np.abs(qdd) <= a * (1 + 1e-2))
+
+
+def _timed_plan(*args, **kwargs):
+    import time
+
+    plan(*args, **kwargs)  # warm: the scene's structures and the IK bank, built once
+    t0 = time.perf_counter()
+    res = plan(*args, **kwargs)
+    return res, time.perf_counter() - t0
+
+
+@pytest.mark.parametrize("timeout", [0.001, 0.02, 0.1])
+def test_the_timeout_covers_the_goal_ik(timeout):
+    """A pose goal inside a box: every IK solution collides, and the solves count against
+    the budget (issue 24, item 5)."""
+    robot = Robot.load("panda_mdh")
+    q_goal = np.array([0.3, 0.4, 0.0, -1.8, 0.0, 1.9, 0.6])
+    T_goal = robot.fk(q_goal)
+    scene = Scene()
+    scene.add_box("block", (0.3, 0.3, 0.3), T_goal)
+    start = np.array([-1.5, 0.0, 0.0, -1.8, 0.0, 1.9, 0.6])
+    assert not robot.in_collision(start, scene)
+    res, elapsed = _timed_plan(robot, start, T_goal, scene, rng=0, timeout=timeout)
+    assert not res.success and res.reason.startswith(("timeout", "no valid goal"))
+    assert elapsed <= timeout + 0.05
+    assert res.planning_time <= elapsed
+
+
+@pytest.mark.parametrize("timeout", [0.001, 0.05])
+def test_the_timeout_covers_the_whole_search(timeout):
+    """A goal no path reaches: the call, not only OMPL's search, ends at the budget."""
+    cage = Scene()
+    cage.add_box("above", (0.8, 0.05, 0.5), SE3.Trans(0.6, 0.12, 0.0))
+    cage.add_box("below", (0.8, 0.05, 0.5), SE3.Trans(0.6, -0.12, 0.0))
+    q0 = np.array([0.0, 0.0])
+    res, elapsed = _timed_plan(ROBOT, q0, np.array([1.5, 0.0]), cage, rng=1, timeout=timeout)
+    assert not res.success and res.reason.startswith("timeout")
+    assert elapsed <= timeout + 0.05
