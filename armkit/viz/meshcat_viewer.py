@@ -1,10 +1,12 @@
 """The Meshcat viewer: in a notebook cell, in a browser tab, or as a static HTML file.
 
-A :class:`Viewer` starts its own Meshcat server on localhost (or connects to one already
-running on localhost), draws the robot with its URDF visual geometry (meshes for
-example-robot-data robots, the generated cylinders and boxes for DH robots), and adds frames,
-targets, velocity ellipsoids, paths and trajectory animations with a scrubbable timeline.
-``close()`` stops the server it started.
+A :class:`Viewer` starts its own Meshcat server, listening on 127.0.0.1 only
+(:mod:`armkit.viz._server`; or it connects to one already running on localhost), draws the
+robot with its URDF visual geometry (meshes for example-robot-data robots, the generated
+cylinders and boxes for DH robots), and adds frames, targets, velocity ellipsoids, paths and
+trajectory animations with a scrubbable timeline. ``close()`` stops the server it started;
+so does the end of the Python process that started it, however it ends (``kill -9``
+included): the server exits when its standard input, held by this process, closes.
 """
 
 from __future__ import annotations
@@ -12,6 +14,9 @@ from __future__ import annotations
 import contextlib
 import io
 import math
+import subprocess
+import sys
+import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -77,6 +82,51 @@ def _fit_distance(
     return _FIT_MARGIN * max(d, 0.1)
 
 
+def _as_host(host: object) -> str:
+    """``host`` as an address for the server to listen on, or raise InvalidInput."""
+    ok = isinstance(host, str) and host and len(host) <= 255
+    if not ok or any(c.isspace() or c in "/:@" for c in host.strip("[]").replace("::", "")):
+        raise InvalidInput(
+            "host must be an address string such as '127.0.0.1' (the default: this machine "
+            f"only) or '0.0.0.0' (every interface: see Viewer's risk note), got {host!r:.80}"
+        )
+    return host
+
+
+def _start_server(host: str) -> tuple[subprocess.Popen, str]:
+    """Start :mod:`armkit.viz._server` on ``host``: (its process, its ZeroMQ address).
+
+    Its standard input is a pipe this process holds: when this process ends, however it
+    ends, the pipe closes and the server exits. It runs in a session of its own, so that
+    interrupting a notebook cell does not stop it.
+
+    Raises:
+        ModelError: The server exits before it says where it listens.
+    """
+    from ..errors import ModelError
+
+    err = tempfile.TemporaryFile()  # not a pipe: nothing has to drain it
+    proc = subprocess.Popen(
+        [sys.executable, "-u", "-m", "armkit.viz._server", "--host", host],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=err,
+        start_new_session=True,
+    )
+    line = b""
+    while not line.startswith(b"zmq_url="):
+        line = proc.stdout.readline()
+        if not line and proc.poll() is not None:
+            err.seek(0)
+            message = err.read().decode("utf-8", "replace")[-2000:]
+            raise ModelError(
+                f"the Meshcat server on {host!r} exited with code {proc.returncode}: {message}"
+            )
+    proc.stdout.readline()  # web_url=...
+    err.close()
+    return proc, line.decode().strip().split("=", 1)[1]
+
+
 def _hex(rgb: Sequence[float]) -> int:
     r, g, b = (round(255 * float(np.clip(c, 0, 1))) for c in rgb[:3])
     return (r << 16) + (g << 8) + b
@@ -90,29 +140,47 @@ class Viewer:
         zmq_url: Connect to a running Meshcat server at this ``tcp://127.0.0.1:PORT`` address
             instead of starting one. Only local servers are accepted.
         open: Open the scene in the default web browser.
+        host: The address the started server listens on, for its web page (port 7000 or
+            the next free one) and its ZeroMQ commands (6000 or the next free one). The
+            default, 127.0.0.1, lets only this machine see the scene. Another address
+            (e.g. ``"0.0.0.0"``, every interface) is an explicit opt-in with a risk:
+            Meshcat has no authentication and no encryption, so anyone who can reach that
+            address sees the whole scene and can send it drawing commands. Prefer an SSH
+            tunnel (``ssh -L 7000:127.0.0.1:7000 host``) to reach a remote viewer.
 
     Raises:
-        InvalidInput: A ``zmq_url`` that is not on localhost.
-        ModelError: The robot's visual geometry cannot be loaded.
+        InvalidInput: A ``zmq_url`` that is not on localhost, or a ``host`` that is not an
+            address string.
+        ModelError: The robot's visual geometry cannot be loaded, or the server does not
+            start (the message has its error output).
     """
 
     def __init__(
-        self, robot: Robot | None = None, *, zmq_url: str | None = None, open: bool = False
+        self,
+        robot: Robot | None = None,
+        *,
+        zmq_url: str | None = None,
+        open: bool = False,
+        host: str = "127.0.0.1",
     ):
         import meshcat
 
+        self._closed = True  # until there is something to close
+        self._server: subprocess.Popen | None = None
         if zmq_url is not None:
-            host = urlparse(zmq_url).hostname
-            if host not in _LOCAL_HOSTS:
+            zmq_host = urlparse(zmq_url).hostname
+            if zmq_host not in _LOCAL_HOSTS:
                 raise InvalidInput(
                     "zmq_url must point to a Meshcat server on this machine "
                     f"({', '.join(_LOCAL_HOSTS)}), "
                     f"got {zmq_url!r}"
                 )
+        else:
+            self._server, zmq_url = _start_server(_as_host(host))
+        self._closed = False  # from here on, close() (or __del__) stops what was started
         with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL itself
             self._vis = meshcat.Visualizer(zmq_url=zmq_url)
-        self._owns_server = zmq_url is None
-        self._closed = False
+        self._owns_server = self._server is not None
         self.robot = robot
         self._viz: Any = None
         self._n_targets = 0
@@ -696,19 +764,21 @@ class Viewer:
     @property
     def server_process(self) -> Any:
         """The Meshcat server process this viewer started (None if it connected to one)."""
-        return self._vis.window.server_proc if self._owns_server else None
+        return self._server
 
     def close(self) -> None:
         """Disconnect, and stop the Meshcat server if this viewer started it."""
         if self._closed:
             return
         self._closed = True
-        win = self._vis.window
+        vis = self.__dict__.get("_vis")
         with contextlib.suppress(Exception):
-            win.zmq_socket.close(linger=0)  # the zmq context is process-wide: leave it open
-        proc = self.server_process
+            vis.window.zmq_socket.close(linger=0)  # the zmq context is process-wide
+        proc = self._server
         if proc is not None and proc.poll() is None:
-            proc.terminate()
+            with contextlib.suppress(OSError):
+                proc.stdin.close()  # the server's watchdog ends it ...
+            proc.terminate()  # ... and so does this, at once
             try:
                 proc.wait(timeout=5)
             except Exception:

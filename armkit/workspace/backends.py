@@ -257,6 +257,27 @@ def _failed(k: int, starts: list[int], chunks: list, error: BaseException) -> So
     )
 
 
+def watch_parent() -> None:
+    """In a worker process: end it as soon as the process that started it ends.
+
+    A worker blocked in a long chunk would otherwise outlive a parent killed by ``kill -9``
+    (an orphan, computing for nobody). A daemon thread waits on the parent's sentinel
+    (``multiprocessing.parent_process``), which the system closes however the parent ends.
+    """
+    import multiprocessing as mp
+    import threading
+
+    parent = mp.parent_process()
+    if parent is None:
+        return
+
+    def watch() -> None:
+        parent.join()
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True, name="armkit-parent-watch").start()
+
+
 def _processes(fn, chunks, starts, init, workers, bar, done) -> list:
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
@@ -267,7 +288,7 @@ def _processes(fn, chunks, starts, init, workers, bar, done) -> list:
     out: list[Any] = [None] * len(chunks)
     try:
         with ProcessPoolExecutor(
-            min(workers, len(chunks)), mp_context=mp.get_context("spawn")
+            min(workers, len(chunks)), mp_context=mp.get_context("spawn"), initializer=watch_parent
         ) as pool:
             with _main_without_phantom_file():
                 futures = [pool.submit(fn, init, c) for c in chunks]
