@@ -23,6 +23,7 @@ from .errors import (
     RobotNotFound,
     SingularityError,
     SolverError,
+    StorageError,
     TrajectoryError,
 )
 from .spatial import SE2, SE3, SO3
@@ -58,6 +59,7 @@ __all__ = [
     "Scene",
     "SingularityError",
     "SolverError",
+    "StorageError",
     "TrajectoryError",
     "__version__",
     "errors",

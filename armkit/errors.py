@@ -21,6 +21,7 @@ __all__ = [
     "RobotNotFound",
     "SingularityError",
     "SolverError",
+    "StorageError",
     "TrajectoryError",
 ]
 
@@ -111,6 +112,14 @@ class SolverError(ArmkitError):
         super().__init__(message)
         self.solver = solver
         self.details = details
+
+
+class StorageError(ArmkitError, OSError):
+    """A file armkit reads or writes is busy, damaged, not armkit's, or cannot be written.
+
+    The message names the file and says what to do (delete it, pass ``overwrite=True``,
+    free disk space, wait for the other process).
+    """
 
 
 class TrajectoryError(ArmkitError):

@@ -22,12 +22,20 @@ Request k (voxel i, rotation j: k = i N + j) is solved with seed ``rng + k``, so
 depend on the back end, the chunking or the pruning, and :meth:`ReachabilityMap.poses` gives
 back exactly the poses that were solved.
 Maps are saved to HDF5 (h5py) with the settings, the robot and the armkit version as
-attributes.
+attributes, and with a fingerprint of everything the answer depends on (the robot's URDF or
+DH table, its limits and locked joints, the tool frame, the IK options, the map settings and
+the file format): a run resumes only from a checkpoint with the same fingerprint, and says
+what differs otherwise. Files are written atomically, carry a checksum, and are locked while
+a run writes them (:mod:`armkit.workspace.store`).
 """
 
 from __future__ import annotations
 
+import contextlib
+import hashlib
+import json
 import math
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -35,12 +43,31 @@ from typing import Any
 import numpy as np
 
 from .._validation import as_points, as_scalar, as_seed
-from ..errors import InvalidInput
+from ..errors import InvalidInput, StorageError
 from ..spatial import SE3
 from ..spatial._math import fibonacci_sphere
+from . import store
 
 #: The most IK requests one map may take (about a 2.5 cm map of a 1 m arm at 50 x 1).
 MAX_REQUESTS = 200_000_000
+#: The most voxels along an axis a map file may declare (its arrays stay below
+#: store.MAX_ARRAY_BYTES).
+MAX_VOXELS_PER_AXIS = 1000
+#: Checkpoints are written at most this often [s] (and never taking more than a tenth of
+#: the run): a kill loses at most the chunks since the last one; an exception or Ctrl-C
+#: writes one on the way out.
+CHECKPOINT_INTERVAL = 2.0
+#: What each part of a map's fingerprint covers (named when a resume is refused).
+FINGERPRINT = {
+    "fp_robot": "the robot (its URDF or DH table)",
+    "fp_limits": "the joint limits",
+    "fp_locked": "the locked joints",
+    "fp_tool": "the tool frame",
+    "fp_ik": "the IK options",
+    "fp_map": "the map settings",
+    "fp_format": "armkit's map format version",
+}
+_MAP_ARRAYS = ("centers", "index", "manipulability", "rotations")
 
 
 def _count(v: object, name: str, hi: int = 10_000) -> int:
@@ -98,6 +125,7 @@ class ReachabilityMap:
         extent: Half-size of the box [m].
         rotations: (N, 3, 3) the tool rotations tried at every voxel.
         meta: The settings and provenance (robot, tool frame, seed, armkit version, ...).
+        fingerprint: Hashes of what the map depends on (``FINGERPRINT`` names the parts).
     """
 
     centers: np.ndarray
@@ -107,6 +135,7 @@ class ReachabilityMap:
     extent: float
     rotations: np.ndarray
     meta: dict[str, Any] = field(default_factory=dict)
+    fingerprint: dict[str, str] = field(default_factory=dict)
 
     def poses(self, i: int) -> list[SE3]:
         """The SE3 targets of voxel ``i``, exactly those that were solved.
@@ -193,43 +222,85 @@ class ReachabilityMap:
     def save(self, path: str | Path) -> Path:
         """Write the map to an HDF5 file (the settings as attributes); returns the path.
 
+        Atomically, with a checksum (:mod:`armkit.workspace.store`).
+
         Raises:
             InvalidInput: ``path`` is not a str or Path.
+            StorageError: The file cannot be written (the message says why).
         """
-        import h5py
-
         p = _as_path(path)
-        with h5py.File(p, "w") as f:
-            for name in ("centers", "index", "manipulability", "rotations"):
-                f.create_dataset(name, data=getattr(self, name), compression="gzip")
-            f.attrs["resolution"] = self.resolution
-            f.attrs["extent"] = self.extent
-            for k, v in self.meta.items():
-                f.attrs[k] = v
+        store.write(p, self._arrays(), self._attrs())
         return p
+
+    def _arrays(self) -> dict[str, np.ndarray]:
+        return {name: getattr(self, name) for name in _MAP_ARRAYS}
+
+    def _attrs(self) -> dict[str, Any]:
+        return {"resolution": self.resolution, "extent": self.extent, **self.meta,
+                **self.fingerprint, "fp_format": str(store.FORMAT)}  # fmt: skip
 
     @classmethod
     def load(cls, path: str | Path) -> ReachabilityMap:
-        """Read a map written by :meth:`save`.
+        """Read a map written by :meth:`save` (or by :func:`reachability_map` with a path).
+
+        What is read is checked before it is used: the checksum, each array's declared size
+        against the bytes the file stores and ``store.MAX_ARRAY_BYTES``, the resolution
+        (> 0) and extent (finite, at most ``MAX_VOXELS_PER_AXIS`` voxels a side), the
+        arrays' shapes against them, and the indices (finite, in [0, 100]).
 
         Raises:
-            InvalidInput: The file cannot be read or is not a reachability map.
+            InvalidInput: ``path`` is not a file path, or no file is there.
+            StorageError: The file is damaged, torn, not a map armkit wrote, or its
+                contents are out of range (the message says which, and to delete it).
         """
-        import h5py
-
         p = _as_path(path)
-        try:
-            with h5py.File(p, "r") as f:
-                data = {
-                    k: np.array(f[k]) for k in ("centers", "index", "manipulability", "rotations")
-                }
-                attrs = dict(f.attrs)
-            res, ext = float(attrs.pop("resolution")), float(attrs.pop("extent"))
-        except (OSError, KeyError, ValueError, TypeError) as e:
-            raise InvalidInput(f"cannot read a reachability map from {str(p)!r}: {e}") from e
-        meta = {k: (v.item() if hasattr(v, "item") else v) for k, v in attrs.items()}
-        return cls(data["centers"], data["index"], data["manipulability"], res, ext,
-                   data["rotations"], meta)  # fmt: skip
+        if not p.is_file():
+            raise InvalidInput(f"no reachability map file at {str(p)!r}")
+        arrays, attrs = store.read(p, _MAP_ARRAYS)
+        res, ext = _checked_box(p, attrs)
+        _check_map_arrays(p, arrays, round(2.0 * ext / res))
+        fp = {k: attrs.pop(k) for k in list(attrs) if k.startswith("fp_")}
+        meta = {k: v for k, v in attrs.items() if k not in ("resolution", "extent")}
+        return cls(arrays["centers"], arrays["index"], arrays["manipulability"], res, ext,
+                   arrays["rotations"], meta, fp)  # fmt: skip
+
+
+def _checked_box(path: Path, attrs: dict[str, Any]) -> tuple[float, float]:
+    """The file's (resolution, extent), or StorageError if they are not a map's."""
+    try:
+        res, ext = float(attrs["resolution"]), float(attrs["extent"])
+    except (KeyError, TypeError, ValueError):
+        raise StorageError(f"{str(path)!r} has no valid resolution and extent") from None
+    if not (math.isfinite(res) and math.isfinite(ext) and res > 0.0 and ext > 0.0):
+        raise StorageError(
+            f"{str(path)!r}: resolution {res:g} and extent {ext:g} must be finite and > 0"
+        )
+    if 2.0 * ext / res > MAX_VOXELS_PER_AXIS + 0.5:
+        raise StorageError(
+            f"{str(path)!r}: {2.0 * ext / res:.0f} voxels a side, more than the "
+            f"{MAX_VOXELS_PER_AXIS} a map file may declare (MAX_VOXELS_PER_AXIS)"
+        )
+    return res, ext
+
+
+def _check_map_arrays(path: Path, a: dict[str, np.ndarray], n: int) -> None:
+    """StorageError unless the map's arrays have the shapes and ranges of an n³ map."""
+    M = n**3
+    shapes = {"centers": (M, 3), "index": (M,), "manipulability": (M,)}
+    for name, shape in shapes.items():
+        if a[name].shape != shape or a[name].dtype.kind != "f":
+            raise StorageError(
+                f"{str(path)!r}: {name} must be a float array of shape {shape} for "
+                f"{n}³ voxels, got {a[name].dtype} {a[name].shape}"
+            )
+    R = a["rotations"]
+    if R.ndim != 3 or R.shape[1:] != (3, 3) or R.dtype.kind != "f" or not len(R):
+        raise StorageError(f"{str(path)!r}: rotations must be (N, 3, 3), got {R.shape}")
+    index = a["index"]
+    if not (np.all(np.isfinite(index)) and np.all((index >= 0.0) & (index <= 100.0))):
+        raise StorageError(f"{str(path)!r}: the reachability indices must be in [0, 100]")
+    if not (np.all(np.isfinite(a["centers"])) and np.all(np.isfinite(R))):
+        raise StorageError(f"{str(path)!r}: the voxel centres and rotations must be finite")
 
 
 def _as_path(path: object) -> Path:
@@ -264,6 +335,7 @@ def reachability_map(
     chunk_size: int | None = None,
     ik_options: dict[str, Any] | None = None,
     prune: bool = True,
+    overwrite: bool = False,
 ) -> ReachabilityMap:
     """The reachability map of ``robot`` (see the module docstring).
 
@@ -277,9 +349,12 @@ def reachability_map(
         n_spins: Rotations about each approach axis.
         backend: ``"serial"``, ``"processes"`` or ``"dask"`` (:mod:`armkit.workspace.backends`).
         client: A ``dask.distributed.Client`` for ``backend="dask"``.
-        path: An HDF5 file: progress is checkpointed there after every chunk, a run with
-            the same settings resumes from it without recomputing finished chunks, and the
-            finished map is saved there.
+        path: An HDF5 file: progress is checkpointed there (every ``CHECKPOINT_INTERVAL``
+            seconds, and when the run stops on an exception or Ctrl-C), a run of the same
+            map resumes from it without recomputing finished chunks, and the finished map
+            is saved there. "The same map" is checked by fingerprint (robot, limits, locked
+            joints, tool frame, IK options, settings, format): another map's file is
+            refused, not mixed in. Writes are atomic; one process at a time per path.
         progress: Show a progress bar.
         rng: Int seed: request k is solved with seed ``rng + k``.
         chunk_size: Requests per chunk (default: 1,000 to 100,000).
@@ -287,11 +362,16 @@ def reachability_map(
             ``max_restarts=5``: an unreachable pose costs six attempts).
         prune: Flood-fill from the reachable region instead of solving every voxel (see
             the module docstring); ``meta["requests_saved"]`` says how many that saved.
+        overwrite: Start over at ``path`` whatever it holds (the only way to replace
+            another map's checkpoint, besides deleting the file).
 
     Raises:
         InvalidInput: Bad settings, or more than ``MAX_REQUESTS`` IK requests.
+        StorageError: ``path`` holds another map's checkpoint (the message names what
+            differs), a damaged or foreign file, or is being written by another process;
+            or it cannot be written (permissions, a full disk). Raised before any IK
+            solve where it can be known then.
     """
-    from .. import __version__
     from ..robot import Robot
 
     if not isinstance(robot, Robot):
@@ -301,7 +381,7 @@ def reachability_map(
         raise InvalidInput(f"resolution must be in [0.001, 10] m, got {res}")
     n_orientations, n_spins = _count(n_orientations, "n_orientations"), _count(n_spins, "n_spins")
     as_seed(rng)
-    for name, v in (("progress", progress), ("prune", prune)):
+    for name, v in (("progress", progress), ("prune", prune), ("overwrite", overwrite)):
         if not isinstance(v, (bool, np.bool_)):
             raise InvalidInput(f"{name} must be True or False, got {v!r:.80}")
     if path is not None and not isinstance(path, (str, Path)):
@@ -321,17 +401,48 @@ def reachability_map(
         )
     centers = voxel_centers(res, ext)
     rotations = orientation_set(int(n_orientations), int(n_spins), robot.model.approach_axis)
-    from .backends import reach_chunk, run_chunks
-
+    options = {"max_restarts": 5, **(ik_options or {})}
     n_rot = len(rotations)
     init = {
         "model": robot.model.init_args(), "analytic": robot._analytic_solver(),
-        "rotations": rotations, "options": {"max_restarts": 5, **(ik_options or {})},
+        "rotations": rotations, "options": options,
         "rng": int(rng), "n": round(2.0 * ext / res), "resolution": res, "extent": ext,
     }  # fmt: skip
+    settings = {
+        "robot": robot.name, "tool_frame": robot.tool_frame, "resolution": res, "extent": ext,
+        "n_orientations": int(n_orientations), "n_spins": int(n_spins), "rng": int(rng),
+        "pruned": bool(prune),
+    }  # fmt: skip
+    fp = fingerprint(robot, settings, options, init["analytic"] is not None)
+    p = None if path is None else Path(path)
+    with store.locked(p):
+        ok, best, done = _resume(p, fp, len(centers), n_rot, overwrite)
+        progress_file = _Checkpoints(p, {**settings, **fp}, ok, best, done)
+        progress_file.write()  # before any solve: a path that cannot be written says so now
+        try:
+            _solve_all(robot, init, tools, prune, progress_file, backend, client, chunk_size,
+                       progress)  # fmt: skip
+        except BaseException:
+            with contextlib.suppress(StorageError):
+                progress_file.write()  # what was solved is kept for the next run
+            raise
+        rmap = _finished(robot, centers, rotations, res, ext, ok, best, done, settings, fp)
+        if p is not None:
+            store.write(p, {**rmap._arrays(), "ok": ok, "best": best, "done": done},
+                        {**rmap._attrs(), **settings})  # fmt: skip
+    return rmap
+
+
+def _solve_all(robot, init, tools, prune, progress_file, backend, client, chunk_size, progress):
+    """Solve the voxels still to do, by flood fill from the tools' voxels or all of them."""
+    from .backends import reach_chunk, run_chunks
+
+    ok, best, done = progress_file.ok, progress_file.best, progress_file.done
+    n_rot, n = len(init["rotations"]), init["n"]
+    res, ext = init["resolution"], init["extent"]
 
     def solve(voxels: np.ndarray) -> None:
-        """Solve some voxels into ok/best/done, checkpointing after every chunk.
+        """Solve some voxels into ok/best/done, checkpointing when one is due.
 
         Request k (voxel i, rotation j: k = i n_rot + j) always gets seed rng + k; chunks
         hold whole voxels, so a checkpoint never splits one.
@@ -343,22 +454,13 @@ def reachability_map(
             ok[ids] = np.array([a for a, _ in answers], dtype=bool).reshape(len(ids), n_rot)
             best[ids] = np.array([m for _, m in answers], dtype=float).reshape(len(ids), n_rot)
             done[ids] = True
-            _checkpoint(path, settings, ok, best, done, rows=ids)
+            progress_file.due()
 
         run_chunks(
             reach_chunk, requests, init, backend=backend, client=client, size=chunk_size,
             progress=progress, label="reachability", on_chunk=finished, align=n_rot,
         )  # fmt: skip
 
-    M = len(centers)
-    settings = {
-        "robot": robot.name, "tool_frame": robot.tool_frame, "resolution": res, "extent": ext,
-        "n_orientations": int(n_orientations), "n_spins": int(n_spins), "rng": int(rng),
-        "pruned": bool(prune),
-    }  # fmt: skip
-    ok, best, done = _resume(path, settings, M, n_rot)
-    _checkpoint(path, settings, ok, best, done)  # the whole arrays once; then chunk rows
-    n = round(2.0 * ext / res)
     if prune:  # the fill's closure does not depend on the order, so a resumed fill ends alike
         seeds = _seeds(tools, res, ext)
         wave = np.union1d(seeds, _neighbours(np.flatnonzero(ok.any(axis=1) & done), n, done))
@@ -370,77 +472,108 @@ def reachability_map(
         todo = np.flatnonzero(~done)
         if len(todo):
             solve(todo)
+
+
+def _finished(robot, centers, rotations, res, ext, ok, best, done, settings, fp):
+    """The map of the solved requests: indices, best manipulability, provenance."""
+    from .. import __version__
+
+    n_rot = len(rotations)
     index = 100.0 * ok.mean(axis=1)
     with np.errstate(all="ignore"):
         manip = np.where(ok.any(axis=1), np.max(np.where(ok, best, -np.inf), axis=1), np.nan)
     meta = {
         "robot": robot.name,
         "tool_frame": robot.tool_frame,
-        "n_orientations": int(n_orientations),
-        "n_spins": int(n_spins),
-        "rng": int(rng),
+        "n_orientations": settings["n_orientations"],
+        "n_spins": settings["n_spins"],
+        "rng": settings["rng"],
         "orientation_sampling": "Fibonacci lattice, approach axis inwards, equal spins",
         "armkit_version": __version__,
-        "pruned": bool(prune),
+        "pruned": settings["pruned"],
         "requests": int(done.sum()) * n_rot,
         "requests_saved": int((~done).sum()) * n_rot,
     }
-    rmap = ReachabilityMap(centers, index, manip, res, ext, rotations, meta)
-    if path is not None:
-        rmap.save(path)
-        _checkpoint(path, settings, ok, best, done)  # a rerun with these settings is instant
-    return rmap
+    fingerprint_ = {k: v for k, v in fp.items() if k != "fp_format"}
+    return ReachabilityMap(centers, index, manip, res, ext, rotations, meta, fingerprint_)
 
 
-def _resume(path, settings, M, n_rot):
-    """(reached, best, done) from a checkpoint at ``path`` with the same settings.
+def _digest(value: Any) -> str:
+    raw = value if isinstance(value, bytes) else json.dumps(value, sort_keys=True, default=repr)
+    return hashlib.sha256(raw if isinstance(raw, bytes) else raw.encode()).hexdigest()[:20]
 
-    Fresh arrays when there is none (or it was made with other settings).
+
+def fingerprint(
+    robot: Any, settings: dict[str, Any], ik_options: dict[str, Any], closed_form: bool
+) -> dict[str, str]:
+    """The hashes of everything a map's answer depends on, by part (see ``FINGERPRINT``).
+
+    The robot part hashes the URDF as armkit loaded it (a DH robot's generated URDF, so its
+    table), the limits part the loaded limits, the IK part the options and whether the
+    closed form answers.
+    """
+    km = robot.model
+    return {
+        "fp_robot": _digest(km.urdf.encode()),
+        "fp_limits": _digest(np.concatenate([km.lower, km.upper]).tobytes()),
+        "fp_locked": _digest(km.init_args()["locked_joints"] or {}),
+        "fp_tool": _digest([km.tool_frame, km.approach_axis]),
+        "fp_ik": _digest({"options": ik_options, "closed_form": closed_form}),
+        "fp_map": _digest(settings),
+        "fp_format": str(store.FORMAT),
+    }
+
+
+def _resume(path: Path | None, fp: dict[str, str], M: int, n_rot: int, overwrite: bool):
+    """(reached, best, done) from the checkpoint at ``path``; fresh arrays when there is none.
+
+    Raises:
+        StorageError: The file is damaged, foreign, or another map's (naming what differs),
+            unless ``overwrite``.
     """
     ok, best = np.zeros((M, n_rot), dtype=bool), np.full((M, n_rot), np.nan)
     done = np.zeros(M, dtype=bool)
-    if path is None or not Path(path).exists():
+    if path is None or overwrite or not path.exists():
         return ok, best, done
-    import h5py
-
-    try:
-        with h5py.File(Path(path), "r") as f:
-            same = all(_same(f.attrs.get(k), v) for k, v in settings.items())
-            if same and "done" in f and f["done"].shape == (M,):
-                return np.array(f["ok"]), np.array(f["best"]), np.array(f["done"])
-    except OSError:
-        pass
-    return ok, best, done
-
-
-def _same(a: Any, b: Any) -> bool:
-    if a is None:
-        return False
-    if isinstance(b, float):
-        return bool(np.isclose(float(a), b))
-    return (a.item() if hasattr(a, "item") else a) == b
+    arrays, attrs = store.read(path, ())
+    differ = [label for key, label in FINGERPRINT.items() if attrs.get(key) != fp[key]]
+    if differ:
+        raise StorageError(
+            f"{str(path)!r} holds the checkpoint of another map ({', '.join(differ)} "
+            "differ); pass overwrite=True to start over on this path, or choose another path"
+        )
+    shapes = {"ok": ((M, n_rot), "b"), "best": ((M, n_rot), "f"), "done": ((M,), "b")}
+    for name, (shape, kind) in shapes.items():
+        a = arrays.get(name)
+        if a is None or a.shape != shape or a.dtype.kind != kind:
+            raise StorageError(
+                f"{str(path)!r} has no valid {name!r} progress array for this map; delete it "
+                "or pass overwrite=True"
+            )
+    return arrays["ok"], arrays["best"], arrays["done"]
 
 
-def _checkpoint(path, settings, ok, best, done, rows=None) -> None:
-    """Write the progress so far to ``path`` (what a resumed run starts from).
+class _Checkpoints:
+    """The progress arrays of a run and when they were last written to its path."""
 
-    With ``rows`` (increasing voxel indices) only those rows are written, so a checkpoint
-    costs what its chunk solved, not the size of the map.
-    """
-    if path is None:
-        return
-    import h5py
+    def __init__(self, path: Path | None, attrs: dict[str, Any], ok, best, done):
+        self.path, self.attrs = path, attrs
+        self.ok, self.best, self.done = ok, best, done
+        self._next = 0.0
 
-    with h5py.File(Path(path), "a") as f:
-        for name, data in (("ok", ok), ("best", best), ("done", done)):
-            if rows is not None and name in f and f[name].shape == data.shape:
-                f[name][rows] = data[rows]
-                continue
-            if name in f:
-                del f[name]
-            f.create_dataset(name, data=data)
-        for k, v in settings.items():
-            f.attrs[k] = v
+    def write(self) -> None:
+        """Write the progress now (atomically: the old checkpoint or this one survives)."""
+        if self.path is None:
+            return
+        t0 = time.monotonic()
+        store.write(self.path, {"ok": self.ok, "best": self.best, "done": self.done}, self.attrs)
+        took = time.monotonic() - t0
+        self._next = time.monotonic() + max(CHECKPOINT_INTERVAL, 10.0 * took)
+
+    def due(self) -> None:
+        """Write the progress if the last write is old enough (see ``CHECKPOINT_INTERVAL``)."""
+        if self.path is not None and time.monotonic() >= self._next:
+            self.write()
 
 
 def _tool_positions(robot: Any) -> np.ndarray:
