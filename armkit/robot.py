@@ -42,7 +42,12 @@ def _read_urdf(path_or_string: str | Path) -> tuple[str, str | None]:
                 f"URDF file {str(path)!r} does not exist (pass a path to a .urdf file or the "
                 "URDF text itself)"
             )
-        return path.read_text(encoding="utf-8"), str(path.resolve())
+        try:
+            return path.read_text(encoding="utf-8"), str(path.resolve())
+        except UnicodeDecodeError as e:
+            raise InvalidInput(f"URDF file {str(path)!r} is not UTF-8 text: {e}") from e
+        except OSError as e:
+            raise InvalidInput(f"cannot read the URDF file {str(path)!r}: {e}") from e
     return str(path_or_string), None
 
 
@@ -108,18 +113,27 @@ class Robot:
         *,
         package_dirs: Sequence[str | Path] = (),
         locked_joints: dict[str, float] | None = None,
+        allow_meshes_outside: bool = False,
     ) -> Robot:
         """A robot from a URDF file or URDF text.
+
+        Mesh files are read only from inside the URDF's directory and ``package_dirs``
+        (``..`` above them, absolute paths and ``file://`` URLs outside them are refused
+        before any file is opened), and a URDF with more than ``MAX_JOINTS`` (100) movable
+        joints is refused before Pinocchio allocates its work space.
 
         Args:
             path_or_string: Path to a ``.urdf`` file, or the URDF document itself.
             tool_frame: Default frame for FK/Jacobians/IK; None picks the deepest leaf link.
             package_dirs: Where ``package://`` mesh paths resolve (used by the viewer).
             locked_joints: Joints to fix, ``{name: position}`` (e.g. gripper fingers).
+            allow_meshes_outside: Read meshes wherever the URDF names them (only for a URDF
+                you trust: it can then make armkit open any file it names).
 
         Raises:
-            InvalidInput: The file does not exist.
-            ModelError: The URDF is malformed (every problem found is listed).
+            InvalidInput: The file does not exist, or is not UTF-8 text.
+            ModelError: The URDF is malformed (every problem found is listed), has too many
+                joints, or names a mesh outside the allowed directories.
             FrameNotFound: ``tool_frame`` or a locked joint is not in the model.
         """
         text, path = _read_urdf(path_or_string)
@@ -132,6 +146,7 @@ class Robot:
             package_dirs=dirs,
             locked_joints=locked_joints,
             urdf_path=path,
+            allow_meshes_outside=allow_meshes_outside,
         )
         return cls(km, source=path or "URDF text")
 

@@ -22,10 +22,13 @@ from .._validation import as_array, as_scalar, as_vector
 from ..errors import InvalidInput, ModelError
 from ..spatial import SE3, SO3
 from ..spatial.se3 import as_se3
+from .yaml_safe import load_yaml
 
 SHAPES = ("box", "sphere", "cylinder", "mesh")
 #: Largest object size accepted [m].
 MAX_SIZE = 1e4
+#: Longest scene file read (YAML or JSON) [bytes].
+MAX_TEXT_BYTES = 16 * 2**20
 
 
 @dataclass(frozen=True)
@@ -274,6 +277,26 @@ class Scene:
         return scene
 
     @classmethod
+    def from_json(cls, source: str | Path) -> Scene:
+        """A scene from a JSON file (or its text) holding a :meth:`to_dict` dictionary.
+
+        Raises:
+            InvalidInput: Not JSON, not a scene dictionary, more than ``MAX_TEXT_BYTES``, or
+                nested deeper than Python's JSON reader goes.
+            ModelError: The file cannot be read.
+        """
+        import json
+
+        text = _source_text(source, "from_json", "scene", "JSON")
+        try:
+            data = json.loads(text)
+        except RecursionError:
+            raise InvalidInput("the scene JSON nests too deeply to be a scene") from None
+        except ValueError as e:
+            raise InvalidInput(f"not JSON: {e}") from e
+        return cls.from_dict(data)
+
+    @classmethod
     def from_moveit_yaml(cls, source: str | Path) -> Scene:
         """A scene from a MoveIt planning-scene YAML file (or its text).
 
@@ -284,27 +307,13 @@ class Scene:
         primitives becomes objects named ``id``, ``id/1``, ``id/2``, ...
 
         Raises:
-            InvalidInput: Not a planning scene, or an unsupported primitive (the message says
-                which object).
+            InvalidInput: Not a planning scene, an unsupported primitive (the message says
+                which object), more than ``MAX_TEXT_BYTES``, YAML aliases that expand beyond
+                ``yaml_safe.MAX_NODES`` nodes, or nesting deeper than ``yaml_safe.MAX_DEPTH``.
             ModelError: The file cannot be read.
         """
-        import yaml
-
-        if isinstance(source, Path) or (
-            isinstance(source, str) and "\n" not in source and Path(source).is_file()
-        ):
-            try:
-                text = Path(source).read_text(encoding="utf-8")
-            except OSError as e:
-                raise ModelError(f"cannot read the planning scene {str(source)!r}: {e}") from e
-        elif isinstance(source, str):
-            text = source
-        else:
-            raise InvalidInput(f"from_moveit_yaml takes a path or YAML text, got {source!r}")
-        try:
-            doc = yaml.safe_load(text)
-        except yaml.YAMLError as e:
-            raise InvalidInput(f"not YAML: {e}") from e
+        text = _source_text(source, "from_moveit_yaml", "planning scene", "YAML")
+        doc = load_yaml(text)
         world = doc.get("world") if isinstance(doc, dict) else None
         objs = world.get("collision_objects") if isinstance(world, dict) else None
         if not isinstance(objs, list):
@@ -313,6 +322,34 @@ class Scene:
         for k, o in enumerate(objs):
             _add_moveit_object(scene, o, k)
         return scene
+
+
+def _source_text(source: object, caller: str, what: str, kind: str) -> str:
+    """The text of a file path or of the text itself, at most ``MAX_TEXT_BYTES``.
+
+    Raises:
+        InvalidInput: Neither a path nor text, or too long.
+        ModelError: The file cannot be read.
+    """
+    is_file = isinstance(source, str) and "\n" not in source and len(source) < 4096
+    if isinstance(source, Path) or (is_file and Path(source).is_file()):
+        p = Path(source)
+        try:
+            if p.stat().st_size > MAX_TEXT_BYTES:
+                raise InvalidInput(
+                    f"the {what} file {str(p)!r} has {p.stat().st_size:,} bytes; at most "
+                    f"{MAX_TEXT_BYTES:,} are read (MAX_TEXT_BYTES)"
+                )
+            return p.read_text(encoding="utf-8")
+        except UnicodeDecodeError as e:
+            raise InvalidInput(f"the {what} file {str(p)!r} is not UTF-8 text: {e}") from e
+        except OSError as e:
+            raise ModelError(f"cannot read the {what} {str(p)!r}: {e}") from e
+    if not isinstance(source, str):
+        raise InvalidInput(f"{caller} takes a path or {kind} text, got {source!r:.80}")
+    if len(source) > MAX_TEXT_BYTES:
+        raise InvalidInput(f"the {what} text is longer than {MAX_TEXT_BYTES:,} characters")
+    return source
 
 
 def _one(size: object, name: str) -> float:

@@ -22,6 +22,7 @@ import numpy as np
 
 from .._validation import as_array, as_scalar
 from ..errors import FrameNotFound, InvalidInput, ModelError
+from .mesh_paths import check_mesh_paths
 from .urdf import prepare_for_pinocchio
 
 _ndarray = np.ndarray
@@ -57,6 +58,7 @@ class KinematicModel:
         locked_joints: dict[str, float] | None = None,
         urdf_path: str | None = None,
         approach_axis: int = 2,
+        allow_meshes_outside: bool = False,
     ):
         import pinocchio as pin
 
@@ -76,8 +78,10 @@ class KinematicModel:
             "package_dirs": tuple(str(p) for p in package_dirs),
             "locked_joints": dict(locked_joints) if locked_joints else None,
             "urdf_path": urdf_path,
+            "allow_meshes_outside": bool(allow_meshes_outside),
         }
         prepared = prepare_for_pinocchio(urdf_text)
+        check_mesh_paths(prepared.meshes, self._init_args["package_dirs"], allow_meshes_outside)
         if locked_joints:
             prepared.text, locked_joints = _rename_clashing_joints(prepared, locked_joints)
         try:

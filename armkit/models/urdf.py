@@ -32,6 +32,8 @@ if TYPE_CHECKING:
 
 #: Tolerance for "unit axis" and "rigid origin" in the strict (writer) checks.
 STRICT_TOL = 1e-12
+#: The most movable (revolute, continuous, prismatic) joints a URDF may have.
+MAX_JOINTS = 100
 
 _LINK_RGBA = (0.62, 0.66, 0.72, 1.0)
 _JOINT_RGBA = (0.95, 0.55, 0.15, 1.0)
@@ -490,6 +492,7 @@ class PreparedURDF:
         root: Name of the root link.
         link_parent: For each link, the joint that has it as its child (root: absent).
         joint_names: Every joint's name, in document order.
+        meshes: The ``filename`` of every ``<mesh>`` (visual and collision), in order.
     """
 
     text: str
@@ -498,6 +501,7 @@ class PreparedURDF:
     root: str
     link_parent: dict[str, str]
     joint_names: tuple[str, ...] = ()
+    meshes: tuple[str, ...] = ()
 
 
 def prepare_for_pinocchio(text: str) -> PreparedURDF:
@@ -509,7 +513,8 @@ def prepare_for_pinocchio(text: str) -> PreparedURDF:
     limits are set to ±inf afterwards by the model loader.
 
     Raises:
-        ModelError: Not XML, no ``<robot>``, or a structural problem (all are listed).
+        ModelError: Not XML, no ``<robot>``, more than ``MAX_JOINTS`` movable joints (refused
+            before anything else is read), or a structural problem (all are listed).
     """
     try:
         root = ET.fromstring(text)
@@ -525,6 +530,13 @@ def prepare_for_pinocchio(text: str) -> PreparedURDF:
         raise ModelError("not a valid URDF: it has no <link>")
     problems += [f"duplicate link {n!r}" for n in _duplicates(link_names)]
     joint_els = root.findall("joint")
+    movable = sum(el.get("type", "") in ("revolute", "continuous", "prismatic") for el in joint_els)
+    if movable > MAX_JOINTS:
+        raise ModelError(
+            f"the URDF has {movable} movable joints; armkit loads at most {MAX_JOINTS} "
+            "(MAX_JOINTS: Pinocchio's work space grows with the cube of the joint count, "
+            "about 70 MB at 100 joints and 0.5 GB at 200)"
+        )
     problems += [
         f"duplicate joint {n!r}" for n in _duplicates([el.get("name", "") for el in joint_els])
     ]
@@ -620,4 +632,5 @@ def prepare_for_pinocchio(text: str) -> PreparedURDF:
         root=root_link,
         link_parent={e.child: e.name for e in edges},
         joint_names=tuple(e.name for e in edges),
+        meshes=tuple(el.get("filename", "") for el in root.iter("mesh")),
     )

@@ -26,6 +26,11 @@ import numpy as np
 
 from .._validation import as_rng, as_scalar, as_vector
 from ..errors import InvalidInput
+from .matfile import mat_arrays
+from .png import check_png
+
+#: The most cells a map file may declare (a 5,000 x 5,000 image: 25 MB decoded as bytes).
+MAX_IMAGE_PIXELS = 25_000_000
 
 #: The eight moves (dx, dy) and their lengths in cells; straight moves first.
 MOVES = ((1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1))
@@ -71,23 +76,30 @@ class OccupancyGrid:
         map is drawn), one pixel per cell. A ``.mat`` file's
         array is the variable ``key``, or its only 2-D variable.
 
+        The size a file declares (the PNG header, the ``.npy`` header, the ``.mat``
+        variable headers) is checked before anything is decoded: at most
+        ``MAX_IMAGE_PIXELS`` cells.
+
         Raises:
-            InvalidInput: Unreadable file, unknown suffix, no or several 2-D variables in a
-                ``.mat`` file without ``key``, or non-binary values in an array.
+            InvalidInput: Unreadable, damaged or truncated file, unknown suffix, more than
+                ``MAX_IMAGE_PIXELS`` cells, no or several 2-D variables in a ``.mat`` file
+                without ``key``, or non-binary values in an array.
         """
         p = Path(path)
         suffix = p.suffix.lower()
+        readers = {".npy": _npy_array, ".mat": lambda p: _mat_array(p, key),
+                   ".png": lambda p: _image_occupied(p, threshold)}  # fmt: skip
+        if suffix not in readers:
+            raise InvalidInput(f"unknown map file type {suffix!r}: use .npy, .mat or .png")
         try:
-            if suffix == ".npy":
-                data = np.load(p, allow_pickle=False)
-            elif suffix == ".mat":
-                data = _mat_array(p, key)
-            elif suffix == ".png":
-                data = _image_occupied(p, threshold)
-            else:
-                raise InvalidInput(f"unknown map file type {suffix!r}: use .npy, .mat or .png")
-        except OSError as e:
-            raise InvalidInput(f"cannot read the map {str(p)!r}: {e}") from e
+            data = readers[suffix](p)
+        except (InvalidInput, MemoryError):
+            raise
+        except Exception as e:  # numpy, scipy and Pillow raise many kinds for a bad file
+            raise InvalidInput(
+                f"cannot read the map {str(p)!r} ({type(e).__name__}: {str(e)[:200]}); "
+                "the file is damaged or not a map"
+            ) from e
         return cls(data, cell_size, origin)
 
     @classmethod
@@ -320,14 +332,30 @@ def _shape(shape: object) -> tuple[int, int]:
     return h, w
 
 
-def _mat_array(path: Path, key: str | None) -> np.ndarray:
-    from scipy.io import loadmat
+def _check_cells(path: Path, shape: tuple, what: str) -> None:
+    """InvalidInput if ``shape`` (as a file declares it) is over ``MAX_IMAGE_PIXELS``."""
+    cells = math.prod(int(n) for n in shape)
+    if cells > MAX_IMAGE_PIXELS:
+        raise InvalidInput(
+            f"{str(path)!r} declares {what} of shape {tuple(shape)}: {cells:,} cells, more "
+            f"than the {MAX_IMAGE_PIXELS:,} a map is read with (MAX_IMAGE_PIXELS)"
+        )
 
-    try:
-        data = loadmat(path)
-    except (ValueError, NotImplementedError) as e:
-        raise InvalidInput(f"cannot read the .mat file {str(path)!r}: {e}") from e
-    arrays = {k: v for k, v in data.items() if not k.startswith("__") and np.ndim(v) == 2}
+
+def _npy_array(path: Path) -> np.ndarray:
+    """The array of a ``.npy`` file, its declared shape checked before it is read."""
+    from numpy.lib import format as npy
+
+    with open(path, "rb") as f:
+        version = npy.read_magic(f)
+        header = npy.read_array_header_2_0 if version[0] >= 2 else npy.read_array_header_1_0
+        shape, _, _ = header(f)
+    _check_cells(path, shape, "an array")
+    return np.load(path, allow_pickle=False)
+
+
+def _mat_array(path: Path, key: str | None) -> np.ndarray:
+    arrays = mat_arrays(path, MAX_IMAGE_PIXELS)
     if key is not None:
         if key not in arrays:
             raise InvalidInput(
@@ -346,27 +374,34 @@ def _image_occupied(path: Path, threshold: object) -> np.ndarray:
 
     Colour is reduced to grey by the mean of R, G and B; an alpha channel composites the
     image over white first (a floor plan exported with a transparent background is free
-    where nothing is drawn).
+    where nothing is drawn). The header's size is checked against ``MAX_IMAGE_PIXELS``
+    before the pixels are decoded, and an image whose data ends early is refused (its
+    missing rows are not guessed as obstacles). Read with Pillow, 8 bits per channel.
     """
-    import matplotlib.image as mpimg
+    from PIL import Image
 
     t = as_scalar(threshold, "threshold")
     if not 0.0 < t <= 1.0:
         raise InvalidInput(f"threshold must be in (0, 1] (a fraction of white), got {t}")
-    try:
-        img = np.asarray(mpimg.imread(path), dtype=float)
-    except (ValueError, SyntaxError) as e:
-        raise InvalidInput(f"cannot read the image {str(path)!r}: {e}") from e
-    if img.max() > 1.0:
-        img = img / 255.0
-    if img.ndim == 3:
-        channels = img.shape[2]
-        grey = img[..., : 3 if channels >= 3 else 1].mean(axis=2)
-        if channels in (2, 4):  # grey or colour with alpha: over a white background
-            alpha = img[..., -1]
-            grey = alpha * grey + (1.0 - alpha)
-        img = grey
-    return np.flipud(img < t)
+    w, h = check_png(path, MAX_IMAGE_PIXELS)  # the size and the data, before decoding
+    with Image.open(path) as im:
+        if im.size != (w, h):
+            raise InvalidInput(f"the image {str(path)!r} is damaged (its size is not its header's)")
+        try:
+            im.load()
+        except OSError as e:
+            raise InvalidInput(
+                f"the image {str(path)!r} is truncated or damaged: {e}; its missing rows "
+                "are not read as obstacles"
+            ) from e
+        rgba = np.asarray(im.convert("RGBA"))
+    occupied = np.empty((h, w), dtype=bool)
+    for r in range(0, h, 512):  # float64 a block of rows at a time
+        block = rgba[r : r + 512].astype(float) / 255.0
+        grey = block[..., :3].mean(axis=2)
+        alpha = block[..., 3]
+        occupied[r : r + 512] = alpha * grey + (1.0 - alpha) < t
+    return np.flipud(occupied)
 
 
 def _clutter(h: int, w: int, density: float, gen: np.random.Generator) -> np.ndarray:

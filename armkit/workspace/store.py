@@ -154,16 +154,17 @@ def read(path: Path, names: tuple[str, ...]) -> tuple[dict[str, np.ndarray], dic
                     f"{MAX_ARRAY_BYTES:,} a map file may hold"
                 )
             arrays = {n: np.array(d) for n, d in sets.items()}
-            attrs = {k: _attr_value(v) for k, v in f.attrs.items()}
+            attrs = {_attr_value(k): _attr_value(v) for k, v in f.attrs.items()}
+        stored = attrs.pop(_DIGEST, None)
+        intact = stored == digest(arrays, attrs)
     except StorageError:
         raise
-    except (OSError, KeyError, ValueError, TypeError, RuntimeError) as e:
+    except (OSError, KeyError, ValueError, TypeError, RuntimeError, IndexError) as e:
         raise StorageError(
             f"cannot read {str(path)!r} ({type(e).__name__}: {e}); it is damaged or not an "
             "HDF5 map: delete it and compute the map again"
         ) from e
-    stored = attrs.pop(_DIGEST, None)
-    if stored != digest(arrays, attrs):
+    if not intact:
         what = "has no checksum" if stored is None else "fails its checksum"
         raise StorageError(
             f"{str(path)!r} {what}: it is torn, damaged or not a map armkit wrote (format "
