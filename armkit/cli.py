@@ -286,12 +286,12 @@ def _plan(args: argparse.Namespace) -> int:
     robot = _load(args.name)
     scene = None
     if args.scene:
-        text = open(args.scene, encoding="utf-8").read()
-        scene = (
-            Scene.from_dict(json.loads(text))
-            if args.scene.endswith(".json")
-            else (Scene.from_moveit_yaml(text))
-        )
+        from pathlib import Path
+
+        path = Path(args.scene)
+        if not path.is_file():
+            raise InvalidInput(f"--scene: no file {args.scene!r}")
+        scene = Scene.from_json(path) if path.suffix == ".json" else Scene.from_moveit_yaml(path)
     start = _q_arg(robot, args.start, "--start") if args.start else robot.neutral()
     if (args.goal is None) == (args.xyz is None):
         raise InvalidInput("give the goal as --goal q... (joint values) or --xyz X Y Z [--rpy]")

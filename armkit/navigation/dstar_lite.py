@@ -202,7 +202,7 @@ class DStarLitePlanner:
     def __getstate__(self) -> dict:
         """Pickled without a C core (it does not pickle); the next query plans again."""
         state = self.__dict__.copy()
-        if not isinstance(state.get("_core", _Core), _Core):
+        if "_core" in state and not isinstance(state["_core"], _Core):
             del state["_core"]
         return state
 

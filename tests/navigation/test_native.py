@@ -146,3 +146,11 @@ def test_a_planned_dstar_lite_planner_pickles_and_plans_on():
     assert copied.success == again.success
     assert copied.cost == pytest.approx(again.cost, abs=1e-9)  # a fresh plan, the same optimum
     np.testing.assert_array_equal(copy.occupied, planner.occupied)
+
+
+def test_an_unplanned_dstar_lite_planner_pickles_too():
+    import pickle
+
+    planner = DStarLitePlanner(OccupancyGrid(np.zeros((10, 10), dtype=bool)))
+    copy = pickle.loads(pickle.dumps(planner))  # raised KeyError('_core') before
+    assert copy.query((0, 0), (5, 5)).success
