@@ -33,7 +33,7 @@ import pinocchio as pin
 
 from .._native import c_float64
 from .._validation import as_rng, as_scalar
-from ..errors import InvalidInput, ModelError
+from ..errors import InvalidInput, ModelError, NotSupported
 from ..models.model import KinematicModel, as_model
 from .motion import MotionCheck, check_motion, joint_reach
 from .narrow import PairTests
@@ -187,8 +187,14 @@ class CollisionModel:
         return np.array([r.isCollision() for r in self.data.collisionResults], dtype=int)
 
     def _checker(self, scene: Scene | None) -> tuple[Any, Any, list[tuple[str, str]]]:
-        """(GeometryModel, GeometryData, pair names) for the robot alone or with a scene."""
+        """(GeometryModel, GeometryData, pair names) for the robot alone or with a scene.
+
+        For references that test every pair themselves; a scene of more than ``BLOCK`` free
+        objects has several models (use :meth:`_entry`).
+        """
         c = self._entry(scene)
+        if len(c.blocks) != 1:
+            raise NotSupported(f"the scene's {len(c.blocks)} blocks have no single model")
         return c.geom, c.data, c.names
 
     def _entry(self, scene: Scene | None) -> _Checker:
@@ -202,7 +208,7 @@ class CollisionModel:
         if cached is None:
             if len(ws.scenes) > 8:
                 ws.scenes.clear()
-            cached = ws.scenes[scene._state] = _Checker(*_with_scene(self, scene))
+            cached = ws.scenes[scene._state] = _with_scene(self, scene)
         return cached
 
     def _first_hit(
@@ -228,29 +234,50 @@ class CollisionModel:
         return fn
 
     def _hit_function(self, c: _Checker, margin: float) -> Callable[[np.ndarray], bool]:
-        """The broad-phase test of one margin on the meshes (its own GeometryData)."""
-        data = _data_with_margin(c.geom, margin)
-        manager = pin.BroadPhaseManager_NaiveCollisionManager(self.km.model, c.geom, data)
+        """The broad-phase test of one margin on the meshes.
+
+        One broad-phase manager per block of the checker (see :func:`_with_scene`); at margin
+        0 on the block's own GeometryData (every user of it places the geometry first; a
+        GeometryData costs about 6 kB and 7 µs per pair), at others on one of its own.
+        """
         model, mdata, cc = self.km.model, self._model_data, pin.computeCollisions
+        datas = [b.data if not margin else _data_with_margin(b.geom, margin) for b in c.blocks]
+        managers = [
+            pin.BroadPhaseManager_NaiveCollisionManager(model, b.geom, data)
+            for b, data in zip(c.blocks, datas, strict=True)
+        ]
+        if len(managers) == 1:
+            (manager,) = managers
 
-        def hit(q: np.ndarray, _keep: tuple = (c, data)) -> bool:  # _keep: the geometry
-            return bool(cc(model, mdata, manager, q, True))  # the manager points into
+            def hit(q: np.ndarray, _keep: tuple = (c, datas)) -> bool:  # _keep: the geometry
+                return bool(cc(model, mdata, manager, q, True))  # the manager points into
 
-        return hit
+            return hit
+
+        def hit_any(q: np.ndarray, _keep: tuple = (c, datas)) -> bool:
+            return any(cc(model, mdata, m, q, True) for m in managers)
+
+        return hit_any
 
     def _pairs_at(self, q: np.ndarray, scene: Scene | None, margin: float = 0.0) -> list:
         """The checked pairs in collision at validated ``q``, or closer than ``margin`` [m]."""
         c = self._entry(scene)
-        data = _data_with_margin(c.geom, margin) if margin else c.data
-        return self._colliding(c.geom, data, c.names, q)
+        datas = [_data_with_margin(b.geom, margin) if margin else b.data for b in c.blocks]
+        return self._colliding(c, datas, q)
 
-    def _colliding(self, geom: Any, data: Any, names: list, q: np.ndarray) -> list:
-        """The names of the checked pairs ``computeCollisions`` finds colliding at ``q``."""
-        if not names:
+    def _colliding(self, c: _Checker, datas: list, q: np.ndarray) -> list:
+        """The names of the checked pairs ``computeCollisions`` finds colliding at ``q``.
+
+        In the checker's pair order, each (link or object) name pair once; ``datas``: a
+        GeometryData per block.
+        """
+        if not c.names:
             return []
-        pin.computeCollisions(self.km.model, self._model_data, geom, data, q, False)
-        hit = [n for n, r in zip(names, data.collisionResults, strict=True) if r.isCollision()]
-        return list(dict.fromkeys(hit))  # once per pair of names (a link may have several)
+        found = []
+        for b, data in zip(c.blocks, datas, strict=True):
+            pin.computeCollisions(self.km.model, self._model_data, b.geom, data, q, False)
+            found += [b.pairs[j] for j, r in enumerate(data.collisionResults) if r.isCollision()]
+        return list(dict.fromkeys(c.names[k] for k in sorted(found)))  # a link may have several
 
     def _free_test(self, scene: Scene | None, clearance: float = 0.0) -> Callable[[Any], bool]:
         """``q -> free of collision`` (and ``clearance`` [m] clear of it, on the meshes).
@@ -293,8 +320,8 @@ class CollisionModel:
             InvalidInput: Bad ``q`` or scene (see :meth:`in_collision`).
         """
         qv = self.km.check_q(q)
-        geom, data, names = self._checker(scene)
-        return self._colliding(geom, data, names, qv)
+        c = self._entry(scene)
+        return self._colliding(c, [b.data for b in c.blocks], qv)
 
     def check_motion(
         self, q_start: object, q_goal: object, scene: Scene | None = None, resolution: float = 0.01
@@ -365,7 +392,7 @@ class CollisionModel:
         if checker is None or not c.names:
             return None
         if c.pair_tests is None:
-            c.pair_tests = PairTests(self.km.model, c.geom, c.data, len(c.names))
+            c.pair_tests = PairTests(self.km.model, c.blocks, c.where, len(c.names))
         return checker, c.pair_tests
 
     def _narrowed(self, scene: Scene | None) -> Callable[[np.ndarray], bool] | None:
@@ -393,7 +420,7 @@ class CollisionModel:
         """Per joint, a bound on the distance from its axis to any geometry it moves."""
         c = self._entry(scene)
         if c.reach is None:
-            c.reach = joint_reach(self.km.model, c.geom)
+            c.reach = joint_reach(self.km.model, c.blocks[0].geom)  # the robot is in each
         return c.reach
 
     def distance(self, q: object, scene: Scene | None = None, model: str = "spheres") -> Distance:
@@ -410,16 +437,19 @@ class CollisionModel:
         qv = self.km.check_q(q)
         if not isinstance(model, str) or model not in ("spheres", "meshes"):
             raise InvalidInput(f"model must be 'spheres' or 'meshes', got {model!r}")
-        geom, data, names = self._checker(scene)
-        if not names:
+        c = self._entry(scene)
+        if not c.names:
             return Distance(math.inf, ("", ""), np.full((2, 3), np.nan))
         if model == "meshes":
-            pin.computeDistances(self.km.model, self._model_data, geom, data, qv)
-            ds = [r.min_distance for r in data.distanceResults]
-            k = int(np.argmin(ds))
-            r = data.distanceResults[k]
+            best: tuple[float, int, Any] | None = None
+            for b in c.blocks:
+                pin.computeDistances(self.km.model, self._model_data, b.geom, b.data, qv)
+                for j, r in enumerate(b.data.distanceResults):
+                    if best is None or (r.min_distance, b.pairs[j]) < best[:2]:
+                        best = (r.min_distance, b.pairs[j], r)
+            d, k, r = best  # type: ignore[misc]
             pts = np.array([r.getNearestPoint1(), r.getNearestPoint2()])
-            return Distance(float(ds[k]), names[k], pts)
+            return Distance(float(d), c.names[k], pts)
         return self.spheres.distance(qv, scene, self)
 
     def in_collision_batch(self, Q: object, scene: Scene | None = None) -> np.ndarray:
@@ -462,25 +492,58 @@ class _Workspace(threading.local):
 
     def __init__(self, model: Any, geom: Any, names: list[tuple[str, str]]):
         self.model_data = model.createData()
-        self.alone = _Checker(geom, geom.createData(), names)
+        self.alone = _Checker.single(geom, names)
         self.scenes: dict[int, _Checker] = {}  # by Scene._state
+
+
+@dataclass
+class _Block:
+    """Some of a checker's pairs, in a GeometryModel of their own, with its GeometryData.
+
+    The model holds the robot, the held parts and some free objects; ``pairs`` is the
+    checker's index of each of its collision pairs, in their order.
+    """
+
+    geom: Any
+    data: Any
+    pairs: list[int]
 
 
 @dataclass
 class _Checker:
     """The robot alone, or with one scene state: geometry, checked pairs, derived parts.
 
-    The broad-phase tests (one per margin) and the joints' reach are derived on first use.
+    The pairs are spread over blocks (see :func:`_with_scene`); ``where[k]`` is the (block,
+    index in it) of pair k. The broad-phase tests (one per margin) and the joints' reach are
+    derived on first use.
     """
 
-    geom: Any
-    data: Any
+    blocks: list[_Block]
     names: list[tuple[str, str]]
+    where: list[tuple[int, int]]
     hits: dict = field(default_factory=dict)  # margin -> broad-phase test
     reach: np.ndarray | None = None
     pair_tests: Any = None  # coal on the pairs the spheres do not clear (narrow.py)
     tests: dict = field(default_factory=dict)  # resolution -> motion.py's _Tests
     _obstacles: list | None = None
+
+    @classmethod
+    def single(cls, geom: Any, names: list[tuple[str, str]]) -> _Checker:
+        """The checker of one GeometryModel whose collision pairs are ``names``."""
+        n = len(names)
+        return cls(
+            [_Block(geom, geom.createData(), list(range(n)))], names, [(0, k) for k in range(n)]
+        )
+
+    @property
+    def geom(self) -> Any:
+        """The first block's GeometryModel: the robot (and held parts) is in every block."""
+        return self.blocks[0].geom
+
+    @property
+    def data(self) -> Any:
+        """The first block's GeometryData."""
+        return self.blocks[0].data
 
     def obstacles(self, scene: Scene) -> list:
         """The scene's free objects for the sphere model (meshes loaded once)."""
@@ -535,40 +598,80 @@ def _coal_shape(obj: SceneObject) -> Any:
         raise ModelError(f"cannot read the mesh of {obj.name!r} ({obj.path}): {e}") from e
 
 
-def _with_scene(cm: CollisionModel, scene: Scene) -> tuple[Any, Any, list[tuple[str, str]]]:
+#: Free scene objects per block of a scene's collision structures (see :func:`_with_scene`).
+BLOCK = 200
+
+
+def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
     """The robot's geometry plus the scene's objects, with the pairs to check.
 
     Free objects sit on the universe joint at ``T_world_object``; an attached object on its
     link's parent joint, at the link's placement times ``T_link_object``. Checked: the robot's
     own pairs, every robot geometry against every free object, and every attached object
     against the robot (except its link, the links rigidly attached to that link -- a gripper's
-    fingers when they are locked -- and its touch links) and against the free objects.
+    fingers when they are locked -- and its touch links) and against the free objects. The
+    pairs are in that order (free objects, and attached ones, in scene order): the sphere
+    kernel's codes and ``collisions()`` follow it.
+
+    **Blocks.** Pinocchio's ``GeometryModel`` resizes an (n x n) pair map on every object
+    added, so one model of n objects costs O(n³) to build (110 s for 4,000 boxes). The free
+    objects are therefore cut into blocks of at most ``BLOCK``, each a GeometryModel of its
+    own with the robot and the attached objects: the cost grows linearly with the scene.
+    Block 0 holds the robot's own pairs and the attached objects' pairs with the robot; each
+    block, its free objects' pairs.
     """
     model = cm.km.model
-    geom = pin.GeometryModel()
-    for o in cm.geometry.geometryObjects:
-        geom.addGeometryObject(o)
     n_robot = len(cm._link)
-    names = list(cm._link)
-    free, held = [], []
-    for obj in scene:
-        if obj.attached_to is None:
-            go = pin.GeometryObject(obj.name, 0, 0, obj.pose.to_pin(), _coal_shape(obj))
-            free.append(geom.addGeometryObject(go))
-        else:
-            fid = cm.km.frame_id(obj.attached_to)
-            frame = model.frames[fid]
-            placement = frame.placement * obj.pose.to_pin()
-            go = pin.GeometryObject(obj.name, frame.parentJoint, fid, placement, _coal_shape(obj))
-            # it may touch its link, the links rigid with it (a gripper's), and touch_links
-            rigid = {cm._link[i] for i in range(n_robot) if cm._joint[i] == frame.parentJoint}
-            held.append((geom.addGeometryObject(go), {obj.attached_to, *obj.touch_links, *rigid}))
-        names.append(obj.name)
-    pairs = list(cm._pairs)
-    pairs += [(i, k) for k in free for i in range(n_robot)]
-    for k, allowed in held:
-        pairs += [(i, k) for i in range(n_robot) if cm._link[i] not in allowed]
-        pairs += [(min(k, f), max(k, f)) for f in free]
-    for i, j in pairs:
-        geom.addCollisionPair(pin.CollisionPair(i, j))
-    return geom, geom.createData(), [(names[i], names[j]) for i, j in pairs]
+    free = [o for o in scene if o.attached_to is None]
+    held = [o for o in scene if o.attached_to is not None]
+    order = {o.name: k for k, o in enumerate(scene)}  # scene order names a pair's two sides
+    groups = [free[k : k + BLOCK] for k in range(0, len(free), BLOCK)] or [[]]
+    geoms, index = [], []  # per block: the model, and each scene object's geometry index
+    for group in groups:
+        geom = pin.GeometryModel()
+        for o in cm.geometry.geometryObjects:
+            geom.addGeometryObject(o)
+        ids = {obj.name: geom.addGeometryObject(_free_object(obj)) for obj in group}
+        ids |= {obj.name: geom.addGeometryObject(_held_object(cm, obj)) for obj in held}
+        geoms.append(geom)
+        index.append(ids)
+    block_of = {obj.name: b for b, group in enumerate(groups) for obj in group}
+    pairs: list[tuple[int, int, int]] = [(0, i, j) for i, j in cm._pairs]  # (block, i, j)
+    names = [(cm._link[i], cm._link[j]) for i, j in cm._pairs]
+    for obj in free:
+        b = block_of[obj.name]
+        pairs += [(b, i, index[b][obj.name]) for i in range(n_robot)]
+        names += [(cm._link[i], obj.name) for i in range(n_robot)]
+    for obj in held:
+        frame = model.frames[cm.km.frame_id(obj.attached_to)]
+        rigid = {cm._link[i] for i in range(n_robot) if cm._joint[i] == frame.parentJoint}
+        allowed = {obj.attached_to, *obj.touch_links, *rigid}
+        robot = [i for i in range(n_robot) if cm._link[i] not in allowed]
+        pairs += [(0, i, index[0][obj.name]) for i in robot]
+        names += [(cm._link[i], obj.name) for i in robot]
+        for f in free:
+            b = block_of[f.name]
+            pairs.append((b, index[b][obj.name], index[b][f.name]))
+            first = order[obj.name] < order[f.name]
+            names.append((obj.name, f.name) if first else (f.name, obj.name))
+    local: list[list[int]] = [[] for _ in geoms]
+    where = []
+    for k, (b, i, j) in enumerate(pairs):
+        geoms[b].addCollisionPair(pin.CollisionPair(min(i, j), max(i, j)))
+        where.append((b, len(local[b])))
+        local[b].append(k)
+    blocks = [_Block(g, g.createData(), ks) for g, ks in zip(geoms, local, strict=True)]
+    return _Checker(blocks, names, where)
+
+
+def _free_object(obj: SceneObject) -> Any:
+    """A free scene object as a GeometryObject on the universe joint."""
+    return pin.GeometryObject(obj.name, 0, 0, obj.pose.to_pin(), _coal_shape(obj))
+
+
+def _held_object(cm: CollisionModel, obj: SceneObject) -> Any:
+    """An attached object as a GeometryObject on its link's parent joint."""
+    fid = cm.km.frame_id(obj.attached_to)
+    frame = cm.km.model.frames[fid]
+    placement = frame.placement * obj.pose.to_pin()
+    return pin.GeometryObject(obj.name, frame.parentJoint, fid, placement, _coal_shape(obj))

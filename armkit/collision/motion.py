@@ -114,7 +114,7 @@ def check_motion(
     res = as_scalar(resolution, "resolution")
     if not 1e-4 <= res <= 1.0:
         raise InvalidInput(f"resolution must be in [1e-4, 1] m, got {res}")
-    cm._checker(scene)  # validates the scene
+    cm._entry(scene)  # validates the scene
     return segment(cm, a, b, scene, res)
 
 

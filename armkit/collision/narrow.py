@@ -34,22 +34,28 @@ import pinocchio as pin
 class PairTests:
     """coal's narrow phase on the listed pairs of one cached checker, on its meshes.
 
-    A cached checker is the robot alone or with one scene.
+    A cached checker is the robot alone or with one scene; its pairs may be spread over
+    several blocks (:func:`armkit.collision.model._with_scene`), each placed only when one of
+    its pairs is tested.
 
     Args:
         model: The Pinocchio model.
-        meshes: The collision geometry (the truth), pairs in the checker's order.
-        data: Its GeometryData (the cached checker's: every user places it first).
+        blocks: The checker's blocks (the collision geometry, the truth, and its data).
+        where: For each pair code, its (block, index in the block).
         codes: How many pair codes the sphere ``Checker`` may write.
     """
 
-    def __init__(self, model: Any, meshes: Any, data: Any, codes: int):
+    def __init__(self, model: Any, blocks: list, where: list, codes: int):
         self.model, self.mdata = model, model.createData()
-        self.meshes, self.data = meshes, data
+        self.blocks = [(b.geom, b.data) for b in blocks]
+        self._block = [b for b, _ in where]
+        self._local = [j for _, j in where]
         self.codes = np.zeros(max(codes, 1), dtype=np.int32)  # the Checker writes codes here
-        self._template = data.collisionRequests[0].saveToString() if codes else ""
+        self._template = blocks[0].data.collisionRequests[0].saveToString() if codes else ""
         self._requests: dict[float, Any] = {}
         self._guess = np.array([1.0, 0.0, 0.0])
+        self._q: np.ndarray | None = None
+        self._placed: set[int] = set()
 
     def request(self, margin: float) -> Any:
         """The collision request of the geometry's pairs, with security margin ``margin``."""
@@ -66,8 +72,22 @@ class PairTests:
         return r
 
     def place(self, q: np.ndarray) -> None:
-        """Place the geometry at the validated configuration ``q``."""
-        pin.updateGeometryPlacements(self.model, self.mdata, self.meshes, self.data, q)
+        """Place the geometry at the validated configuration ``q`` (a block when it is used)."""
+        if len(self.blocks) == 1:
+            meshes, data = self.blocks[0]
+            pin.updateGeometryPlacements(self.model, self.mdata, meshes, data, q)
+            self._placed = {0}
+        else:
+            self._q, self._placed = q, set()
+
+    def _pair(self, k: int) -> tuple[Any, Any, int]:
+        """(GeometryModel, GeometryData, index) of pair code ``k``, its block placed."""
+        b = self._block[k]
+        meshes, data = self.blocks[b]
+        if b not in self._placed:
+            pin.updateGeometryPlacements(self.model, self.mdata, meshes, data, self._q)
+            self._placed.add(b)
+        return meshes, data, self._local[k]
 
     def hit(self, n: int, margin: float) -> bool:
         """Is any of the first ``n`` listed pairs closer than ``margin`` (0: colliding)?
@@ -77,12 +97,17 @@ class PairTests:
         reset first, so that the answer does not depend on earlier queries (the pairs' own
         requests, at margin 0, are left as they are).
         """
-        meshes, data, check = self.meshes, self.data, pin.computeCollision
+        check, codes = pin.computeCollision, self.codes[:n].tolist()
+        if len(self.blocks) == 1:  # the common case: the code is the pair's index
+            meshes, data = self.blocks[0]
+            pairs = ((meshes, data, k) for k in codes)
+        else:
+            pairs = (self._pair(k) for k in codes)
         if not margin:
-            return any(check(meshes, data, k) for k in self.codes[:n].tolist())
+            return any(check(*p) for p in pairs)
         request, guess = self.request(margin), self._guess
-        for k in self.codes[:n].tolist():
+        for p in pairs:
             request.cached_gjk_guess = guess
-            if check(meshes, data, k, request):
+            if check(*p, request):
                 return True
         return False

@@ -184,7 +184,7 @@ def plan(
     deadline = t_call + budget
     gen = as_rng(rng)
     cm = robot.collision
-    cm._checker(scene)  # validates the scene
+    cm._entry(scene)  # validates the scene
     qs = robot.model.check_q(q_start, "q_start")
     empty = np.zeros((0, robot.nq))
     hit = cm.collisions(qs, scene)

@@ -1,0 +1,108 @@
+"""Scenes of more than BLOCK free objects (several GeometryModels) answer as one model does.
+
+The reference is one Pinocchio GeometryModel holding the robot and every object with every
+checked pair, tested pair by pair (``computeCollisions`` / ``computeDistances`` without a
+broad phase); a few hundred objects keep it cheap to build.
+"""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from armkit import SE3, Robot, Scene
+from armkit.collision import model as collision_model
+
+N_OBJECTS = 450  # three blocks of BLOCK = 200
+
+
+def crowded_scene(held=False):
+    rng = np.random.default_rng(5)
+    s = Scene()
+    for k in range(N_OBJECTS):
+        xyz = rng.uniform([-0.9, -0.9, -0.2], [0.9, 0.9, 1.0])
+        kind = k % 3
+        if kind == 0:
+            s.add_box(f"box{k}", rng.uniform(0.02, 0.08, 3), SE3.Trans(*xyz))
+        elif kind == 1:
+            s.add_sphere(f"ball{k}", rng.uniform(0.01, 0.05), SE3.Trans(*xyz))
+        else:
+            s.add_cylinder(f"can{k}", 0.02, 0.1, SE3.Trans(*xyz) @ SE3.Rx(rng.uniform(0, 3)))
+        if held and k == 7:
+            s.add_sphere("held", 0.03)
+            s.attach("held", "tool", SE3.Trans(0, 0, 0.05))
+    return s
+
+
+def reference(robot, scene):
+    """One model: the robot, then the objects in scene order, every checked pair."""
+    cm = robot.collision
+    geom = pin.GeometryModel()
+    for o in cm.geometry.geometryObjects:
+        geom.addGeometryObject(o)
+    for obj in scene:
+        go = (
+            collision_model._free_object(obj)
+            if obj.attached_to is None
+            else collision_model._held_object(cm, obj)
+        )
+        geom.addGeometryObject(go)
+    names = list(cm._link) + scene.names
+    wanted = set(cm._entry(scene).names)  # the pairs armkit checks, by name
+    n_robot = len(cm._link)
+    for i in range(len(names)):
+        for j in range(i + 1, len(names)):
+            if (names[i], names[j]) in wanted and (i >= n_robot or j >= n_robot):
+                geom.addCollisionPair(pin.CollisionPair(i, j))
+    for i, j in cm._pairs:
+        geom.addCollisionPair(pin.CollisionPair(i, j))
+    return geom, geom.createData(), names
+
+
+@pytest.mark.parametrize("held", [False, True])
+def test_blocks_give_the_one_model_answers(held):
+    robot = Robot.load("puma560")
+    scene = crowded_scene(held)
+    cm = robot.collision
+    assert len(cm._entry(scene).blocks) == 3
+    geom, gdata, names = reference(robot, scene)
+    model, data = robot.model.model, robot.model.model.createData()
+    rng = np.random.default_rng(9)
+    Q = np.array([robot.random_q(rng) for _ in range(200)])
+    ref_hit, ref_pairs = [], []
+    for q in Q:
+        ref_hit.append(bool(pin.computeCollisions(model, data, geom, gdata, q, False)))
+        hit = {
+            (names[p.first], names[p.second])
+            for p, r in zip(geom.collisionPairs, gdata.collisionResults, strict=True)
+            if r.isCollision()
+        }
+        ref_pairs.append(hit)
+    assert any(ref_hit) and not all(ref_hit)
+    assert [robot.in_collision(q, scene) for q in Q] == ref_hit
+    np.testing.assert_array_equal(robot.in_collision_batch(Q, scene), ref_hit)
+    for q, want in zip(Q, ref_pairs, strict=True):
+        assert set(robot.collisions(q, scene)) == want
+    for q in Q[:10]:
+        pin.computeDistances(model, data, geom, gdata, q)
+        d = min(r.min_distance for r in gdata.distanceResults)
+        assert robot.distance(q, scene, model="meshes").distance == pytest.approx(d, abs=1e-12)
+
+
+def test_building_a_large_scene_is_linear():
+    """4x the objects take well under 6x the time of the blocks (the bar is in benchmarks)."""
+    import time
+
+    robot = Robot.load("puma560")
+    robot.in_collision(robot.neutral())  # the robot's own structures first
+
+    def build(n):
+        s = Scene()
+        for k in range(n):
+            s.add_box(f"b{k}", (0.05, 0.05, 0.05), SE3.Trans(k * 0.01, 3.0, 3.0))
+        t0 = time.perf_counter()
+        robot.collision._entry(s)
+        return time.perf_counter() - t0
+
+    build(50)
+    small, large = build(400), build(1600)
+    assert large < 6 * small + 0.05
