@@ -219,8 +219,11 @@ SLOW_RUN = """
     from armkit import Robot
     from armkit.workspace import reachability_map
     real = backends.reach_chunk
-    def slow(init, jobs):
-        time.sleep(0.05)
+    calls = [0]
+    def slow(init, jobs):  # the first chunks slow: the run holds its lock a second or more
+        calls[0] += 1
+        if calls[0] <= 10:
+            time.sleep(0.1)
         return real(init, jobs)
     backends.reach_chunk = slow
     robot = Robot.load("puma560")
