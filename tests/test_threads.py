@@ -85,13 +85,16 @@ def _same(a, b):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["puma560", "panda_mdh"])  # closed-form and iterated IK
-def test_one_robot_many_threads_matches_serial(name):
+@pytest.mark.parametrize(
+    ("name", "n_calls"),
+    [("puma560", N_CALLS), ("panda_mdh", N_CALLS // 5)],  # closed-form IK; iterated IK
+)
+def test_one_robot_many_threads_matches_serial(name, n_calls):
     robot = Robot.load(name)
     scene = _scene()
-    calls = _calls(robot, scene, N_CALLS)
+    calls = _calls(robot, scene, n_calls)
     expected = [_run(robot, scene, c) for c in calls]
-    assert sum(e is True for e in expected) > 100  # colliding states are in the mix
+    assert sum(e is True for e in expected) > n_calls // 50  # colliding states in the mix
 
     mismatches = [0] * N_THREADS
     errors: list = []

@@ -155,7 +155,9 @@ def plan(
         timeout: Time budget of the whole call [s]: the goal's IK solves, the search, the
             shortcuts and the timing. The search and the IK solves stop at it; the shortcuts
             are skipped past it (the path stays certified); the timing of a path found
-            is always done (a few milliseconds).
+            is always done (a few milliseconds). Building a new scene's collision
+            structures (once per scene and robot, before anything else; the first in a
+            process also imports scipy.spatial, about a second) is not interrupted.
         rng: Seed (int) or Generator: equal seeds give equal plans.
         simplify: Shortcut the path (:mod:`armkit.planning.shortcut`).
         resolution: Motion-check resolution [m] (see :mod:`armkit.collision.motion`).
@@ -195,6 +197,9 @@ def plan(
     if hit or not robot.within_limits(qs):
         why = f"start in collision: {hit[0]}" if hit else "start outside the joint limits"
         return PlanResult(False, why, empty, None, since(), 1, planner)
+    from ..collision.motion import prepare
+
+    prepare(cm, scene, resolution)  # the scene's collision structures, once per scene
     goals = _goal_states(robot, goal, scene, gen, deadline)
     free_goals = [g for g in goals if robot.within_limits(g) and not cm.in_collision(g, scene)]
     if not free_goals:
@@ -206,9 +211,6 @@ def plan(
         else:
             why = "no valid goal: no collision-free IK solution of the target pose"
         return PlanResult(False, why, empty, None, since(), 1 + len(goals), planner)
-    from ..collision.motion import prepare
-
-    prepare(cm, scene, resolution)  # the scene's collision structures, once per scene
     path, checks, solved = _search(
         robot, cm, scene, qs, free_goals, planner.lower(), deadline, gen, resolution
     )
