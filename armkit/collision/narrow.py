@@ -100,14 +100,19 @@ class PairTests:
         check, codes = pin.computeCollision, self.codes[:n].tolist()
         if len(self.blocks) == 1:  # the common case: the code is the pair's index
             meshes, data = self.blocks[0]
-            pairs = ((meshes, data, k) for k in codes)
-        else:
-            pairs = (self._pair(k) for k in codes)
+            if not margin:
+                return any(check(meshes, data, k) for k in codes)
+            request, guess = self.request(margin), self._guess
+            for k in codes:
+                request.cached_gjk_guess = guess
+                if check(meshes, data, k, request):
+                    return True
+            return False
         if not margin:
-            return any(check(*p) for p in pairs)
+            return any(check(*self._pair(k)) for k in codes)
         request, guess = self.request(margin), self._guess
-        for p in pairs:
+        for k in codes:
             request.cached_gjk_guess = guess
-            if check(*p, request):
+            if check(*self._pair(k), request):
                 return True
         return False

@@ -3,16 +3,17 @@
 ``yaml.safe_load`` builds no objects but plain ones, yet a few hundred bytes of anchors and
 aliases (``&a [*b, *b, ...]``, ten deep) stand for 10^10 nodes: whatever walks or prints the
 result then runs for hours, and 5,000 nested brackets overflow the composer's recursion.
-:func:`load_yaml` composes the document with PyYAML's safe loader, refuses nesting deeper
-than ``MAX_DEPTH`` as it goes, counts the nodes the document stands for with its aliases
-expanded (in time linear in its size: each node's count is computed once) and refuses more
-than ``MAX_NODES``, then builds it.
+:func:`load_yaml` counts the text's bracket nesting first, composes the document with
+PyYAML's safe loader, refuses nesting deeper than ``MAX_DEPTH`` as it goes, counts the
+nodes the document stands for with its aliases expanded (in time linear in its size: each
+node's count is computed once) and refuses more than ``MAX_NODES``, then builds it.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 import yaml
 
 from ..errors import InvalidInput
@@ -68,6 +69,22 @@ def _expanded(node: Any, seen: dict[int, int]) -> int:
     return seen[key]
 
 
+def _flow_depth(text: str) -> int:
+    """The deepest nesting of ``[`` and ``{`` in ``text`` (quotes not read: an upper bound).
+
+    PyYAML's scanner looks ahead through a whole nest of flow brackets before the composer
+    sees the first one, in time growing with the square of the depth (0.6 s for 5,000):
+    this vectorised count refuses such a nest first.
+    """
+    raw = np.frombuffer(text.encode("utf-8", "replace"), dtype=np.uint8)
+    step = np.isin(raw, _OPEN).astype(np.int64) - np.isin(raw, _CLOSE)
+    return int(np.cumsum(step).max(initial=0))
+
+
+_OPEN = np.frombuffer(b"[{", dtype=np.uint8)
+_CLOSE = np.frombuffer(b"]}", dtype=np.uint8)
+
+
 def load_yaml(text: str) -> Any:
     """The document of ``text`` (plain Python objects), bounded as the module says.
 
@@ -75,6 +92,11 @@ def load_yaml(text: str) -> Any:
         InvalidInput: Not YAML, nested deeper than ``MAX_DEPTH``, or expanding beyond
             ``MAX_NODES`` nodes.
     """
+    if _flow_depth(text) > MAX_DEPTH:
+        raise InvalidInput(
+            f"the YAML nests brackets deeper than {MAX_DEPTH} levels (MAX_DEPTH); a planning "
+            "scene needs far fewer"
+        )
     try:
         loader = _BoundedLoader(text)  # the reader checks the characters here
         try:
