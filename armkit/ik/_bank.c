@@ -266,6 +266,7 @@ static PyObject *poses(PyObject *self, PyObject *args) {
     const float *CQ = b[3].buf, *SQ = b[4].buf;
     float *Ro = b[6].buf, *Po = b[7].buf;
     double *R = work, *p = work + 9 * nj;
+    Py_BEGIN_ALLOW_THREADS; /* only the buffers held above are read and written */
     for (Py_ssize_t i = 0; i < N; i++) {
         /* joints come parents first: those after `joint` do not move it */
         chain_placements_trig(b[0].buf, jint, joint + 1, Q + nq * i, CQ + nq * i, SQ + nq * i, R, p);
@@ -276,6 +277,7 @@ static PyObject *poses(PyObject *self, PyObject *args) {
                 Ro[9 * i + 3 * r + c] = (float)(Rj[3 * r] * F[c] + Rj[3 * r + 1] * F[3 + c] + Rj[3 * r + 2] * F[6 + c]);
         }
     }
+    Py_END_ALLOW_THREADS;
     out = Py_NewRef(Py_None);
 done:
     free(work);

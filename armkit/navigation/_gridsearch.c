@@ -363,6 +363,8 @@ static PyObject *dstar_compute(DStar *d, PyObject *args) {
     const Moves *m = &d->m;
     Py_ssize_t expanded = 0, goal = d->goal;
     int oom = 0;
+    /* no Python object is touched below; DStarLitePlanner serializes its calls per planner */
+    Py_BEGIN_ALLOW_THREADS;
     while (d->q.n && !oom) {
         Entry top = d->q.e[0];
         Py_ssize_t u = top.u;
@@ -407,6 +409,7 @@ static PyObject *dstar_compute(DStar *d, PyObject *args) {
             }
         }
     }
+    Py_END_ALLOW_THREADS;
     if (oom) return PyErr_NoMemory();
     return PyLong_FromSsize_t(expanded);
 }
