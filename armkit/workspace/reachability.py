@@ -416,9 +416,11 @@ def reachability_map(
     fp = fingerprint(robot, settings, options, init["analytic"] is not None)
     p = None if path is None else Path(path)
     with store.locked(p):
+        fresh = p is None or overwrite or not p.exists()
         ok, best, done = _resume(p, fp, len(centers), n_rot, overwrite)
         progress_file = _Checkpoints(p, {**settings, **fp}, ok, best, done)
-        progress_file.write()  # before any solve: a path that cannot be written says so now
+        if fresh:  # before any solve: a path that cannot be written says so now
+            progress_file.write()  # (a file resumed from is left whole until the next write)
         try:
             _solve_all(robot, init, tools, prune, progress_file, backend, client, chunk_size,
                        progress)  # fmt: skip
