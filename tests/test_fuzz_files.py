@@ -43,47 +43,41 @@ world:
 
 
 def _valid_files(d: Path) -> dict:
-    """One valid file per format, and the loader call (source text run in the child)."""
+    """One valid file per format (its bytes); the child's table names each format's loader."""
     from armkit.workspace import reachability_map
 
     files = {}
-    files["urdf"] = (
-        (ROOT / "urdf" / "puma560.urdf").read_bytes(),
-        "Robot.from_urdf(path).model.collision_geometry()",
-    )
+    files["urdf"] = (ROOT / "urdf" / "puma560.urdf").read_bytes()
     links = Robot.load("puma560").collision.pairs[:3]
     srdf = "<robot name='puma560'>" + "".join(
         f"<disable_collisions link1='{a}' link2='{b}' reason='Never'/>" for a, b in links
     )
-    files["srdf"] = ((srdf + "</robot>").encode(), "CollisionModel(PUMA.model, srdf=str(path))")
-    files["png"] = (
-        (ROOT / "armkit" / "navigation" / "data" / "rvc_house.png").read_bytes(),
-        "OccupancyGrid.from_file(path)",
-    )
+    files["srdf"] = (srdf + "</robot>").encode()
+    files["png"] = (ROOT / "armkit" / "navigation" / "data" / "rvc_house.png").read_bytes()
     occ = np.zeros((20, 30), dtype=bool)
     occ[5:9, 10:20] = True
     np.save(d / "grid.npy", occ)
-    files["npy"] = ((d / "grid.npy").read_bytes(), "OccupancyGrid.from_file(path)")
+    files["npy"] = (d / "grid.npy").read_bytes()
     from scipy.io import savemat
 
     savemat(d / "grid.mat", {"map": occ.astype(np.uint8)})
-    files["mat"] = ((d / "grid.mat").read_bytes(), "OccupancyGrid.from_file(path)")
-    files["yaml"] = (MOVEIT_YAML.encode(), "Scene.from_moveit_yaml(path)")
+    files["mat"] = (d / "grid.mat").read_bytes()
+    files["yaml"] = MOVEIT_YAML.encode()
     s = Scene()
     s.add_box("table", (1.0, 0.8, 0.05), SE3.Trans(0.5, 0, 0.2))
     s.add_cylinder("can", 0.04, 0.12, SE3.Trans(0.4, 0.1, 0.3))
     s.add_sphere("held", 0.02)
     s.attach("held", "tool", SE3.Trans(0, 0, 0.05), touch_links=("link6",))
-    files["json"] = (json.dumps(s.to_dict()).encode(), "Scene.from_json(path)")
+    files["json"] = json.dumps(s.to_dict()).encode()
     reachability_map(
         Robot.load("planar2"), resolution=0.5, n_orientations=2, progress=False, path=d / "m.h5"
     )
-    files["h5"] = ((d / "m.h5").read_bytes(), "ReachabilityMap.load(path)")
+    files["h5"] = (d / "m.h5").read_bytes()
     return files
 
 
 WORKER = """
-    import json, random, resource, signal, sys, traceback
+    import json, random, resource, signal, sys
     from pathlib import Path
     import numpy as np
     from armkit import ArmkitError, Robot, Scene
@@ -91,11 +85,19 @@ WORKER = """
     from armkit.navigation import OccupancyGrid
     from armkit.workspace import ReachabilityMap
     PUMA = Robot.load("puma560")
-    src, fmt, n, out_dir, call = sys.argv[1:6]
+    src, fmt, n, out_dir = sys.argv[1:5]
     data = Path(src).read_bytes()
     rng = random.Random(f"{fmt}-2026")
-    def load(path):
-        return eval(call)  # the loader expression of the test's table (test code, no input)
+    load = {
+        "urdf": lambda path: Robot.from_urdf(path).model.collision_geometry(),
+        "srdf": lambda path: CollisionModel(PUMA.model, srdf=str(path)),
+        "png": OccupancyGrid.from_file,
+        "npy": OccupancyGrid.from_file,
+        "mat": OccupancyGrid.from_file,
+        "yaml": Scene.from_moveit_yaml,
+        "json": Scene.from_json,
+        "h5": ReachabilityMap.load,
+    }[fmt]
     class Hang(Exception):
         pass
     def alarm(*_):
@@ -141,13 +143,13 @@ def valid_files(tmp_path_factory):
 @pytest.mark.slow
 @pytest.mark.parametrize("fmt", ["urdf", "srdf", "png", "npy", "mat", "yaml", "json", "h5"])
 def test_damaged_files_give_armkit_errors(fmt, valid_files, tmp_path):
-    data, call = valid_files[fmt]
+    data = valid_files[fmt]
     src = tmp_path / f"valid.{fmt}"
     src.write_bytes(data)
     work = tmp_path / "cases"
     work.mkdir()
     out = subprocess.run(
-        [sys.executable, "-c", textwrap.dedent(WORKER), str(src), fmt, str(CASES), str(work), call],
+        [sys.executable, "-c", textwrap.dedent(WORKER), str(src), fmt, str(CASES), str(work)],
         capture_output=True,
         text=True,
         timeout=900,
