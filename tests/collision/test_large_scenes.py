@@ -88,21 +88,19 @@ def test_blocks_give_the_one_model_answers(held):
         assert robot.distance(q, scene, model="meshes").distance == pytest.approx(d, abs=1e-12)
 
 
-def test_building_a_large_scene_is_linear():
-    """4x the objects take well under 6x the time of the blocks (the bar is in benchmarks)."""
-    import time
-
+def test_no_model_grows_with_the_scene():
+    """The build is linear because no GeometryModel holds more than BLOCK free objects
+    (one holding them all cost O(n³); the time and memory bars are in
+    benchmarks/scene_scale.py)."""
     robot = Robot.load("puma560")
-    robot.in_collision(robot.neutral())  # the robot's own structures first
-
-    def build(n):
-        s = Scene()
-        for k in range(n):
-            s.add_box(f"b{k}", (0.05, 0.05, 0.05), SE3.Trans(k * 0.01, 3.0, 3.0))
-        t0 = time.perf_counter()
-        robot.collision._entry(s)
-        return time.perf_counter() - t0
-
-    build(50)
-    small, large = build(400), build(1600)
-    assert large < 6 * small + 0.05
+    s = Scene()
+    for k in range(1000):
+        s.add_box(f"b{k}", (0.05, 0.05, 0.05), SE3.Trans(k * 0.01, 3.0, 3.0))
+    s.add_sphere("held", 0.02)
+    s.attach("held", "tool", SE3.Trans(0, 0, 0.05))
+    cm = robot.collision
+    c = cm._entry(s)
+    n_robot = len(cm._link)
+    assert len(c.blocks) == 5
+    assert all(b.geom.ngeoms <= n_robot + 1 + collision_model.BLOCK for b in c.blocks)
+    assert sum(len(b.pairs) for b in c.blocks) == len(c.names) == len(c.where)
