@@ -16,7 +16,7 @@ import numpy as np
 from . import kinematics as _kin
 from ._validation import as_scalar
 from .errors import InvalidInput, RobotNotFound
-from .kinematics.manipulability import Ellipsoid
+from .kinematics.measures import Ellipsoid
 from .models import erd as _erd
 from .models.dh import DHRobot
 from .models.library import BUNDLED
@@ -192,7 +192,6 @@ class Robot:
             robot = cls._from_bundled(key, factory())
             if tool_frame is not None:
                 robot._km.tool_frame = tool_frame
-                robot._km.tool_frame_id = robot._km.frame_id(tool_frame)
             return robot
         try:
             urdf_path, package_dir, arm = _erd.locate(key)

@@ -539,8 +539,8 @@ def closed_form_solver(km: KinematicModel) -> Callable[[SE3], list[AnalyticSolut
     DH-based solvers use ``km.dh`` (set when the model came from a DH table); the UR-type
     solver reads the geometry off the model itself.
     """
-    cache = km.__dict__.setdefault("_closed_form", {})
-    key = km.tool_frame_id
+    cache = km.cache
+    key = ("analytic.closed_form", km.tool_frame_id)
     if key not in cache:
         try:
             cache[key] = solver_for(km.dh, km)
@@ -559,8 +559,8 @@ def closed_form_rows(km: KinematicModel) -> RowsSolver | None:
     ``solve_ik`` uses it: the UR-type and Puma solvers produce their rows directly, the planar
     ones through their list form.
     """
-    cache = km.__dict__.setdefault("_closed_form_rows", {})
-    key = km.tool_frame_id
+    cache = km.cache
+    key = ("analytic.closed_form_rows", km.tool_frame_id)
     if key not in cache:
         solver = closed_form_solver(km)
         cache[key] = None if solver is None else rows_form(solver)

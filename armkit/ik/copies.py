@@ -68,16 +68,16 @@ def nearest_row(
     reference. ``ref`` is a float64 array of the model's size.
     """
     if _C is not None:
-        packed = km.__dict__.get("_copy_spec_packed")
+        packed = km.cache.get("copies.spec_packed")
         if packed is None:
-            packed = km._copy_spec_packed = np.column_stack([km.lower, km.upper, _turns(km)])
+            packed = np.column_stack([km.lower, km.upper, _turns(km)])
+            km.cache["copies.spec_packed"] = packed
         best_c = _C.nearest_row(rows, ref, packed)
         return None if best_c is None else np.array(best_c)
-    spec = km.__dict__.get("_copy_spec")
+    spec = km.cache.get("copies.spec")
     if spec is None:
-        spec = km._copy_spec = list(
-            zip(km.lower.tolist(), km.upper.tolist(), _turns(km).tolist(), strict=True)
-        )
+        spec = list(zip(km.lower.tolist(), km.upper.tolist(), _turns(km).tolist(), strict=True))
+        km.cache["copies.spec"] = spec
     refl = ref.tolist()
     best, best_d = None, math.inf
     for row in rows:
@@ -103,9 +103,9 @@ def nearest_row(
 
 
 def _turns(km: KinematicModel) -> np.ndarray:
-    turn = km.__dict__.get("_turns")
+    turn = km.cache.get("copies.turns")
     if turn is None:
-        turn = km._turns = np.where(km.prismatic, 0.0, TWO_PI)
+        turn = km.cache["copies.turns"] = np.where(km.prismatic, 0.0, TWO_PI)
     return turn
 
 

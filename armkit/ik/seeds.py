@@ -194,8 +194,7 @@ def _grid_numpy(P: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, ...]:
 
 def seed_bank(km: KinematicModel, fid: int) -> SeedBank:
     """The restart bank of a frame of a model (built on first use, then cached)."""
-    cache = km.__dict__.setdefault("_ik_seed_banks", {})
-    bank = cache.get(fid)
+    bank = km.cache.get(("seeds.bank", fid))
     if bank is None:
-        bank = cache[fid] = SeedBank(km, fid)
+        bank = km.cache[("seeds.bank", fid)] = SeedBank(km, fid)
     return bank

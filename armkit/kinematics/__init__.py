@@ -3,9 +3,9 @@
 ``Robot`` methods are thin wrappers over these.
 """
 
-from .fk import fk, fk_batch, fk_frames
-from .jacobian import jacobian, jacobian_analytical, jacobian_batch, jacobian_dot, rate_matrix
-from .manipulability import Ellipsoid, manipulability, velocity_ellipsoid
+from .forward import fk, fk_batch, fk_frames
+from .jacobians import jacobian, jacobian_analytical, jacobian_batch, jacobian_dot, rate_matrix
+from .measures import Ellipsoid, manipulability, velocity_ellipsoid
 
 __all__ = [
     "Ellipsoid",

@@ -24,7 +24,7 @@ def _joint_axes(km: KinematicModel) -> list[tuple[str, np.ndarray]]:
     at any q): ``[v; ω] = [0; a]`` for a revolute joint, ``[a; 0]`` for a prismatic one, so
     every 1-DoF joint type Pinocchio builds (aligned, unaligned, unbounded) is covered.
     """
-    cached = km.__dict__.get("_joint_axes")
+    cached = km.cache.get("batch.joint_axes")
     if cached is not None:
         return cached
     import pinocchio as pin
@@ -41,7 +41,7 @@ def _joint_axes(km: KinematicModel) -> list[tuple[str, np.ndarray]]:
             out.append(("R", w / np.linalg.norm(w)))
         else:
             out.append(("P", v / np.linalg.norm(v)))
-    km._joint_axes = out
+    km.cache["batch.joint_axes"] = out
     return out
 
 
@@ -53,8 +53,8 @@ def chain_arrays(km: KinematicModel) -> tuple[np.ndarray, np.ndarray] | None:
     prismatic), q index. None when a joint has more than one coordinate (the kernels model
     1-DoF joints only). Cached on the model.
     """
-    if "_chain_arrays" in km.__dict__:
-        return km._chain_arrays
+    if "batch.chain_arrays" in km.cache:
+        return km.cache["batch.chain_arrays"]
     model = km.model
     out = None
     if model.nq == model.nv and all(model.joints[j].nq == 1 for j in range(1, model.njoints)):
@@ -67,7 +67,7 @@ def chain_arrays(km: KinematicModel) -> tuple[np.ndarray, np.ndarray] | None:
             joints[j] = np.concatenate([np.ravel(M.rotation), M.translation, a])
             jint[j] = (model.parents[j], 0 if kind == "R" else 1, model.joints[j].idx_q)
         out = (joints, jint)
-    km._chain_arrays = out
+    km.cache["batch.chain_arrays"] = out
     return out
 
 
@@ -123,8 +123,8 @@ def _chain_to(km: KinematicModel, fid: int, dtype: type) -> tuple[list, np.ndarr
     translation, rotation times the axis basis B (just the rotation for a prismatic joint),
     Bᵀ or None when B = I, axis); then the frame's placement in its joint.
     """
-    cache = km.__dict__.setdefault("_chain_to", {})
-    key = (fid, np.dtype(dtype).str)
+    cache = km.cache
+    key = ("batch.chain_to", fid, np.dtype(dtype).str)
     found = cache.get(key)
     if found is not None:
         return found

@@ -15,7 +15,7 @@ import pinocchio as pin
 from .._validation import as_array, check_choice
 from ..errors import InvalidInput, NotSupported
 from ..models.model import KinematicModel, as_model
-from .jacobian import jacobian
+from .jacobians import jacobian
 
 Method = Literal["yoshikawa", "invcondition", "minsingular", "asada"]
 Axes = Literal["all", "trans", "rot"]

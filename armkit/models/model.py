@@ -43,7 +43,16 @@ class KinematicModel:
         lower, upper: Joint limits, (nq,) each; ±inf for continuous joints.
         velocity_limit: Joint speed limits from the URDF, (nv,); inf where the URDF gives 0.
         continuous: (nq,) bool mask of continuous joints.
-        tool_frame: Name of the default frame for FK/Jacobians/IK.
+        tool_frame: Name of the default frame for FK/Jacobians/IK; setting it checks the
+            name and moves ``tool_frame_id`` with it.
+        tool_frame_id: Pinocchio frame index of ``tool_frame`` (kept in step by its setter;
+            a plain attribute, read on every FK call).
+        cache: The model's one cache of derived constants, keyed ``"module.name"`` (with the
+            frame id or dtype where they depend on one): joint axes and the C kernels'
+            arrays (:mod:`armkit.kinematics.batch`), joint-copy specs
+            (:mod:`armkit.ik.copies`), closed-form solvers (:mod:`armkit.ik.analytic`), IK
+            restart banks (:mod:`armkit.ik.seeds`). Each entry depends on the model alone,
+            so threads share them (two racing builds build equal values).
         dh: The DH table the model was generated from (set by ``Robot.from_dh``), or None.
         approach_axis: The tool frame's approach (pointing) axis, 0/1/2 for x/y/z (default z);
             IK's ``mask="pointing"`` keeps the position and this axis' direction.
@@ -135,12 +144,24 @@ class KinematicModel:
         for i, f in enumerate(model.frames):
             self._frame_ids.setdefault(f.name, i)
         self.frame_names: tuple[str, ...] = tuple(self._frame_ids)
+        self.cache: dict[Any, Any] = {}
         self.tool_frame = tool_frame if tool_frame is not None else self._default_tool_frame()
-        self.tool_frame_id = self.frame_id(self.tool_frame)
         self.nq = int(model.nq)
         self.nv = int(model.nv)
         self._shape = (self.nq,)
         self._pin = pin
+
+    @property
+    def tool_frame(self) -> str:
+        """Name of the default frame for FK, Jacobians and IK."""
+        return self._tool_frame
+
+    @tool_frame.setter
+    def tool_frame(self, name: str) -> None:
+        if not isinstance(name, str):
+            raise InvalidInput(f"tool_frame must be a frame name (str), got {name!r:.80}")
+        self.tool_frame_id = self.frame_id(name)  # raises FrameNotFound for a bad name
+        self._tool_frame = name
 
     @property
     def data(self) -> Any:

@@ -4,6 +4,6 @@ Part 5 of issue 13: :func:`plan` with OMPL's planners, the collision model's che
 Ruckig timing; :class:`PlanResult`.
 """
 
-from .plan import PLANNERS, PlanResult, plan
+from .planner import PLANNERS, PlanResult, plan
 
 __all__ = ["PLANNERS", "PlanResult", "plan"]

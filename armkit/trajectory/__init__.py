@@ -3,9 +3,9 @@
 ``ruckig`` is imported only by :mod:`armkit.trajectory.ruckig_`.
 """
 
-from .cartesian import CartesianTrajectory, cartesian
+from .cartesian_space import CartesianTrajectory, cartesian
 from .core import Trajectory, concatenate, time_grid
-from .joint import joint, quintic, trapezoidal
+from .joint_space import joint, quintic, trapezoidal
 
 __all__ = [
     "CartesianTrajectory",

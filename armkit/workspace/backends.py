@@ -119,7 +119,7 @@ def reach_chunk(init: dict[str, Any], requests: Sequence[int]) -> list:
 
     from ..ik.copies import copy_within_limits
     from ..ik.numerical import solve_ik
-    from ..kinematics.manipulability import manipulability
+    from ..kinematics.measures import manipulability
     from ..spatial import SE3
 
     km = worker_model(init["model"])

@@ -96,7 +96,7 @@ def test_bad_requests_raise():
 
 def test_the_fallback_timing_follows_the_straight_segments_within_the_limits():
     """The re-timing used when a blend collides: rest at each waypoint, on the segments."""
-    from armkit.planning.plan import _straight
+    from armkit.planning.planner import _straight
 
     robot = Robot.load("planar3")
     path = np.array([[0.0, 0.0, 0.0], [1.0, -0.5, 0.2], [1.2, 0.4, -0.6]])
