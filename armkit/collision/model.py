@@ -626,13 +626,14 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
     held = [o for o in scene if o.attached_to is not None]
     order = {o.name: k for k, o in enumerate(scene)}  # scene order names a pair's two sides
     groups = [free[k : k + BLOCK] for k in range(0, len(free), BLOCK)] or [[]]
+    held_objects = [(obj.name, _held_object(cm, obj)) for obj in held]  # once: in every block
     geoms, index = [], []  # per block: the model, and each scene object's geometry index
     for group in groups:
         geom = pin.GeometryModel()
         for o in cm.geometry.geometryObjects:
             geom.addGeometryObject(o)
         ids = {obj.name: geom.addGeometryObject(_free_object(obj)) for obj in group}
-        ids |= {obj.name: geom.addGeometryObject(_held_object(cm, obj)) for obj in held}
+        ids |= {name: geom.addGeometryObject(go) for name, go in held_objects}
         geoms.append(geom)
         index.append(ids)
     block_of = {obj.name: b for b, group in enumerate(groups) for obj in group}
@@ -644,6 +645,7 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
         names += [(cm._link[i], obj.name) for i in range(n_robot)]
     for obj in held:
         frame = model.frames[cm.km.frame_id(obj.attached_to)]
+        # it may touch its link, the links rigid with it (a gripper's), and touch_links
         rigid = {cm._link[i] for i in range(n_robot) if cm._joint[i] == frame.parentJoint}
         allowed = {obj.attached_to, *obj.touch_links, *rigid}
         robot = [i for i in range(n_robot) if cm._link[i] not in allowed]
