@@ -237,7 +237,7 @@ class ReachabilityMap:
 
     def _attrs(self) -> dict[str, Any]:
         return {"resolution": self.resolution, "extent": self.extent, **self.meta,
-                **self.fingerprint, "fp_format": str(store.FORMAT)}  # fmt: skip
+                **self.fingerprint}  # fmt: skip
 
     @classmethod
     def load(cls, path: str | Path) -> ReachabilityMap:
@@ -496,8 +496,7 @@ def _finished(robot, centers, rotations, res, ext, ok, best, done, settings, fp)
         "requests": int(done.sum()) * n_rot,
         "requests_saved": int((~done).sum()) * n_rot,
     }
-    fingerprint_ = {k: v for k, v in fp.items() if k != "fp_format"}
-    return ReachabilityMap(centers, index, manip, res, ext, rotations, meta, fingerprint_)
+    return ReachabilityMap(centers, index, manip, res, ext, rotations, meta, dict(fp))
 
 
 def _digest(value: Any) -> str:
