@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import contextlib
 import io
+import ipaddress
 import math
+import re
 import subprocess
 import sys
 import tempfile
@@ -84,8 +86,19 @@ def _fit_distance(
 
 def _as_host(host: object) -> str:
     """``host`` as an address for the server to listen on, or raise InvalidInput."""
-    ok = isinstance(host, str) and host and len(host) <= 255
-    if not ok or any(c.isspace() or c in "/:@" for c in host.strip("[]").replace("::", "")):
+    ok = isinstance(host, str) and 0 < len(host) <= 255
+    if ok:
+        try:
+            address = ipaddress.ip_address(host)
+        except ValueError:  # a host name
+            ok = re.fullmatch(r"[A-Za-z0-9](?:[A-Za-z0-9.-]*[A-Za-z0-9])?", host) is not None
+        else:
+            if address.version == 6:
+                raise InvalidInput(
+                    f"host {host!r}: Meshcat's server writes its addresses as host:port, "
+                    "which IPv6 cannot use; give an IPv4 address or a host name"
+                )
+    if not ok:
         raise InvalidInput(
             "host must be an address string such as '127.0.0.1' (the default: this machine "
             f"only) or '0.0.0.0' (every interface: see Viewer's risk note), got {host!r:.80}"

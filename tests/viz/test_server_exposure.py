@@ -78,6 +78,8 @@ def test_another_host_is_an_explicit_choice():
         Viewer(host="127.0.0.1 ; rm")
     with pytest.raises(InvalidInput, match="host"):
         Viewer(host=7000)
+    with pytest.raises(InvalidInput, match="IPv6"):  # Meshcat writes host:port addresses
+        Viewer(host="::1")
 
 
 def _killed_parent_leaves(script, tmp_path, marker):
