@@ -64,6 +64,9 @@ def as_array(x: object, name: str) -> np.ndarray:
     raise InvalidInput(f"{name} must be numeric (real numbers), got {what}")
 
 
+_SMALL = 32
+
+
 def check_finite(arr: np.ndarray, name: str) -> np.ndarray:
     """Raise :class:`InvalidInput` if ``arr`` holds NaN or infinity.
 
@@ -71,7 +74,8 @@ def check_finite(arr: np.ndarray, name: str) -> np.ndarray:
         InvalidInput: An argument has the wrong shape, type or value (the message says which and
             what is allowed).
     """
-    if not np.all(np.isfinite(arr)):
+    small = arr.size <= _SMALL  # math.isfinite over a few floats is ~8x faster than the ufunc
+    if not (all(map(math.isfinite, arr.ravel().tolist())) if small else np.isfinite(arr).all()):
         bad = np.argwhere(~np.isfinite(arr))
         where = ", ".join(str(tuple(int(i) for i in b)) for b in bad[:5])
         raise InvalidInput(f"{name} must be finite; it has NaN/inf at index {where}")

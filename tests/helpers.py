@@ -85,6 +85,49 @@ def dh_fk_ref(dh, q):
     return frames, T @ dh.tool.as_matrix()
 
 
+def _stack(rows):
+    """(N, 4, 4) homogeneous matrices from a 4x4 nested list of scalars or (N,) arrays."""
+    n = max(np.size(x) for row in rows for x in row)
+    return np.stack([np.stack([np.broadcast_to(x, (n,)) for x in row], -1) for row in rows], -2)
+
+
+def dh_fk_ref_batch(dh, Q):
+    """Tool poses (N, 4, 4) of the rows of Q by the same elementary transforms as dh_fk_ref.
+
+    The textbook product of Rz(θ) Tz(d) Tx(a) Rx(α) (modified: Rx(α) Tx(a) Rz(θ) Tz(d)), each
+    factor written out for a stack of angles; tests/test_helpers.py checks it against dh_fk_ref.
+    """
+    Q = np.atleast_2d(np.asarray(Q, float))
+    one, zero = np.ones(len(Q)), np.zeros(len(Q))
+    T = np.broadcast_to(dh.base.as_matrix(), (len(Q), 4, 4))
+    for j, link in enumerate(dh.links):
+        var = (-Q[:, j] if link.flip else Q[:, j]) + link.offset
+        theta = var if link.joint == "R" else np.full(len(Q), link.theta)
+        d = var if link.joint == "P" else np.full(len(Q), link.d)
+        ct, st = np.cos(theta), np.sin(theta)
+        Rz = _stack(
+            [
+                [ct, -st, zero, zero],
+                [st, ct, zero, zero],
+                [zero, zero, one, zero],
+                [zero, zero, zero, one],
+            ]
+        )
+        Tz = _stack(
+            [
+                [one, zero, zero, zero],
+                [zero, one, zero, zero],
+                [zero, zero, one, d],
+                [zero, zero, zero, one],
+            ]
+        )
+        Tx = transl(link.a, 0, 0)
+        Rx = homog(rotx(link.alpha))
+        A = Rx @ Tx @ Rz @ Tz if dh.mdh else Rz @ Tz @ Tx @ Rx
+        T = T @ A
+    return T @ dh.tool.as_matrix()
+
+
 def dh_jacob0_ref(dh, q):
     """World Jacobian [v; w] of the tool by the textbook column formula.
 

@@ -22,7 +22,7 @@ from scipy.stats import chi2
 from .._validation import as_rng, as_scalar, as_vector
 from ..errors import InvalidInput, SingularityError
 from ..mobile.sensors import LandmarkMap, RangeBearingSensor
-from ..mobile.vehicles import Fv, Fx, check_odometry, f
+from ..mobile.vehicles import check_odometry, odometry_f, odometry_Fv, odometry_Fx
 from ..spatial._math import wrap
 from .kalman import Step, check_covariance
 from .kalman import _ekf_predict as ekf_predict
@@ -91,8 +91,9 @@ class DeadReckoning:
         """Propagate with one odometry reading ``(δd, δθ)``."""
         o = check_odometry(odo)
         x0, P0 = self.x, self.P
+        x = self.x
         self.x, self.P = ekf_predict(
-            self.x, self.P, f(self.x, o), Fx(self.x, o), Fv(self.x, o), self.V
+            x, self.P, odometry_f(x, o), odometry_Fx(x, o), odometry_Fv(x), self.V
         )
         self.history.append(Step(x0, P0, self.x, self.P))
 

@@ -57,24 +57,37 @@ def check_odometry(odo: object) -> np.ndarray:
 
 def f(x: object, odo: object) -> np.ndarray:
     """Odometry motion model: ``(x + δd cos θ, y + δd sin θ, θ + δθ)`` with θ wrapped."""
-    s = as_state(x)
-    d, dth = check_odometry(odo)
-    return np.array([s[0] + d * math.cos(s[2]), s[1] + d * math.sin(s[2]), wrap(s[2] + dth)])
+    return odometry_f(as_state(x), check_odometry(odo))
 
 
 def Fx(x: object, odo: object) -> np.ndarray:
     """Jacobian of :func:`f` with respect to the state, (3, 3)."""
-    s = as_state(x)
-    d, _ = check_odometry(odo)
+    return odometry_Fx(as_state(x), check_odometry(odo))
+
+
+def Fv(x: object, odo: object) -> np.ndarray:
+    """Jacobian of :func:`f` with respect to odometry noise ``(v_d, v_θ)``, (3, 2)."""
+    check_odometry(odo)
+    return odometry_Fv(as_state(x))
+
+
+# The same three on a state and an odometry increment already checked (the filters' inner loop).
+def odometry_f(s: np.ndarray, odo: np.ndarray) -> np.ndarray:
+    """:func:`f` on a (3,) state and a checked (2,) increment."""
+    d, dth = odo
+    return np.array([s[0] + d * math.cos(s[2]), s[1] + d * math.sin(s[2]), wrap(s[2] + dth)])
+
+
+def odometry_Fx(s: np.ndarray, odo: np.ndarray) -> np.ndarray:
+    """:func:`Fx` on a (3,) state and a checked (2,) increment."""
+    d = odo[0]
     return np.array(
         [[1.0, 0.0, -d * math.sin(s[2])], [0.0, 1.0, d * math.cos(s[2])], [0.0, 0.0, 1.0]]
     )
 
 
-def Fv(x: object, odo: object) -> np.ndarray:
-    """Jacobian of :func:`f` with respect to odometry noise ``(v_d, v_θ)``, (3, 2)."""
-    s = as_state(x)
-    check_odometry(odo)
+def odometry_Fv(s: np.ndarray) -> np.ndarray:
+    """:func:`Fv` on a (3,) state."""
     return np.array([[math.cos(s[2]), 0.0], [math.sin(s[2]), 0.0], [0.0, 1.0]])
 
 

@@ -10,7 +10,7 @@ import pytest
 
 from armkit import DHLink, DHRobot, Robot
 from armkit.models.library import BUNDLED
-from tests.helpers import dh_fk_ref
+from tests.helpers import dh_fk_ref_batch
 
 deg = np.pi / 180
 
@@ -76,13 +76,16 @@ def test_generating_q_is_among_the_closed_form_solutions(case):
         assert len(Q), f"no solution for q = {q}"
         # exact angles, not modulo 2π
         assert np.min(np.max(np.abs(Q - q), axis=1)) < 1e-7, (q, Q)
-        for s in sols:
-            assert np.all(s.q >= lo) and np.all(s.q <= hi)
-            T_ref = dh_fk_ref(dh, s.q)[1]
-            if base_name == "planar2":  # two joints fix the position only
-                np.testing.assert_allclose(T_ref[:3, 3], T.translation, atol=1e-8)
-            else:
-                np.testing.assert_allclose(T_ref, T.as_matrix(), atol=1e-8)
+        assert np.all(Q >= lo) and np.all(Q <= hi)
+        T_ref = dh_fk_ref_batch(dh, Q)  # every solution, one stacked DH product
+        if base_name == "planar2":  # two joints fix the position only
+            np.testing.assert_allclose(
+                T_ref[:, :3, 3], np.broadcast_to(T.translation, (len(Q), 3)), atol=1e-8
+            )
+        else:
+            np.testing.assert_allclose(
+                T_ref, np.broadcast_to(T.as_matrix(), T_ref.shape), atol=1e-8
+            )
 
 
 def test_every_copy_inside_a_range_wider_than_a_turn_is_listed():
