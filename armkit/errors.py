@@ -100,6 +100,13 @@ class ModelError(ArmkitError):
     """A robot description (DH table or URDF) is malformed or cannot be loaded."""
 
 
+class NativeBuildError(ArmkitError, ImportError):
+    """armkit's compiled core does not match its sources (an editable install not rebuilt).
+
+    The message names the changed files and the command that rebuilds the core.
+    """
+
+
 class SolverError(ArmkitError):
     """A numerical solver (QP, Ruckig, ...) failed; the evidence is kept.
 

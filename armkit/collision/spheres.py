@@ -38,7 +38,7 @@ import numpy as np
 from .._native import c_float64, kernel
 from ..spatial._math import fibonacci_sphere
 
-_C = kernel("armkit.collision._spheres")  # candidates() in C, when compiled
+_C = kernel("spheres")  # candidates() in C, when compiled
 
 #: Surface sampling spacing [m] used for fitting, also the slack added to every radius (5 mm
 #: let the spheres certify 2-3 % more of the planner's margin tests than 1 cm did).

@@ -33,7 +33,7 @@ from ..spatial import SE3
 from .copies import copies_within_limits
 from .result import AnalyticSolution
 
-_C = kernel("armkit.ik._closedform")  # puma_rows and solve_rows in C, when compiled
+_C = kernel("closedform")  # puma_rows and solve_rows in C, when compiled
 _TOL = 1e-9
 pi = math.pi
 _IDENTITY = SE3.identity()

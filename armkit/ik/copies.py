@@ -19,7 +19,7 @@ from ..errors import InvalidInput
 from ..models.model import KinematicModel, as_model
 from ..spatial._math import TWO_PI
 
-_C = kernel("armkit.ik._closedform")  # nearest_row in C, when compiled
+_C = kernel("closedform")  # nearest_row in C, when compiled
 
 #: A solution this close outside a limit (round-off of the closed form) counts as on it.
 LIMIT_SLACK = 1e-12

@@ -9,6 +9,7 @@ active.
 from __future__ import annotations
 
 import math
+import threading
 import warnings
 from collections.abc import Callable
 from typing import Any
@@ -20,11 +21,8 @@ try:  # the ufunc np.clip wraps: a third of its cost on the 7-vectors of an IK s
 except ImportError:  # NumPy 1.x
     from numpy.core.umath import clip
 
-from .._native import kernel
 from .._validation import as_matrix, as_vector
 from ..errors import InvalidInput, SolverError
-
-_C = kernel("armkit.ik._cholesky")  # the Cholesky solve in C, when compiled
 
 
 def _daqp_solve(*args: Any) -> tuple:
@@ -172,36 +170,30 @@ class _Sense(dict):
         return v
 
 
-class _CholeskySolvers(dict):
+class _CholeskySolvers(threading.local):
     """n -> ``solve(H, g) = H⁻¹ g`` for a symmetric positive definite (n, n) float64 H.
 
-    The C kernel (``_cholesky.c``: 0.3 µs at n = 7, no import cost) when compiled, else
-    Eigen's LLT through eigenpy, which comes with Pinocchio (0.75 µs for compute + solve, but
-    4-5 ms to import, paid by a robot's first IK request), both below LAPACK's dposv through
-    scipy, whose import alone costs 0.2 s. One per size; like Pinocchio's Data, not for
-    concurrent use from several threads. A failed factorisation gives a step that is not
-    finite (NaN from the kernel), which the callers reject.
+    Eigen's LLT through eigenpy, which comes with Pinocchio (compute and solve about 1 µs at
+    n = 7, against 3-5x that for LAPACK through ``np.linalg.solve``). One factorisation per size
+    and per thread. A failed factorisation gives a step that is not finite (NaN), which the
+    callers reject.
     """
 
-    def __missing__(self, n: int) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
-        if _C is not None:
-            solve_into, empty = _C.solve_into, np.empty
+    def __init__(self) -> None:
+        self.by_size: dict[int, Callable[[np.ndarray, np.ndarray], np.ndarray]] = {}
 
-            def solve(H: np.ndarray, g: np.ndarray) -> np.ndarray:
-                x = empty(n)
-                solve_into(H, g, x)
-                return x
-
-        else:
+    def __getitem__(self, n: int) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+        solve = self.by_size.get(n)
+        if solve is None:
             import eigenpy  # 4 ms to import: only when an IK request first iterates
 
-            llt = eigenpy.LLT(n)
+            llt, success, nan = eigenpy.LLT(n), eigenpy.ComputationInfo.Success, np.full(n, np.nan)
 
             def solve(H: np.ndarray, g: np.ndarray) -> np.ndarray:
                 llt.compute(H)
-                return llt.solve(g)
+                return llt.solve(g) if llt.info() == success else nan.copy()
 
-        self[n] = solve
+            self.by_size[n] = solve
         return solve
 
 

@@ -29,7 +29,7 @@ _BANK_CANDIDATES = 128  # bank configurations nearest the target position, ranke
 _POSITION_WEIGHT = 1.3
 _ROT_WEIGHT = 0.1  # weight of orientation against position when picking restart seeds
 _BANK_SEED = 12345
-_C = kernel("armkit.ik._bank")  # nearest() on a grid in C, when compiled
+_C = kernel("bank")  # nearest() on a grid in C, when compiled
 _PER_CELL = 4  # bank configurations per grid cell, on average, for the C query
 
 
@@ -92,7 +92,7 @@ class SeedBank:
         restart on the Panda and UR5 than with equal weights (1 m like a half turn). The
         candidates are the ``_BANK_CANDIDATES`` nearest by position (one float32
         matrix-vector product and a partition: 19 µs for 8000, as fast as a k-d tree query).
-        The C kernel (``_bank.c``) answers the same on a grid of the positions, visiting a
+        The ``bank`` kernel (native/bank.c) answers the same on a grid of the positions, visiting a
         few hundred of them (2-5 µs) when compiled; this is its reference. The two differ
         only in the order of seeds at equal distances (to float32 rounding).
         """
@@ -109,22 +109,14 @@ class SeedBank:
 
 
 def _uniform(seed: int, lo: np.ndarray, hi: np.ndarray, n: int) -> np.ndarray:
-    """(n, len(lo)) configurations uniform in [lo, hi), from SplitMix64 (see :func:`_splitmix64`).
+    """(n, len(lo)) configurations uniform in [lo, hi), from SplitMix64.
+
+    ``lo + (hi - lo) u``, u the 53 high bits of :func:`_splitmix64`'s outputs / 2⁵³.
 
     Not ``numpy.random``: NumPy 2 imports it on first use, 20 ms that a user's first
-    ``robot.ik`` would otherwise wait for. In C when compiled (``_bank.c``'s ``uniform``,
-    0.4 ms for a Panda's bank, cold), the same values as :func:`_uniform_numpy`, its reference.
+    ``robot.ik`` would otherwise wait for.
     """
-    lo, hi = np.ascontiguousarray(lo, dtype=float), np.ascontiguousarray(hi, dtype=float)
-    if _C is None:
-        return _uniform_numpy(seed, lo, hi, n)
-    Q = np.empty((n, len(lo)))
-    _C.uniform(seed, lo, hi, Q)
-    return Q
-
-
-def _uniform_numpy(seed: int, lo: np.ndarray, hi: np.ndarray, n: int) -> np.ndarray:
-    """:func:`_uniform` in NumPy: ``lo + (hi - lo) u``, u = the 53 high bits of SplitMix64 / 2⁵³."""
+    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
     u = (_splitmix64(seed, n * len(lo)) >> np.uint64(11)).astype(float) * 2.0**-53
     return lo + (hi - lo) * u.reshape(n, len(lo))
 
@@ -144,7 +136,7 @@ def _splitmix64(seed: int, n: int) -> np.ndarray:
 def _poses(km: KinematicModel, Q: np.ndarray, fid: int) -> tuple[np.ndarray, np.ndarray]:
     """The frame's rotations (N, 3, 3) and positions (N, 3), float32, for the bank ``Q``.
 
-    In C when compiled (``_bank.c``'s ``poses``: ``armkit/_chain.h``'s FK in float64 on the
+    With the ``bank`` kernel (``poses``: native/chain.h's FK in float64 on the
     cosines and sines NumPy computes in float32 for the whole bank at once, to 1e-7), else
     :func:`~armkit.kinematics.batch.chain_placements` in float32.
     """
@@ -161,25 +153,10 @@ def _poses(km: KinematicModel, Q: np.ndarray, fid: int) -> tuple[np.ndarray, np.
 
 
 def _grid(P: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, ...]:
-    """The bank's poses bucketed in a uniform grid, as ``_bank.c`` reads them (see there).
+    """The bank's poses bucketed in a uniform grid, as the ``bank`` kernel's query reads them.
 
-    Sorted by cell in C (``bucket``, a counting sort: 0.1 ms for 8000 seeds against 1.2 ms
-    here), the same arrays as :func:`_grid_numpy`, its reference.
+    Sorted by cell (a stable argsort), with each cell's start (see native/bank.c).
     """
-    Pt = np.ascontiguousarray(P.T)  # (NumPy reduces (N, 3) along axis 0 ten times slower)
-    lo, hi = Pt.min(axis=1).astype(float), Pt.max(axis=1).astype(float)
-    g = max(1, round((len(P) / _PER_CELL) ** (1.0 / 3.0)))
-    h = np.maximum(hi - lo, 1e-9) / g
-    grid = np.r_[lo, h, g].astype(float)
-    P, R = np.ascontiguousarray(P, dtype=np.float32), np.ascontiguousarray(R, dtype=np.float32)
-    P_sorted, R_sorted = np.empty_like(P), np.empty_like(R)
-    order, start = np.empty(len(P), dtype=np.int32), np.empty(g**3 + 1, dtype=np.int32)
-    _C.bucket(P, R, grid, P_sorted, R_sorted, order, start)
-    return P_sorted, R_sorted, order, start, grid
-
-
-def _grid_numpy(P: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, ...]:
-    """:func:`_grid` in NumPy: cells by a stable argsort."""
     lo, hi = P.min(axis=0).astype(float), P.max(axis=0).astype(float)
     g = max(1, round((len(P) / _PER_CELL) ** (1.0 / 3.0)))
     h = np.maximum(hi - lo, 1e-9) / g

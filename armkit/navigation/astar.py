@@ -19,7 +19,7 @@ from .._threads import serialized
 from .grid import MOVES, STEP, OccupancyGrid, as_grid, padded_cells, padded_free, padded_index
 from .path import NavPath, failure, from_cells
 
-_C = kernel("armkit.navigation._gridsearch")  # the same search in C, when compiled
+_C = kernel("gridsearch")  # the same search in C, when compiled
 
 
 class AStarPlanner:

@@ -36,7 +36,7 @@ from .distance_transform import DistanceTransformPlanner
 from .grid import MOVES, STEP, OccupancyGrid, as_grid, padded_cells, padded_free, padded_index
 from .path import NavPath, failure, from_cells
 
-_C = kernel("armkit.navigation._gridsearch")  # _Core in C, when compiled
+_C = kernel("gridsearch")  # _Core in C, when compiled
 INF = math.inf
 _R2M1 = math.sqrt(2.0) - 1.0
 #: Decimals a key's first component is rounded to. The same sum of steps added in another order

@@ -15,7 +15,7 @@ import armkit.collision.spheres as spheres_module
 from armkit import SE3, Robot, Scene
 from armkit._native import kernel
 
-C = kernel("armkit.collision._spheres")
+C = kernel("spheres")
 pytestmark = pytest.mark.skipif(
     C is None, reason="the C sphere check is not in use (not compiled, or ARMKIT_NO_NATIVE is set)"
 )

@@ -1,8 +1,8 @@
 """The restart bank's configurations: SplitMix64 uniforms, without importing numpy.random.
 
 SplitMix64 is checked against the published outputs for seed 1234567 (Rosetta Code,
-"Pseudo-random numbers/Splitmix64", from Vigna's reference C code), the C kernel against the
-NumPy reference, and a fresh process's first ``robot.ik`` for the module it must not load.
+"Pseudo-random numbers/Splitmix64", from Vigna's reference C code), and a fresh process's
+first ``robot.ik`` for the module it must not load.
 """
 
 import subprocess
@@ -10,11 +10,9 @@ import sys
 import textwrap
 
 import numpy as np
-import pytest
 
 from armkit import Robot
-from armkit._native import kernel
-from armkit.ik.seeds import SEED_BANK_SIZE, _splitmix64, _uniform, _uniform_numpy, seed_bank
+from armkit.ik.seeds import SEED_BANK_SIZE, _splitmix64, _uniform, seed_bank
 
 ROSETTA_1234567 = [
     6457827717110365317,
@@ -44,7 +42,7 @@ def test_splitmix64_gives_the_published_outputs():
 
 def test_uniforms_fill_the_box_evenly():
     lo, hi = np.array([-2.9, -1.8, 0.1, -np.pi]), np.array([2.9, 1.7, 0.2, np.pi])
-    Q = _uniform_numpy(12345, lo, hi, 20000)
+    Q = _uniform(12345, lo, hi, 20000)
     assert Q.shape == (20000, 4)
     assert np.all(Q >= lo) and np.all(Q < hi)
     u = (Q - lo) / (hi - lo)
@@ -58,19 +56,12 @@ def test_uniforms_fill_the_box_evenly():
     np.testing.assert_array_equal(Q[:2], lo + (hi - lo) * u0)
 
 
-@pytest.mark.skipif(kernel("armkit.ik._bank") is None, reason="the C bank is not in use")
-def test_the_c_generator_gives_the_numpy_values_bit_for_bit():
-    robot = Robot.load("panda_mdh")
-    lo, hi = robot.qlim
-    np.testing.assert_array_equal(_uniform(7, lo, hi, 3001), _uniform_numpy(7, lo, hi, 3001))
-
-
 def test_the_bank_is_its_generator_within_the_limits():
     km = Robot.load("ur5_dh").model
     bank = seed_bank(km, km.tool_frame_id)
     lo = np.where(km.continuous, -np.pi, km.lower)
     hi = np.where(km.continuous, np.pi, km.upper)
-    np.testing.assert_array_equal(bank.Q, _uniform_numpy(12345, lo, hi, SEED_BANK_SIZE))
+    np.testing.assert_array_equal(bank.Q, _uniform(12345, lo, hi, SEED_BANK_SIZE))
 
 
 def test_a_first_ik_does_not_import_numpy_random():

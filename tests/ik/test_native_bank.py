@@ -1,4 +1,4 @@
-"""The C restart-bank query (ik/_bank.c, on a grid) against the NumPy scan it replaces.
+"""The C restart-bank query (native/bank.c, on a grid) against the NumPy scan it replaces.
 
 Both return the bank configurations nearest a target pose by the same distance; they may
 differ only in the order of seeds at equal distances to float32 rounding. The full distance
@@ -12,7 +12,7 @@ from armkit import SE3, Robot
 from armkit._native import kernel
 from armkit.ik.seeds import _BANK_CANDIDATES, _ROT_WEIGHT, SeedBank
 
-C = kernel("armkit.ik._bank")
+C = kernel("bank")
 pytestmark = pytest.mark.skipif(
     C is None, reason="the C bank query is not in use (not compiled, or ARMKIT_NO_NATIVE is set)"
 )
@@ -69,29 +69,6 @@ def test_the_grid_query_refuses_arrays_that_do_not_fit():
         C.nearest(P[:-1], R, order, start, grid, T, 5, 128, 0.1)
     with pytest.raises(ValueError, match="float32"):
         C.nearest(P.astype(float), R, order, start, grid, T, 5, 128, 0.1)
-
-
-@pytest.mark.parametrize("name", ["puma560", "ur5_dh", "kr5"])
-def test_the_c_grid_is_the_stable_argsort_of_the_cells(name):
-    """bucket's counting sort gives _grid_numpy's arrays exactly (cells, order, start)."""
-    from armkit.ik.seeds import _grid, _grid_numpy
-
-    robot = Robot.load(name)
-    bank = SeedBank(robot.model, robot.model.model.nframes - 1)
-    rng = np.random.default_rng(5)
-    for P, R in ((bank.P, bank.R), (bank.P[:37], bank.R[:37])):
-        P = P.copy()
-        P[rng.integers(0, len(P), 5)] = P[0]  # ties: equal cells keep the bank order
-        for fast, slow in zip(_grid(P, R), _grid_numpy(P, R), strict=True):
-            np.testing.assert_array_equal(fast, slow)
-    with pytest.raises(ValueError, match="bucket"):
-        C.bucket(
-            bank.P,
-            bank.R,
-            np.zeros(7),
-            *[np.empty(1, np.float32)] * 2,
-            *[np.empty(1, np.int32)] * 2,
-        )
 
 
 @pytest.mark.parametrize(

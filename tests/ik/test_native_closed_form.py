@@ -18,7 +18,7 @@ from armkit.ik.analytic import closed_form_rows
 from armkit.models.library import BUNDLED
 from tests.ik.test_closed_form_limits import CASES, with_limits
 
-C = kernel("armkit.ik._closedform")
+C = kernel("closedform")
 pytestmark = pytest.mark.skipif(
     C is None, reason="the C closed forms are not in use (not compiled, or ARMKIT_NO_NATIVE is set)"
 )

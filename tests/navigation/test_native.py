@@ -13,7 +13,7 @@ import armkit.navigation.dstar_lite as dstar_module
 from armkit._native import kernel
 from armkit.navigation import AStarPlanner, DStarLitePlanner, OccupancyGrid
 
-C = kernel("armkit.navigation._gridsearch")
+C = kernel("gridsearch")
 needs_kernel = pytest.mark.skipif(
     C is None,
     reason="the C grid searches are not in use (not compiled, or ARMKIT_NO_NATIVE is set)",

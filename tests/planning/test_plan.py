@@ -50,7 +50,9 @@ def test_equal_seeds_give_equal_plans():
 @pytest.mark.parametrize("planner", sorted(set(PLANNERS) - {"rrtconnect"}))
 def test_other_planners(planner):
     scene = obstacle_scene()
-    res = plan(ROBOT, START, GOAL, scene, planner=planner, rng=1, timeout=0.5)
+    # 2 s as in the tests above: FMT* checks ~24,000 motions here, about 0.55 s with or without
+    # the compiled core (OMPL's callbacks dominate), so 0.5 s failed whenever the machine was busy
+    res = plan(ROBOT, START, GOAL, scene, planner=planner, rng=1, timeout=2.0)
     assert_really_free(ROBOT, res, scene)
 
 

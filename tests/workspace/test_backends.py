@@ -24,7 +24,11 @@ def qs(results):
     return np.array([r.q for r in results]), [r.success for r in results]
 
 
-@pytest.mark.parametrize("robot, options", [(PUMA, {}), (ARM3, {"analytic": False})])
+# timeout=None: a wall-clock budget is not a seed; on a loaded machine (the suite runs on every
+# core) an iterated request can stop at its 50 ms budget in one back end and not in another.
+@pytest.mark.parametrize(
+    "robot, options", [(PUMA, {}), (ARM3, {"analytic": False, "timeout": None})]
+)
 def test_every_backend_gives_the_serial_results_in_order(client, robot, options):
     T = targets(robot, 300, 7)
     ref_q, ref_ok = qs(robot.ik_batch(T, rng=3, **options))

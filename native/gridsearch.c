@@ -1,6 +1,6 @@
 /* The inner loops of armkit.navigation's grid searches, in C: A* and D* Lite.
  *
- * Optional: the build compiles this file when a C compiler is there (see hatch_build.py);
+ * Optional: the build compiles this file when a C compiler is there (see CMakeLists.txt);
  * without it armkit uses the pure-Python loops of astar.py and dstar_lite.py, which are the
  * reference: the same moves, costs, keys and tie-breaking, so both give the same paths (the
  * tests compare them cell by cell on random maps).
@@ -471,7 +471,7 @@ static PyMethodDef dstar_methods[] = {
 
 static PyTypeObject DStarType = {
     PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "armkit.navigation._gridsearch.DStarLite",
+    .tp_name = "armkit._core.gridsearch.DStarLite",
     .tp_doc = PyDoc_STR("DStarLite(free, W, g, goal): D* Lite's state (dstar_lite._Core in C)"),
     .tp_basicsize = sizeof(DStar),
     .tp_flags = Py_TPFLAGS_DEFAULT,
@@ -492,7 +492,7 @@ static struct PyModuleDef module = {
     module_methods,
 };
 
-PyMODINIT_FUNC PyInit__gridsearch(void) {
+PyObject *armkit_init_gridsearch(void) {
     if (PyType_Ready(&DStarType) < 0) return NULL;
     PyObject *mod = PyModule_Create(&module);
     if (!mod) return NULL;

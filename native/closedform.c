@@ -1,6 +1,6 @@
 /* The closed forms of armkit.ik.analytic and the nearest 2π copy of armkit.ik.copies, in C.
  *
- * Optional (see hatch_build.py): without a C compiler armkit runs the Python functions, which
+ * Optional (see CMakeLists.txt): without a C compiler armkit runs the Python functions, which
  * are the reference. Each function here is a line-by-line transcription of one of them, the
  * same operations in the same order, so the two agree to the last bits but for the rounding
  * of the 3x3 products (NumPy's there) and of hypot (Python's own algorithm); the tests compare
@@ -18,7 +18,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "../_buffer.h"
+#include "buffer.h"
 
 #define TOL 1e-9 /* analytic._TOL */
 #define PI 3.141592653589793
@@ -362,7 +362,7 @@ static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT, "_closedform", "armkit.ik's closed forms in C (optional).", -1, methods,
 };
 
-PyMODINIT_FUNC PyInit__closedform(void) {
+PyObject *armkit_init_closedform(void) {
     static const char *sh[2] = {"right", "left"}, *el[2] = {"up", "down"}, *wr[2] = {"noflip", "flip"};
     for (int i = 0; i < 2; i++)
         for (int j = 0; j < 2; j++)

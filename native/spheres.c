@@ -1,6 +1,6 @@
 /* The sphere model's checks in C, with GJK on the pairs the spheres do not clear.
  *
- * Optional (see hatch_build.py); the NumPy kernel is the reference of the sphere test. The
+ * Optional (see CMakeLists.txt); the NumPy kernel is the reference of the sphere test. The
  * same test in float64 (the NumPy kernel runs in float32 with radii grown by FLOAT32_SLACK to
  * cover its rounding, so it flags a superset of these): per configuration, the joint
  * placements oMj = oMparent · M_j · exp(ξ_j q_j), the sphere centres R_j c + p_j, then each
@@ -42,8 +42,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../_buffer.h"
-#include "../_chain.h"
+#include "buffer.h"
+#include "chain.h"
 
 #define MAX_JOINTS 64
 #define MAX_GEOMETRIES 1024
@@ -937,7 +937,7 @@ static PyMethodDef checker_methods[] = {
 
 static PyTypeObject CheckerType = {
     PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "armkit.collision._spheres.Checker",
+    .tp_name = "armkit._core.spheres.Checker",
     .tp_doc = PyDoc_STR("Checker(joints, jint, spheres, sjoint, coarse, cjoint, gpairs, pair_start, "
                         "spairs, geo_start, geo_spheres, obstacles): a sphere model with a scene"),
     .tp_basicsize = sizeof(Checker),
@@ -952,7 +952,7 @@ static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT, "_spheres", "armkit.collision's sphere-model checks in C (optional).", -1, NULL,
 };
 
-PyMODINIT_FUNC PyInit__spheres(void) {
+PyObject *armkit_init_spheres(void) {
     if (PyType_Ready(&CheckerType) < 0) return NULL;
     PyObject *mod = PyModule_Create(&module);
     if (!mod) return NULL;

@@ -1,6 +1,6 @@
 /* The restart bank's nearest-seed query (armkit.ik.seeds.SeedBank.nearest) in C, on a grid.
  *
- * Optional (see hatch_build.py); the NumPy method, which scans all N positions, is the
+ * Optional (see CMakeLists.txt); the NumPy method, which scans all N positions, is the
  * reference. The same definition: the `m` bank configurations whose frame position is nearest
  * the target's, ranked by |p - p_t|² + w · ½|R - R_t|²_F, the first `k` returned, nearest first.
  * Here the positions are bucketed in a uniform grid (SeedBank builds it: `order` sorts the bank
@@ -35,8 +35,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../_buffer.h"
-#include "../_chain.h"
+#include "buffer.h"
+#include "chain.h"
 
 typedef struct {
     double d;
@@ -333,4 +333,4 @@ static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT, "_bank", "armkit.ik's restart-bank query in C (optional).", -1, methods,
 };
 
-PyMODINIT_FUNC PyInit__bank(void) { return PyModule_Create(&module); }
+PyObject *armkit_init_bank(void) { return PyModule_Create(&module); }
