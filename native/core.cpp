@@ -12,12 +12,18 @@
 
 namespace nb = nanobind;
 
+// The kernels bound with nanobind (each fills its submodule).
+void bind_bank(nb::module_ m);
+void bind_closedform(nb::module_ m);
+
 // The kernels still written against Python's C API (each returns a new module or NULL).
 extern "C" {
-PyObject *armkit_init_bank(void);
-PyObject *armkit_init_closedform(void);
 PyObject *armkit_init_gridsearch(void);
 PyObject *armkit_init_spheres(void);
+}
+
+static void add(nb::module_ &core, const char *name, void (*bind)(nb::module_)) {
+    bind(core.def_submodule(name));
 }
 
 static void add(nb::module_ &core, const char *name, PyObject *(*init)(void)) {
@@ -28,8 +34,8 @@ static void add(nb::module_ &core, const char *name, PyObject *(*init)(void)) {
 
 NB_MODULE(_core, m) {
     m.doc() = "armkit's compiled kernels (optional; see armkit._native).";
-    add(m, "bank", armkit_init_bank);              // the IK restart bank: poses, nearest seeds
-    add(m, "closedform", armkit_init_closedform);  // closed-form IK of the Puma and UR arms
+    add(m, "bank", bind_bank);                    // the IK restart bank: poses, nearest seeds
+    add(m, "closedform", bind_closedform);         // closed-form IK of the Puma and UR arms
     add(m, "gridsearch", armkit_init_gridsearch);  // A* and D* Lite on occupancy grids
     add(m, "spheres", armkit_init_spheres);        // the sphere-model collision checks
     nb::dict sources;

@@ -136,8 +136,8 @@ def _splitmix64(seed: int, n: int) -> np.ndarray:
 def _poses(km: KinematicModel, Q: np.ndarray, fid: int) -> tuple[np.ndarray, np.ndarray]:
     """The frame's rotations (N, 3, 3) and positions (N, 3), float32, for the bank ``Q``.
 
-    With the ``bank`` kernel (``poses``: native/chain.h's FK in float64 on the
-    cosines and sines NumPy computes in float32 for the whole bank at once, to 1e-7), else
+    With the ``bank`` kernel (``poses``: native/chain.h's FK in float64 on the cosines
+    and sines NumPy computes in float32 for the whole bank at once, to 1e-7), else
     :func:`~armkit.kinematics.batch.chain_placements` in float32.
     """
     chain = chain_arrays(km) if _C is not None else None
@@ -145,11 +145,11 @@ def _poses(km: KinematicModel, Q: np.ndarray, fid: int) -> tuple[np.ndarray, np.
         return chain_placements(km, Q, fid, np.float32)
     frame = km.model.frames[fid]
     F = np.r_[np.ravel(frame.placement.rotation), frame.placement.translation]
-    R = np.empty((len(Q), 3, 3), dtype=np.float32)
+    R = np.empty((len(Q), 9), dtype=np.float32)
     P = np.empty((len(Q), 3), dtype=np.float32)
     q32 = Q.astype(np.float32)  # NumPy's float32 sin and cos are vectorised: 10 times faster
     _C.poses(*chain, c_float64(Q), np.cos(q32), np.sin(q32), int(frame.parentJoint), F, R, P)
-    return R, P
+    return R.reshape(-1, 3, 3), P
 
 
 def _grid(P: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, ...]:

@@ -67,8 +67,10 @@ def test_the_grid_query_refuses_arrays_that_do_not_fit():
     assert len(C.nearest(P, R, order, start, grid, T, 5, 128, 0.1)) == 5
     with pytest.raises(ValueError, match="fit"):
         C.nearest(P[:-1], R, order, start, grid, T, 5, 128, 0.1)
-    with pytest.raises(ValueError, match="float32"):
+    with pytest.raises(TypeError):  # float64 positions: refused by the binding, not copied
         C.nearest(P.astype(float), R, order, start, grid, T, 5, 128, 0.1)
+    with pytest.raises(TypeError):  # not (N, 3)
+        C.nearest(P[:, :2].copy(), R, order, start, grid, T, 5, 128, 0.1)
 
 
 @pytest.mark.parametrize(

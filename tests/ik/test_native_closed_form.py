@@ -109,11 +109,17 @@ def test_c_and_python_pick_the_same_nearest_copy(case, python_only):
     assert found > 0
 
 
-def test_the_kernel_refuses_malformed_constants_and_rows():
-    with pytest.raises(ValueError, match="62"):
+def test_the_binding_refuses_malformed_constants_poses_and_rows():
+    with pytest.raises(TypeError, match="62"):
         C.ur_rows(np.zeros(5), np.eye(4))
-    with pytest.raises(ValueError, match="pose"):
+    with pytest.raises(TypeError, match="4, 4"):
         C.puma_rows(np.zeros(40), np.eye(3))
+    with pytest.raises(TypeError):  # float32: refused, not silently copied
+        C.puma_rows(np.zeros(40), np.eye(4, dtype=np.float32))
+    with pytest.raises(TypeError):  # not C-contiguous
+        C.puma_rows(np.zeros(40), np.asfortranarray(np.arange(16.0).reshape(4, 4)))
+    with pytest.raises(ValueError, match="spec"):
+        C.nearest_row([(0.0,) * 6], np.zeros(6), np.zeros((5, 3)))
     with pytest.raises(ValueError, match="6 joint values"):
         C.nearest_row([(0.0, 1.0)], np.zeros(6), np.zeros((6, 3)))
     with pytest.raises(TypeError):

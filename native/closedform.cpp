@@ -1,4 +1,4 @@
-/* The closed forms of armkit.ik.analytic and the nearest 2π copy of armkit.ik.copies, in C.
+/* The closed forms of armkit.ik.analytic and the nearest 2π copy of armkit.ik.copies.
  *
  * Optional (see CMakeLists.txt): without a C compiler armkit runs the Python functions, which
  * are the reference. Each function here is a line-by-line transcription of one of them, the
@@ -11,21 +11,29 @@
  *   nearest_row(R, q, s) copies.nearest_row: s = (lower, upper, turn) per joint, flattened
  *
  * M is a C-contiguous 4x4 float64 pose. Rows are returned as (names, rows), a list of str and
- * a list of float tuples, as the Python functions return them.
+ * a list of float tuples, as the Python functions return them. The binding (bottom) checks the
+ * arrays' dtype, shape and layout: anything else is a TypeError, never a silent copy.
  */
-#define PY_SSIZE_T_CLEAN
-#include <Python.h>
-#include <math.h>
-#include <string.h>
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/vector.h>
 
-#include "buffer.h"
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <optional>
+#include <vector>
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace {
 
 #define TOL 1e-9 /* analytic._TOL */
 #define PI 3.141592653589793
 #define TWO_PI 6.283185307179586
 #define INV_TWO_PI (1.0 / TWO_PI)
-
-static PyObject *NAMES[2][2][2]; /* [shoulder right/left][elbow up/down][wrist noflip/flip] */
 
 /* Python's float a % b for b > 0 (the sign of the divisor), as analytic._wrap uses it. */
 static double py_mod(double a, double b) {
@@ -61,31 +69,22 @@ static int cos_sin(double A, double B, double C, double out[2]) {
     return 2;
 }
 
-static int get_doubles(PyObject *obj, Py_buffer *view, Py_ssize_t n, const char *what) {
-    if (get_buffer(obj, view, "d", 0, what)) return -1;
-    if (view->len != n * (Py_ssize_t)sizeof(double)) {
-        PyErr_Format(PyExc_ValueError, "%s must be %zd contiguous float64 values", what, n);
-        PyBuffer_Release(view);
-        return -1;
+/* The solutions found so far: each a configuration and its name's index. */
+struct Rows {
+    std::vector<int> name; /* 4 shoulder + 2 elbow + wrist: shoulder right/left, elbow up/down, wrist noflip/flip */
+    std::vector<std::array<double, 6>> q;
+    void add(int shoulder, int elbow, int wrist, const double v[6]) {
+        name.push_back(4 * shoulder + 2 * elbow + wrist);
+        q.push_back({v[0], v[1], v[2], v[3], v[4], v[5]});
     }
-    return 0;
-}
-
-/* Append (name, row) to the output lists; -1 on error. */
-static int append_row(PyObject *names, PyObject *rows, PyObject *name, const double q[6]) {
-    PyObject *t = Py_BuildValue("(dddddd)", q[0], q[1], q[2], q[3], q[4], q[5]);
-    if (!t) return -1;
-    int bad = PyList_Append(rows, t) || PyList_Append(names, name);
-    Py_DECREF(t);
-    return bad ? -1 : 0;
-}
+};
 
 /* ------------------------------------------------------------------ UR type */
 /* c: Rc (9), K (9), p01 (3), p6T (3), h6 (3), rot5_y (9), rot5_x (9), p12[0], p12[2],
  * p4_6[0], p4_6[2], s3, s4, C5, A5, B5, A3, B3, ab2, ax, az, bx, bz, delta: 62 values. */
 #define UR_PACKED 62
 
-static int ur_solve(const double *c, const double *M, PyObject *names, PyObject *rows) {
+static void ur_solve(const double *c, const double *M, Rows &rows) {
     const double *Rc = c, *K = c + 9;
     double RM[9], R[9];
     for (int i = 0; i < 3; i++) /* Rc @ M[:3, :3] */
@@ -152,11 +151,10 @@ static int ur_solve(const double *c, const double *M, PyObject *names, PyObject 
                 double t3 = T3[i3], ct = cos(t3), st = sin(t3);
                 double t2 = atan2(-dz, dx) - atan2(-(az - st * bx + ct * bz), ax + ct * bx + st * bz);
                 double q[6] = {q1, t2, s3 * t3, s4 * (q234 - t2 - t3), q5, q6};
-                if (append_row(names, rows, NAMES[i1][i3][i5], q)) return -1;
+                rows.add(i1, i3, i5, q);
             }
         }
     }
-    return 0;
 }
 
 /* ------------------------------------------------------------------ Puma type */
@@ -183,7 +181,7 @@ static int two_link(double x, double y, double a1, double a2, double q1[2], doub
     return s2 == 0.0 ? 1 : 2;
 }
 
-static int puma_solve(const double *c, const double *T, PyObject *names, PyObject *rows) {
+static void puma_solve(const double *c, const double *T, Rows &rows) {
     double d1 = c[0], d3 = c[1], d4 = c[2], d6 = c[3], a2 = c[4], a3 = c[5];
     double M[16], tmp[16];
     memcpy(M, T, sizeof M);
@@ -202,7 +200,7 @@ static int puma_solve(const double *c, const double *T, PyObject *names, PyObjec
     py -= d6 * r12;
     pz -= d6 * r22;
     double r2 = px * px + py * py - d3 * d3;
-    if (r2 < -TOL) return 0;
+    if (r2 < -TOL) return;
     double X0 = sqrt(fmax(r2, 0.0)), Y = pz - d1, Lw = hypot(a3, d4), gamma = atan2(d4, a3);
     for (int is = 0; is < 2; is++) { /* shoulder right (X0), left (-X0) */
         double X = is == 0 ? X0 : -X0;
@@ -230,147 +228,97 @@ static int puma_solve(const double *c, const double *T, PyObject *names, PyObjec
             double q1w = wrap(q1), q2w = wrap(q2);
             double a[6] = {q1w, q2w, q3, wrap(phi), -theta, wrap(psi)};
             double b[6] = {q1w, q2w, q3, wrap(phi + PI), theta, wrap(psi + PI)};
-            if (append_row(names, rows, NAMES[is][elbow][0], a)) return -1;
-            if (append_row(names, rows, NAMES[is][elbow][1], b)) return -1;
+            rows.add(is, elbow, 0, a);
+            rows.add(is, elbow, 1, b);
         }
     }
-    return 0;
-}
-
-typedef int (*Solver)(const double *, const double *, PyObject *, PyObject *);
-
-static PyObject *solve_with(PyObject *args, Solver solve, Py_ssize_t packed, const char *what) {
-    PyObject *co, *mo;
-    if (!PyArg_ParseTuple(args, "OO", &co, &mo)) return NULL;
-    Py_buffer cb, mb;
-    if (get_doubles(co, &cb, packed, what)) return NULL;
-    if (get_doubles(mo, &mb, 16, "the pose")) {
-        PyBuffer_Release(&cb);
-        return NULL;
-    }
-    PyObject *names = PyList_New(0), *rows = PyList_New(0), *out = NULL;
-    if (names && rows && solve(cb.buf, mb.buf, names, rows) == 0) out = PyTuple_Pack(2, names, rows);
-    Py_XDECREF(names);
-    Py_XDECREF(rows);
-    PyBuffer_Release(&cb);
-    PyBuffer_Release(&mb);
-    return out;
-}
-
-static PyObject *ur_rows(PyObject *self, PyObject *args) {
-    return solve_with(args, ur_solve, UR_PACKED, "the UR-type constants");
-}
-
-static PyObject *puma_rows(PyObject *self, PyObject *args) {
-    return solve_with(args, puma_solve, PUMA_PACKED, "the Puma-type constants");
 }
 
 /* ------------------------------------------------------------------ nearest copy */
-static PyObject *nearest_row(PyObject *self, PyObject *args) {
-    PyObject *rows, *ref_obj, *spec_obj;
-    if (!PyArg_ParseTuple(args, "OOO", &rows, &ref_obj, &spec_obj)) return NULL;
-    Py_buffer rb, sb;
-    if (get_buffer(ref_obj, &rb, "d", 0, "ref")) return NULL;
-    Py_ssize_t nq = rb.len / (Py_ssize_t)sizeof(double);
-    if (nq > 64) {
-        PyBuffer_Release(&rb);
-        PyErr_SetString(PyExc_ValueError, "ref must be at most 64 contiguous float64 values");
-        return NULL;
-    }
-    if (get_doubles(spec_obj, &sb, 3 * nq, "spec (lower, upper, turn per joint)")) {
-        PyBuffer_Release(&rb);
-        return NULL;
-    }
-    PyObject *seq = PySequence_Fast(rows, "rows must be a sequence of joint rows");
-    PyObject *result = NULL;
-    if (!seq) goto done;
-    const double *ref = rb.buf, *spec = sb.buf;
-    double best[64], out[64], best_d = INFINITY;
-    int found = 0;
-    Py_ssize_t n = PySequence_Fast_GET_SIZE(seq);
-    for (Py_ssize_t r = 0; r < n; r++) {
-        PyObject *row = PySequence_Fast(PySequence_Fast_GET_ITEM(seq, r), "a row must be a sequence");
-        if (!row) goto done;
-        if (PySequence_Fast_GET_SIZE(row) != nq) {
-            Py_DECREF(row);
-            PyErr_Format(PyExc_ValueError, "a row must hold %zd joint values", nq);
-            goto done;
-        }
+/* copies.nearest_row: the row whose nearest in-limit 2π copy is nearest ref, that copy. */
+std::optional<std::vector<double>> nearest_row(const std::vector<std::vector<double>> &rows, const double *ref,
+                                               const double *spec, size_t nq) {
+    std::vector<double> best(nq), out(nq);
+    double best_d = INFINITY;
+    bool found = false;
+    for (const auto &row : rows) {
+        if (row.size() != nq) throw nb::value_error(("a row must hold " + std::to_string(nq) + " joint values").c_str());
         double d = 0.0;
-        int inside = 1;
-        for (Py_ssize_t j = 0; j < nq; j++) {
-            double v = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(row, j));
-            if (v == -1.0 && PyErr_Occurred()) {
-                Py_DECREF(row);
-                goto done;
-            }
+        bool inside = true;
+        for (size_t j = 0; j < nq; j++) {
+            double v = row[j];
             if (!(-1e300 < v && v < 1e300)) { /* NaN or infinite: no copy of this row */
-                inside = 0;
+                inside = false;
                 break;
             }
             double lo = spec[3 * j], hi = spec[3 * j + 1], turn = spec[3 * j + 2], x = ref[j];
-            double cj = turn != 0.0 ? v + turn * nearbyint((x - v) * INV_TWO_PI) : v;
+            double cj = turn != 0.0 ? v + turn * std::nearbyint((x - v) * INV_TWO_PI) : v;
             if (cj < lo)
                 cj += turn;
             else if (cj > hi)
                 cj -= turn;
             if (!(lo <= cj && cj <= hi)) { /* also for NaN */
-                inside = 0;
+                inside = false;
                 break;
             }
             out[j] = cj;
             double e = cj - x;
             d += e * e;
         }
-        Py_DECREF(row);
         if (inside && d < best_d) {
             best_d = d;
-            memcpy(best, out, nq * sizeof(double));
-            found = 1;
+            best = out;
+            found = true;
         }
     }
-    if (!found) {
-        result = Py_NewRef(Py_None);
-        goto done;
-    }
-    result = PyList_New(nq);
-    for (Py_ssize_t j = 0; result && j < nq; j++) {
-        PyObject *x = PyFloat_FromDouble(best[j]);
-        if (!x) {
-            Py_CLEAR(result);
-            break;
-        }
-        PyList_SET_ITEM(result, j, x);
-    }
-done:
-    Py_XDECREF(seq);
-    PyBuffer_Release(&rb);
-    PyBuffer_Release(&sb);
-    return result;
+    if (!found) return std::nullopt;
+    return best;
 }
 
-/* ------------------------------------------------------------------ module */
-static PyMethodDef methods[] = {
-    {"ur_rows", ur_rows, METH_VARARGS, "ur_rows(c, M) -> (names, rows): ThreeParallelSolver.solve_rows"},
-    {"puma_rows", puma_rows, METH_VARARGS, "puma_rows(c, M) -> (names, rows): analytic.puma_rows"},
-    {"nearest_row", nearest_row, METH_VARARGS,
-     "nearest_row(rows, ref, spec) -> list or None: copies.nearest_row"},
-    {NULL, NULL, 0, NULL},
-};
+template <size_t N> using Consts = nb::ndarray<const double, nb::shape<N>, nb::c_contig, nb::device::cpu>;
+using Pose = nb::ndarray<const double, nb::shape<4, 4>, nb::c_contig, nb::device::cpu>;
+using Vector = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+using Spec = nb::ndarray<const double, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
 
-static struct PyModuleDef module = {
-    PyModuleDef_HEAD_INIT, "_closedform", "armkit.ik's closed forms in C (optional).", -1, methods,
-};
+/* (names, rows) as the Python functions return them. */
+nb::tuple as_python(const Rows &rows) {
+    static const char *NAMES[8] = {"right-up-noflip", "right-up-flip", "right-down-noflip", "right-down-flip",
+                                   "left-up-noflip",  "left-up-flip",  "left-down-noflip",  "left-down-flip"};
+    nb::list names, qs;
+    for (size_t r = 0; r < rows.q.size(); r++) {
+        const auto &q = rows.q[r];
+        names.append(nb::str(NAMES[rows.name[r]]));
+        qs.append(nb::make_tuple(q[0], q[1], q[2], q[3], q[4], q[5]));
+    }
+    return nb::make_tuple(names, qs);
+}
 
-PyObject *armkit_init_closedform(void) {
-    static const char *sh[2] = {"right", "left"}, *el[2] = {"up", "down"}, *wr[2] = {"noflip", "flip"};
-    for (int i = 0; i < 2; i++)
-        for (int j = 0; j < 2; j++)
-            for (int k = 0; k < 2; k++) {
-                if (NAMES[i][j][k]) continue;
-                NAMES[i][j][k] = PyUnicode_FromFormat("%s-%s-%s", sh[i], el[j], wr[k]);
-                if (!NAMES[i][j][k]) return NULL;
-                PyUnicode_InternInPlace(&NAMES[i][j][k]);
-            }
-    return PyModule_Create(&module);
+}  // namespace
+
+void bind_closedform(nb::module_ m) {
+    m.doc() = "The closed-form IK of armkit.ik.analytic and the nearest copy of armkit.ik.copies.";
+    m.def(
+        "ur_rows",
+        [](Consts<UR_PACKED> c, Pose M) {
+            Rows rows;
+            ur_solve(c.data(), M.data(), rows);
+            return as_python(rows);
+        },
+        "c"_a.noconvert(), "M"_a.noconvert(), "ThreeParallelSolver.solve_rows: c = ThreeParallelSolver._packed (62).");
+    m.def(
+        "puma_rows",
+        [](Consts<PUMA_PACKED> c, Pose M) {
+            Rows rows;
+            puma_solve(c.data(), M.data(), rows);
+            return as_python(rows);
+        },
+        "c"_a.noconvert(), "M"_a.noconvert(), "analytic.puma_rows: c = analytic._puma_packed(dh) (40).");
+    m.def(
+        "nearest_row",
+        [](const std::vector<std::vector<double>> &rows, Vector ref, Spec spec) {
+            if (spec.shape(0) != ref.shape(0) || ref.shape(0) > 64)
+                throw nb::value_error("ref must have nq <= 64 values and spec (nq, 3) rows (lower, upper, turn)");
+            return nearest_row(rows, ref.data(), spec.data(), ref.shape(0));
+        },
+        "rows"_a, "ref"_a.noconvert(), "spec"_a.noconvert(), "copies.nearest_row: the nearest in-limit copy, or None.");
 }
