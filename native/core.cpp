@@ -15,10 +15,10 @@ namespace nb = nanobind;
 // The kernels bound with nanobind (each fills its submodule).
 void bind_bank(nb::module_ m);
 void bind_closedform(nb::module_ m);
+void bind_gridsearch(nb::module_ m);
 
 // The kernels still written against Python's C API (each returns a new module or NULL).
 extern "C" {
-PyObject *armkit_init_gridsearch(void);
 PyObject *armkit_init_spheres(void);
 }
 
@@ -34,10 +34,10 @@ static void add(nb::module_ &core, const char *name, PyObject *(*init)(void)) {
 
 NB_MODULE(_core, m) {
     m.doc() = "armkit's compiled kernels (optional; see armkit._native).";
-    add(m, "bank", bind_bank);                    // the IK restart bank: poses, nearest seeds
-    add(m, "closedform", bind_closedform);         // closed-form IK of the Puma and UR arms
-    add(m, "gridsearch", armkit_init_gridsearch);  // A* and D* Lite on occupancy grids
-    add(m, "spheres", armkit_init_spheres);        // the sphere-model collision checks
+    add(m, "bank", bind_bank);                 // the IK restart bank: poses, nearest seeds
+    add(m, "closedform", bind_closedform);     // closed-form IK of the Puma and UR arms
+    add(m, "gridsearch", bind_gridsearch);     // A* and D* Lite on occupancy grids
+    add(m, "spheres", armkit_init_spheres);    // the sphere-model collision checks
     nb::dict sources;
     for (const auto &s : ARMKIT_SOURCES) sources[s[0]] = s[1];
     m.attr("sources") = sources;
