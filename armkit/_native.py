@@ -14,7 +14,6 @@ what to run, instead of running a kernel older than its source.
 
 from __future__ import annotations
 
-import hashlib
 import os
 from pathlib import Path
 from types import ModuleType
@@ -36,14 +35,31 @@ def _checkout_sources() -> Path | None:
 
 
 def stale_sources(core: ModuleType, native: Path) -> list[str]:
-    """The files of ``native`` that differ from those ``core`` was built from (or are new)."""
-    built: dict[str, str] = dict(core.sources)
-    now = {f"native/{p.name}": p for p in native.iterdir() if p.is_file()}
-    changed = [name for name in sorted(set(built) - set(now))]
-    for name, path in sorted(now.items()):
-        if built.get(name) != hashlib.sha256(path.read_bytes()).hexdigest():
+    """The files of ``native`` that differ from those ``core`` was built from (or are new).
+
+    A file whose size and modification time are those of the build is unchanged; any other
+    is compared by its SHA-256 (so a checkout or ``touch`` that keeps the content is not
+    stale). The first test costs a stat per file; hashlib (5 ms to import) loads only when
+    a file's time or size moved.
+    """
+    built: dict[str, tuple[str, int, int]] = dict(core.sources)
+    changed = sorted(set(built) - {f"native/{p.name}" for p in native.iterdir()})
+    for path in sorted(native.iterdir()):
+        name = f"native/{path.name}"
+        if not path.is_file():
+            continue
+        if name not in built:
             changed.append(name)
-    return changed
+            continue
+        digest, size, mtime = built[name]
+        st = path.stat()
+        if st.st_size == size and int(st.st_mtime) == mtime:
+            continue
+        import hashlib
+
+        if hashlib.sha256(path.read_bytes()).hexdigest() != digest:
+            changed.append(name)
+    return sorted(changed)
 
 
 def _load() -> ModuleType | None:

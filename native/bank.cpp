@@ -18,7 +18,7 @@
  *     row of Q (N, nq) float64, with CQ, SQ its cosines and sines in float32 (NumPy computes those for
  *     the whole bank at once, many times faster than one call per joint here), oMjoint · F
  *     (F: 12 float64, the frame's rotation row-major and translation in that joint) into
- *     R_out (N, 9) and P_out (N, 3) float32, by _chain.h's FK in float64
+ *     R_out (N, 9) and P_out (N, 3) float32, by chain.h's FK in float64
  *     (kinematics.batch.chain_placements in NumPy is the reference).
  *
  * The binding (bottom) checks each array's dtype, shape and layout (a TypeError otherwise, never a

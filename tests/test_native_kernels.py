@@ -7,6 +7,7 @@ import shutil
 import subprocess
 import sys
 import textwrap
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -52,7 +53,8 @@ def test_the_core_knows_the_digest_of_each_source_it_was_built_from():
     assert sorted(native._CORE.sources) == files
     for name in files:
         digest = hashlib.sha256((ROOT / name).read_bytes()).hexdigest()
-        assert native._CORE.sources[name] == digest, name
+        assert native._CORE.sources[name][0] == digest, name
+        assert native._CORE.sources[name][1] == (ROOT / name).stat().st_size, name
 
 
 @pytest.mark.skipif(native._CORE is None, reason="the compiled core is not built")
@@ -62,6 +64,7 @@ def test_an_edited_source_makes_the_import_refuse_and_say_what_to_run(tmp_path):
     shutil.copytree(ROOT / "native", changed)
     (changed / "spheres.c").write_text((changed / "spheres.c").read_text() + "\n/* edit */\n")
     (changed / "new_kernel.cpp").write_text("// a file the core was not built from\n")
+    os.utime(changed / "core.cpp")  # a new time, the same content: not stale
     assert native.stale_sources(native._CORE, ROOT / "native") == []
     assert native.stale_sources(native._CORE, changed) == [
         "native/new_kernel.cpp",
@@ -82,3 +85,27 @@ def test_an_edited_source_makes_the_import_refuse_and_say_what_to_run(tmp_path):
     assert out.stdout.startswith("NativeBuildError"), out
     assert "native/spheres.c" in out.stdout and "pip install -e ." in out.stdout
     assert "ARMKIT_NO_NATIVE=1" in out.stdout
+
+
+@pytest.mark.slow
+def test_without_a_compiler_the_package_builds_without_its_core(tmp_path):
+    """What a machine with no C or C++ compiler gets: a wheel without armkit._core, and a
+    warning that says what is missing (the build tools come with the [test] extra)."""
+    pytest.importorskip("scikit_build_core")
+    env = {**os.environ, "CC": "/bin/false", "CXX": "/bin/false"}
+    env.pop("ARMKIT_NO_NATIVE", None)
+    out = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--no-build-isolation", "--no-deps", "-v"]
+        + ["--no-index", "-w", str(tmp_path), str(ROOT)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
+    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
+    assert "no working C and C++ compiler" in out.stdout + out.stderr
+    (wheel,) = tmp_path.glob("armkit-*.whl")
+    with zipfile.ZipFile(wheel) as zf:
+        names = zf.namelist()
+    assert "armkit/__init__.py" in names and "armkit/urdf/puma560.urdf" in names
+    assert not [n for n in names if n.startswith("armkit/_core")]

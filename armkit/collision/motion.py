@@ -22,7 +22,7 @@ counts as colliding when closer than the margin), about as cheap as a plain chec
 compiled sphere kernel, spheres that clear the margin certify it first (they contain the
 geometry), the pairs they do not clear go to GJK in C, and only those it leaves undecided to
 coal (:mod:`armkit.collision.narrow`): one pass per state decides the whole ladder below when
-it can (``Checker.state``). The kernel also runs the bisection below (``_spheres.c``'s
+it can (``Checker.state``). The kernel also runs the bisection below (``native/spheres.c``'s
 ``Checker.segment``, calling back the mesh checks), state for state as this module's Python
 loop does: the same verdicts, states and counts.
 

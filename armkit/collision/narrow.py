@@ -7,7 +7,7 @@ Keerthi's distance algorithm) on them first, on the checking geometry itself (th
 nearly convex meshes, boxes, cylinders, the scene's primitives): it bounds each pair's distance
 from below (a separating direction) and from above (a pair of points), exactly whatever the
 iteration does, so "at least the margin apart" and "closer than the margin" are both decided
-where the bounds allow (``_spheres.c``'s GJK section). What it leaves -- touching pairs, a
+where the bounds allow (``native/spheres.c``'s GJK section). What it leaves -- touching pairs, a
 distance within round-off of the margin, shapes it does not model (concave meshes,
 capsules, mesh obstacles) -- comes here: ``Checker.uncleared`` lists those pairs by their
 index in the scene checker's pairs (see :func:`armkit.collision.model._with_scene`), and

@@ -16,7 +16,7 @@ exact sphere-box, sphere-sphere and sphere-cylinder signed distances) and the sp
 geometry one by one only where its bounding sphere reaches something. The sphere model
 answers "free" finally and "collision" only as a candidate, to be confirmed on the meshes.
 
-The kernel runs in C when armkit was built with a compiler (``_spheres.c``: float64, 0.7 µs
+The kernel runs in C when armkit was built with a compiler (``native/spheres.c``: float64, 0.7 µs
 per Panda configuration alone and 1.0-1.3 µs among eight obstacles, benchmarks/planning.py),
 else in NumPy (one vectorised FK in float32, :func:`armkit.kinematics.batch.joint_placements`,
 radii grown by ``FLOAT32_SLACK`` to cover the rounding; the centres coordinate-major,
@@ -310,7 +310,7 @@ class SphereModel:
         every NumPy operation runs along a long axis, each geometry's bounding sphere tested
         first (against the other geometries of its checked pairs and against each free
         obstacle ``(shape, size, T)``), and only the spheres of geometries whose bounding
-        sphere reaches something tested one by one. The C kernel (``_spheres.c``) runs the
+        sphere reaches something tested one by one. The C kernel (``native/spheres.c``) runs the
         same test in float64 when compiled (this one, in float32 with grown radii, flags a
         superset of its candidates).
         """
@@ -328,7 +328,7 @@ class SphereModel:
         return out
 
     def _c_model(self) -> tuple[np.ndarray, ...] | None:
-        """The model's arrays for ``_spheres.c``'s Checker (see its header), or None; once."""
+        """The model's arrays for ``native/spheres.c``'s Checker (see its header), or None; once."""
         if "_c_pack" not in self.__dict__:
             self._c_pack = _pack_for_c(self)
         return self._c_pack
@@ -359,7 +359,7 @@ class SphereModel:
 
 
 def _pack_for_c(sm: SphereModel) -> tuple[np.ndarray, ...] | None:
-    """The sphere model as ``_spheres.c`` reads it, or None for joints it does not model."""
+    """The sphere model as ``native/spheres.c`` reads it, or None for joints it does not model."""
     from ..kinematics.batch import chain_arrays
 
     chain = chain_arrays(sm.cm.km)
@@ -390,7 +390,7 @@ def _pack_for_c(sm: SphereModel) -> tuple[np.ndarray, ...] | None:
 def _convex_shapes(cm: Any) -> tuple[np.ndarray, ...]:
     """(shapes (G, 11), verts (V, 3), adj_start (V + 1,), adj): the robot's geometry for GJK.
 
-    Each geometry as ``_spheres.c``'s GJK sees it, in its joint's frame: the vertices of its
+    Each geometry as ``native/spheres.c``'s GJK sees it, in its joint's frame: the vertices of its
     hull (:mod:`armkit.collision.hulls`; a nearly convex mesh is checked as its hull) with the
     hull's edges (vertex i's neighbours, as indices among the geometry's vertices, are
     ``adj[adj_start[i]:adj_start[i + 1]]``), or a box's corners; a sphere or cylinder by
@@ -443,13 +443,13 @@ def _convex_shapes(cm: Any) -> tuple[np.ndarray, ...]:
     return np.array(shapes).reshape(-1, 11), np.ascontiguousarray(V), adj_start, flat
 
 
-#: ``_spheres.c``'s obstacle codes; a mesh is its bounding box for the spheres (and left to
+#: ``native/spheres.c``'s obstacle codes; a mesh is its bounding box for the spheres (and left to
 #: coal by GJK).
 _SHAPES = {"sphere": 0, "box": 1, "cylinder": 2, "mesh": 3}
 
 
 def _packed_obstacles(obstacles: list) -> np.ndarray:
-    """(O, 20) rows of shape code, size (3) and T_world_obstacle (16) for ``_spheres.c``."""
+    """(O, 20) rows of shape code, size (3) and T_world_obstacle (16) for ``native/spheres.c``."""
     out = np.zeros((len(obstacles), 20))
     for row, (shape, size, T) in zip(out, obstacles, strict=True):
         row[0] = _SHAPES[shape]

@@ -143,7 +143,7 @@ def puma_rows(dh: DHRobot, T: np.ndarray) -> tuple[list[str], list[tuple[float, 
 
     At a wrist singularity (q₅ = 0) only q₄ + q₆ is defined; q₄ is then 0. Angles are wrapped
     into one turn; :func:`solve_analytic` lists every 2π copy inside the joint limits. The C
-    kernel (``_closedform.c``) runs the same steps when compiled; this is its reference.
+    kernel (``native/closedform.cpp``) runs the same steps when compiled; this is its reference.
     """
     if _C is not None:
         return _C.puma_rows(_puma_packed(dh), c_float64(T))
@@ -151,7 +151,7 @@ def puma_rows(dh: DHRobot, T: np.ndarray) -> tuple[list[str], list[tuple[float, 
 
 
 def _puma_packed(dh: DHRobot) -> np.ndarray:
-    """The constants of ``_closedform.c``'s puma_rows for ``dh`` (cached on it)."""
+    """The constants of ``native/closedform.cpp``'s puma_rows for ``dh`` (cached on it)."""
     packed = dh.__dict__.get("_puma_packed")
     if packed is None:
         L = dh.links
@@ -319,7 +319,7 @@ class ThreeParallelSolver:
         self.b = (bx, bz)
         self.A3, self.B3 = ax * bx + az * bz, ax * bz - az * bx
         self.ab2 = ax * ax + az * az + bx * bx + bz * bz
-        self._packed = np.array(  # the constants in the order _closedform.c's ur_rows reads
+        self._packed = np.array(  # the constants in the order native/closedform.cpp's ur_rows reads
             [
                 *Rc.ravel(),
                 *self.K.ravel(),
@@ -409,7 +409,7 @@ class ThreeParallelSolver:
         floats (this runs in about 20 µs for all eight solutions). Rotations about the fixed
         axis h₅ of the fixed vectors x and y use precomputed Rodrigues terms
         ``rot(k, θ) v = cos θ (v - (k·v) k) + sin θ (k × v) + (k·v) k``, and subproblem 1
-        is ``atan2(k · (p × q), p · q - (k·p)(k·q))``. The C kernel (``_closedform.c``) runs
+        is ``atan2(k · (p × q), p · q - (k·p)(k·q))``. The C kernel (``native/closedform.cpp``) runs
         the same steps when compiled; this is its reference.
         """
         if _C is not None:

@@ -64,7 +64,7 @@ def nearest_row(
 
     The same rule written on floats, for a closed form's handful of rows: about half the cost
     of the array version on eight rows of six joints, which matters on the hot path of
-    ``robot.ik``. The C kernel (``_closedform.c``) runs it when compiled; this is its
+    ``robot.ik``. The C kernel (``native/closedform.cpp``) runs it when compiled; this is its
     reference. ``ref`` is a float64 array of the model's size.
     """
     if _C is not None:

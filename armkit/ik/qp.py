@@ -21,8 +21,12 @@ try:  # the ufunc np.clip wraps: a third of its cost on the 7-vectors of an IK s
 except ImportError:  # NumPy 1.x
     from numpy.core.umath import clip
 
+from .._native import kernel
 from .._validation import as_matrix, as_vector
 from ..errors import InvalidInput, SolverError
+
+
+_C = kernel("cholesky")  # the Cholesky solve, when compiled
 
 
 def _daqp_solve(*args: Any) -> tuple:
@@ -173,10 +177,11 @@ class _Sense(dict):
 class _CholeskySolvers(threading.local):
     """n -> ``solve(H, g) = H⁻¹ g`` for a symmetric positive definite (n, n) float64 H.
 
-    Eigen's LLT through eigenpy, which comes with Pinocchio (compute and solve about 1 µs at
-    n = 7, against 3-5x that for LAPACK through ``np.linalg.solve``). One factorisation per size
-    and per thread. A failed factorisation gives a step that is not finite (NaN), which the
-    callers reject.
+    The ``cholesky`` kernel (native/cholesky.cpp: no import cost, and a Panda's IK request
+    10-20 % faster than with Eigen's) when compiled, else Eigen's LLT through eigenpy, which
+    comes with Pinocchio (7 ms to import, paid by a robot's first IK request). One factorisation
+    per size and per thread. A failed factorisation gives a step that is not finite (NaN),
+    which the callers reject.
     """
 
     def __init__(self) -> None:
@@ -185,16 +190,31 @@ class _CholeskySolvers(threading.local):
     def __getitem__(self, n: int) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
         solve = self.by_size.get(n)
         if solve is None:
-            import eigenpy  # 4 ms to import: only when an IK request first iterates
-
-            llt, success, nan = eigenpy.LLT(n), eigenpy.ComputationInfo.Success, np.full(n, np.nan)
-
-            def solve(H: np.ndarray, g: np.ndarray) -> np.ndarray:
-                llt.compute(H)
-                return llt.solve(g) if llt.info() == success else nan.copy()
-
-            self.by_size[n] = solve
+            solve = self.by_size[n] = _kernel_solve(n) if _C is not None else _eigen_solve(n)
         return solve
+
+
+def _kernel_solve(n: int) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+    solve_into, empty = _C.solve_into, np.empty
+
+    def solve(H: np.ndarray, g: np.ndarray) -> np.ndarray:
+        x = empty(n)
+        solve_into(H, g, x)
+        return x
+
+    return solve
+
+
+def _eigen_solve(n: int) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+    import eigenpy  # 7 ms to import: only when an IK request first iterates
+
+    llt, success, nan = eigenpy.LLT(n), eigenpy.ComputationInfo.Success, np.full(n, np.nan)
+
+    def solve(H: np.ndarray, g: np.ndarray) -> np.ndarray:
+        llt.compute(H)
+        return llt.solve(g) if llt.info() == success else nan.copy()
+
+    return solve
 
 
 _EMPTY = _Empty()

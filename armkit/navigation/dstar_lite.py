@@ -17,7 +17,7 @@ with a compiled Dijkstra (:class:`~armkit.navigation.DistanceTransformPlanner`'s
 leaves every cell consistent and the queue empty -- a valid D* Lite state, from which each
 replanning is the incremental repair above.
 
-The repair loop (:class:`_Core`) also exists in C (``_gridsearch.c``, used when compiled); this
+The repair loop (:class:`_Core`) also exists in C (``native/gridsearch.cpp``, used when compiled); this
 Python one is its reference, with the same keys and tie-breaking.
 """
 

@@ -1,4 +1,4 @@
-"""The C sphere-model check (collision/_spheres.c) against an independent brute force.
+"""The C sphere-model check (native/spheres.c) against an independent brute force.
 
 The brute force here places every sphere with Pinocchio's own forward kinematics and tests
 every checked sphere pair and every sphere against every obstacle, in float64, with no

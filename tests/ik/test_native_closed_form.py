@@ -1,4 +1,4 @@
-"""The C closed forms (ik/_closedform.c) against their Python reference functions.
+"""The C closed forms (native/closedform.cpp) against their Python reference functions.
 
 Both transcribe the same steps: the same solutions, by name and in order, equal to round-off
 (the C kernel rounds its 3x3 and 4x4 products and hypot differently from NumPy and Python,

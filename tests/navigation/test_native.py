@@ -1,4 +1,4 @@
-"""The C grid searches (navigation/_gridsearch.c) against their Python reference loops.
+"""The C grid searches (native/gridsearch.cpp) against their Python reference loops.
 
 Both implementations run the same algorithm with the same keys and tie-breaking, so they must
 agree exactly: the same cells, the same cost and the same number of expanded cells, on first
