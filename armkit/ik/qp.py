@@ -25,7 +25,6 @@ from .._native import kernel
 from .._validation import as_matrix, as_vector
 from ..errors import InvalidInput, SolverError
 
-
 _C = kernel("cholesky")  # the Cholesky solve, when compiled
 
 
