@@ -96,7 +96,7 @@ def test_without_a_compiler_the_package_builds_without_its_core(tmp_path):
     env.pop("ARMKIT_NO_NATIVE", None)
     out = subprocess.run(
         [sys.executable, "-m", "pip", "wheel", "--no-build-isolation", "--no-deps", "-v"]
-        + ["--no-index", "-w", str(tmp_path), str(ROOT)],
+        + ["--no-index", "-w", str(tmp_path), str(ROOT)],  # noqa: RUF005
         capture_output=True,
         text=True,
         env=env,

@@ -17,8 +17,8 @@ with a compiled Dijkstra (:class:`~armkit.navigation.DistanceTransformPlanner`'s
 leaves every cell consistent and the queue empty -- a valid D* Lite state, from which each
 replanning is the incremental repair above.
 
-The repair loop (:class:`_Core`) also exists in C (``native/gridsearch.cpp``, used when compiled); this
-Python one is its reference, with the same keys and tie-breaking.
+The repair loop (:class:`_Core`) also exists in compiled code (``native/gridsearch.cpp``, used
+when built); this Python one is its reference, with the same keys and tie-breaking.
 """
 
 from __future__ import annotations
