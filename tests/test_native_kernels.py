@@ -94,9 +94,9 @@ def test_without_a_compiler_the_package_builds_without_its_core(tmp_path):
     pytest.importorskip("scikit_build_core")
     env = {**os.environ, "CC": "/bin/false", "CXX": "/bin/false"}
     env.pop("ARMKIT_NO_NATIVE", None)
+    pip = [sys.executable, "-m", "pip", "wheel", "--no-build-isolation", "--no-deps", "-v"]
     out = subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "--no-build-isolation", "--no-deps", "-v"]
-        + ["--no-index", "-w", str(tmp_path), str(ROOT)],  # noqa: RUF005
+        [*pip, "--no-index", "-w", str(tmp_path), str(ROOT)],
         capture_output=True,
         text=True,
         env=env,

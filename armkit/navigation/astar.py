@@ -5,7 +5,7 @@ heuristic is the octile distance :math:`h = \max(|dx|, |dy|) + (\sqrt2 - 1)\min(
 the exact cost on an empty grid: admissible and consistent, so the first time the goal is
 taken from the queue its cost is the optimum. The search runs on flat cell indices of a grid
 padded with an occupied border (no bounds tests in the inner loop), with a binary heap. The
-loop also exists in C (``native/gridsearch.cpp``, used when compiled; this one is its reference).
+loop also exists compiled (``native/gridsearch.cpp``, used when built; this is its reference).
 """
 
 from __future__ import annotations
