@@ -21,7 +21,7 @@ from scipy.stats import chi2
 
 from .._validation import as_rng, as_scalar, as_vector
 from ..errors import InvalidInput, SingularityError
-from ..mobile.sensors import LandmarkMap, RangeBearingSensor
+from ..mobile.sensors import LandmarkMap, RangeBearingSensor, bearing_residual
 from ..mobile.vehicles import check_odometry, odometry_f, odometry_Fv, odometry_Fx
 from ..spatial._math import wrap
 from .kalman import Step, check_covariance
@@ -126,14 +126,9 @@ class MapLocalization(DeadReckoning):
         for i, z in readings:
             s = self.sensor
             x0, P0 = self.x, self.P
+            z_hat, H = s.model_at(self.x, s.map.landmark(i))
             self.x, self.P, nu, S, K = ekf_update(
-                self.x,
-                self.P,
-                np.asarray(z, float),
-                s.h(self.x, int(i)),
-                s.Hx(self.x, int(i)),
-                self.W,
-                residual=RangeBearingSensor.residual,
+                self.x, self.P, z, z_hat, H, self.W, residual=bearing_residual
             )
             self.x[2] = wrap(self.x[2])
             self.history.append(Step(x0, P0, self.x, self.P, nu, S, K, {"landmark": int(i)}))

@@ -146,6 +146,22 @@ class RangeBearingSensor:
             raise InvalidInput("the landmark is at the sensor's position: bearing undefined")
         return dx, dy, r2
 
+    def model_at(self, s: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(h, ∂h/∂x)`` at a checked (3,) state ``s`` for landmark coordinates ``q`` (2,).
+
+        :meth:`h` and :meth:`Hx` in one step, without validating again (a filter's update).
+
+        Raises:
+            InvalidInput: The landmark is at the sensor's position (bearing undefined).
+        """
+        dx, dy = q[0] - s[0], q[1] - s[1]
+        r2 = dx * dx + dy * dy
+        if r2 < 1e-24:
+            raise InvalidInput("the landmark is at the sensor's position: bearing undefined")
+        r = math.sqrt(r2)
+        h = np.array([math.hypot(dx, dy), wrap(math.atan2(dy, dx) - s[2])])
+        return h, np.array([[-dx / r, -dy / r, 0.0], [dy / r2, -dx / r2, -1.0]])
+
     def Hx(self, x: object, p: object) -> np.ndarray:
         """∂h/∂x, (2, 3)."""
         dx, dy, r2 = self._d(x, p)
@@ -221,8 +237,12 @@ class RangeBearingSensor:
     @staticmethod
     def residual(z: object, z_hat: object) -> np.ndarray:
         """``z - ẑ`` with the bearing difference wrapped into [-π, π)."""
-        a, b = as_vector(z, 2, "z"), as_vector(z_hat, 2, "z_hat")
-        return np.array([a[0] - b[0], wrap(a[1] - b[1])])
+        return bearing_residual(as_vector(z, 2, "z"), as_vector(z_hat, 2, "z_hat"))
+
+
+def bearing_residual(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """:meth:`RangeBearingSensor.residual` on checked (2,) arrays."""
+    return np.array([a[0] - b[0], wrap(a[1] - b[1])])
 
 
 class CompassSensor:

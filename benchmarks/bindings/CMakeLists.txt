@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.18)
+project(nbk LANGUAGES CXX)
+find_package(Python 3.10 COMPONENTS Interpreter Development.Module REQUIRED)
+execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir OUTPUT_VARIABLE nanobind_ROOT OUTPUT_STRIP_TRAILING_WHITESPACE)
+find_package(nanobind CONFIG REQUIRED)
+nanobind_add_module(nbk NB_STATIC NOMINSIZE nb.cpp)
