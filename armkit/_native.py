@@ -15,6 +15,7 @@ what to run, instead of running a kernel older than its source.
 from __future__ import annotations
 
 import os
+import warnings
 from pathlib import Path
 from types import ModuleType
 
@@ -67,7 +68,15 @@ def _load() -> ModuleType | None:
         return None
     try:
         from . import _core  # type: ignore[attr-defined]
-    except ImportError:
+    except ModuleNotFoundError:  # not built (no compiler, or ARMKIT_NO_NATIVE at install)
+        return None
+    except ImportError as e:  # built but does not load: say so, and run the Python paths
+        warnings.warn(
+            f"armkit's compiled core does not load ({e}); armkit runs its Python paths. "
+            "Reinstall armkit (pip install -v shows the build) to get the kernels back.",
+            RuntimeWarning,
+            stacklevel=2,
+        )
         return None
     native = _checkout_sources()
     if native is not None:

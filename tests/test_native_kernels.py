@@ -47,7 +47,10 @@ def test_the_core_is_built_where_there_is_a_compiler():
     assert native._CORE is not None, "armkit._core is not built; see `pip install -v -e .`"
 
 
-@pytest.mark.skipif(native._CORE is None, reason="the compiled core is not built")
+@pytest.mark.skipif(
+    native._CORE is None,
+    reason="the compiled core is not in use (not built, or ARMKIT_NO_NATIVE is set)",
+)
 def test_the_core_knows_the_digest_of_each_source_it_was_built_from():
     files = sorted(f"native/{p.name}" for p in (ROOT / "native").iterdir() if p.is_file())
     assert sorted(native._CORE.sources) == files
@@ -57,7 +60,10 @@ def test_the_core_knows_the_digest_of_each_source_it_was_built_from():
         assert native._CORE.sources[name][1] == (ROOT / name).stat().st_size, name
 
 
-@pytest.mark.skipif(native._CORE is None, reason="the compiled core is not built")
+@pytest.mark.skipif(
+    native._CORE is None,
+    reason="the compiled core is not in use (not built, or ARMKIT_NO_NATIVE is set)",
+)
 def test_an_edited_source_makes_the_import_refuse_and_say_what_to_run(tmp_path):
     """A copy of native/ with one file changed stands for an editable checkout after an edit."""
     changed = tmp_path / "native"
@@ -109,3 +115,29 @@ def test_without_a_compiler_the_package_builds_without_its_core(tmp_path):
         names = zf.namelist()
     assert "armkit/__init__.py" in names and "armkit/urdf/puma560.urdf" in names
     assert not [n for n in names if n.startswith("armkit/_core")]
+
+
+def test_a_core_that_does_not_load_is_a_warning_and_the_python_paths_run():
+    """A core that is there but fails to load (an undefined symbol, say) is not silent."""
+    script = textwrap.dedent(
+        """
+        import sys, warnings
+
+        class Broken:
+            def find_spec(self, name, path=None, target=None):
+                if name == "armkit._core":
+                    raise ImportError("undefined symbol: armkit_init_spheres")
+
+        sys.meta_path.insert(0, Broken())
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            import armkit._native as n
+        print(n.compiled(), [str(w.message) for w in caught])
+        """
+    )
+    env = {k: v for k, v in os.environ.items() if k != "ARMKIT_NO_NATIVE"}
+    out = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, check=True, env=env
+    )
+    assert out.stdout.startswith("()"), out
+    assert "undefined symbol" in out.stdout and "does not load" in out.stdout
