@@ -14,8 +14,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import kinematics as _kin
+from ._parallel import run_chunks
 from ._validation import as_scalar
 from .errors import InvalidInput, RobotNotFound
+from .kinematics.forward import fk_chunk
 from .kinematics.measures import Ellipsoid
 from .models import erd as _erd
 from .models.dh import DHRobot
@@ -342,8 +344,6 @@ class Robot:
         """
         if backend is None and client is None and chunk_size is None:
             return _kin.fk_batch(self._km, Q, frame)
-        from .workspace.backends import fk_chunk, run_chunks
-
         Qv = self._km.check_Q(Q)
         fid = self._km.frame_id(frame) if frame is not None else None
         rows = run_chunks(
@@ -569,7 +569,7 @@ class Robot:
         ``dask.distributed.Client``, else the current one, else a ``LocalCluster`` closed
         afterwards); the work goes out in chunks of ``chunk_size`` targets (default: 1,000 to
         100,000), the robot rebuilt from its URDF once per worker (see
-        :mod:`armkit.workspace.backends`). Without ``backend``, ``workers=N > 0`` runs N
+        :mod:`armkit._parallel`). Without ``backend``, ``workers=N > 0`` runs N
         processes as before.
 
         Raises:
@@ -577,14 +577,12 @@ class Robot:
             NotSupported: ``backend="dask"`` without dask installed.
             SolverError: Workers could not start, or a chunk failed twice (its indices named).
         """
-        from .ik.path import batch_jobs, ik_batch
+        from .ik.path import batch_jobs, ik_batch, ik_chunk, ik_rows
 
         if options.get("analytic", True) is True:
             options["analytic"] = self._analytic_solver() or False
         if backend is None and client is None and chunk_size is None:
             return ik_batch(self._km, targets, q0, **options)
-        from .workspace.backends import ik_chunk, ik_rows, run_chunks
-
         progress = options.pop("progress", False)
         workers = options.pop("workers", None) or None
         shared, jobs = batch_jobs(self._km, targets, q0, options)

@@ -5,8 +5,9 @@ self-collision model (:class:`CollisionModel`, ``robot.collision``) and scenes o
 (:class:`Scene`); distances, a sphere model and planning build on them.
 """
 
-from .model import CollisionModel, Distance, PairsRemoved
+from .model import CollisionModel, PairsRemoved
 from .motion import MotionCheck
+from .results import Distance
 from .scene import Scene, SceneObject
 
 __all__ = ["CollisionModel", "Distance", "MotionCheck", "PairsRemoved", "Scene", "SceneObject"]

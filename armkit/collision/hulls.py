@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from .spheres import mesh_arrays
+from .meshes import mesh_arrays
 
 #: A closed mesh at least this fraction of its hull's volume gets its hull for GJK.
 CONVEX_RATIO = 0.99

@@ -37,6 +37,7 @@ from ..errors import InvalidInput, ModelError, NotSupported
 from ..models.model import KinematicModel, as_model
 from .motion import MotionCheck, check_motion, joint_reach
 from .narrow import PairTests
+from .results import Distance
 from .scene import Scene, SceneObject
 from .spheres import SphereModel, obstacles
 
@@ -63,21 +64,6 @@ class PairsRemoved:
             f"{len(self.always)} pairs (almost) always and {len(self.never)} never in collision in "
             f"{self.samples} random configurations were disabled; {self.remaining} remain"
         )
-
-
-@dataclass(frozen=True)
-class Distance:
-    """The result of :meth:`CollisionModel.distance`.
-
-    Attributes:
-        distance: The smallest distance [m] (inf when nothing is checked).
-        pair: The (link or object, link or object) names of that pair.
-        points: (2, 3) witness points in world axes, one on each of the pair [m].
-    """
-
-    distance: float
-    pair: tuple[str, str]
-    points: np.ndarray
 
 
 class CollisionModel:

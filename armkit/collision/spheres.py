@@ -37,6 +37,8 @@ import numpy as np
 
 from .._native import c_float64, kernel
 from ..spatial._math import fibonacci_sphere
+from .meshes import mesh_arrays
+from .results import Distance
 
 _C = kernel("spheres")  # candidates() in C, when compiled
 
@@ -68,13 +70,6 @@ def surface_points(geometry: Any, spacing: float = SAMPLE_SPACING) -> np.ndarray
     geometry.computeLocalAABB()  # anything else: its box (still conservative)
     lo, hi = np.asarray(geometry.aabb_local.min_), np.asarray(geometry.aabb_local.max_)
     return _box_points(0.5 * (hi - lo), spacing) + 0.5 * (hi + lo)
-
-
-def mesh_arrays(g: Any) -> tuple[np.ndarray, np.ndarray]:
-    """(vertices (V, 3), triangles (T, 3) vertex indices) of a coal triangle mesh."""
-    V = np.asarray(g.vertices(), dtype=float)
-    T = np.array([[g.tri_indices(i)[k] for k in range(3)] for i in range(g.num_tris)])
-    return V, T.reshape(-1, 3)
 
 
 def _grid(a: float, b: float, spacing: float) -> np.ndarray:
@@ -254,8 +249,6 @@ class SphereModel:
 
     def distance(self, q: np.ndarray, scene: Any, cm: Any) -> Any:
         """The smallest sphere distance at one configuration (see CollisionModel.distance)."""
-        from .model import Distance
-
         C = self.world_centres(q[None])[0]
         names = cm._link
         best = (math.inf, ("", ""), np.full((2, 3), np.nan))

@@ -2,18 +2,15 @@
 
 from __future__ import annotations
 
-import os
-import sys
-import time
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
+from .._parallel import Progress, run_chunks
 from .._validation import as_array, as_scalar, as_seed
 from ..errors import InvalidInput
-from ..models.model import KinematicModel, as_model
+from ..models.model import KinematicModel, as_model, worker_model
 from ..spatial import SE3
 from .numerical import solve_ik
 from .path_result import IKPathResult
@@ -33,31 +30,6 @@ def _targets(poses: object, name: str) -> list[SE3]:
         if not isinstance(T, SE3):
             raise InvalidInput(f"{name}[{k}] must be an SE3, got {type(T).__name__}")
     return seq
-
-
-class _Progress:
-    """A one-line progress bar on stderr (no dependency)."""
-
-    def __init__(self, total: int, enabled: bool, label: str = "IK"):
-        self.total, self.enabled, self.label, self.done = total, enabled, label, 0
-        self.t0 = time.perf_counter()
-        self.last = -1
-
-    def update(self, k: int = 1) -> None:
-        if not self.enabled:
-            return
-        self.done += k
-        pct = int(100 * self.done / self.total)
-        if pct != self.last:
-            self.last = pct
-            bar = "#" * (pct // 4)
-            rate = self.done / max(time.perf_counter() - self.t0, 1e-9)
-            sys.stderr.write(
-                f"\r{self.label} {self.done}/{self.total} [{bar:<25}] {pct:3d}% {rate:.0f}/s"
-            )
-            sys.stderr.flush()
-        if self.done >= self.total:
-            sys.stderr.write("\n")
 
 
 def ik_batch(
@@ -96,14 +68,12 @@ def ik_batch(
     options, jobs = batch_jobs(km, targets, q0, kwargs)
     n = len(jobs)
     if workers == 0:
-        bar = _Progress(n, progress)
+        bar = Progress(n, progress)
         out = []
         for T, s, seed in jobs:
             out.append(solve_ik(km, SE3._trusted(T), s, **options, rng=seed))
             bar.update()
         return out
-    from ..workspace.backends import ik_chunk, ik_rows, run_chunks  # the one pool runner
-
     return run_chunks(
         ik_chunk,
         ik_rows(jobs, km.nq),
@@ -146,32 +116,6 @@ def batch_jobs(
     return opts, [
         (T.as_matrix(), s, base + k) for k, (T, s) in enumerate(zip(Ts, starts, strict=True))
     ]
-
-
-@contextmanager
-def _main_without_phantom_file() -> Iterator[None]:
-    """Hide ``__main__.__file__`` while workers spawn when it names no file (``python - <``).
-
-    A spawned worker re-runs the parent's ``__main__`` from ``__main__.__file__``; for a script
-    read on standard input that is ``"<stdin>"``, which cannot be read, and every worker dies.
-    The workers need nothing from ``__main__`` (their functions live in armkit), and without a
-    ``__file__`` spawn does not try, as in an interactive session. Restored on exit.
-    """
-    main = sys.modules.get("__main__")
-    path = getattr(main, "__file__", None)
-    phantom = (
-        isinstance(path, str)
-        and getattr(main, "__spec__", None) is None
-        and not (os.path.isfile(path))
-    )
-    if not phantom:
-        yield
-        return
-    del main.__file__  # type: ignore[union-attr]
-    try:
-        yield
-    finally:
-        main.__file__ = path  # type: ignore[union-attr]
 
 
 def ik_path(
@@ -237,3 +181,36 @@ def ik_path(
         jumps=tuple(jumps),
         jump_threshold=thr,
     )
+
+
+def ik_rows(jobs: Sequence[tuple[Any, Any, int]], nq: int) -> Any:
+    """IK jobs ``(T 4x4, q0 or None, seed)`` packed as one float array, a row each.
+
+    Row: the 16 entries of T, a flag (1: q0 given), q0 (nq; zeros when not), the seed. Dask
+    ships one array as one buffer, but a list of small arrays one by one, with a header each
+    (measured: that cost more than the closed-form solves themselves).
+    """
+    rows = np.zeros((len(jobs), 18 + nq))
+    for k, (T, q0, seed) in enumerate(jobs):
+        rows[k, :16] = np.asarray(T).ravel()
+        if q0 is not None:
+            rows[k, 16] = 1.0
+            rows[k, 17 : 17 + nq] = q0
+        rows[k, -1] = seed  # exact: seeds are ints far below 2**53
+    return rows
+
+
+def ik_chunk(init: dict[str, Any], rows: Any) -> list:
+    """Solve one chunk of IK jobs packed by :func:`ik_rows`.
+
+    ``init["options"]`` holds the :func:`~armkit.ik.solve_ik` options every job shares (the
+    closed-form solver among them), shipped once per chunk.
+    """
+    km = worker_model(init["model"])
+    options, nq = init["options"], km.nq
+    out = []
+    for row in rows:
+        q0 = row[17 : 17 + nq].copy() if row[16] else None
+        T = SE3._trusted(row[:16].reshape(4, 4).copy())
+        out.append(solve_ik(km, T, q0, **options, rng=int(row[-1])))
+    return out

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
 from ..errors import InvalidInput
-from ..models.model import KinematicModel, as_model
+from ..models.model import KinematicModel, as_model, worker_model
 from ..spatial import SE3
 from ..spatial.se3 import _new, _set_T
 
@@ -93,3 +95,9 @@ def fk_batch(km: KinematicModel, Q: object, frame: str | None = None) -> np.ndar
         fkin(model, data, qi)
         out[i] = upd(model, data, fid).homogeneous
     return out
+
+
+def fk_chunk(init: dict[str, Any], rows: Sequence[Any]) -> list:
+    """FK of one chunk of configurations (vectorised): a list of 4x4 arrays."""
+    km = worker_model(init["model"])
+    return list(fk_batch(km, np.asarray(rows), init["frame"]))

@@ -398,3 +398,18 @@ def _rename_clashing_joints(
             el.set("name", f"{el.get('name')}__locked")
     renamed = {(f"{j}__locked" if j in clash else j): v for j, v in locked.items()}
     return ET.tostring(root, encoding="unicode"), renamed
+
+
+_WORKER_MODELS: dict[str, Any] = {}  # in each worker: the models rebuilt so far
+
+
+def worker_model(init: dict[str, Any]) -> KinematicModel:
+    """The kinematic model described by ``init`` (``KinematicModel.init_args``).
+
+    Built once per process and reused by every chunk that process runs.
+    """
+    key = repr(sorted(init.items()))  # the URDF text and options: equal only for one model
+    km = _WORKER_MODELS.get(key)
+    if km is None:
+        km = _WORKER_MODELS[key] = KinematicModel(**init)
+    return km

@@ -265,3 +265,13 @@ def fibonacci_sphere(n: int) -> np.ndarray:
     phi = math.pi * (1.0 + 5.0**0.5) * k
     r = np.sqrt(1.0 - z * z)
     return np.c_[r * np.cos(phi), r * np.sin(phi), z]
+
+
+class Transform:
+    """Marker base of the poses an SO3 composes with on its left (``R @ T``).
+
+    ``SO3.__matmul__`` leaves such an operand to its ``__rmatmul__`` (``SE3`` is one), so that
+    ``so3`` need not import ``se3``, which imports it.
+    """
+
+    __slots__ = ()

@@ -35,7 +35,7 @@ def _left_jacobian_terms(theta2: float) -> tuple[float, float, float]:
     return A, B, C
 
 
-class SE3:
+class SE3(_math.Transform):
     """A rigid-body transform, stored as a 4x4 homogeneous matrix. Immutable.
 
     ``T_a_b`` maps points in frame b into frame a: ``p_a = T_a_b @ p_b``; composition with ``@``
@@ -246,6 +246,13 @@ class SE3:
                 ]
             )
         )
+
+    def __rmatmul__(self, other: object) -> SE3:
+        """``R @ T`` for an SO3 ``R``: a rotation is a transform with zero translation."""
+        if not isinstance(other, SO3):
+            return NotImplemented
+        T = self._T
+        return SE3._trusted_rt(other._R @ T[:3, :3], other._R @ T[:3, 3])
 
     @overload
     def __matmul__(self, other: SE3) -> SE3: ...

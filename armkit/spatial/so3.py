@@ -331,11 +331,8 @@ class SO3:
         """Compose with an SO3 (or SE3), or rotate a (3,) point / an (N, 3) array of points."""
         if isinstance(other, SO3):
             return SO3._trusted(self._R @ other._R)
-        from .se3 import SE3
-
-        if isinstance(other, SE3):  # a rotation is a transform with zero translation
-            T = other._T
-            return SE3._trusted_rt(self._R @ T[:3, :3], self._R @ T[:3, 3])
+        if isinstance(other, _math.Transform):  # an SE3: its __rmatmul__ composes
+            return NotImplemented
         pts, single = as_points(other, 3, "points")
         out = pts @ self._R.T
         return out[0] if single else out

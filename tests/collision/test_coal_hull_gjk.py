@@ -13,7 +13,7 @@ import pinocchio as pin
 import pytest
 
 from armkit import Robot, Scene
-from armkit.collision.spheres import mesh_arrays
+from armkit.collision.meshes import mesh_arrays
 from armkit.planning import plan
 
 pytestmark = pytest.mark.erd
