@@ -91,6 +91,16 @@ def odometry_Fv(s: np.ndarray) -> np.ndarray:
     return np.array([[math.cos(s[2]), 0.0], [math.sin(s[2]), 0.0], [0.0, 1.0]])
 
 
+def _clipped(u: np.ndarray, a_max: float, b_max: float) -> tuple[np.ndarray, bool]:
+    """``u`` (checked) clipped to ``|u[0]| <= a_max``, ``|u[1]| <= b_max``; and whether it moved.
+
+    On Python floats: ``np.clip`` on a scalar costs about 5 µs, a filter step's largest share.
+    """
+    a, b = float(u[0]), float(u[1])
+    ca, cb = min(max(a, -a_max), a_max), min(max(b, -b_max), b_max)
+    return np.array([ca, cb]), (ca != a or cb != b)
+
+
 class Vehicle:
     """Shared behaviour: exact arc integration, odometry with seeded noise, limits.
 
@@ -224,13 +234,7 @@ class Unicycle(Vehicle):
     def limit(self, u: object) -> tuple[np.ndarray, bool]:
         """``(u_saturated, saturated)``: ``u`` clipped to this vehicle's limits."""
         uv = as_vector(u, 2, "u")
-        s = np.array(
-            [
-                np.clip(uv[0], -self.speed_max, self.speed_max),
-                np.clip(uv[1], -self.turn_rate_max, self.turn_rate_max),
-            ]
-        )
-        return s, bool(np.any(s != uv))
+        return _clipped(uv, self.speed_max, self.turn_rate_max)
 
     def _limits_text(self) -> str:
         return f"|v| <= {self.speed_max}, |omega| <= {self.turn_rate_max}"
@@ -275,13 +279,7 @@ class Bicycle(Vehicle):
     def limit(self, u: object) -> tuple[np.ndarray, bool]:
         """``(u_saturated, saturated)``: ``u`` clipped to this vehicle's limits."""
         uv = as_vector(u, 2, "u")
-        s = np.array(
-            [
-                np.clip(uv[0], -self.speed_max, self.speed_max),
-                np.clip(uv[1], -self.steer_max, self.steer_max),
-            ]
-        )
-        return s, bool(np.any(s != uv))
+        return _clipped(uv, self.speed_max, self.steer_max)
 
     def _limits_text(self) -> str:
         return f"|v| <= {self.speed_max}, |gamma| <= {self.steer_max}"
