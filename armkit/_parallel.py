@@ -104,6 +104,35 @@ def main_without_phantom_file() -> Iterator[None]:
         main.__file__ = path  # type: ignore[union-attr]
 
 
+def resolve_backend(backend: str | None, client: Any, workers: int | None) -> str:
+    """The back end a batch call runs on, from its ``backend``, ``client`` and ``workers``.
+
+    ``workers`` means the same in every batch call: None, the back end's default (this
+    process when no back end is named, one worker per core for ``"processes"`` and
+    ``"dask"``); 0, this process; N >= 1, N worker processes (``"processes"`` when no back end
+    is named). Without ``backend``: ``"dask"`` with a ``client``, ``"processes"`` with
+    ``workers >= 1``, else ``"serial"``.
+
+    Raises:
+        InvalidInput: ``workers`` is not None or an integer in [0, 1024], or contradicts the back
+            end (``workers=0`` with workers to start, ``workers >= 1`` with ``"serial"``).
+    """
+    if workers is not None and (
+        not isinstance(workers, int) or isinstance(workers, bool) or not 0 <= workers <= 1024
+    ):
+        raise InvalidInput(
+            f"workers must be None (the default), 0 (this process) or a number of worker "
+            f"processes up to 1024, got {workers!r:.80}"
+        )
+    if backend is None:
+        return "dask" if client is not None else "processes" if workers else "serial"
+    if workers == 0 and backend != "serial":
+        raise InvalidInput(f"workers=0 runs in this process; backend={backend!r} starts workers")
+    if workers and backend == "serial":
+        raise InvalidInput(f"workers={workers} needs a back end with workers, not 'serial'")
+    return backend
+
+
 def chunk_size(n: int, workers: int, requested: int | None = None) -> int:
     """Requests per chunk.
 
@@ -163,10 +192,7 @@ def run_chunks(
         raise InvalidInput(f"backend must be one of {BACKENDS}, got {backend!r:.80}")
     if client is not None and backend != "dask":
         raise InvalidInput("client= is a Dask client: use it with backend='dask'")
-    if workers is not None and (
-        not isinstance(workers, int) or isinstance(workers, bool) or not 1 <= workers <= 1024
-    ):
-        raise InvalidInput(f"workers must be an integer in [1, 1024], got {workers!r}")
+    backend = resolve_backend(backend, client, workers)
     n_workers = workers or os.cpu_count() or 1
     step = chunk_size(len(items), n_workers if backend != "serial" else 1, size)
     step = -(-step // align) * align

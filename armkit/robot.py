@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import kinematics as _kin
-from ._parallel import run_chunks
+from ._parallel import resolve_backend, run_chunks
 from ._validation import as_scalar
 from .errors import InvalidInput, RobotNotFound
 from .kinematics.forward import fk_chunk
@@ -337,12 +337,14 @@ class Robot:
     ) -> np.ndarray:
         """FK for each row of ``Q`` (N, nq), as (N, 4, 4) homogeneous matrices.
 
-        ``backend`` as for :meth:`ik_batch` (default: this process, vectorised).
+        ``backend``, ``client`` and ``workers`` as for :meth:`ik_batch` (default: this
+        process, vectorised).
 
         Raises:
             InvalidInput: Bad ``Q``, frame or back end.
         """
-        if backend is None and client is None and chunk_size is None:
+        backend = resolve_backend(backend, client, workers)
+        if backend == "serial" and chunk_size is None:
             return _kin.fk_batch(self._km, Q, frame)
         Qv = self._km.check_Q(Q)
         fid = self._km.frame_id(frame) if frame is not None else None
@@ -350,7 +352,7 @@ class Robot:
             fk_chunk,
             list(Qv),
             {"model": self._km.init_args(), "frame": None if fid is None else frame},
-            backend=backend or ("dask" if client is not None else "serial"),
+            backend=backend,
             client=client,
             workers=workers,
             size=chunk_size,
@@ -569,8 +571,9 @@ class Robot:
         ``dask.distributed.Client``, else the current one, else a ``LocalCluster`` closed
         afterwards); the work goes out in chunks of ``chunk_size`` targets (default: 1,000 to
         100,000), the robot rebuilt from its URDF once per worker (see
-        :mod:`armkit._parallel`). Without ``backend``, ``workers=N > 0`` runs N
-        processes as before.
+        :mod:`armkit._parallel`). ``workers``: None, the back end's default (this process
+        without ``backend``, one per core with one); 0, this process; N, N worker processes
+        (``"processes"`` when no back end is named) -- the same in every batch call.
 
         Raises:
             InvalidInput: Bad targets, q0, options or back end.
@@ -581,16 +584,17 @@ class Robot:
 
         if options.get("analytic", True) is True:
             options["analytic"] = self._analytic_solver() or False
-        if backend is None and client is None and chunk_size is None:
-            return ik_batch(self._km, targets, q0, **options)
+        workers = options.pop("workers", None)
+        named, backend = backend, resolve_backend(backend, client, workers)
+        if named is None and chunk_size is None:  # this process, or ik_batch's own pool
+            return ik_batch(self._km, targets, q0, workers=workers or 0, **options)
         progress = options.pop("progress", False)
-        workers = options.pop("workers", None) or None
         shared, jobs = batch_jobs(self._km, targets, q0, options)
         return run_chunks(
             ik_chunk,
             ik_rows(jobs, self._km.nq),
             {"model": self._km.init_args(), "options": shared},
-            backend=backend or ("dask" if client is not None else "serial"),
+            backend=backend,
             client=client,
             workers=workers,
             size=chunk_size,

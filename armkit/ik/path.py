@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from .._parallel import Progress, run_chunks
+from .._parallel import Progress, resolve_backend, run_chunks
 from .._validation import as_array, as_scalar, as_seed
 from ..errors import InvalidInput
 from ..models.model import KinematicModel, as_model, worker_model
@@ -37,7 +37,7 @@ def ik_batch(
     targets: Sequence[SE3],
     q0: object = None,
     *,
-    workers: int = 0,
+    workers: int | None = 0,
     progress: bool = False,
     **kwargs: Any,
 ) -> list[IKResult]:
@@ -47,7 +47,8 @@ def ik_batch(
         km: The model.
         targets: SE3 targets.
         q0: One (nq,) start for all, an (N, nq) array (one per target), or None.
-        workers: Worker processes (0: solve in this process). Each worker rebuilds the model
+        workers: Worker processes (0 or None: solve in this process; the rule of every batch
+            call, :func:`armkit._parallel.resolve_backend`). Each worker rebuilds the model
             from its URDF; results come back in order.
         progress: Print a progress bar on stderr.
         **kwargs: Passed to :func:`solve_ik` (``rng`` seeds each target as ``rng + k`` when it
@@ -63,11 +64,10 @@ def ik_batch(
             ``if __name__ == "__main__":`` guard); the call never hangs.
     """
     km = as_model(km)
-    if not isinstance(workers, int) or isinstance(workers, bool) or workers < 0:
-        raise InvalidInput(f"workers must be an integer >= 0, got {workers!r}")
+    resolve_backend(None, None, workers)  # checks workers: None or 0 here, N >= 1 processes
     options, jobs = batch_jobs(km, targets, q0, kwargs)
     n = len(jobs)
-    if workers == 0:
+    if not workers:
         bar = Progress(n, progress)
         out = []
         for T, s, seed in jobs:

@@ -159,3 +159,27 @@ def test_a_worker_killed_mid_run_loses_no_chunk(client):
     assert out == [x + 1 for x in range(200)]
     client.wait_for_workers(2, timeout=60)  # the nanny restarts it
     assert pids[0] not in client.run(os.getpid).values()  # it did die during the run
+
+
+def test_workers_means_the_same_in_every_batch_call():
+    """None: the back end's default; 0: this process; N: N worker processes."""
+    from armkit._parallel import resolve_backend
+
+    assert resolve_backend(None, None, None) == "serial"
+    assert resolve_backend(None, None, 0) == "serial"
+    assert resolve_backend(None, None, 3) == "processes"
+    assert resolve_backend(None, object(), None) == "dask"
+    assert resolve_backend("processes", None, None) == "processes"
+    for bad in (-1, 1.5, True, "2", 1025):
+        with pytest.raises(InvalidInput, match="workers must be None"):
+            resolve_backend(None, None, bad)
+    with pytest.raises(InvalidInput, match="workers=0 runs in this process"):
+        resolve_backend("processes", None, 0)
+    with pytest.raises(InvalidInput, match="not 'serial'"):
+        resolve_backend("serial", None, 2)
+    Q = np.zeros((3, ARM3.nq))
+    np.testing.assert_array_equal(ARM3.fk_batch(Q, workers=0), ARM3.fk_batch(Q))
+    with pytest.raises(InvalidInput, match="workers must be None"):
+        ARM3.fk_batch(Q, workers=-1)
+    with pytest.raises(InvalidInput, match="workers must be None"):
+        ARM3.ik_batch([ARM3.fk(Q[0])], workers=-1)
