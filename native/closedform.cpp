@@ -293,26 +293,22 @@ nb::tuple as_python(const Rows &rows) {
     return nb::make_tuple(names, qs);
 }
 
+/* (names, rows) of one closed form on its constants c and the pose M. */
+template <size_t N, void (*solve)(const double *, const double *, Rows &)>
+nb::tuple solve_rows(Consts<N> c, Pose M) {
+    Rows rows;
+    solve(c.data(), M.data(), rows);
+    return as_python(rows);
+}
+
 }  // namespace
 
 void bind_closedform(nb::module_ m) {
     m.doc() = "The closed-form IK of armkit.ik.analytic and the nearest copy of armkit.ik.copies.";
-    m.def(
-        "ur_rows",
-        [](Consts<UR_PACKED> c, Pose M) {
-            Rows rows;
-            ur_solve(c.data(), M.data(), rows);
-            return as_python(rows);
-        },
-        "c"_a.noconvert(), "M"_a.noconvert(), "ThreeParallelSolver.solve_rows: c = ThreeParallelSolver._packed (62).");
-    m.def(
-        "puma_rows",
-        [](Consts<PUMA_PACKED> c, Pose M) {
-            Rows rows;
-            puma_solve(c.data(), M.data(), rows);
-            return as_python(rows);
-        },
-        "c"_a.noconvert(), "M"_a.noconvert(), "analytic.puma_rows: c = analytic._puma_packed(dh) (40).");
+    m.def("ur_rows", &solve_rows<UR_PACKED, ur_solve>, "c"_a.noconvert(), "M"_a.noconvert(),
+          "ThreeParallelSolver.solve_rows: c = ThreeParallelSolver._packed (62).");
+    m.def("puma_rows", &solve_rows<PUMA_PACKED, puma_solve>, "c"_a.noconvert(), "M"_a.noconvert(),
+          "analytic.puma_rows: c = analytic._puma_packed(dh) (40).");
     m.def(
         "nearest_row",
         [](const std::vector<std::vector<double>> &rows, Vector ref, Spec spec) {

@@ -1,30 +1,37 @@
-"""The Cholesky solve of an IK step (armkit.ik.qp.cholesky) against NumPy's LAPACK solve."""
+"""The Cholesky solve of an IK step against NumPy's LAPACK solve: the one in use
+(armkit.ik.qp.cholesky: the kernel when compiled) and the fallback (Eigen's LLT)."""
 
 import threading
 
 import numpy as np
 import pytest
 
-from armkit.ik.qp import cholesky
+from armkit.ik.qp import _eigen_solve, cholesky
 
 
-@pytest.mark.parametrize("n", [1, 2, 6, 7, 12, 64])
-def test_the_solve_matches_lapack_on_damped_normal_equations(n):
+def damped_normal_equations(n, damping, rng):
+    A = rng.normal(size=(6, n))
+    return A.T @ A + damping * np.eye(n), rng.normal(size=n)  # rank 6 plus damping
+
+
+@pytest.mark.parametrize("solver", ["in use", "eigen"])
+@pytest.mark.parametrize("n", [1, 2, 6, 7, 12, 16, 17, 65])
+def test_the_solve_matches_lapack_on_damped_normal_equations(n, solver):
     rng = np.random.default_rng(n)
+    solve = cholesky(n) if solver == "in use" else _eigen_solve(n)
     for damping in (1e-9, 1e-3, 10.0):
-        A = rng.normal(size=(6, n))
-        H = A.T @ A + damping * np.eye(n)  # the IK step's matrix: rank 6 plus damping
-        g = rng.normal(size=n)
-        x = cholesky(n)(H, g)
+        H, g = damped_normal_equations(n, damping, rng)
+        x = solve(H, g)
         want = np.linalg.solve(H, g)
         assert np.linalg.norm(x - want) <= 1e-9 * np.linalg.cond(H) * np.linalg.norm(want)
         residual = np.linalg.norm(H @ x - g)  # backward stable: of the order of eps |H| |x|
         assert residual <= 1e-13 * n * np.linalg.norm(H) * np.linalg.norm(x) + 1e-300
 
 
-def test_a_matrix_that_is_not_positive_definite_gives_nan():
-    assert np.isnan(cholesky(2)(np.array([[1.0, 2.0], [2.0, 1.0]]), np.ones(2))).all()
-    assert np.isnan(cholesky(2)(np.full((2, 2), np.nan), np.ones(2))).all()
+@pytest.mark.parametrize("make", [cholesky, _eigen_solve], ids=["in use", "eigen"])
+def test_a_matrix_that_is_not_positive_definite_gives_nan(make):
+    assert np.isnan(make(2)(np.array([[1.0, 2.0], [2.0, 1.0]]), np.ones(2))).all()
+    assert np.isnan(make(2)(np.full((2, 2), np.nan), np.ones(2))).all()
 
 
 def test_each_thread_has_its_own_factorisation():

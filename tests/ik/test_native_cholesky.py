@@ -1,4 +1,7 @@
-"""The Cholesky kernel of an IK step (native/cholesky.cpp) against NumPy's LAPACK solve."""
+"""The Cholesky kernel of an IK step (native/cholesky.cpp): its failure and its binding.
+
+Its answers against LAPACK are in tests/ik/test_cholesky_step.py (the solver in use).
+"""
 
 import numpy as np
 import pytest
@@ -10,21 +13,6 @@ pytestmark = pytest.mark.skipif(
     C is None,
     reason="the Cholesky kernel is not in use (not compiled, or ARMKIT_NO_NATIVE is set)",
 )
-
-
-@pytest.mark.parametrize("n", [1, 2, 6, 7, 12, 16, 17, 65])
-def test_the_solve_matches_lapack_on_damped_normal_equations(n):
-    rng = np.random.default_rng(n)
-    for damping in (1e-9, 1e-3, 10.0):
-        A = rng.normal(size=(6, n))
-        H = A.T @ A + damping * np.eye(n)  # the IK step's matrix: rank 6 plus damping
-        g = rng.normal(size=n)
-        x = np.empty(n)
-        assert C.solve_into(H, g, x)
-        want = np.linalg.solve(H, g)
-        assert np.linalg.norm(x - want) <= 1e-9 * np.linalg.cond(H) * np.linalg.norm(want)
-        residual = np.linalg.norm(H @ x - g)  # backward stable: of the order of eps |H| |x|
-        assert residual <= 1e-13 * n * np.linalg.norm(H) * np.linalg.norm(x) + 1e-300
 
 
 def test_a_matrix_that_is_not_positive_definite_gives_nan():
