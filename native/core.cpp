@@ -1,10 +1,10 @@
 // armkit._core: armkit's compiled kernels, one submodule each.
 //
-// This file is the one list of them: a kernel is in armkit when it is added here (and its
-// source is in CMakeLists.txt's target). armkit/_native.py hands each Python module its
+// This file is the one list of them: a kernel is in armkit when it is added here (CMakeLists.txt
+// compiles every source file of native/). armkit/_native.py hands each Python module its
 // kernel (`kernel("spheres")`), or None when the core is not built or ARMKIT_NO_NATIVE is set.
-// `sources` maps each file of native/ to its SHA-256, size and mtime at build time, so an editable
-// install can tell when the compiled core no longer matches its sources (armkit/_native.py).
+// `sources` maps each file of native/ to its SHA-256, size and mtime at build time, so that an
+// editable install can tell when the core no longer matches its sources (armkit/_native.py).
 #include <Python.h>
 #include <nanobind/nanobind.h>
 #include <nanobind/stl/string.h>
