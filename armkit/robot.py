@@ -586,7 +586,7 @@ class Robot:
             options["analytic"] = self._analytic_solver() or False
         workers = options.pop("workers", None)
         named, backend = backend, resolve_backend(backend, client, workers)
-        if named is None and chunk_size is None:  # this process, or ik_batch's own pool
+        if named is None and client is None and chunk_size is None:  # here, or a plain pool
             return ik_batch(self._km, targets, q0, workers=workers or 0, **options)
         progress = options.pop("progress", False)
         shared, jobs = batch_jobs(self._km, targets, q0, options)

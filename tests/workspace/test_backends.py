@@ -183,3 +183,17 @@ def test_workers_means_the_same_in_every_batch_call():
         ARM3.fk_batch(Q, workers=-1)
     with pytest.raises(InvalidInput, match="workers must be None"):
         ARM3.ik_batch([ARM3.fk(Q[0])], workers=-1)
+
+
+def test_a_client_without_a_backend_name_runs_on_dask(client, monkeypatch):
+    """client= alone means Dask for ik_batch as for fk_batch (not this process)."""
+    import armkit.ik.path as path
+
+    def here(*args, **kwargs):
+        raise AssertionError("ik_batch ran in this process though a client was given")
+
+    T = targets(ARM3, 20, 3)
+    ref = ARM3.ik_batch(T, rng=4, analytic=False, timeout=None)
+    monkeypatch.setattr(path, "ik_batch", here)
+    out = ARM3.ik_batch(T, rng=4, analytic=False, timeout=None, client=client)
+    np.testing.assert_array_equal(qs(out)[0], qs(ref)[0])
