@@ -44,11 +44,9 @@ def stale_sources(core: ModuleType, native: Path) -> list[str]:
     a file's time or size moved.
     """
     built: dict[str, tuple[str, int, int]] = dict(core.sources)
-    changed = sorted(set(built) - {f"native/{p.name}" for p in native.iterdir()})
-    for path in sorted(native.iterdir()):
-        name = f"native/{path.name}"
-        if not path.is_file():
-            continue
+    now = {f"native/{p.name}": p for p in native.iterdir() if p.is_file()}
+    changed = sorted(set(built) - set(now))
+    for name, path in sorted(now.items()):
         if name not in built:
             changed.append(name)
             continue

@@ -253,15 +253,11 @@ class EKFSLAM:
 
     def predict(self, odo: object) -> None:
         """Vehicle prediction; only the vehicle rows and columns of P change (O(n))."""
-        d, dth = check_odometry(odo)
-        th = float(self.x[2])
-        c, sn = math.cos(th), math.sin(th)
-        A = np.array([[1.0, 0.0, -d * sn], [0.0, 1.0, d * c], [0.0, 0.0, 1.0]])  # Fx
-        B = np.array([[c, 0.0], [sn, 0.0], [0.0, 1.0]])  # Fv
+        o = check_odometry(odo)
+        xv = self.x[:3]
+        A, B = odometry_Fx(xv, o), odometry_Fv(xv)
         self.x = self.x.copy()
-        self.x[0] += d * c
-        self.x[1] += d * sn
-        self.x[2] = wrap(th + dth)
+        self.x[:3] = odometry_f(xv, o)
         P = self.P
         Pvv = A @ P[:3, :3] @ A.T + B @ self.V @ B.T
         Pvm = A @ P[:3, 3:]

@@ -139,12 +139,7 @@ class RangeBearingSensor:
         return np.array([math.hypot(dx, dy), wrap(math.atan2(dy, dx) - s[2])])
 
     def _d(self, x: object, p: object) -> tuple[float, float, float]:
-        s, q = as_state(x), self._p(p)
-        dx, dy = q[0] - s[0], q[1] - s[1]
-        r2 = dx * dx + dy * dy
-        if r2 < 1e-24:
-            raise InvalidInput("the landmark is at the sensor's position: bearing undefined")
-        return dx, dy, r2
+        return _delta(as_state(x), self._p(p))
 
     def model_at(self, s: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(h, ∂h/∂x)`` at a checked (3,) state ``s`` for landmark coordinates ``q`` (2,).
@@ -154,19 +149,13 @@ class RangeBearingSensor:
         Raises:
             InvalidInput: The landmark is at the sensor's position (bearing undefined).
         """
-        dx, dy = q[0] - s[0], q[1] - s[1]
-        r2 = dx * dx + dy * dy
-        if r2 < 1e-24:
-            raise InvalidInput("the landmark is at the sensor's position: bearing undefined")
-        r = math.sqrt(r2)
+        dx, dy, r2 = _delta(s, q)
         h = np.array([math.hypot(dx, dy), wrap(math.atan2(dy, dx) - s[2])])
-        return h, np.array([[-dx / r, -dy / r, 0.0], [dy / r2, -dx / r2, -1.0]])
+        return h, _dh_dx(dx, dy, r2)
 
     def Hx(self, x: object, p: object) -> np.ndarray:
         """∂h/∂x, (2, 3)."""
-        dx, dy, r2 = self._d(x, p)
-        r = math.sqrt(r2)
-        return np.array([[-dx / r, -dy / r, 0.0], [dy / r2, -dx / r2, -1.0]])
+        return _dh_dx(*self._d(x, p))
 
     def Hp(self, x: object, p: object) -> np.ndarray:
         """∂h/∂p, (2, 2)."""
@@ -238,6 +227,21 @@ class RangeBearingSensor:
     def residual(z: object, z_hat: object) -> np.ndarray:
         """``z - ẑ`` with the bearing difference wrapped into [-π, π)."""
         return bearing_residual(as_vector(z, 2, "z"), as_vector(z_hat, 2, "z_hat"))
+
+
+def _delta(s: np.ndarray, q: np.ndarray) -> tuple[float, float, float]:
+    """``(dx, dy, r²)`` from the state ``s`` to the landmark ``q``; InvalidInput at r = 0."""
+    dx, dy = q[0] - s[0], q[1] - s[1]
+    r2 = dx * dx + dy * dy
+    if r2 < 1e-24:
+        raise InvalidInput("the landmark is at the sensor's position: bearing undefined")
+    return dx, dy, r2
+
+
+def _dh_dx(dx: float, dy: float, r2: float) -> np.ndarray:
+    """∂(r, β)/∂(x, y, θ), (2, 3), from :func:`_delta`'s offsets."""
+    r = math.sqrt(r2)
+    return np.array([[-dx / r, -dy / r, 0.0], [dy / r2, -dx / r2, -1.0]])
 
 
 def bearing_residual(a: np.ndarray, b: np.ndarray) -> np.ndarray:
