@@ -58,7 +58,12 @@ def test_serial_process_and_dask_maps_are_identical_and_files_read_back(rmap, cl
     for m in (other, on_dask):
         np.testing.assert_array_equal(m.index, rmap.index)
         np.testing.assert_array_equal(m.manipulability, rmap.manipulability)
-    numerical = dict(resolution=0.5, extent=0.5, n_orientations=3, progress=False, rng=3)
+    # timeout=None: a wall-clock budget is not a seed; on a loaded machine an iterated request
+    # can stop at its 50 ms budget in one back end and not in the other (seen in CI's second leg)
+    numerical = dict(
+        resolution=0.5, extent=0.5, n_orientations=3, progress=False, rng=3,
+        ik_options={"timeout": None},
+    )  # fmt: skip
     arm = Robot.load("kr5")  # no closed form: the numerical IK path
     serial = reachability_map(arm, **numerical)
     np.testing.assert_array_equal(
