@@ -60,8 +60,11 @@ def hull_of(g: Any) -> Any | None:
 
 
 def robot_hulls(cm: Any) -> list[Any | None]:
-    """The hull (or None) of each robot geometry of a collision model, computed once, on it."""
-    cache = cm._hulls
+    """The hull (or None) of each robot geometry of a collision model, computed once.
+
+    Kept in ``cm.cache["hulls.by_geometry"]`` (geometry index -> hull).
+    """
+    cache = cm.cache.setdefault("hulls.by_geometry", {})
     objects = cm.geometry.geometryObjects
     for k, o in enumerate(objects):
         if k not in cache:

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import math
 import threading
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -33,10 +32,10 @@ import pinocchio as pin
 
 from .._native import c_float64
 from .._validation import as_rng, as_scalar
-from ..errors import InvalidInput, ModelError, NotSupported
+from ..errors import InvalidInput, ModelError
 from ..models.model import KinematicModel, as_model
-from .motion import MotionCheck, check_motion, joint_reach
-from .narrow import PairTests
+from .checks import Checks
+from .motion import MotionCheck, check_motion
 from .results import Distance
 from .scene import Scene, SceneObject
 from .spheres import SphereModel, obstacles
@@ -73,6 +72,13 @@ class CollisionModel:
         km: The kinematic model (``robot.model``).
         srdf: Path of an SRDF whose ``<disable_collisions>`` pairs are not checked.
 
+    Attributes:
+        km: The kinematic model.
+        geometry: Pinocchio's ``GeometryModel`` of the collision geometry.
+        srdf: The SRDF's path, or None.
+        cache: Constants derived from the geometry (not the pairs), keyed ``"module.name"``
+            (the convex hulls of :mod:`armkit.collision.hulls`).
+
     Raises:
         ModelError: The URDF has no ``<collision>`` geometry, or it cannot be loaded.
     """
@@ -97,6 +103,7 @@ class CollisionModel:
             if not _adjacent(model, self._joint[i], self._joint[j])
         ]
         self.srdf = srdf
+        self.cache: dict[str, Any] = {}
         disabled = _srdf_disabled(srdf) if srdf else set()
         pairs = [
             (i, j) for i, j in pairs if frozenset((self._link[i], self._link[j])) not in disabled
@@ -112,7 +119,6 @@ class CollisionModel:
         self._pairs = pairs
         self._version = getattr(self, "_version", 0) + 1
         self._ws = _Workspace(self.km.model, geom, self.pairs)  # each thread's, made on use
-        self._hulls: dict[int, Any] = getattr(self, "_hulls", {})  # robot geometry -> hull
 
     @property
     def data(self) -> Any:
@@ -120,13 +126,24 @@ class CollisionModel:
         return self._ws.alone.data
 
     @property
-    def _model_data(self) -> Any:
+    def model_data(self) -> Any:
+        """The calling thread's ``pinocchio.Data`` for the checks (placed by each of them)."""
         return self._ws.model_data
 
     @property
     def pairs(self) -> list[tuple[str, str]]:
         """The checked pairs, as (link, link) names (a link with several geometries repeats)."""
         return [(self._link[i], self._link[j]) for i, j in self._pairs]
+
+    @property
+    def geometry_links(self) -> list[str]:
+        """The link each collision geometry is on, in Pinocchio's order."""
+        return list(self._link)
+
+    @property
+    def pair_indices(self) -> list[tuple[int, int]]:
+        """The checked pairs as indices into ``geometry.geometryObjects`` (as :attr:`pairs`)."""
+        return list(self._pairs)
 
     @property
     def geometry_names(self) -> list[str]:
@@ -169,19 +186,8 @@ class CollisionModel:
 
     # ----------------------------------------------------------------- queries
     def _pair_hits(self, q: np.ndarray) -> np.ndarray:
-        pin.computeCollisions(self.km.model, self._model_data, self.geometry, self.data, q, False)
+        pin.computeCollisions(self.km.model, self.model_data, self.geometry, self.data, q, False)
         return np.array([r.isCollision() for r in self.data.collisionResults], dtype=int)
-
-    def _checker(self, scene: Scene | None) -> tuple[Any, Any, list[tuple[str, str]]]:
-        """(GeometryModel, GeometryData, pair names) for the robot alone or with a scene.
-
-        For references that test every pair themselves; a scene of more than ``BLOCK`` free
-        objects has several models (use :meth:`_entry`).
-        """
-        c = self._entry(scene)
-        if len(c.blocks) != 1:
-            raise NotSupported(f"the scene's {len(c.blocks)} blocks have no single model")
-        return c.geom, c.data, c.names
 
     def _entry(self, scene: Scene | None) -> _Checker:
         """The cached checker of the robot alone or with a scene in its present state."""
@@ -197,93 +203,20 @@ class CollisionModel:
             cached = ws.scenes[scene._state] = _with_scene(self, scene)
         return cached
 
-    def _first_hit(
-        self, scene: Scene | None, margin: float = 0.0
-    ) -> Callable[[np.ndarray], bool] | None:
-        """``q -> in collision?`` stopping at the first hit, or None when nothing is checked.
+    def checks(self, scene: Scene | None = None) -> Checks:
+        """The checks of the robot alone or with ``scene`` in its present state (cached).
 
-        Through coal's naive broad phase (Pinocchio's ``BroadPhaseManager``): it tests the
-        axis-aligned boxes of the checked pairs and runs the narrow phase only where two
-        boxes overlap -- the same pairs and the same answer as the plain pair loop, about five
-        times faster on the Panda (see benchmarks/planning.py). With ``margin`` > 0 a pair
-        counts as colliding when closer than ``margin`` [m] (coal's security margin; the
-        manager inflates the boxes by it). One manager per cached checker and margin.
+        The interface armkit's solvers, planners and motion checks use, on validated
+        configurations (see :mod:`armkit.collision.checks`).
+
+        Raises:
+            InvalidInput: ``scene`` is not a :class:`Scene` or None, or an object is attached
+                to a link the robot does not have.
         """
         c = self._entry(scene)
-        if not c.names:
-            return None
-        fn = c.hits.get(margin)
-        if fn is None:
-            if len(c.hits) > 64:
-                c.hits.clear()
-            fn = c.hits[margin] = self._hit_function(c, margin)
-        return fn
-
-    def _hit_function(self, c: _Checker, margin: float) -> Callable[[np.ndarray], bool]:
-        """The broad-phase test of one margin on the meshes.
-
-        One broad-phase manager per block of the checker (see :func:`_with_scene`); at margin
-        0 on the block's own GeometryData (every user of it places the geometry first; a
-        GeometryData costs about 6 kB and 7 µs per pair), at others on one of its own.
-        """
-        model, mdata, cc = self.km.model, self._model_data, pin.computeCollisions
-        datas = [b.data if not margin else _data_with_margin(b.geom, margin) for b in c.blocks]
-        managers = [
-            pin.BroadPhaseManager_NaiveCollisionManager(model, b.geom, data)
-            for b, data in zip(c.blocks, datas, strict=True)
-        ]
-        if len(managers) == 1:
-            (manager,) = managers
-
-            def hit(q: np.ndarray, _keep: tuple = (c, datas)) -> bool:  # _keep: the geometry
-                return bool(cc(model, mdata, manager, q, True))  # the manager points into
-
-            return hit
-
-        def hit_any(q: np.ndarray, _keep: tuple = (c, datas)) -> bool:
-            return any(cc(model, mdata, m, q, True) for m in managers)
-
-        return hit_any
-
-    def _pairs_at(self, q: np.ndarray, scene: Scene | None, margin: float = 0.0) -> list:
-        """The checked pairs in collision at validated ``q``, or closer than ``margin`` [m]."""
-        c = self._entry(scene)
-        datas = [_data_with_margin(b.geom, margin) if margin else b.data for b in c.blocks]
-        return self._colliding(c, datas, q)
-
-    def _colliding(self, c: _Checker, datas: list, q: np.ndarray) -> list:
-        """The names of the checked pairs ``computeCollisions`` finds colliding at ``q``.
-
-        In the checker's pair order, each (link or object) name pair once; ``datas``: a
-        GeometryData per block.
-        """
-        if not c.names:
-            return []
-        found = []
-        for b, data in zip(c.blocks, datas, strict=True):
-            pin.computeCollisions(self.km.model, self._model_data, b.geom, data, q, False)
-            found += [b.pairs[j] for j, r in enumerate(data.collisionResults) if r.isCollision()]
-        return list(dict.fromkeys(c.names[k] for k in sorted(found)))  # a link may have several
-
-    def _free_test(self, scene: Scene | None, clearance: float = 0.0) -> Callable[[Any], bool]:
-        """``q -> free of collision`` (and ``clearance`` [m] clear of it, on the meshes).
-
-        For configurations already validated (the solvers' and the planner's own); building
-        it validates the scene.
-        """
-        hit = self._first_hit(scene)
-        if clearance == 0.0:
-            if hit is None:
-                return lambda q: True
-            narrowed = self._narrowed(scene)
-            return (lambda q: not hit(q)) if narrowed is None else (lambda q: not narrowed(q))
-
-        def free(q: np.ndarray) -> bool:
-            if hit is not None and hit(q):
-                return False
-            return self.distance(q, scene, "meshes").distance >= clearance
-
-        return free
+        if c.view is None:
+            c.view = Checks(self, scene, c)
+        return c.view
 
     def in_collision(self, q: object, scene: Scene | None = None) -> bool:
         """True if the robot collides with itself (or the scene) at ``q``; stops at the first.
@@ -293,11 +226,7 @@ class CollisionModel:
                 attached to a link the robot does not have.
         """
         qv = self.km.check_q(q)
-        hit = self._first_hit(scene)
-        if hit is None:
-            return False
-        narrowed = self._narrowed(scene)
-        return hit(qv) if narrowed is None else narrowed(qv)
+        return not self.checks(scene).free(qv)
 
     def collisions(self, q: object, scene: Scene | None = None) -> list[tuple[str, str]]:
         """Every checked pair in collision at ``q``, as (link or object, link or object) names.
@@ -306,8 +235,7 @@ class CollisionModel:
             InvalidInput: Bad ``q`` or scene (see :meth:`in_collision`).
         """
         qv = self.km.check_q(q)
-        c = self._entry(scene)
-        return self._colliding(c, [b.data for b in c.blocks], qv)
+        return self.checks(scene).pairs_at(qv)
 
     def check_motion(
         self, q_start: object, q_goal: object, scene: Scene | None = None, resolution: float = 0.01
@@ -337,78 +265,6 @@ class CollisionModel:
             self._spheres = sm
         return sm
 
-    def _sphere_obstacles(self, scene: Scene | None) -> tuple[_Checker, list] | None:
-        """(the scene's cached entry, its free objects for the spheres), or None.
-
-        None for a scene that holds parts: they are not in the sphere model.
-        """
-        if scene is not None and any(o.attached_to is not None for o in scene):
-            return None
-        entry = self._entry(scene)
-        return entry, entry.obstacles(scene) if scene is not None else []
-
-    def _sphere_candidates(self, Q: np.ndarray, scene: Scene | None) -> np.ndarray | None:
-        """(N,) states the sphere model cannot clear, or None when it does not apply."""
-        found = self._sphere_obstacles(scene)
-        if found is None:
-            return None
-        entry, obs = found
-        return self.spheres.candidates(Q, obs, key=entry)
-
-    def _sphere_checker(self, scene: Scene | None) -> Any:
-        """The C kernel's sphere ``Checker`` for ``scene``, or None.
-
-        Its ``clear(q, margin)`` is True where the spheres certify every checked pair
-        ``margin`` [m] apart (then so is the geometry, which the spheres contain; False says
-        nothing), ``uncleared`` lists the pairs neither they nor GJK certify (:mod:`.narrow`).
-        None when the C kernel is not compiled, or the scene holds parts the spheres do not
-        model.
-        """
-        found = self._sphere_obstacles(scene)
-        return None if found is None else self.spheres.checker(*found)
-
-    def _pair_tests(self, scene: Scene | None) -> tuple[Any, PairTests] | None:
-        """(the sphere ``Checker``, coal's narrow phase on its uncleared pairs), or None.
-
-        None where the spheres do not apply (see :meth:`_sphere_checker`) or nothing is
-        checked; both built once per cached checker.
-        """
-        checker = self._sphere_checker(scene)
-        c = self._entry(scene)
-        if checker is None or not c.names:
-            return None
-        if c.pair_tests is None:
-            c.pair_tests = PairTests(self.km.model, c.blocks, c.where, len(c.names))
-        return checker, c.pair_tests
-
-    def _narrowed(self, scene: Scene | None) -> Callable[[np.ndarray], bool] | None:
-        """``q -> in collision?`` on the spheres and GJK, then coal on the pairs they leave.
-
-        The same answer as :meth:`_first_hit` (see :mod:`armkit.collision.narrow`); None
-        where :meth:`_pair_tests` is.
-        """
-        found = self._pair_tests(scene)
-        if found is None:
-            return None
-        checker, tests = found
-        uncleared, codes = checker.uncleared, tests.codes
-
-        def hit(q: np.ndarray) -> bool:
-            n = uncleared(q, 0.0, codes)
-            if not n:
-                return False
-            tests.place(q)
-            return tests.hit(n, 0.0)
-
-        return hit
-
-    def _reach(self, scene: Scene | None) -> np.ndarray:
-        """Per joint, a bound on the distance from its axis to any geometry it moves."""
-        c = self._entry(scene)
-        if c.reach is None:
-            c.reach = joint_reach(self.km.model, c.blocks[0].geom)  # the robot is in each
-        return c.reach
-
     def distance(self, q: object, scene: Scene | None = None, model: str = "spheres") -> Distance:
         """The smallest distance between checked pairs at ``q``, the pair and witness points.
 
@@ -423,20 +279,13 @@ class CollisionModel:
         qv = self.km.check_q(q)
         if not isinstance(model, str) or model not in ("spheres", "meshes"):
             raise InvalidInput(f"model must be 'spheres' or 'meshes', got {model!r}")
-        c = self._entry(scene)
-        if not c.names:
+        checks = self.checks(scene)
+        if not checks.names:
             return Distance(math.inf, ("", ""), np.full((2, 3), np.nan))
         if model == "meshes":
-            best: tuple[float, int, Any] | None = None
-            for b in c.blocks:
-                pin.computeDistances(self.km.model, self._model_data, b.geom, b.data, qv)
-                for j, r in enumerate(b.data.distanceResults):
-                    if best is None or (r.min_distance, b.pairs[j]) < best[:2]:
-                        best = (r.min_distance, b.pairs[j], r)
-            d, k, r = best  # type: ignore[misc]
-            pts = np.array([r.getNearestPoint1(), r.getNearestPoint2()])
-            return Distance(float(d), c.names[k], pts)
-        return self.spheres.distance(qv, scene, self)
+            d, names, r = checks.nearest_on_meshes(qv)
+            return Distance(d, names, np.array([r.getNearestPoint1(), r.getNearestPoint2()]))
+        return self.spheres.distance(qv, checks)
 
     def in_collision_batch(self, Q: object, scene: Scene | None = None) -> np.ndarray:
         """:meth:`in_collision` for each row of ``Q`` (N, nq), as an (N,) bool array.
@@ -446,15 +295,15 @@ class CollisionModel:
         """
         Qv = self.km.check_Q(Q)
         out = np.zeros(len(Qv), dtype=bool)
-        hit = self._first_hit(scene)
+        checks = self.checks(scene)
+        hit = checks.hit_test()
         if hit is None:
             return out
-        checker = self._sphere_checker(scene)
-        if checker is None:
+        checker, narrowed = checks.sphere_checker, checks.narrowed
+        if checker is None or narrowed is None:
             for i in range(len(Qv)):
                 out[i] = hit(Qv[i])
             return out
-        narrowed = self._narrowed(scene)
         # states the spheres clear are free: only the others go to the meshes
         for i in np.flatnonzero(np.frombuffer(checker.candidates(c_float64(Qv)), dtype=bool)):
             out[i] = narrowed(Qv[i])
@@ -511,6 +360,7 @@ class _Checker:
     reach: np.ndarray | None = None
     pair_tests: Any = None  # coal on the pairs the spheres do not clear (narrow.py)
     tests: dict = field(default_factory=dict)  # resolution -> motion.py's _Tests
+    view: Checks | None = None  # the Checks of this entry (checks.py)
     _obstacles: list | None = None
 
     @classmethod
@@ -536,14 +386,6 @@ class _Checker:
         if self._obstacles is None:
             self._obstacles = obstacles(scene)
         return self._obstacles
-
-
-def _data_with_margin(geom: Any, margin: float) -> Any:
-    """A new GeometryData of ``geom`` whose pairs collide when closer than ``margin`` [m]."""
-    data = geom.createData()
-    for request in data.collisionRequests:
-        request.security_margin = margin
-    return data
 
 
 def _adjacent(model: Any, a: int, b: int) -> bool:

@@ -44,12 +44,17 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .._validation import as_scalar
 from ..errors import InvalidInput
+
+if TYPE_CHECKING:
+    from .checks import Checks
+    from .model import CollisionModel
+    from .scene import Scene
 
 #: The most states one motion check may take (a finer resolution raises instead).
 MAX_STATES = 100_000
@@ -101,7 +106,7 @@ def joint_reach(model: Any, geom: Any) -> np.ndarray:
 
 
 def check_motion(
-    cm: Any, qa: object, qb: object, scene: Any = None, resolution: float = 0.01
+    cm: CollisionModel, qa: object, qb: object, scene: Scene | None = None, resolution: float = 0.01
 ) -> MotionCheck:
     """Check the straight segment from ``qa`` to ``qb`` (see the module docstring).
 
@@ -114,15 +119,13 @@ def check_motion(
     res = as_scalar(resolution, "resolution")
     if not 1e-4 <= res <= 1.0:
         raise InvalidInput(f"resolution must be in [1e-4, 1] m, got {res}")
-    cm._entry(scene)  # validates the scene
-    return segment(cm, a, b, scene, res)
+    return segment(cm.checks(scene), a, b, res)  # checks() validates the scene
 
 
 def segment(
-    cm: Any,
+    checks: Checks,
     a: np.ndarray,
     b: np.ndarray,
-    scene: Any,
     res: float,
     ends: bool = True,
     margins: tuple[float, float] = (0.0, 0.0),
@@ -135,7 +138,7 @@ def segment(
     colliding pairs of a failed check (a full pair loop on the meshes; planners only need
     the verdict).
     """
-    t = _tests(cm, scene, res)
+    t = _tests(checks, res)
     d = b - a
     moved = float(t.weights @ np.abs(d))
     n = math.floor(moved / res) + 1
@@ -151,14 +154,14 @@ def segment(
         for s in (0.0, 1.0):
             count += 1
             if t.exact(a + s * d):
-                return _collision(cm, scene, a + s * d, s, count, pairs)
+                return _collision(checks, a + s * d, s, count, pairs)
     if t.native is not None:  # the same bisection in C, the spheres first at every state
         status, s, more = t.native(a, b, moved, *margins)
         count += more
         if status == 1:
             return MotionCheck(True, None, None, count)
         grazing = MIN_STEP if status == 2 else 0.0
-        return _collision(cm, scene, a + s * d, s, count, pairs, grazing)
+        return _collision(checks, a + s * d, s, count, pairs, grazing)
     todo = deque([(0.0, 1.0, *margins)])  # (lo, hi, margin certified at lo, at hi)
     while todo:  # breadth first: the middle, the quarters, ... (van der Corput order)
         lo, hi, left, right = todo.popleft()
@@ -167,24 +170,24 @@ def segment(
             continue
         mid = 0.5 * (lo + hi)
         q = a + mid * d
-        margin, checks = t.clearance(q, 0.5 * m)
-        count += checks
+        margin, made = t.clearance(q, 0.5 * m)
+        count += made
         if margin < 0.0:
-            return _collision(cm, scene, q, mid, count, pairs)
+            return _collision(checks, q, mid, count, pairs)
         if margin == 0.0 and m < MIN_STEP:  # still grazing at this scale: a collision
-            return _collision(cm, scene, q, mid, count, pairs, MIN_STEP)
+            return _collision(checks, q, mid, count, pairs, MIN_STEP)
         todo.append((lo, mid, left, margin))
         todo.append((mid, hi, margin, right))
     return MotionCheck(True, None, None, count)
 
 
-def polyline(cm: Any, Q: np.ndarray, scene: Any, res: float) -> bool:
+def polyline(checks: Checks, Q: np.ndarray, res: float) -> bool:
     """Is the polyline through the validated states ``Q`` (K, nq) free (see ``segment``)?
 
     Each state is checked once, with the largest margin it clears; only the segments whose
     end margins do not already certify them are bisected.
     """
-    t = _tests(cm, scene, res)
+    t = _tests(checks, res)
     if t.exact is None:
         return True
     cleared = []
@@ -196,7 +199,7 @@ def polyline(cm: Any, Q: np.ndarray, scene: Any, res: float) -> bool:
     moved = np.abs(np.diff(Q, axis=0)) @ t.weights
     for k in np.flatnonzero(np.add(cleared[:-1], cleared[1:]) <= moved):
         margins = (cleared[k], cleared[k + 1])
-        if not segment(cm, Q[k], Q[k + 1], scene, res, False, margins, False).free:
+        if not segment(checks, Q[k], Q[k + 1], res, False, margins, False).free:
             return False
     return True
 
@@ -207,25 +210,25 @@ class _Tests:
     ``weights`` [m per rad, or 1 for prismatic joints]: the motion bound is ``weights @ |dq|``.
     """
 
-    def __init__(self, cm: Any, scene: Any, res: float):
-        self.cm, self.scene = cm, scene
+    def __init__(self, checks: Checks, res: float):
+        self.checks = checks
         self.base = 0.5 * res
         self.rungs = []  # base, 2 base, 4 base, ... up to the cap
         margin = self.base
         while margin <= max(MAX_MARGIN, self.base):
             self.rungs.append(margin)
             margin *= 2.0
-        self.exact = cm._first_hit(scene)
-        self.weights = np.where(cm.km.prismatic, 1.0, cm._reach(scene))
-        found = cm._pair_tests(scene)  # the C kernel (spheres, GJK), coal on the rest; or None
+        self.exact = checks.hit_test()
+        self.weights = np.where(checks.cm.km.prismatic, 1.0, checks.reach)
+        found = checks.pair_tests  # the C kernel (spheres, GJK), coal on the rest; or None
         # without the kernel: the broad phase at each margin
-        self.by_margin = {} if found else {m: cm._first_hit(scene, m) for m in self.rungs}
+        self.by_margin = {} if found else {m: checks.hit_test(m) for m in self.rungs}
         self.state = self.pairs = None
         self.native = None  # segment's bisection in C, when the sphere kernel is there
         if found is not None and self.exact is not None:
             checker, self.pairs = found
             self.state = checker.state  # the ladder on the spheres and GJK, where they decide
-            q = np.empty(cm.km.nq)  # the C loop writes each state here for the meshes
+            q = np.empty(checks.cm.km.nq)  # the C loop writes each state here for the meshes
             rungs, codes = np.array(self.rungs), self.pairs.codes
 
             def mesh(margin: float, n: int) -> tuple[float, int]:
@@ -238,7 +241,7 @@ class _Tests:
 
     def test(self, margin: float) -> Any:
         fn = self.by_margin.get(margin)
-        return fn if fn is not None else self.cm._first_hit(self.scene, margin)
+        return fn if fn is not None else self.checks.hit_test(margin)
 
     def margin(self, need: float) -> float:
         """The margin to check a state with when ``need`` [m] would certify its neighbours.
@@ -296,23 +299,25 @@ class _Tests:
         return (0.0, checks + 1) if not hit(0.0) else (-1.0, checks + 1)
 
 
-def _tests(cm: Any, scene: Any, res: float) -> _Tests:
-    """The cached :class:`_Tests` of ``cm`` with ``scene`` at ``res``."""
-    cache = cm._entry(scene).tests
+def _tests(checks: Checks, res: float) -> _Tests:
+    """The cached :class:`_Tests` of ``checks`` at ``res``."""
+    cache = checks.motion_tests
     t = cache.get(res)
     if t is None:
         if len(cache) > 8:
             cache.clear()
-        t = cache[res] = _Tests(cm, scene, res)
+        t = cache[res] = _Tests(checks, res)
     return t
 
 
-def prepare(cm: Any, scene: Any, res: float) -> None:
+def prepare(checks: Checks, res: float) -> None:
     """Build the broad-phase tests the checks at ``res`` use (exact, base up to the cap)."""
-    _tests(cm, scene, res)
+    _tests(checks, res)
 
 
-def _collision(cm, scene, q, s, count, pairs: bool, margin: float = 0.0) -> MotionCheck:
+def _collision(
+    checks: Checks, q: np.ndarray, s: float, count: int, pairs: bool, margin: float = 0.0
+) -> MotionCheck:
     """The failed check at state ``q``, with the pairs in collision (or within ``margin``)."""
-    found = tuple(cm._pairs_at(q, scene, margin)) if pairs else ()
+    found = tuple(checks.pairs_at(q, margin)) if pairs else ()
     return MotionCheck(False, s, q, count, found)

@@ -36,7 +36,9 @@ from typing import Any
 import numpy as np
 
 from .._native import c_float64, kernel
+from ..kinematics.batch import chain_arrays, joint_placements
 from ..spatial._math import fibonacci_sphere
+from .hulls import robot_hulls
 from .meshes import mesh_arrays
 from .results import Distance
 
@@ -183,7 +185,7 @@ class SphereModel:
             g: np.flatnonzero(self.owner == g) for g in range(len(cm.geometry.geometryObjects))
         }
         ia, ib, gp = [], [], []
-        for k, (i, j) in enumerate(cm._pairs):
+        for k, (i, j) in enumerate(cm.pair_indices):
             a, b = np.meshgrid(by_geom[i], by_geom[j])
             ia.append(a.ravel())
             ib.append(b.ravel())
@@ -205,7 +207,7 @@ class SphereModel:
                 np.linalg.norm(self.centres[idx] - c, axis=1) + self.radii[idx]
             )
             self.coarse_joint[g] = self.joint[idx[0]]
-        pairs = np.array(cm._pairs, dtype=int).reshape(-1, 2)
+        pairs = np.array(cm.pair_indices, dtype=int).reshape(-1, 2)
         self.ga, self.gb = pairs[:, 0], pairs[:, 1]
         # per joint: its spheres' indices and their centres (3, S_j), for one product each
         self._groups = [
@@ -242,15 +244,16 @@ class SphereModel:
 
         ``placements``: the joints' ``(R, p)`` of :func:`joint_placements` when already known.
         """
-        from ..kinematics.batch import joint_placements
-
         R, p = joint_placements(self.cm.km, Q) if placements is None else placements
         return _place(R, p, self._groups, len(self.radii))
 
-    def distance(self, q: np.ndarray, scene: Any, cm: Any) -> Any:
-        """The smallest sphere distance at one configuration (see CollisionModel.distance)."""
+    def distance(self, q: np.ndarray, checks: Any) -> Any:
+        """The smallest sphere distance at one configuration (see CollisionModel.distance).
+
+        ``checks``: the :class:`~armkit.collision.checks.Checks` of the scene.
+        """
         C = self.world_centres(q[None])[0]
-        names = cm._link
+        names, scene = checks.cm.geometry_links, checks.scene
         best = (math.inf, ("", ""), np.full((2, 3), np.nan))
         if len(self.ia):
             v = C[self.ib] - C[self.ia]
@@ -263,7 +266,7 @@ class SphereModel:
             best = (float(d[k]), (names[self.owner[i]], names[self.owner[j]]), pts)
         if scene is not None:
             free = [x for x in scene if x.attached_to is None]
-            for o, (shape, size, T) in zip(free, cm._entry(scene).obstacles(scene), strict=True):
+            for o, (shape, size, T) in zip(free, checks.obstacles, strict=True):
                 local = (C - T[:3, 3]) @ T[:3, :3]
                 near = _nearest_on(shape, size, local)  # (S, 3) in the obstacle frame
                 gap = np.linalg.norm(local - near, axis=1)
@@ -307,8 +310,6 @@ class SphereModel:
         same test in float64 when compiled (this one, in float32 with grown radii, flags a
         superset of its candidates).
         """
-        from ..kinematics.batch import joint_placements
-
         checker = self.checker(key if key is not None else obstacles, obstacles)
         if checker is not None and placements is None:
             flags = checker.candidates(c_float64(Q))
@@ -353,8 +354,6 @@ class SphereModel:
 
 def _pack_for_c(sm: SphereModel) -> tuple[np.ndarray, ...] | None:
     """The sphere model as ``native/spheres.c`` reads it, or None for joints it does not model."""
-    from ..kinematics.batch import chain_arrays
-
     chain = chain_arrays(sm.cm.km)
     if chain is None:
         return None  # (joints of several coordinates, e.g. unbounded ones as cos/sin)
@@ -392,8 +391,6 @@ def _convex_shapes(cm: Any) -> tuple[np.ndarray, ...]:
     count, radius, half length, centre (3), axis (3).
     """
     from scipy.spatial import ConvexHull
-
-    from .hulls import robot_hulls
 
     shapes, verts, adj = [], [], []
     start = 0

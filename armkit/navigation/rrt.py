@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from .._ompl import box_bounds, simple_setup
 from .._ompl import session as ompl_session
 from .._threads import serialized
 from .._validation import as_rng, as_scalar, as_vector
@@ -124,15 +125,9 @@ def _solve(planner: RRTPlanner, a, b, seed: int):
     with ompl_session(seed):
         R, grid = planner.turning_radius, planner.grid
         space = ob.ReedsSheppStateSpace(R) if planner.reverse else ob.DubinsStateSpace(R)
-        bounds = ob.RealVectorBounds(2)
         h, w = grid.shape
         lo = grid.origin - 0.5 * grid.cell_size
-        for i, (low, size) in enumerate(zip(lo, (w, h), strict=True)):
-            bounds.setLow(i, float(low))
-            bounds.setHigh(i, float(low + size * grid.cell_size))
-        space.setBounds(bounds)
-        ss = og.SimpleSetup(space)
-        si = ss.getSpaceInformation()
+        space.setBounds(box_bounds(lo, lo + np.array([w, h]) * grid.cell_size))
         count = [0]
         step = planner.step * grid.cell_size  # [m]
 
@@ -142,19 +137,17 @@ def _solve(planner: RRTPlanner, a, b, seed: int):
 
         tmp = space.allocState()
 
-        class Motion(ob.MotionValidator):
-            def checkMotion(self, s1: Any, s2: Any) -> bool:
-                n = max(1, math.ceil(space.distance(s1, s2) / step))
-                for k in range(1, n + 1):
-                    space.interpolate(s1, s2, k / n, tmp)
-                    count[0] += 1
-                    if not planner._free_xy(tmp.getX(), tmp.getY()):
-                        return False
-                return True
+        def motion(s1: Any, s2: Any) -> bool:
+            n = max(1, math.ceil(space.distance(s1, s2) / step))
+            for k in range(1, n + 1):
+                space.interpolate(s1, s2, k / n, tmp)
+                count[0] += 1
+                if not planner._free_xy(tmp.getX(), tmp.getY()):
+                    return False
+            return True
 
-        ss.setStateValidityChecker(valid)
-        motion = Motion(si)
-        si.setMotionValidator(motion)
+        ss, validator = simple_setup(space, valid, motion)
+        si = ss.getSpaceInformation()
         start, goal = space.allocState(), space.allocState()
         for st, (x, y, th) in ((start, a), (goal, b)):
             st.setX(x)
@@ -165,7 +158,7 @@ def _solve(planner: RRTPlanner, a, b, seed: int):
         ss.solve(planner.timeout)
         if not ss.haveExactSolutionPath():
             ss.clear()
-            del motion
+            del validator
             return None, count[0], 0.0
         path = ss.getSolutionPath()
         og.PathSimplifier(si).reduceVertices(path)
@@ -178,5 +171,5 @@ def _solve(planner: RRTPlanner, a, b, seed: int):
                 space.interpolate(p, q, k / n, tmp)
                 poses.append((tmp.getX(), tmp.getY(), tmp.getYaw()))
         ss.clear()
-        del motion
+        del validator
         return poses, count[0], float(length)

@@ -31,10 +31,16 @@ from typing import Any
 
 import numpy as np
 
+from .. import trajectory as tj
+from .._ompl import box_bounds, simple_setup
 from .._ompl import session as ompl_session
 from .._validation import as_array, as_rng, as_scalar
+from ..collision.checks import Checks
+from ..collision.motion import polyline, prepare, segment
 from ..errors import InvalidInput
+from ..robot import Robot
 from ..spatial import SE3
+from .shortcut import greedy, random_shortcuts
 
 #: Random shortcut attempts after the greedy pass (:mod:`armkit.planning.shortcut`): on the
 #: MotionBenchMaker-style problems of benchmarks/planning.py, 4 attempts shorten the paths by
@@ -173,8 +179,6 @@ def plan(
     Raises:
         InvalidInput: Bad arguments (unknown planner, malformed configurations, ...).
     """
-    from ..robot import Robot
-
     if not isinstance(robot, Robot):
         raise InvalidInput(f"robot must be an armkit Robot, got {type(robot).__name__}")
     if not isinstance(planner, str) or planner.lower() not in PLANNERS:
@@ -186,7 +190,7 @@ def plan(
     deadline = t_call + budget
     gen = as_rng(rng)
     cm = robot.collision
-    cm._entry(scene)  # validates the scene
+    checker = cm.checks(scene)  # validates the scene
     qs = robot.model.check_q(q_start, "q_start")
     empty = np.zeros((0, robot.nq))
     hit = cm.collisions(qs, scene)
@@ -197,9 +201,7 @@ def plan(
     if hit or not robot.within_limits(qs):
         why = f"start in collision: {hit[0]}" if hit else "start outside the joint limits"
         return PlanResult(False, why, empty, None, since(), 1, planner)
-    from ..collision.motion import prepare
-
-    prepare(cm, scene, resolution)  # the scene's collision structures, once per scene
+    prepare(checker, resolution)  # the scene's collision structures, once per scene
     goals = _goal_states(robot, goal, scene, gen, deadline)
     free_goals = [g for g in goals if robot.within_limits(g) and not cm.in_collision(g, scene)]
     if not free_goals:
@@ -212,31 +214,29 @@ def plan(
             why = "no valid goal: no collision-free IK solution of the target pose"
         return PlanResult(False, why, empty, None, since(), 1 + len(goals), planner)
     path, checks, solved = _search(
-        robot, cm, scene, qs, free_goals, planner.lower(), deadline, gen, resolution
+        robot, checker, qs, free_goals, planner.lower(), deadline, gen, resolution
     )
     if not solved:
         return PlanResult(
             False, f"timeout: no plan in {budget:g} s", empty, None, since(), checks, planner
         )
     if simplify:
-        path, more = _shortcut(cm, scene, path, resolution, gen, deadline)
+        path, more = _shortcut(checker, path, resolution, gen, deadline)
         checks += more
     traj, retimed = _timed(
-        robot, cm, scene, path, resolution, max_velocity, max_acceleration, max_jerk
+        robot, checker, path, resolution, max_velocity, max_acceleration, max_jerk
     )
     return PlanResult(True, "planned", path, traj, since(), checks, planner, retimed)
 
 
-def _search(robot, cm, scene, qs, goals, name, deadline, gen, resolution):
+def _search(robot, checker, qs, goals, name, deadline, gen, resolution):
     """The straight segment to a goal if it is free, else OMPL's search: (path, checks, solved).
 
     OMPL searches for the time left before ``deadline``; none left, no search.
     """
-    from ..collision.motion import segment
-
     checks = 0
     for g in goals:
-        check = segment(cm, qs, g, scene, resolution, ends=False, pairs=False)
+        check = segment(checker, qs, g, resolution, ends=False, pairs=False)
         checks += check.states
         if check.free:
             return np.array([qs, g]), checks, True
@@ -244,25 +244,22 @@ def _search(robot, cm, scene, qs, goals, name, deadline, gen, resolution):
     left = deadline - time.perf_counter()
     if left <= 0.0:
         return np.zeros((0, robot.nq)), checks, False
-    path, more, solved = _solve(robot, cm, scene, qs, goals, name, left, seed, resolution)
+    path, more, solved = _solve(robot, checker, qs, goals, name, left, seed, resolution)
     return path, checks + more, solved
 
 
-def _shortcut(cm, scene, path, resolution, gen, deadline):
+def _shortcut(checker: Checks, path, resolution, gen, deadline):
     """Greedy, then seeded random shortcuts (:mod:`armkit.planning.shortcut`): (path, checks).
 
     Past ``deadline`` no new edge is tried (each counts as blocked): the path keeps the
     certified edges it has.
     """
-    from ..collision.motion import segment
-    from .shortcut import greedy, random_shortcuts
-
     count = [0]
 
     def free(a: np.ndarray, b: np.ndarray) -> bool:
         if time.perf_counter() > deadline:
             return False
-        check = segment(cm, a, b, scene, resolution, ends=False, pairs=False)
+        check = segment(checker, a, b, resolution, ends=False, pairs=False)
         count[0] += check.states
         return check.free
 
@@ -270,58 +267,47 @@ def _shortcut(cm, scene, path, resolution, gen, deadline):
     return path, count[0]
 
 
-def _solve(robot, cm, scene, qs, goals, name, budget, seed, resolution):
+def _solve(robot, checker, qs, goals, name, budget, seed, resolution):
     """OMPL's solve, everything in this scope; returns (path (K, nq), checks, solved).
 
     Under :func:`armkit._ompl.session`: one OMPL search at a time in the process.
     """
     with ompl_session(seed):
-        return _solve_seeded(robot, cm, scene, qs, goals, name, budget, resolution)
+        return _solve_seeded(robot, checker, qs, goals, name, budget, resolution)
 
 
-def _solve_seeded(robot, cm, scene, qs, goals, name, budget, resolution):
+def _solve_seeded(robot, checker, qs, goals, name, budget, resolution):
     """:func:`_solve` in its OMPL session."""
     from ompl import base as ob
     from ompl import geometric as og
 
-    from ..collision.motion import segment
-
     n = robot.nq
     space = ob.RealVectorStateSpace(n)
-    bounds = ob.RealVectorBounds(n)
     lo = np.where(robot.continuous, -np.pi, robot.qlim[0])
     hi = np.where(robot.continuous, np.pi, robot.qlim[1])
-    for i in range(n):
-        bounds.setLow(i, float(lo[i]))
-        bounds.setHigh(i, float(hi[i]))
-    space.setBounds(bounds)
-    ss = og.SimpleSetup(space)
-    si = ss.getSpaceInformation()
+    space.setBounds(box_bounds(lo, hi))
     count = [0]
 
     def as_q(s: Any) -> np.ndarray:
         return np.array([s[i] for i in range(n)])
 
-    free = cm._free_test(scene)
+    free = checker.free
 
     def valid(s: Any) -> bool:
         count[0] += 1
         return free(as_q(s))
 
-    class Motion(ob.MotionValidator):
-        def checkMotion(self, s1: Any, s2: Any) -> bool:
-            # s1 is a tree state (valid); RRT-Connect leaves s2 to this check
-            b = as_q(s2)
-            count[0] += 1
-            if not free(b):
-                return False
-            check = segment(cm, as_q(s1), b, scene, resolution, ends=False, pairs=False)
-            count[0] += check.states
-            return check.free
+    def motion(s1: Any, s2: Any) -> bool:
+        b = as_q(s2)  # s1 is a tree state (valid)
+        count[0] += 1
+        if not free(b):
+            return False
+        check = segment(checker, as_q(s1), b, resolution, ends=False, pairs=False)
+        count[0] += check.states
+        return check.free
 
-    ss.setStateValidityChecker(valid)
-    motion = Motion(si)
-    si.setMotionValidator(motion)
+    ss, validator = simple_setup(space, valid, motion)
+    si = ss.getSpaceInformation()
     start = space.allocState()
     for i in range(n):
         start[i] = float(qs[i])
@@ -345,14 +331,12 @@ def _solve_seeded(robot, cm, scene, qs, goals, name, budget, resolution):
     sol = ss.getSolutionPath()
     path = np.array([as_q(sol.getState(i)) for i in range(sol.getStateCount())])
     ss.clear()
-    del motion, kept
+    del validator, kept
     return path, count[0], True
 
 
-def _timed(robot, cm, scene, path, resolution, vmax, amax, jmax):
+def _timed(robot, checker, path, resolution, vmax, amax, jmax):
     """Ruckig through the waypoints; re-timed to stop at each if the blend collides."""
-    from .. import trajectory as tj
-
     if vmax is None:  # the URDF's limits, or 1 rad/s if it lacks any
         limits = robot.velocity_limit
         vmax = limits if np.all(np.isfinite(limits)) else 1.0
@@ -367,7 +351,7 @@ def _timed(robot, cm, scene, path, resolution, vmax, amax, jmax):
         robot=robot,
         dt=0.01,
     )
-    if _trajectory_free(cm, scene, traj, resolution):
+    if polyline(checker, traj.q, resolution):  # every sample and the motion between
         return traj, False
     return _straight(robot, path, vmax, amax, jmax), True
 
@@ -378,8 +362,6 @@ def _straight(robot, path, vmax, amax, jmax):
     Each lasts the shortest T meeting the limits: a quintic over D peaks at 15 D / (8 T) in
     velocity, 10 √3 D / (3 T²) in acceleration and 60 D / T³ in jerk.
     """
-    from .. import trajectory as tj
-
     n = robot.nq
     v = np.broadcast_to(np.asarray(vmax, dtype=float), (n,))  # resolved by _timed
     a = np.broadcast_to(np.asarray(amax, dtype=float), (n,))
@@ -395,10 +377,3 @@ def _straight(robot, path, vmax, amax, jmax):
         )
         pieces.append(tj.quintic(q0, q1, T, dt=0.01))
     return tj.concatenate(pieces)
-
-
-def _trajectory_free(cm, scene, traj, resolution) -> bool:
-    """Every sample of the trajectory, and the motion between samples, is collision-free."""
-    from ..collision.motion import polyline
-
-    return polyline(cm, traj.q, scene, resolution)

@@ -85,8 +85,8 @@ def test_every_check_calls_the_goal_in_collision(robot):
     assert cm.in_collision(GOAL, scene)  # first, on a fresh checker (the C kernel's path)
     assert ("panda_hand", "obj1") in cm.collisions(GOAL, scene)
     assert cm.in_collision_batch(np.array([GOAL]), scene).tolist() == [True]
-    assert not cm._free_test(scene)(np.array(GOAL))
-    assert cm._first_hit(scene)(np.array(GOAL))  # coal's broad phase alone
+    assert not cm.checks(scene).free(np.array(GOAL))
+    assert cm.checks(scene).hit_test()(np.array(GOAL))  # coal's broad phase alone
     rng = np.random.default_rng(3)  # after other queries too
     for _ in range(200):
         cm.in_collision(robot.random_q(rng), scene)

@@ -75,7 +75,7 @@ def test_queries_agree_with_a_plain_pinocchio_check_of_the_same_pairs():
 
 def plain_pair_loop(cm, q, scene):
     """Every checked pair tested one by one (no broad phase): the reference answer."""
-    geom, data, _ = cm._checker(scene)
+    geom, data, _ = cm.checks(scene).geometry
     model = cm.km.model
     return bool(pin.computeCollisions(model, model.createData(), geom, data, q, False))
 

@@ -101,13 +101,13 @@ def test_checks_give_the_meshes_answers():
     scene.add_cylinder("post", 0.03, 1.0, SE3.Trans(0.3, 0.3, 0.5))
     model = robot.model.model
     data = model.createData()
-    geom, gdata, _ = cm._checker(scene)
+    geom, gdata, _ = cm.checks(scene).geometry
     rng = np.random.default_rng(21)
-    padded = cm._first_hit(scene, 0.02)
+    padded = cm.checks(scene).hit_test(0.02)
     for k in range(600):
         q = robot.random_q(rng)
         truth = pin.computeCollisions(model, data, geom, gdata, q, True)
         assert cm.in_collision(q, scene) == truth
-        assert cm._first_hit(scene)(q) == truth
+        assert cm.checks(scene).hit_test()(q) == truth
         if k < 40 and not truth and not padded(q):  # clear by 2 cm
             assert cm.distance(q, scene, "meshes").distance >= 0.02 - 1e-9

@@ -46,14 +46,14 @@ def reference(robot, scene):
             else collision_model._held_object(cm, obj)
         )
         geom.addGeometryObject(go)
-    names = list(cm._link) + scene.names
-    wanted = set(cm._entry(scene).names)  # the pairs armkit checks, by name
-    n_robot = len(cm._link)
+    names = list(cm.geometry_links) + scene.names
+    wanted = set(cm.checks(scene).names)  # the pairs armkit checks, by name
+    n_robot = len(cm.geometry_links)
     for i in range(len(names)):
         for j in range(i + 1, len(names)):
             if (names[i], names[j]) in wanted and (i >= n_robot or j >= n_robot):
                 geom.addCollisionPair(pin.CollisionPair(i, j))
-    for i, j in cm._pairs:
+    for i, j in cm.pair_indices:
         geom.addCollisionPair(pin.CollisionPair(i, j))
     return geom, geom.createData(), names
 
@@ -63,7 +63,7 @@ def test_blocks_give_the_one_model_answers(held):
     robot = Robot.load("puma560")
     scene = crowded_scene(held)
     cm = robot.collision
-    assert len(cm._entry(scene).blocks) == 3
+    assert cm.checks(scene).blocks == 3
     geom, gdata, names = reference(robot, scene)
     model, data = robot.model.model, robot.model.model.createData()
     rng = np.random.default_rng(9)
@@ -99,8 +99,8 @@ def test_no_model_grows_with_the_scene():
     s.add_sphere("held", 0.02)
     s.attach("held", "tool", SE3.Trans(0, 0, 0.05))
     cm = robot.collision
-    c = cm._entry(s)
-    n_robot = len(cm._link)
+    c = collision_model._with_scene(cm, s)  # the function that builds the blocks
+    n_robot = len(cm.geometry_links)
     assert len(c.blocks) == 5
     assert all(b.geom.ngeoms <= n_robot + 1 + collision_model.BLOCK for b in c.blocks)
     assert sum(len(b.pairs) for b in c.blocks) == len(c.names) == len(c.where)

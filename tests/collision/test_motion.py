@@ -34,7 +34,7 @@ def test_no_geometry_point_travels_farther_than_the_motion_bound(name):
     steps along the segment."""
     robot = Robot.load(name)
     cm = robot.collision
-    reach = np.where(robot.model.prismatic, 1.0, cm._reach(None))
+    reach = np.where(robot.model.prismatic, 1.0, cm.checks(None).reach)
     rng = np.random.default_rng(14)
     for _ in range(5):
         a, b = robot.random_q(rng), robot.random_q(rng)
@@ -78,7 +78,7 @@ def test_bad_motion_requests_raise():
 
 def _fine_collision(robot, scene, a, b, step=5e-4):
     """Plain Pinocchio checks (not armkit's) at joint steps of at most ``step`` rad."""
-    geom, gdata, _ = robot.collision._checker(scene)
+    geom, gdata, _ = robot.collision.checks(scene).geometry
     model = robot.model.model
     data = model.createData()
     n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))

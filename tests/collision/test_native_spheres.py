@@ -65,16 +65,16 @@ def test_c_flags_exactly_what_the_brute_force_finds(name, monkeypatch):
     robot = Robot.load(name)
     cm, sm = robot.collision, robot.collision.spheres
     s = scene()
-    obstacles = cm._entry(s).obstacles(s)
+    obstacles = cm.checks(s).obstacles
     rng = np.random.default_rng(21)
     Q = np.array([robot.random_q(rng) for _ in range(300)])
-    fast = cm._sphere_candidates(Q, s)
+    fast = cm.checks(s).sphere_candidates(Q)
     margins = np.array([brute_force_margin(robot, sm, obstacles, q) for q in Q])
     clear = np.abs(margins) > 1e-9
     np.testing.assert_array_equal(fast[clear], margins[clear] < 0)
     assert 0.05 < fast.mean() < 0.95  # both answers occur
     monkeypatch.setattr(spheres_module, "_C", None)
-    slow = cm._sphere_candidates(Q, s)  # the float32 kernel, radii grown: a superset
+    slow = cm.checks(s).sphere_candidates(Q)  # the float32 kernel, radii grown: a superset
     assert not np.any(fast & ~slow)
     assert np.all(margins[slow & ~fast] < 1e-4)
 
@@ -84,11 +84,11 @@ def test_c_checks_the_robot_alone_and_an_empty_batch():
     cm, sm = robot.collision, robot.collision.spheres
     rng = np.random.default_rng(22)
     Q = np.array([robot.random_q(rng) for _ in range(200)])
-    fast = cm._sphere_candidates(Q, None)
+    fast = cm.checks(None).sphere_candidates(Q)
     margins = np.array([brute_force_margin(robot, sm, [], q) for q in Q])
     clear = np.abs(margins) > 1e-9
     np.testing.assert_array_equal(fast[clear], margins[clear] < 0)
-    assert cm._sphere_candidates(Q[:0], None).shape == (0,)
+    assert cm.checks(None).sphere_candidates(Q[:0]).shape == (0,)
 
 
 def test_the_kernel_refuses_arrays_that_do_not_fit():
@@ -116,7 +116,7 @@ def test_sphere_clearance_certifies_the_margin_on_the_meshes():
     robot = Robot.load("puma560")
     cm = robot.collision
     s = scene()
-    clear = cm._sphere_checker(s).clear
+    clear = cm.checks(s).sphere_checker.clear
     rng = np.random.default_rng(23)
     certified = 0
     for _ in range(150):
@@ -138,7 +138,7 @@ def test_batch_and_single_checks_agree_with_the_meshes_alone(monkeypatch):
     single = [robot.in_collision(q, s) for q in Q]
     monkeypatch.setattr(spheres_module, "_C", None)
     robot2 = Robot.load("kr5")  # a fresh collision model, without the kernel
-    slow = np.array([robot2.collision._first_hit(s)(q) for q in Q])
+    slow = np.array([robot2.collision.checks(s).hit_test()(q) for q in Q])
     np.testing.assert_array_equal(fast, slow)
     np.testing.assert_array_equal(single, slow)
     assert 0 < slow.sum() < len(Q)
@@ -157,11 +157,11 @@ def test_the_c_bisection_checks_motions_exactly_as_the_python_one(name):
         a = robot.random_q(rng)
         b = a + rng.uniform(0.05, 0.6) * (robot.random_q(rng) - a)
         for res, ends in ((0.01, False), (0.002, True)):
-            t = _tests(cm, s, res)
-            fast = segment(cm, a, b, s, res, ends=ends)
+            t = _tests(cm.checks(s), res)
+            fast = segment(cm.checks(s), a, b, res, ends=ends)
             native, t.native = t.native, None
             try:
-                slow = segment(cm, a, b, s, res, ends=ends)
+                slow = segment(cm.checks(s), a, b, res, ends=ends)
             finally:
                 t.native = native
             assert native is not None
@@ -184,8 +184,8 @@ def test_uncleared_lists_every_pair_the_meshes_find_within_the_margin():
     """
     robot = Robot.load("puma560")
     cm, s = robot.collision, scene()
-    checker, tests = cm._pair_tests(s)
-    names = cm._checker(s)[2]
+    checker, tests = cm.checks(s).pair_tests
+    names = cm.checks(s).geometry[2]
     rng = np.random.default_rng(26)
     listed = 0
     for _ in range(150):
@@ -194,7 +194,7 @@ def test_uncleared_lists_every_pair_the_meshes_find_within_the_margin():
             n = checker.uncleared(q, margin, tests.codes)
             codes = tests.codes[:n].tolist()
             assert len(set(codes)) == n and all(0 <= k < len(names) for k in codes)
-            assert set(cm._pairs_at(q, s, margin)) <= {names[k] for k in codes}
+            assert set(cm.checks(s).pairs_at(q, margin)) <= {names[k] for k in codes}
             if checker.clear(q, margin):  # GJK may clear more pairs than the spheres
                 assert n == 0
             listed += n
@@ -211,15 +211,15 @@ def test_motion_checks_on_the_uncleared_pairs_equal_the_broad_phase(name, monkey
     robot, plain = Robot.load(name), Robot.load(name)
     s = scene()
     cm = robot.collision
-    monkeypatch.setattr(plain.collision, "_pair_tests", lambda scene: None)
-    assert _tests(cm, s, 0.01).native is not None
-    assert _tests(plain.collision, s, 0.01).native is None
+    monkeypatch.setattr(plain.collision.checks(s), "pair_tests", None)  # no kernel there
+    assert _tests(cm.checks(s), 0.01).native is not None
+    assert _tests(plain.collision.checks(s), 0.01).native is None
     rng = np.random.default_rng(27)
     for _ in range(40):
         a = robot.random_q(rng)
         b = a + rng.uniform(0.05, 0.6) * (robot.random_q(rng) - a)
-        fast = segment(cm, a, b, s, 0.01)
-        slow = segment(plain.collision, a, b, s, 0.01)
+        fast = segment(cm.checks(s), a, b, 0.01)
+        slow = segment(plain.collision.checks(s), a, b, 0.01)
         assert (fast.free, fast.s, fast.states, fast.pairs) == (
             slow.free,
             slow.s,
@@ -232,7 +232,7 @@ def checking_geometry(cm, s):
     """The scene checker's geometry with each robot mesh replaced by its hull (GJK's shapes)."""
     from armkit.collision.hulls import robot_hulls
 
-    geom = cm._checker(s)[0]
+    geom = cm.checks(s).geometry[0]
     hulls = robot_hulls(cm)
     out = pin.GeometryModel()
     for k, o in enumerate(geom.geometryObjects):
@@ -251,7 +251,7 @@ def test_gjk_verdicts_agree_with_coal_distances(name):
     geometry (hulls, boxes, cylinders; and the scene's box, sphere and cylinder)."""
     robot = Robot.load(name)
     cm, s = robot.collision, scene()
-    checker, tests = cm._pair_tests(s)
+    checker, tests = cm.checks(s).pair_tests
     fast = checking_geometry(cm, s)
     data = fast.createData()
     model, mdata = robot.model.model, robot.model.model.createData()
@@ -280,7 +280,7 @@ def test_hill_climbing_supports_are_the_farthest_hull_vertices():
 
     robot = Robot.load("panda")
     cm = robot.collision
-    checker = cm._sphere_checker(None)
+    checker = cm.checks(None).sphere_checker
     shapes, verts, _, _ = _convex_shapes(cm)
     model, data = robot.model.model, robot.model.model.createData()
     rng = np.random.default_rng(29)

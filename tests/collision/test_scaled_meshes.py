@@ -96,7 +96,7 @@ def test_a_mesh_obstacle_is_checked_on_its_mesh(tmp_path):
     scene = Scene()
     scene.add_mesh("block", tmp_path / "cube.stl", SE3.Trans(0.45, 0.0, 0.3), scale=0.3)
     cm = robot.collision
-    geom, gdata, _ = cm._checker(scene)
+    geom, gdata, _ = cm.checks(scene).geometry
     model, mdata = robot.model.model, robot.model.model.createData()
     rng = np.random.default_rng(4)
     Q = np.array([robot.random_q(rng) for _ in range(300)])

@@ -61,7 +61,7 @@ def test_spheres_never_clear_a_mesh_collision():
     scene.add_cylinder("post", 0.05, 1.0, SE3.Trans(-0.3, 0.3, 0.5))
     rng = np.random.default_rng(16)
     Q = np.array([robot.random_q(rng) for _ in range(400)])
-    flagged = cm._sphere_candidates(Q, scene)
+    flagged = cm.checks(scene).sphere_candidates(Q)
     mesh = robot.in_collision_batch(Q, scene)
     assert not np.any(mesh & ~flagged)  # a state the spheres clear is free on the meshes
     assert flagged.mean() < 0.9  # and the spheres do clear states
@@ -74,7 +74,7 @@ def test_a_free_motion_check_is_free_on_a_fine_plain_mesh_check():
     scene.add_box("wall", (0.05, 1.0, 1.0), SE3.Trans(0.45, 0.0, 0.4))
     rng = np.random.default_rng(17)
     model, data = robot.model.model, robot.model.model.createData()
-    geom, gdata, _ = cm._checker(scene)
+    geom, gdata, _ = cm.checks(scene).geometry
     for _ in range(20):
         a, b = robot.random_q(rng), robot.random_q(rng)
         check = robot.check_motion(a, b, scene, 0.02)

@@ -1,0 +1,279 @@
+"""The collision checks of one robot in one scene: the interface solvers and planners use.
+
+:meth:`CollisionModel.checks(scene) <armkit.collision.CollisionModel.checks>` validates the
+scene and returns its :class:`Checks`, cached with the scene's collision structures (one per
+scene state and thread). Everything here takes configurations that are already validated
+(armkit's solvers and planners check them once per call, not once per test).
+
+The tests, fastest first (:mod:`armkit.collision.model` has the method):
+
+- the sphere model and GJK (:mod:`.narrow`), when the kernels are compiled and the scene holds
+  no parts: most configurations are certified free in a microsecond or two;
+- coal's narrow phase on the meshes for the pairs they leave;
+- without the kernels, coal's broad phase on the meshes (:meth:`Checks.hit_test`).
+
+Every answer is the meshes'.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pinocchio as pin
+
+from ..errors import NotSupported
+from .motion import joint_reach
+from .narrow import PairTests
+
+if TYPE_CHECKING:
+    from .model import CollisionModel, _Checker
+    from .scene import Scene
+
+#: ``q -> bool`` on a validated configuration (nq,).
+QTest = Callable[[np.ndarray], bool]
+
+
+class Checks:
+    """The checks of one collision model with one scene (or alone), on validated ``q``.
+
+    One thread's: the structures it works on are the calling thread's (make one per thread
+    with ``cm.checks(scene)``; it is cached, so that costs a dictionary lookup).
+
+    Attributes:
+        cm: The collision model.
+        scene: The scene, or None for the robot alone.
+        names: The checked pairs, as (link or object, link or object) names, in the order
+            the sphere kernel's codes and :meth:`pairs_at` follow.
+    """
+
+    def __init__(self, cm: CollisionModel, scene: Scene | None, entry: _Checker):
+        self.cm = cm
+        self.scene = scene
+        self.names = entry.names
+        self._entry = entry
+
+    # ------------------------------------------------------------ yes or no
+    @cached_property
+    def free(self) -> QTest:
+        """``q -> free of collision?``: the spheres and GJK first, then coal on the meshes."""
+        hit = self.hit_test()
+        if hit is None:
+            return lambda q: True
+        narrowed = self.narrowed
+        if narrowed is None:
+            return lambda q: not hit(q)
+        return lambda q: not narrowed(q)
+
+    def in_collision(self, q: np.ndarray) -> bool:
+        """True if some checked pair intersects at ``q`` (stops at the first)."""
+        return not self.free(q)
+
+    def free_with_clearance(self, clearance: float) -> QTest:
+        """``q -> free and at least clearance [m] from a collision`` (the meshes' distance)."""
+        if clearance == 0.0:
+            return self.free
+        hit, cm, scene = self.hit_test(), self.cm, self.scene
+
+        def free(q: np.ndarray) -> bool:
+            if hit is not None and hit(q):
+                return False
+            return cm.distance(q, scene, "meshes").distance >= clearance
+
+        return free
+
+    def hit_test(self, margin: float = 0.0) -> QTest | None:
+        """``q -> in collision?`` on the meshes alone, or None when nothing is checked.
+
+        Through coal's naive broad phase (Pinocchio's ``BroadPhaseManager``): it tests the
+        axis-aligned boxes of the checked pairs and runs the narrow phase only where two
+        boxes overlap -- the same pairs and the same answer as the plain pair loop, about five
+        times faster on the Panda (see benchmarks/planning.py). With ``margin`` > 0 a pair
+        counts as colliding when closer than ``margin`` [m] (coal's security margin; the
+        manager inflates the boxes by it). One manager per margin, built on first use.
+        """
+        c = self._entry
+        if not c.names:
+            return None
+        fn = c.hits.get(margin)
+        if fn is None:
+            if len(c.hits) > 64:
+                c.hits.clear()
+            fn = c.hits[margin] = self._broad_phase(margin)
+        return fn
+
+    def _broad_phase(self, margin: float) -> QTest:
+        """The broad-phase test of one margin, one manager per block of the checker.
+
+        At margin 0 on the block's own GeometryData (every user of it places the geometry
+        first; a GeometryData costs about 6 kB and 7 µs per pair), at others on one of its own.
+        """
+        c, km = self._entry, self.cm.km
+        model, mdata, cc = km.model, self.cm.model_data, pin.computeCollisions
+        datas = [b.data if not margin else data_with_margin(b.geom, margin) for b in c.blocks]
+        managers = [
+            pin.BroadPhaseManager_NaiveCollisionManager(model, b.geom, data)
+            for b, data in zip(c.blocks, datas, strict=True)
+        ]
+        if len(managers) == 1:
+            (manager,) = managers
+
+            def hit(q: np.ndarray, _keep: tuple = (c, datas)) -> bool:  # _keep: the geometry
+                return bool(cc(model, mdata, manager, q, True))  # the manager points into
+
+            return hit
+
+        def hit_any(q: np.ndarray, _keep: tuple = (c, datas)) -> bool:
+            return any(cc(model, mdata, m, q, True) for m in managers)
+
+        return hit_any
+
+    @cached_property
+    def narrowed(self) -> QTest | None:
+        """``q -> in collision?`` on the spheres and GJK, then coal on the pairs they leave.
+
+        The same answer as :meth:`hit_test` (see :mod:`armkit.collision.narrow`); None where
+        :attr:`pair_tests` is.
+        """
+        found = self.pair_tests
+        if found is None:
+            return None
+        checker, tests = found
+        uncleared, codes = checker.uncleared, tests.codes
+
+        def hit(q: np.ndarray) -> bool:
+            n = uncleared(q, 0.0, codes)
+            if not n:
+                return False
+            tests.place(q)
+            return tests.hit(n, 0.0)
+
+        return hit
+
+    # ------------------------------------------------------------ which pairs
+    def pairs_at(self, q: np.ndarray, margin: float = 0.0) -> list[tuple[str, str]]:
+        """The checked pairs in collision at ``q``, or closer than ``margin`` [m] (by name).
+
+        In the checker's pair order, each (link or object) name pair once.
+        """
+        c = self._entry
+        if not c.names:
+            return []
+        km, mdata = self.cm.km, self.cm.model_data
+        found = []
+        for b in c.blocks:
+            data = data_with_margin(b.geom, margin) if margin else b.data
+            pin.computeCollisions(km.model, mdata, b.geom, data, q, False)
+            found += [b.pairs[j] for j, r in enumerate(data.collisionResults) if r.isCollision()]
+        return list(dict.fromkeys(c.names[k] for k in sorted(found)))  # a link may have several
+
+    def nearest_on_meshes(self, q: np.ndarray) -> tuple[float, tuple[str, str], Any]:
+        """(distance [m], pair names, coal's DistanceResult) of the closest checked pair.
+
+        coal's exact distance on the collision geometry (0 or less for pairs in contact).
+
+        Raises:
+            NotSupported: Nothing is checked.
+        """
+        c, km, mdata = self._entry, self.cm.km, self.cm.model_data
+        best: tuple[float, int, Any] | None = None
+        for b in c.blocks:
+            pin.computeDistances(km.model, mdata, b.geom, b.data, q)
+            for j, r in enumerate(b.data.distanceResults):
+                if best is None or (r.min_distance, b.pairs[j]) < best[:2]:
+                    best = (r.min_distance, b.pairs[j], r)
+        if best is None:
+            raise NotSupported("no pair is checked: there is no nearest pair")
+        return float(best[0]), c.names[best[1]], best[2]
+
+    # ------------------------------------------------------------ the sphere model
+    @cached_property
+    def obstacles(self) -> list:
+        """The scene's free objects for the sphere model (meshes loaded once); ``[]`` alone."""
+        return [] if self.scene is None else self._entry.obstacles(self.scene)
+
+    @cached_property
+    def spheres_apply(self) -> bool:
+        """False for a scene that holds parts: they are not in the sphere model."""
+        return self.scene is None or all(o.attached_to is None for o in self.scene)
+
+    def sphere_candidates(self, Q: np.ndarray) -> np.ndarray | None:
+        """(N,) rows of ``Q`` (N, nq) the sphere model cannot clear, or None (held parts)."""
+        if not self.spheres_apply:
+            return None
+        return self.cm.spheres.candidates(Q, self.obstacles, key=self._entry)
+
+    @cached_property
+    def sphere_checker(self) -> Any:
+        """The C kernel's sphere ``Checker`` for the scene, or None.
+
+        Its ``clear(q, margin)`` is True where the spheres certify every checked pair
+        ``margin`` [m] apart (then so is the geometry, which the spheres contain; False says
+        nothing), ``uncleared`` lists the pairs neither they nor GJK certify (:mod:`.narrow`).
+        None when the C kernel is not compiled, or the scene holds parts the spheres do not
+        model.
+        """
+        if not self.spheres_apply:
+            return None
+        return self.cm.spheres.checker(self._entry, self.obstacles)
+
+    @cached_property
+    def pair_tests(self) -> tuple[Any, PairTests] | None:
+        """(the sphere ``Checker``, coal's narrow phase on its uncleared pairs), or None.
+
+        None where the spheres do not apply (see :attr:`sphere_checker`) or nothing is
+        checked; both built once per scene state.
+        """
+        checker = self.sphere_checker
+        c = self._entry
+        if checker is None or not c.names:
+            return None
+        if c.pair_tests is None:
+            c.pair_tests = PairTests(self.cm.km.model, c.blocks, c.where, len(c.names))
+        return checker, c.pair_tests
+
+    # ------------------------------------------------------------ for motion checks
+    @property
+    def reach(self) -> np.ndarray:
+        """Per joint, a bound [m] on the distance from its axis to any geometry it moves."""
+        c = self._entry
+        if c.reach is None:
+            c.reach = joint_reach(self.cm.km.model, c.blocks[0].geom)  # the robot is in each
+        return c.reach
+
+    @property
+    def motion_tests(self) -> dict:
+        """The motion checks' tests by resolution (:mod:`.motion` keeps them here)."""
+        return self._entry.tests
+
+    # ------------------------------------------------------------ for references
+    @property
+    def blocks(self) -> int:
+        """How many GeometryModels the pairs are spread over (see ``model._with_scene``)."""
+        return len(self._entry.blocks)
+
+    @property
+    def geometry(self) -> tuple[Any, Any, list[tuple[str, str]]]:
+        """(GeometryModel, GeometryData, pair names): for references that test every pair.
+
+        Raises:
+            NotSupported: The scene has more than ``BLOCK`` free objects, so several models.
+        """
+        c = self._entry
+        if len(c.blocks) != 1:
+            raise NotSupported(f"the scene's {len(c.blocks)} blocks have no single model")
+        return c.geom, c.data, c.names
+
+    def __repr__(self) -> str:
+        where = "alone" if self.scene is None else f"with {len(self.scene)} scene objects"
+        return f"Checks({self.cm.km.name!r} {where}, {len(self.names)} pairs)"
+
+
+def data_with_margin(geom: Any, margin: float) -> Any:
+    """A new GeometryData of ``geom`` whose pairs collide when closer than ``margin`` [m]."""
+    data = geom.createData()
+    for request in data.collisionRequests:
+        request.security_margin = margin
+    return data
