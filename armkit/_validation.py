@@ -178,6 +178,17 @@ def as_points(x: object, dim: int, name: str) -> tuple[np.ndarray, bool]:
     )
 
 
+def as_count(x: object, name: str, most: int = 10_000) -> int:
+    """An integer in ``[1, most]`` (a number of samples, candidates, steps).
+
+    Raises:
+        InvalidInput: Not an integer (bool excluded), or outside the range.
+    """
+    if not isinstance(x, (int, np.integer)) or isinstance(x, bool) or not 1 <= x <= most:
+        raise InvalidInput(f"{name} must be an integer in [1, {most}], got {x!r:.80}")
+    return int(x)
+
+
 def check_choice(value: object, allowed: Sequence[str], name: str) -> str:
     """Return ``value`` if it is one of ``allowed`` strings, else raise :class:`InvalidInput`.
 

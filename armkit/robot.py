@@ -1,7 +1,9 @@
 """The :class:`Robot` facade: one object for a robot arm, whatever it was built from.
 
-The work lives in :mod:`armkit.kinematics` (and, later, :mod:`armkit.ik`); ``Robot`` validates
-nothing itself and adds no math, it only holds the model and forwards.
+The work lives in :mod:`armkit.kinematics`, :mod:`armkit.ik` and :mod:`armkit.collision`;
+``Robot`` validates nothing itself and adds no math, it only holds the model and forwards.
+:mod:`armkit.collision` (coal's meshes, the scene files' YAML) is imported on first use, at this
+package boundary: FK and IK do not pay for it.
 """
 
 from __future__ import annotations
@@ -14,21 +16,22 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import kinematics as _kin
-from ._parallel import resolve_backend, run_chunks
 from ._validation import as_scalar
 from .errors import InvalidInput, RobotNotFound
-from .kinematics.forward import fk_chunk
+from .ik import solve_ik
+from .ik.analytic import closed_form_solver, solve_analytic
+from .ik.path import ik_batch, ik_path
+from .ik.rrmc import ResolvedRateController
 from .kinematics.measures import Ellipsoid
 from .models import erd as _erd
 from .models.dh import DHRobot
-from .models.library import BUNDLED
+from .models.library import BUNDLED, urdf_path
 from .models.model import KinematicModel
 from .spatial import SE3
 
 if TYPE_CHECKING:
     from .collision import CollisionModel, Distance, MotionCheck, Scene
     from .ik import AnalyticSolution, IKPathResult, IKResult
-    from .ik.rrmc import ResolvedRateController
 
 
 def _read_urdf(path_or_string: str | Path) -> tuple[str, str | None]:
@@ -219,8 +222,6 @@ class Robot:
         drift); a cheap guard compares its FK with the table's own DH product at two
         configurations, and a file that disagrees (edited, or stale) is written anew.
         """
-        from .models.library import urdf_path
-
         path = urdf_path(name)
         if path.is_file():
             km = KinematicModel(path.read_text(encoding="utf-8"), tool_frame="tool")
@@ -343,22 +344,15 @@ class Robot:
         Raises:
             InvalidInput: Bad ``Q``, frame or back end.
         """
-        backend = resolve_backend(backend, client, workers)
-        if backend == "serial" and chunk_size is None:
-            return _kin.fk_batch(self._km, Q, frame)
-        Qv = self._km.check_Q(Q)
-        fid = self._km.frame_id(frame) if frame is not None else None
-        rows = run_chunks(
-            fk_chunk,
-            list(Qv),
-            {"model": self._km.init_args(), "frame": None if fid is None else frame},
+        return _kin.fk_batch(
+            self._km,
+            Q,
+            frame,
             backend=backend,
             client=client,
+            chunk_size=chunk_size,
             workers=workers,
-            size=chunk_size,
-            label="FK",
         )
-        return np.array(rows).reshape(-1, 4, 4)
 
     def jacobian(self, q: object, frame: str | None = None, reference: str = "world") -> np.ndarray:
         """Geometric Jacobian (6, nv), rows ``[v; ω]``; ``reference`` "world" or "local"."""
@@ -530,15 +524,13 @@ class Robot:
         Raises:
             InvalidInput: Bad target, q0, scene or options (see :func:`armkit.ik.solve_ik`).
         """
-        from .ik import solve_ik
-
         clearance = as_scalar(margin, "margin")
         if not 0.0 <= clearance <= 10.0:
             raise InvalidInput(f"margin must be in [0, 10] m, got {clearance}")
         if scene is None and not collision_free and clearance == 0.0:
             return solve_ik(self._km, target, q0, frame, **options)
         cm = self.collision
-        free = cm._free_test(scene, clearance)  # validates the scene before the solve
+        free = cm.checks(scene).free_with_clearance(clearance)  # validates the scene first
         res = solve_ik(self._km, target, q0, frame, feasible=free, **options)
         if res.reason == "in collision":
             import dataclasses
@@ -548,8 +540,6 @@ class Robot:
 
     def _analytic_solver(self):
         """The closed-form solver of this robot's tool frame, or None (cached on the model)."""
-        from .ik.analytic import closed_form_solver
-
         return closed_form_solver(self._km)
 
     def ik_batch(
@@ -580,26 +570,8 @@ class Robot:
             NotSupported: ``backend="dask"`` without dask installed.
             SolverError: Workers could not start, or a chunk failed twice (its indices named).
         """
-        from .ik.path import batch_jobs, ik_batch, ik_chunk, ik_rows
-
-        if options.get("analytic", True) is True:
-            options["analytic"] = self._analytic_solver() or False
-        workers = options.pop("workers", None)
-        named, backend = backend, resolve_backend(backend, client, workers)
-        if named is None and client is None and chunk_size is None:  # here, or a plain pool
-            return ik_batch(self._km, targets, q0, workers=workers or 0, **options)
-        progress = options.pop("progress", False)
-        shared, jobs = batch_jobs(self._km, targets, q0, options)
-        return run_chunks(
-            ik_chunk,
-            ik_rows(jobs, self._km.nq),
-            {"model": self._km.init_args(), "options": shared},
-            backend=backend,
-            client=client,
-            workers=workers,
-            size=chunk_size,
-            progress=bool(progress),
-            label="IK",
+        return ik_batch(
+            self._km, targets, q0, backend=backend, client=client, chunk_size=chunk_size, **options
         )
 
     def ik_path(
@@ -613,12 +585,10 @@ class Robot:
         Raises:
             InvalidInput: Bad poses, q0, scene or options.
         """
-        from .ik.path import ik_path
-
         if scene is None:
             return ik_path(self._km, poses, q0, **options)
         cm = self.collision
-        res = ik_path(self._km, poses, q0, feasible=cm._free_test(scene), **options)
+        res = ik_path(self._km, poses, q0, feasible=cm.checks(scene).free, **options)
         bad = [k for k, r in enumerate(res.results) if r.reason == "in collision"]
         if not bad:
             return res
@@ -641,14 +611,10 @@ class Robot:
         Raises:
             NotSupported: This robot has no closed-form solver.
         """
-        from .ik.analytic import solve_analytic
-
         return solve_analytic(self._km, target, within_limits=within_limits)
 
     def resolved_rate(self, goal: SE3, **options: Any) -> ResolvedRateController:
         """A resolved-rate motion controller toward ``goal`` (see :mod:`armkit.ik.rrmc`)."""
-        from .ik.rrmc import ResolvedRateController
-
         return ResolvedRateController(self._km, goal, **options)
 
     # ----------------------------------------------------------------- display

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InvalidInput
-from .exercises import EXERCISES, Exercise
+from .catalogue import EXERCISES, Exercise
 
 
 @dataclass(frozen=True)

@@ -136,35 +136,35 @@ def _is_puma(dh: DHRobot) -> bool:
     )
 
 
-def puma_rows(dh: DHRobot, T: np.ndarray) -> tuple[list[str], list[tuple[float, ...]]]:
+def puma_rows(
+    dh: DHRobot, T: np.ndarray, packed: np.ndarray | None = None
+) -> tuple[list[str], list[tuple[float, ...]]]:
     """Names and joint rows of the (up to) eight Puma560-type solutions for a 4x4 pose.
 
-    The method is in the module docstring; ``T`` is the 4x4 matrix of the target.
+    The method is in the module docstring; ``T`` is the 4x4 matrix of the target. ``packed``
+    is :func:`puma_constants` of ``dh``, when the caller keeps it (the fast form of
+    :func:`rows_form` does).
 
     At a wrist singularity (q₅ = 0) only q₄ + q₆ is defined; q₄ is then 0. Angles are wrapped
     into one turn; :func:`solve_analytic` lists every 2π copy inside the joint limits. The C
     kernel (``native/closedform.cpp``) runs the same steps when compiled; this is its reference.
     """
     if _C is not None:
-        return _C.puma_rows(_puma_packed(dh), c_float64(T))
+        return _C.puma_rows(puma_constants(dh) if packed is None else packed, c_float64(T))
     return _puma_rows_py(dh, T)
 
 
-def _puma_packed(dh: DHRobot) -> np.ndarray:
-    """The constants of ``native/closedform.cpp``'s puma_rows for ``dh`` (cached on it)."""
-    packed = dh.__dict__.get("_puma_packed")
-    if packed is None:
-        L = dh.links
-        base, tool = not _is_identity(dh.base), not _is_identity(dh.tool)
-        packed = np.concatenate(
-            [
-                [L[0].d, L[2].d, L[3].d, L[5].d, L[1].a, L[2].a, float(base), float(tool)],
-                dh.base.inverse()._T.ravel(),
-                dh.tool.inverse()._T.ravel(),
-            ]
-        )
-        dh._puma_packed = packed
-    return packed
+def puma_constants(dh: DHRobot) -> np.ndarray:
+    """The constants ``native/closedform.cpp``'s puma_rows reads for ``dh``, as one array."""
+    L = dh.links
+    base, tool = not _is_identity(dh.base), not _is_identity(dh.tool)
+    return np.concatenate(
+        [
+            [L[0].d, L[2].d, L[3].d, L[5].d, L[1].a, L[2].a, float(base), float(tool)],
+            dh.base.inverse()._T.ravel(),
+            dh.tool.inverse()._T.ravel(),
+        ]
+    )
 
 
 def _puma_rows_py(dh: DHRobot, T: np.ndarray) -> tuple[list[str], list[tuple[float, ...]]]:
@@ -572,7 +572,8 @@ def rows_form(solver: Callable[[SE3], list[AnalyticSolution]]) -> RowsSolver:
     if isinstance(solver, ThreeParallelSolver):
         return solver.solve_rows
     if isinstance(solver, partial) and solver.func is puma:
-        return partial(puma_rows, *solver.args)
+        (dh,) = solver.args
+        return partial(puma_rows, dh, packed=puma_constants(dh))
     return partial(_rows_of, solver)
 
 

@@ -43,6 +43,7 @@ import numpy as np
 
 from .._validation import as_rng, as_scalar, as_vector
 from ..errors import InvalidInput
+from ..kinematics import fk
 from ..models.model import KinematicModel, as_model
 from ..spatial import SE3
 from .analytic import RowsSolver, closed_form_rows, closed_form_solver, rows_form
@@ -654,8 +655,6 @@ def _result(
 
 def pose_error(km: KinematicModel, q: object, target: SE3, frame: str | None = None) -> np.ndarray:
     """``log6(T_target⁻¹ T(q))`` (6,), ``[v; ω]``: the error measure of the IK benchmark."""
-    from ..kinematics import fk
-
     if not isinstance(target, SE3):
         raise InvalidInput(f"target must be an SE3, got {type(target).__name__}")
     return (target.inverse() @ fk(km, q, frame)).log()

@@ -12,12 +12,18 @@ from .._validation import as_array, as_scalar, as_seed
 from ..errors import InvalidInput
 from ..models.model import KinematicModel, as_model, worker_model
 from ..spatial import SE3
+from .analytic import closed_form_solver
 from .numerical import solve_ik
 from .path_result import IKPathResult
 from .result import IKResult
 
 
-def _targets(poses: object, name: str) -> list[SE3]:
+def as_targets(poses: object, name: str) -> list[SE3]:
+    """A non-empty sequence of SE3 poses, as a list.
+
+    Raises:
+        InvalidInput: A single SE3, not a sequence, empty, or an element that is not an SE3.
+    """
     if isinstance(poses, SE3):
         raise InvalidInput(f"{name} must be a sequence of SE3 poses, got a single SE3")
     try:
@@ -37,50 +43,70 @@ def ik_batch(
     targets: Sequence[SE3],
     q0: object = None,
     *,
-    workers: int | None = 0,
+    backend: str | None = None,
+    client: Any = None,
+    chunk_size: int | None = None,
+    workers: int | None = None,
     progress: bool = False,
     **kwargs: Any,
 ) -> list[IKResult]:
     """Solve many independent targets; the same options as :func:`solve_ik`.
 
+    Each target is solved as :func:`solve_ik` would (closed form first where the model has
+    one), target k with seed ``rng + k`` (``rng`` an int), so the results do not depend on
+    where they are computed.
+
     Args:
         km: The model.
         targets: SE3 targets.
         q0: One (nq,) start for all, an (N, nq) array (one per target), or None.
-        workers: Worker processes (0 or None: solve in this process; the rule of every batch
-            call, :func:`armkit._parallel.resolve_backend`). Each worker rebuilds the model
-            from its URDF; results come back in order.
+        backend: ``"serial"`` (this process), ``"processes"`` (a pool of ``workers``
+            processes) or ``"dask"`` (``client``, else the current one, else a
+            ``LocalCluster`` closed afterwards); None: chosen by ``client`` and ``workers``
+            (:func:`armkit._parallel.resolve_backend`, the rule of every batch call).
+        client: A ``dask.distributed.Client``.
+        chunk_size: Targets per chunk sent to a worker (default: 1,000 to 100,000; a plain
+            pool of ``workers``, about 20 chunks per worker).
+        workers: None, the back end's default (this process without ``backend``, one per
+            core with one); 0, this process; N, N worker processes. Each worker rebuilds the
+            model from its URDF; results come back in order.
         progress: Print a progress bar on stderr.
         **kwargs: Passed to :func:`solve_ik` (``rng`` seeds each target as ``rng + k`` when it
-            is an int, so results do not depend on ``workers``).
+            is an int).
 
     Returns:
         One :class:`IKResult` per target, in order.
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
-        SolverError: The worker processes could not start or died (e.g. a script without an
-            ``if __name__ == "__main__":`` guard); the call never hangs.
+        InvalidInput: Bad targets, q0, options or back end (the message says which and what
+            is allowed).
+        NotSupported: ``backend="dask"`` without dask installed.
+        SolverError: The workers could not start or died (e.g. a script without an
+            ``if __name__ == "__main__":`` guard), or a chunk failed twice (its indices named);
+            the call never hangs.
     """
     km = as_model(km)
-    resolve_backend(None, None, workers)  # checks workers: None or 0 here, N >= 1 processes
+    where = resolve_backend(backend, client, workers)
+    if kwargs.get("analytic", True) is True:  # the solver once, shipped with each chunk
+        kwargs["analytic"] = closed_form_solver(km) or False
     options, jobs = batch_jobs(km, targets, q0, kwargs)
-    n = len(jobs)
-    if not workers:
-        bar = Progress(n, progress)
-        out = []
-        for T, s, seed in jobs:
-            out.append(solve_ik(km, SE3._trusted(T), s, **options, rng=seed))
-            bar.update()
-        return out
+    if backend is None and client is None and chunk_size is None:
+        if not workers:  # this process, no chunks
+            bar = Progress(len(jobs), progress)
+            out = []
+            for T, s, seed in jobs:
+                out.append(solve_ik(km, SE3._trusted(T), s, **options, rng=seed))
+                bar.update()
+            return out
+        chunk_size = max(1, len(jobs) // (workers * 20))  # a plain pool
     return run_chunks(
         ik_chunk,
         ik_rows(jobs, km.nq),
         {"model": km.init_args(), "options": options},
-        backend="processes",
+        backend=where,
+        client=client,
         workers=workers,
-        size=max(1, n // (workers * 20)),
+        size=chunk_size,
         progress=progress,
         label="IK",
     )
@@ -99,7 +125,7 @@ def batch_jobs(
     Raises:
         InvalidInput: Bad targets, q0 or rng.
     """
-    Ts = _targets(targets, "targets")
+    Ts = as_targets(targets, "targets")
     n = len(Ts)
     if q0 is None:
         starts: list[Any] = [None] * n
@@ -145,7 +171,7 @@ def ik_path(
             what is allowed).
     """
     km = as_model(km)
-    Ts = _targets(poses, "poses")
+    Ts = as_targets(poses, "poses")
     thr = as_scalar(jump_threshold, "jump_threshold")
     if thr <= 0:
         raise InvalidInput(f"jump_threshold must be > 0, got {thr}")

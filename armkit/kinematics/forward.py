@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from .._parallel import resolve_backend, run_chunks
 from ..errors import InvalidInput
 from ..models.model import KinematicModel, as_model, worker_model
 from ..spatial import SE3
@@ -76,18 +77,43 @@ def fk_frames(km: KinematicModel, q: object, frames: list[str]) -> dict[str, SE3
     }
 
 
-def fk_batch(km: KinematicModel, Q: object, frame: str | None = None) -> np.ndarray:
+def fk_batch(
+    km: KinematicModel,
+    Q: object,
+    frame: str | None = None,
+    *,
+    backend: str | None = None,
+    client: Any = None,
+    chunk_size: int | None = None,
+    workers: int | None = None,
+) -> np.ndarray:
     """``T_world_frame`` for each row of ``Q`` (N, nq), as an (N, 4, 4) array.
 
-    One validation for the whole batch, then a tight loop over Pinocchio calls.
+    In this process by default: one validation for the whole batch, then a tight loop over
+    Pinocchio calls. ``backend``, ``client``, ``chunk_size`` and ``workers`` send it out in
+    chunks instead, as :func:`armkit.ik.path.ik_batch` does (the rule of
+    :func:`armkit._parallel.resolve_backend`).
 
     Raises:
-        InvalidInput: Bad ``Q``.
+        InvalidInput: Bad ``Q`` or back end.
         FrameNotFound: Unknown frame.
     """
     km = as_model(km)
+    where = resolve_backend(backend, client, workers)
     Qv = km.check_Q(Q)
     fid = km.frame_id(frame)
+    if where != "serial" or chunk_size is not None:
+        rows = run_chunks(
+            fk_chunk,
+            list(Qv),
+            {"model": km.init_args(), "frame": frame},
+            backend=where,
+            client=client,
+            workers=workers,
+            size=chunk_size,
+            label="FK",
+        )
+        return np.array(rows).reshape(-1, 4, 4)
     model, data = km.model, km.data
     out = np.empty((Qv.shape[0], 4, 4))
     fkin, upd = pin.forwardKinematics, pin.updateFramePlacement

@@ -27,6 +27,7 @@ from .._validation import as_vector
 from ..errors import InvalidInput
 from ..spatial import SE3
 from ..spatial.se3 import as_se3
+from .urdf import dh_to_urdf
 
 
 def _finite(value: object, name: str, where: str) -> float:
@@ -290,8 +291,6 @@ class DHRobot:
 
     def to_urdf(self) -> str:
         """The URDF text of this robot (see :func:`armkit.models.urdf.dh_to_urdf`)."""
-        from .urdf import dh_to_urdf
-
         return dh_to_urdf(self)
 
     # ----------------------------------------------------------------- display

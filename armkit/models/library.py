@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
+from ..errors import RobotNotFound
 from ..spatial import SE3
 from .dh import DHLink, DHRobot
 
@@ -219,8 +220,6 @@ def urdf_path(name: str):
         RobotNotFound: ``name`` is not a bundled robot.
     """
     from pathlib import Path
-
-    from ..errors import RobotNotFound
 
     if name not in BUNDLED:
         raise RobotNotFound(name, BUNDLED)

@@ -24,6 +24,7 @@ import numpy as np
 
 from .._validation import as_scalar
 from ..errors import InvalidInput, NotSupported
+from ..mobile import PurePursuit, simulate
 from .grid import OccupancyGrid, as_grid
 from .path import NavPath
 
@@ -114,8 +115,6 @@ def drive(
         InvalidInput: Not a grid, an unsuccessful or too short path, or bad numbers.
         NotSupported: A path that reverses (Reeds-Shepp): pure pursuit drives forward.
     """
-    from ..mobile import PurePursuit, simulate
-
     as_grid(grid)
     if not isinstance(path, NavPath) or not path.success or len(path.points) < 2:
         raise InvalidInput("path must be a successful NavPath with at least two points")

@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from .._threads import serialized
-from .._validation import as_rng
+from .._validation import as_count, as_rng
 from ..errors import InvalidInput
 from .grid import OccupancyGrid, as_grid
 from .path import NavPath, failure
@@ -70,10 +70,8 @@ class PRMPlanner:
 
     def __init__(self, grid: OccupancyGrid, n_samples: int = 500, k: int = 10, rng: object = None):
         as_grid(grid)
-        for name, v, most in (("n_samples", n_samples, 10**6), ("k", k, 1000)):
-            if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or not 1 <= v <= most:
-                raise InvalidInput(f"{name} must be an integer in [1, {most}], got {v!r:.80}")
-        self.grid, self.n_samples, self.k = grid, int(n_samples), int(k)
+        self.grid = grid
+        self.n_samples, self.k = as_count(n_samples, "n_samples", 10**6), as_count(k, "k", 1000)
         self._rng = as_rng(rng)
         self.nodes: np.ndarray | None = None  # (n, 2) in cell coordinates
         self.edges: list[tuple[int, int]] = []

@@ -10,6 +10,7 @@ import numpy as np
 from .._validation import as_array, as_matrix, as_points, as_scalar, as_vector
 from ..errors import InvalidInput
 from . import _math
+from .se3 import SE3
 
 
 def wrap_angle(a: float | np.ndarray) -> float | np.ndarray:
@@ -148,8 +149,6 @@ class SE2:
 
     def to_se3(self):
         """The same pose in 3-D: translation ``(x, y, 0)``, rotation ``Rz(θ)``."""
-        from .se3 import SE3
-
         T = np.eye(4)
         c, s = math.cos(self._theta), math.sin(self._theta)
         T[:2, :2] = [[c, -s], [s, c]]

@@ -23,20 +23,18 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from .._validation import as_scalar
 from ..errors import InvalidInput, TrajectoryError
 from ..ik.track import track_poses
+from ..robot import Robot
 from ..spatial import SE3
 from ..spatial._math import skew, so3_log
 from . import ruckig_
 from .core import Piece, Trajectory, check_dt, hermite_evaluator, time_grid
-
-if TYPE_CHECKING:
-    from ..robot import Robot
 
 
 @dataclass(frozen=True)
@@ -141,8 +139,6 @@ def cartesian(
         TrajectoryError: IK fails at some sample (the pose leaves the workspace or the limits
             block it), or joint speed limits cannot be met after ``max_retime`` slow-downs.
     """
-    from ..robot import Robot
-
     if not isinstance(robot, Robot):
         raise InvalidInput(f"robot must be a Robot, got {type(robot).__name__}")
     km = robot.model

@@ -2,17 +2,13 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from .._validation import as_array, as_matrix, as_vector
 from ..errors import InvalidInput, TrajectoryError
+from ..robot import Robot
 from . import ruckig_
 from .core import Piece, Trajectory, check_dt, check_duration
-
-if TYPE_CHECKING:
-    from ..robot import Robot
 
 
 def _limit(x: object, n: int, name: str) -> np.ndarray:
@@ -76,8 +72,6 @@ def joint(
             in ``details``).
     """
     if robot is not None:
-        from ..robot import Robot
-
         if not isinstance(robot, Robot):
             raise InvalidInput(f"robot must be a Robot or None, got {type(robot).__name__}")
     p0 = as_vector(q_start, None, "q_start")

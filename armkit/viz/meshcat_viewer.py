@@ -27,8 +27,12 @@ from urllib.parse import urlparse
 import numpy as np
 
 from .._validation import as_matrix, as_scalar, as_vector
-from ..errors import InvalidInput
+from ..collision import Scene
+from ..errors import InvalidInput, ModelError
+from ..estimation.plots import ellipse_points
 from ..spatial import SE2, SE3
+from ..workspace import ReachabilityMap
+from ..workspace.placement import check_candidates
 
 if TYPE_CHECKING:
     from ..robot import Robot
@@ -116,8 +120,6 @@ def _start_server(host: str) -> tuple[subprocess.Popen, str]:
     Raises:
         ModelError: The server exits before it says where it listens.
     """
-    from ..errors import ModelError
-
     err = tempfile.TemporaryFile()  # not a pipe: nothing has to drain it
     proc = subprocess.Popen(
         [sys.executable, "-u", "-m", "armkit.viz._server", "--host", host],
@@ -273,8 +275,6 @@ class Viewer:
             InvalidInput: Not a Scene, or a bad colour or opacity.
         """
         import meshcat.geometry as g
-
-        from ..collision import Scene
 
         self._check_open()
         if not isinstance(scene, Scene):
@@ -485,8 +485,6 @@ class Viewer:
         import meshcat.geometry as g
         from matplotlib import colormaps
 
-        from ..workspace import ReachabilityMap
-
         self._check_open()
         if not isinstance(rmap, ReachabilityMap):
             raise InvalidInput(f"rmap must be a ReachabilityMap, got {type(rmap).__name__}")
@@ -527,8 +525,6 @@ class Viewer:
             InvalidInput: No candidates, not base_placement's candidates or SE3 task poses,
                 or a bad ``q``.
         """
-        from ..workspace.placement import check_candidates
-
         robot = self._need_robot()
         candidates, task_poses = check_candidates(candidates, task_poses)
         T_base_world = candidates[0].base.inverse()
@@ -722,8 +718,6 @@ class Viewer:
     ) -> None:
         """The ``confidence`` ellipse of a 2-D Gaussian (mean (2,), P (2, 2)) on the ground."""
         import meshcat.geometry as g
-
-        from ..estimation.plots import ellipse_points
 
         self._check_open()
         pts = ellipse_points(mean, P, confidence, n=64)

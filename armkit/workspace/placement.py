@@ -19,9 +19,12 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_scalar, as_seed
+from .._validation import as_count, as_scalar, as_seed
 from ..errors import InvalidInput
+from ..ik.path import as_targets
+from ..robot import Robot
 from ..spatial import SE3
+from .reachability import ReachabilityMap, reachability_map
 
 #: IK-checked bases per returned candidate (the score is a position-only screen).
 CHECKED = 5
@@ -69,13 +72,9 @@ def base_placement(
         InvalidInput: Not a Robot, no task poses, not a map (or a map of another robot), a
             grid of more than ``MAX_BASES`` positions, or bad numbers.
     """
-    from ..ik.path import _targets
-    from ..robot import Robot
-    from .reachability import ReachabilityMap, _count, reachability_map
-
     if not isinstance(robot, Robot):
         raise InvalidInput(f"robot must be an armkit Robot, got {type(robot).__name__}")
-    tasks = _targets(task_poses, "task_poses")
+    tasks = as_targets(task_poses, "task_poses")
     if rmap is not None and not isinstance(rmap, ReachabilityMap):
         raise InvalidInput(f"rmap must be a ReachabilityMap or None, got {type(rmap).__name__}")
     as_seed(rng)
@@ -83,7 +82,7 @@ def base_placement(
         resolution = as_scalar(resolution, "resolution")
         if not 1e-3 <= resolution <= 10.0:
             raise InvalidInput(f"resolution must be in [0.001, 10] m, got {resolution:g}")
-    n_candidates, n_yaw = _count(n_candidates, "n_candidates"), _count(n_yaw, "n_yaw", 3600)
+    n_candidates, n_yaw = as_count(n_candidates, "n_candidates"), as_count(n_yaw, "n_yaw", 3600)
     if rmap is None:
         rmap = reachability_map(robot, resolution=0.15, n_orientations=16, progress=False)
     elif rmap.meta.get("robot", robot.name) != robot.name:

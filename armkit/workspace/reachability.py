@@ -42,11 +42,14 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_points, as_scalar, as_seed
+from .. import __version__
+from .._validation import as_count, as_points, as_scalar, as_seed
 from ..errors import InvalidInput, StorageError
+from ..robot import Robot
 from ..spatial import SE3
 from ..spatial._math import fibonacci_sphere
 from . import store
+from .backends import reach_chunk, run_chunks
 
 #: The most IK requests one map may take (about a 2.5 cm map of a 1 m arm at 50 x 1).
 MAX_REQUESTS = 200_000_000
@@ -70,19 +73,13 @@ FINGERPRINT = {
 _MAP_ARRAYS = ("centers", "index", "manipulability", "rotations")
 
 
-def _count(v: object, name: str, hi: int = 10_000) -> int:
-    if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or not 1 <= v <= hi:
-        raise InvalidInput(f"{name} must be an integer in [1, {hi}], got {v!r:.80}")
-    return int(v)
-
-
 def sphere_directions(n: int) -> np.ndarray:
     """(n, 3) unit vectors spread uniformly over the sphere (the Fibonacci lattice).
 
     Raises:
         InvalidInput: ``n`` not an integer in [1, 1,000,000].
     """
-    return fibonacci_sphere(_count(n, "n", 1_000_000))
+    return fibonacci_sphere(as_count(n, "n", 1_000_000))
 
 
 def orientation_set(n_orientations: int, n_spins: int, approach_axis: int = 2) -> np.ndarray:
@@ -94,7 +91,10 @@ def orientation_set(n_orientations: int, n_spins: int, approach_axis: int = 2) -
     Raises:
         InvalidInput: Counts that are not integers in [1, 10,000], or an axis not 0, 1 or 2.
     """
-    n_orientations, n_spins = _count(n_orientations, "n_orientations"), _count(n_spins, "n_spins")
+    n_orientations, n_spins = (
+        as_count(n_orientations, "n_orientations"),
+        as_count(n_spins, "n_spins"),
+    )
     ok = isinstance(approach_axis, (int, np.integer)) and not isinstance(approach_axis, bool)
     if not ok or approach_axis not in (0, 1, 2):
         raise InvalidInput(f"approach_axis must be 0, 1 or 2 (x, y, z), got {approach_axis!r:.80}")
@@ -372,14 +372,15 @@ def reachability_map(
             or it cannot be written (permissions, a full disk). Raised before any IK
             solve where it can be known then.
     """
-    from ..robot import Robot
-
     if not isinstance(robot, Robot):
         raise InvalidInput(f"robot must be an armkit Robot, got {type(robot).__name__}")
     res = as_scalar(resolution, "resolution")
     if not 1e-3 <= res <= 10.0:
         raise InvalidInput(f"resolution must be in [0.001, 10] m, got {res}")
-    n_orientations, n_spins = _count(n_orientations, "n_orientations"), _count(n_spins, "n_spins")
+    n_orientations, n_spins = (
+        as_count(n_orientations, "n_orientations"),
+        as_count(n_spins, "n_spins"),
+    )
     as_seed(rng)
     for name, v in (("progress", progress), ("prune", prune), ("overwrite", overwrite)):
         if not isinstance(v, (bool, np.bool_)):
@@ -437,8 +438,6 @@ def reachability_map(
 
 def _solve_all(robot, init, tools, prune, progress_file, backend, client, chunk_size, progress):
     """Solve the voxels still to do, by flood fill from the tools' voxels or all of them."""
-    from .backends import reach_chunk, run_chunks
-
     ok, best, done = progress_file.ok, progress_file.best, progress_file.done
     n_rot, n = len(init["rotations"]), init["n"]
     res, ext = init["resolution"], init["extent"]
@@ -478,8 +477,6 @@ def _solve_all(robot, init, tools, prune, progress_file, backend, client, chunk_
 
 def _finished(robot, centers, rotations, res, ext, ok, best, done, settings, fp):
     """The map of the solved requests: indices, best manipulability, provenance."""
-    from .. import __version__
-
     n_rot = len(rotations)
     index = 100.0 * ok.mean(axis=1)
     with np.errstate(all="ignore"):

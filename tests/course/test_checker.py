@@ -86,7 +86,7 @@ def test_the_hand_worked_answer_is_accepted(name):
 
 @pytest.mark.parametrize("name", course.exercises())
 def test_each_known_mistake_is_named(name):
-    from armkit.course.exercises import EXERCISES
+    from armkit.course.catalogue import EXERCISES
 
     for mistake, value in EXERCISES[name].mistakes():
         fb = course.check(name, value)

@@ -101,7 +101,7 @@ def test_pruning_by_flood_fill_saves_requests_and_changes_nothing(rmap):
 def test_an_interrupted_run_resumes_without_recomputing_and_equals_an_uninterrupted_one(
     prune, tmp_path, monkeypatch
 ):
-    import armkit.workspace.backends as backends
+    import armkit.workspace.reachability as backends  # where reachability_map looks it up
 
     settings = dict(resolution=0.3, n_orientations=8, n_spins=2, progress=False, prune=prune)
     whole = reachability_map(PUMA, **settings)
