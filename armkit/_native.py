@@ -18,6 +18,7 @@ import os
 import warnings
 from pathlib import Path
 from types import ModuleType
+from typing import Any
 
 import numpy as np
 
@@ -65,7 +66,7 @@ def _load() -> ModuleType | None:
     if _DISABLED:
         return None
     try:
-        from . import _core  # type: ignore[attr-defined]
+        from . import _core
     except ModuleNotFoundError:  # not built (no compiler, or ARMKIT_NO_NATIVE at install)
         return None
     except ImportError as e:  # built but does not load: say so, and run the Python paths
@@ -93,8 +94,11 @@ def _load() -> ModuleType | None:
 _CORE = _load()
 
 
-def kernel(name: str) -> ModuleType | None:
-    """The compiled kernel ``name`` (a submodule of ``armkit._core``), or None when not in use."""
+def kernel(name: str) -> Any:
+    """The compiled kernel ``name`` (a submodule of ``armkit._core``), or None when not in use.
+
+    Typed ``Any``: the compiled module has no stubs; callers test it against None.
+    """
     return None if _DISABLED or _CORE is None else getattr(_CORE, name)
 
 

@@ -16,6 +16,8 @@ import threading
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
+import numpy as np
+
 _LOCK = threading.Lock()
 
 
@@ -38,7 +40,7 @@ def session(seed: int) -> Iterator[None]:
             ou.setLogLevel(level)
 
 
-def box_bounds(lo: Sequence[float], hi: Sequence[float]) -> Any:
+def box_bounds(lo: Sequence[float] | np.ndarray, hi: Sequence[float] | np.ndarray) -> Any:
     """OMPL's ``RealVectorBounds`` of the box ``[lo, hi]``."""
     from ompl import base as ob
 

@@ -300,7 +300,7 @@ def _dask(fn, chunks, starts, init, client, workers, bar, label, done) -> list:
         raise NotSupported(
             "backend='dask' needs dask.distributed: pip install 'armkit[distributed]'"
         ) from e
-    own = None
+    own: Any = None  # the client this call made, if any
     if client is None:
         try:
             from distributed import get_client
@@ -344,6 +344,6 @@ def _dask(fn, chunks, starts, init, client, workers, bar, label, done) -> list:
         return out
     finally:
         if own is not None:
-            cluster = own.cluster
+            made = own.cluster  # the LocalCluster made above
             own.close()
-            cluster.close()
+            made.close()

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
+from functools import partial
 
 import numpy as np
 
@@ -145,12 +146,12 @@ def _urdf(args: argparse.Namespace) -> int:
         return 0
     if not args.name:
         raise InvalidInput(f"give a robot NAME (one of {sorted(BUNDLED)}) or --all")
-    factory = BUNDLED.get(args.name.lower())
-    if factory is None:
+    found = BUNDLED.get(args.name.lower())
+    if found is None:
         from .errors import RobotNotFound
 
         raise RobotNotFound(args.name, BUNDLED)
-    text = factory().to_urdf()
+    text = found().to_urdf()
     if args.output in (None, "-"):
         sys.stdout.write(text)
     else:
@@ -360,8 +361,8 @@ def _bench(args: argparse.Namespace) -> int:
         q = robot.random_q(rng)
         n = 5000
         fk, jac = robot.fk, robot.jacobian
-        t_fk = min(timeit.repeat(lambda fk=fk, q=q: fk(q), number=n, repeat=5)) / n * 1e6
-        t_j = min(timeit.repeat(lambda jac=jac, q=q: jac(q), number=n, repeat=5)) / n * 1e6
+        t_fk = min(timeit.repeat(partial(fk, q), number=n, repeat=5)) / n * 1e6
+        t_j = min(timeit.repeat(partial(jac, q), number=n, repeat=5)) / n * 1e6
         targets = [robot.fk(robot.random_q(rng)) for _ in range(args.n)]
         seeds = [robot.random_q(rng) for _ in range(args.n)]
         robot.ik(targets[0], seeds[0])

@@ -413,7 +413,7 @@ class Robot:
 
             cm = CollisionModel(self._km, srdf=self.srdf_path)
             if self.dh is not None:
-                cm.sampled = cm.disable_pairs_by_sampling(500, rng=0)
+                cm.disable_pairs_by_sampling(500, rng=0)  # kept as cm.sampled
             self._collision = cm
         return cm
 

@@ -78,6 +78,7 @@ class CollisionModel:
         srdf: The SRDF's path, or None.
         cache: Constants derived from the geometry (not the pairs), keyed ``"module.name"``
             (the convex hulls of :mod:`armkit.collision.hulls`).
+        sampled: What the last :meth:`disable_pairs_by_sampling` removed, or None.
 
     Raises:
         ModelError: The URDF has no ``<collision>`` geometry, or it cannot be loaded.
@@ -104,6 +105,7 @@ class CollisionModel:
         ]
         self.srdf = srdf
         self.cache: dict[str, Any] = {}
+        self.sampled: PairsRemoved | None = None
         disabled = _srdf_disabled(srdf) if srdf else set()
         pairs = [
             (i, j) for i, j in pairs if frozenset((self._link[i], self._link[j])) not in disabled
@@ -182,7 +184,8 @@ class CollisionModel:
         def names(ps: list[tuple[int, int]]) -> tuple[tuple[str, str], ...]:
             return tuple((self._link[i], self._link[j]) for i, j in ps)
 
-        return PairsRemoved(names(always_), names(never), int(n), len(keep))
+        self.sampled = PairsRemoved(names(always_), names(never), int(n), len(keep))
+        return self.sampled
 
     # ----------------------------------------------------------------- queries
     def _pair_hits(self, q: np.ndarray) -> np.ndarray:
@@ -258,12 +261,10 @@ class CollisionModel:
 
         Built on first use, and again after the checked pairs change.
         """
-        sm = self.__dict__.get("_spheres")
-        if sm is None or sm.pairs_version != self._version:
-            sm = SphereModel(self)
-            sm.pairs_version = self._version
-            self._spheres = sm
-        return sm
+        built = self.__dict__.get("_spheres")  # (pairs version, model)
+        if built is None or built[0] != self._version:
+            built = self._spheres = (self._version, SphereModel(self))
+        return built[1]
 
     def distance(self, q: object, scene: Scene | None = None, model: str = "spheres") -> Distance:
         """The smallest distance between checked pairs at ``q``, the pair and witness points.
@@ -305,8 +306,8 @@ class CollisionModel:
                 out[i] = hit(Qv[i])
             return out
         # states the spheres clear are free: only the others go to the meshes
-        for i in np.flatnonzero(np.frombuffer(checker.candidates(c_float64(Qv)), dtype=bool)):
-            out[i] = narrowed(Qv[i])
+        for k in np.flatnonzero(np.frombuffer(checker.candidates(c_float64(Qv)), dtype=bool)):
+            out[k] = narrowed(Qv[k])
         return out
 
     def __repr__(self) -> str:

@@ -266,7 +266,7 @@ class _Tests:
         closer than ``base``), or -1 (in collision).
         """
         margin = self.margin(need)
-        if self.state is None:
+        if self.state is None or self.pairs is None:
             return self.meshes(q, margin)
         decided, certified, k = self.state(q, margin, self.base, self.pairs.codes)
         if decided:  # the spheres and GJK (a microsecond or two): no mesh check needed
@@ -279,15 +279,16 @@ class _Tests:
         With ``n``, only the n pairs listed in ``pairs.codes`` (those neither their spheres nor
         GJK find ``margin`` apart; the others are at least that far apart: the same answer).
         """
-        if n is None:
+        pairs = self.pairs
+        if n is None or pairs is None:
 
             def hit(m: float) -> bool:
                 return self.test(m)(q)
         else:
-            self.pairs.place(q)
+            pairs.place(q)
 
             def hit(m: float) -> bool:
-                return self.pairs.hit(n, m)
+                return pairs.hit(n, m)
 
         if not hit(margin):
             return margin, 1

@@ -269,7 +269,7 @@ class Scene:
                 r, length = as_vector(size, 2, "size")
                 scene.add_cylinder(name, r, length, pose)
             elif shape == "mesh":
-                scene.add_mesh(name, d.get("path"), pose, _one(size, "size"))
+                scene.add_mesh(name, d.get("path", ""), pose, _one(size, "size"))
             else:
                 raise InvalidInput(f"objects[{k}]: shape must be one of {list(SHAPES)}")
             if d.get("attached_to"):
@@ -331,9 +331,10 @@ def _source_text(source: object, caller: str, what: str, kind: str) -> str:
         InvalidInput: Neither a path nor text, or too long.
         ModelError: The file cannot be read.
     """
-    is_file = isinstance(source, str) and "\n" not in source and len(source) < 4096
-    if isinstance(source, Path) or (is_file and Path(source).is_file()):
-        p = Path(source)
+    p = source if isinstance(source, Path) else None
+    if isinstance(source, str) and "\n" not in source and len(source) < 4096:
+        p = Path(source) if Path(source).is_file() else None
+    if p is not None:
         try:
             if p.stat().st_size > MAX_TEXT_BYTES:
                 raise InvalidInput(

@@ -123,10 +123,13 @@ class MapLocalization(DeadReckoning):
     def update(self, readings: list[tuple[int, np.ndarray]]) -> None:
         """Correct with ``[(id, z), ...]`` (known data association)."""
         readings = check_readings(readings)
+        s = self.sensor
+        landmarks = s.map
+        if landmarks is None:  # checked by __init__; the sensor's map was removed since
+            raise InvalidInput("the sensor has no landmark map; MapLocalization needs one")
         for i, z in readings:
-            s = self.sensor
             x0, P0 = self.x, self.P
-            z_hat, H = s.model_at(self.x, s.map.landmark(i))
+            z_hat, H = s.model_at(self.x, landmarks.landmark(i))
             self.x, self.P, nu, S, K = ekf_update(
                 self.x, self.P, z, z_hat, H, self.W, residual=bearing_residual
             )

@@ -103,7 +103,7 @@ def _seq(v: object, name: str) -> list:
         raise InvalidInput(
             f"{name} must be a sequence (one entry per step), got {type(v).__name__}"
         )
-    return list(v)
+    return list(v)  # type: ignore[call-overload]  # a sized sequence: checked above
 
 
 def _obs(obs: object, k: int) -> list[tuple[int, float]]:

@@ -178,7 +178,7 @@ def check_settings(
         InvalidInput: Any option out of its range (the message names it and says what is
             allowed).
     """
-    key = (
+    key: tuple[object, ...] = (
         mask,
         position_tolerance,
         rotation_tolerance,
@@ -418,7 +418,7 @@ def _closed_form_of(km: KinematicModel, prob: Problem, analytic: object) -> Rows
             f"analytic must be True, False or a function from an SE3 to its closed-form "
             f"solutions, got {type(analytic).__name__}"
         )
-    return rows_form(analytic)  # type: ignore[arg-type]
+    return rows_form(analytic)
 
 
 def _closed_form_starts(
@@ -516,7 +516,7 @@ class _Starts:
     ):
         self.km, self.prob, self.source, self.rng = km, prob, seeds, rng
         self.extra: list[np.ndarray] | None = None
-        self.order: np.ndarray | None = None
+        self.order: np.ndarray | list[int] | None = None
         self.gen: np.random.Generator | None = None
         self.skipped = 0  # restart seeds taken as the first start instead (see _attempts)
 

@@ -17,9 +17,9 @@ from typing import Any
 import numpy as np
 
 try:  # the ufunc np.clip wraps: a third of its cost on the 7-vectors of an IK step
-    from numpy._core.umath import clip
+    from numpy._core.umath import clip  # type: ignore[attr-defined]
 except ImportError:  # NumPy 1.x
-    from numpy.core.umath import clip
+    from numpy.core.umath import clip  # type: ignore[no-redef]
 
 from .._native import kernel
 from .._validation import as_matrix, as_vector

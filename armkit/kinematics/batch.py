@@ -12,6 +12,8 @@ times faster for thousands of configurations (IK restart banks, workspace sampli
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..models.model import KinematicModel
@@ -96,10 +98,10 @@ def chain_placements(
     """
     N = Q.shape[0]
     chain, F_rot, F_trans = _chain_to(km, fid, dtype)
-    R = np.tile(np.eye(3, dtype=dtype), (N, 1, 1))
-    p = np.zeros((N, 3), dtype=dtype)
+    R: np.ndarray = np.tile(np.eye(3, dtype=dtype), (N, 1, 1))
+    p: np.ndarray = np.zeros((N, 3), dtype=dtype)
     for i_q, prismatic, t, MB, Bt, a in chain:
-        q = Q[:, i_q].astype(dtype)
+        q: np.ndarray = Q[:, i_q].astype(dtype)
         Rs = R.reshape(3 * N, 3)
         p += (Rs @ t).reshape(N, 3)
         R = (Rs @ MB).reshape(N, 3, 3)  # R M (B), and for a revolute joint Rz(q), Bᵀ
@@ -136,7 +138,7 @@ def _chain_to(km: KinematicModel, fid: int, dtype: type) -> tuple[list, np.ndarr
         joints.append(j)
         j = model.parents[j]
     axes = _joint_axes(km)
-    chain = []
+    chain: list[tuple[Any, ...]] = []
     for j in reversed(joints):
         M = model.jointPlacements[j]
         kind, a = axes[j]
@@ -185,7 +187,7 @@ def joint_placements(
         M = model.jointPlacements[j]
         joint = model.joints[j]
         kind, a = axes[j]
-        q = Q[:, joint.idx_q].astype(dtype)
+        q: np.ndarray = Q[:, joint.idx_q].astype(dtype)
         Rp = np.ascontiguousarray(R[:, model.parents[j]])
         Rs = Rp.reshape(3 * N, 3)
         p[:, j] = p[:, model.parents[j]] + (Rs @ M.translation.astype(dtype)).reshape(N, 3)

@@ -45,7 +45,7 @@ def fk(km: KinematicModel, q: object, frame: str | None = None) -> SE3:
         q.__class__ is _ndarray
         and q.dtype is _F64
         and q.shape == km._shape
-        and _isfinite(sum(q.tolist()))  # type: ignore[attr-defined]
+        and _isfinite(sum(q.tolist()))
     ):
         q = km.check_q(q)
     fid = km.tool_frame_id if frame is None else km.frame_id(frame)

@@ -67,7 +67,7 @@ def jacobian(
         q.__class__ is _ndarray
         and q.dtype is _F64
         and q.shape == km._shape
-        and _isfinite(sum(q.tolist()))  # type: ignore[attr-defined]
+        and _isfinite(sum(q.tolist()))
     ):
         q = km.check_q(q)
     rf = _REFS.get(reference) if reference.__class__ is str else None

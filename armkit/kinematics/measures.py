@@ -39,10 +39,7 @@ class Ellipsoid(NamedTuple):
 
 def _rows(axes: object) -> slice | list[int]:
     if isinstance(axes, str):
-        sl = _ROWS.get(axes)
-        if sl is None:
-            check_choice(axes, list(_ROWS), "axes")
-        return sl
+        return _ROWS[check_choice(axes, list(_ROWS), "axes")]
     try:
         arr = as_array(axes, "axes")
         idx = [int(i) for i in arr.ravel()] if arr.ndim == 1 and (arr == arr.round()).all() else []

@@ -81,16 +81,17 @@ class KinematicModel:
                 "locked_joints must be a dict {joint name: position}, got "
                 f"{type(locked_joints).__name__}"
             )
-        self._init_args = {
+        dirs = tuple(str(p) for p in package_dirs)
+        self._init_args: dict[str, Any] = {
             "urdf_text": urdf_text,
             "tool_frame": tool_frame,
-            "package_dirs": tuple(str(p) for p in package_dirs),
+            "package_dirs": dirs,
             "locked_joints": dict(locked_joints) if locked_joints else None,
             "urdf_path": urdf_path,
             "allow_meshes_outside": bool(allow_meshes_outside),
         }
         prepared = prepare_for_pinocchio(urdf_text)
-        check_mesh_paths(prepared.meshes, self._init_args["package_dirs"], allow_meshes_outside)
+        check_mesh_paths(prepared.meshes, dirs, allow_meshes_outside)
         if locked_joints:
             prepared.text, locked_joints = _rename_clashing_joints(prepared, locked_joints)
         try:
@@ -366,7 +367,7 @@ def as_model(km: object) -> KinematicModel:
             :mod:`armkit.ik` take ``robot.model``, or the Robot itself).
     """
     if km.__class__ is KinematicModel:
-        return km  # type: ignore[return-value]
+        return km
     inner = getattr(km, "_km", None)
     if isinstance(inner, KinematicModel):
         return inner

@@ -617,9 +617,10 @@ def prepare_for_pinocchio(text: str) -> PreparedURDF:
                 upper,
             )
         )
-    for e in edges:
-        if e.type in ("revolute", "prismatic") and e.name not in continuous and e.lower is not None:
-            problems += _limit_problems(e)
+    for edge in edges:
+        limited = edge.type in ("revolute", "prismatic") and edge.name not in continuous
+        if limited and edge.lower is not None:
+            problems += _limit_problems(edge)
     problems += _graph_problems(set(link_names), edges)
     if problems:
         raise ModelError("invalid URDF:\n  - " + "\n  - ".join(problems))

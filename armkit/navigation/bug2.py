@@ -110,9 +110,10 @@ class Bug2:
         heading = (ahead + 1) % 4  # turn left: the blocked m-line cell is now on the right
         seen = set()
         for _ in range(4 * self.grid.occupied.size):
-            heading = self._right_hand_step(path[-1], heading)
-            if heading is None:
+            turned = self._right_hand_step(path[-1], heading)
+            if turned is None:
                 return -1
+            heading = turned
             dx, dy = SIDES[heading]
             cell = (path[-1][0] + dx, path[-1][1] + dy)
             path.append(cell)

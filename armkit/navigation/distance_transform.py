@@ -73,6 +73,8 @@ class DistanceTransformPlanner:
             raise InvalidInput("no goal: call plan(goal) first or pass goal=")
         x, y = self.grid.check_cell(start, "start")
         D = self.distance
+        if D is None:  # pragma: no cover - plan() sets it with the goal
+            raise InvalidInput("no goal: call plan(goal) first or pass goal=")
         reached = int(np.isfinite(D).sum())
         if not np.isfinite(D[y, x]):
             return failure(f"no path from {(x, y)} to {self.goal}: not reachable", reached)
@@ -80,7 +82,7 @@ class DistanceTransformPlanner:
         for _ in range(D.size):
             if (x, y) == self.goal:
                 return from_cells(self.grid, cells, reached)
-            best, nxt = np.inf, None
+            best, nxt = np.inf, (x, y)
             for dx, dy, step, ok in self._moves:
                 if ok[y, x] and step + D[y + dy, x + dx] < best:
                     best, nxt = step + D[y + dy, x + dx], (x + dx, y + dy)

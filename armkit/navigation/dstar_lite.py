@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
 
@@ -164,7 +164,7 @@ class DStarLitePlanner:
     def follow(
         self,
         start: object,
-        sense: Callable[[tuple[int, int]], Iterable[object]],
+        sense: Callable[[tuple[int, int]], Iterable[Sequence[int]]],
         max_steps: int | None = None,
     ) -> NavPath:
         """Drive from ``start`` to the goal one cell at a time, replanning as the map is revealed.
@@ -188,7 +188,7 @@ class DStarLitePlanner:
                 return failure(path.reason, expanded)
             if cell == self.goal:
                 return from_cells(self.grid, driven, expanded)
-            cell = tuple(int(v) for v in path.cells[1])
+            cell = (int(path.cells[1][0]), int(path.cells[1][1]))
             driven.append(cell)
         return failure("gave up: the step limit was reached", expanded)
 

@@ -147,7 +147,8 @@ def _entered(grid: OccupancyGrid, xy: np.ndarray, t: np.ndarray) -> tuple[np.nda
     """The occupied cells along the polyline ``xy`` (sampled every 0.1 cell) and the first time."""
     P = (xy - grid.origin) / grid.cell_size
     h, w = grid.shape
-    hits, first = [], None
+    hits: list[tuple[int, int]] = []
+    first: float | None = None
     for k in range(len(P) - 1):
         n = max(1, math.ceil(np.linalg.norm(P[k + 1] - P[k]) / 0.1))
         for s in np.linspace(0.0, 1.0, n + 1):

@@ -84,7 +84,7 @@ class PRMPlanner:
         h, w = self.grid.shape
         if self.grid.occupied.all():
             raise InvalidInput("the grid has no free cell to sample")
-        pts = []
+        pts: list[np.ndarray] = []
         while len(pts) < self.n_samples:
             P = self._rng.uniform([-0.5, -0.5], [w - 0.5, h - 0.5], size=(self.n_samples, 2))
             cells = np.clip(np.floor(P + 0.5).astype(int), 0, [w - 1, h - 1])
@@ -113,10 +113,14 @@ class PRMPlanner:
 
         s = np.array(self.grid.check_cell(start, "start"), dtype=float)
         g = np.array(self.grid.check_cell(goal, "goal"), dtype=float)
-        if self.nodes is None:
+        nodes = self.nodes
+        if nodes is None:
             self.plan()
-        n = len(self.nodes)
-        pts = np.vstack([self.nodes, s, g])
+            nodes = self.nodes
+        if nodes is None:  # pragma: no cover - plan() sets it
+            raise InvalidInput("the roadmap could not be built")
+        n = len(nodes)
+        pts = np.vstack([nodes, s, g])
         edges = list(self.edges)
         if self._free(s, g):
             edges.append((n, n + 1))

@@ -113,7 +113,7 @@ def _goal_states(
     starts after it.
     """
     if isinstance(goal, SE3):
-        found = []
+        found: list[np.ndarray] = []
         for k in range(8):
             left = deadline - time.perf_counter()
             if left <= 0.0:

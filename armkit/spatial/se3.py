@@ -357,7 +357,7 @@ class SE3(_math.Transform):
 
 
 _new = object.__new__
-_set_T = SE3._T.__set__  # type: ignore[attr-defined]  # the slot's descriptor: fastest setter
+_set_T = SE3._T.__set__  # type: ignore[misc,attr-defined]  # the slot's descriptor: fastest setter
 _ndarray = np.ndarray
 _F64 = np.dtype(np.float64)
 
@@ -394,9 +394,9 @@ def _validated(matrix: object, normalize: bool) -> np.ndarray:
     raises with the measured errors.
     """
     if matrix.__class__ is _ndarray and matrix.shape == (4, 4) and matrix.dtype is _F64:
-        rigid = _math.is_rigid(matrix, ORTHONORMAL_TOL)  # type: ignore[arg-type]
+        rigid = _math.is_rigid(matrix, ORTHONORMAL_TOL)
         if rigid:
-            out = matrix.copy()  # type: ignore[union-attr]
+            out = matrix.copy()
             if rigid == 2:
                 out[3] = _BOTTOM
             return out

@@ -384,7 +384,7 @@ class SO3:
 
 
 _new = object.__new__
-_set_R = SO3._R.__set__  # type: ignore[attr-defined]  # the slot's descriptor: fastest setter
+_set_R = SO3._R.__set__  # type: ignore[misc,attr-defined]  # the slot's descriptor: fastest setter
 
 
 def _as_rotation_matrix(R: object, name: str = "rotation") -> np.ndarray:

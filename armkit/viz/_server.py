@@ -41,7 +41,7 @@ def main(argv: list[str] | None = None) -> None:
 
     from meshcat.servers.zmqserver import ZMQWebSocketBridge
 
-    class Bridge(ZMQWebSocketBridge):  # type: ignore[misc]
+    class Bridge(ZMQWebSocketBridge):
         def make_app(self):  # the web page on self.host only (tornado: every interface)
             app = super().make_app()
             listen = app.listen

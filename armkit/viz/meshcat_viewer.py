@@ -91,7 +91,7 @@ def _fit_distance(
 def _as_host(host: object) -> str:
     """``host`` as an address for the server to listen on, or raise InvalidInput."""
     ok = isinstance(host, str) and 0 < len(host) <= 255
-    if ok:
+    if isinstance(host, str) and ok:
         try:
             address = ipaddress.ip_address(host)
         except ValueError:  # a host name
@@ -107,7 +107,7 @@ def _as_host(host: object) -> str:
             "host must be an address string such as '127.0.0.1' (the default: this machine "
             f"only) or '0.0.0.0' (every interface: see Viewer's risk note), got {host!r:.80}"
         )
-    return host
+    return str(host)
 
 
 def _start_server(host: str) -> tuple[subprocess.Popen, str]:
@@ -128,21 +128,24 @@ def _start_server(host: str) -> tuple[subprocess.Popen, str]:
         stderr=err,
         start_new_session=True,
     )
+    out = proc.stdout
+    if out is None:  # pragma: no cover - stdout=PIPE gives one
+        raise ModelError("the Meshcat server started without an output pipe")
     line = b""
     while not line.startswith(b"zmq_url="):
-        line = proc.stdout.readline()
+        line = out.readline()
         if not line and proc.poll() is not None:
             err.seek(0)
             message = err.read().decode("utf-8", "replace")[-2000:]
             raise ModelError(
                 f"the Meshcat server on {host!r} exited with code {proc.returncode}: {message}"
             )
-    proc.stdout.readline()  # web_url=...
+    out.readline()  # web_url=...
     err.close()
     return proc, line.decode().strip().split("=", 1)[1]
 
 
-def _hex(rgb: Sequence[float]) -> int:
+def _hex(rgb: Sequence[float] | np.ndarray) -> int:
     r, g, b = (round(255 * float(np.clip(c, 0, 1))) for c in rgb[:3])
     return (r << 16) + (g << 8) + b
 
@@ -669,7 +672,8 @@ class Viewer:
         occ = np.asarray(grid.occupied, dtype=bool)
         c, (ox, oy) = float(grid.cell_size), np.asarray(grid.origin, dtype=float)
         hgt = as_scalar(height, "height")
-        verts, faces = [], []
+        verts: list[list[float]] = []
+        faces: list[np.ndarray] = []
         cube = np.array(
             [[0, 1, 2], [0, 2, 3], [4, 6, 5], [4, 7, 6], [0, 4, 5], [0, 5, 1],
              [1, 5, 6], [1, 6, 2], [2, 6, 7], [2, 7, 3], [3, 7, 4], [3, 4, 0]]
@@ -779,12 +783,14 @@ class Viewer:
             return
         self._closed = True
         vis = self.__dict__.get("_vis")
-        with contextlib.suppress(Exception):
-            vis.window.zmq_socket.close(linger=0)  # the zmq context is process-wide
+        if vis is not None:
+            with contextlib.suppress(Exception):
+                vis.window.zmq_socket.close(linger=0)  # the zmq context is process-wide
         proc = self._server
         if proc is not None and proc.poll() is None:
             with contextlib.suppress(OSError):
-                proc.stdin.close()  # the server's watchdog ends it ...
+                if proc.stdin is not None:
+                    proc.stdin.close()  # the server's watchdog ends it ...
             proc.terminate()  # ... and so does this, at once
             try:
                 proc.wait(timeout=5)

@@ -212,7 +212,7 @@ class ReachabilityMap:
         shown = np.ma.masked_equal(image, 0.0)  # unreachable voxels left blank
         im = ax.imshow(shown, origin="lower", extent=extent, cmap="viridis", vmin=0, vmax=100)
         ax.figure.colorbar(im, ax=ax, label="reachability index D [%]")
-        first, second = {"x": "yz", "y": "xz", "z": "xy"}[axis]
+        first, second = {"x": ("y", "z"), "y": ("x", "z"), "z": ("x", "y")}[axis]
         ax.set_xlabel(f"{first} [m]")
         ax.set_ylabel(f"{second} [m]")
         ax.set_title(f"{self.meta.get('robot', '')}: {axis} = {value:g} m")
@@ -389,8 +389,13 @@ def reachability_map(
         raise InvalidInput(f"path must be a file path (str or Path) or None, got {path!r:.80}")
     if ik_options is not None and not isinstance(ik_options, dict):
         raise InvalidInput(f"ik_options must be a dict of solve_ik options, got {ik_options!r:.80}")
-    tools = _tool_positions(robot) if extent is None or prune else None  # the fill seeds too
-    ext = _extent(tools, res) if extent is None else as_scalar(extent, "extent")
+    if extent is None:
+        found = _tool_positions(robot)  # the fill seeds too
+        tools: np.ndarray | None = found
+        ext = _extent(found, res)
+    else:
+        tools = _tool_positions(robot) if prune else None
+        ext = as_scalar(extent, "extent")
     if not res <= ext <= 100.0:
         raise InvalidInput(f"extent must be in [resolution, 100] m, got {ext}")
     ext = math.ceil(ext / res - 1e-9) * res  # whole voxels
