@@ -11,7 +11,7 @@ Conventions: SI units and radians; twists and Jacobian rows ``[v; ω]``; RPY is
 from __future__ import annotations
 
 import importlib
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from . import errors, spatial
 from .errors import (
@@ -28,6 +28,15 @@ from .errors import (
     TrajectoryError,
 )
 from .spatial import SE2, SE3, SO3
+
+if TYPE_CHECKING:  # what the lazy names below are, for editors and type checkers
+    from .collision import Scene
+    from .ik import IKResult
+    from .models.dh import DHLink, DHRobot
+    from .models.model import KinematicModel
+    from .robot import Robot
+    from .trajectory import Trajectory
+    from .viz import Viewer
 
 __version__ = "0.1.0"
 
@@ -51,6 +60,7 @@ __all__ = [
     "DHLink",
     "DHRobot",
     "FrameNotFound",
+    "IKResult",
     "InvalidInput",
     "KinematicModel",
     "ModelError",
@@ -62,7 +72,9 @@ __all__ = [
     "SingularityError",
     "SolverError",
     "StorageError",
+    "Trajectory",
     "TrajectoryError",
+    "Viewer",
     "__version__",
     "errors",
     "spatial",

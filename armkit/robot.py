@@ -14,6 +14,7 @@ from types import MethodType
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import kinematics as _kin
 from ._validation import as_scalar
@@ -298,7 +299,7 @@ class Robot:
         """Zeros, except the middle of the range for joints whose range excludes zero."""
         return self._km.neutral()
 
-    def within_limits(self, q: object, tol: float = 0.0) -> bool:
+    def within_limits(self, q: ArrayLike, tol: float = 0.0) -> bool:
         """True if ``q`` is inside the joint limits (widened by ``tol`` >= 0).
 
         Raises:
@@ -310,11 +311,11 @@ class Robot:
         return self._km.within_limits(self._km.check_q(q), t)
 
     # ----------------------------------------------------------------- kinematics
-    def fk(self, q: object, frame: str | None = None) -> SE3:
+    def fk(self, q: ArrayLike, frame: str | None = None) -> SE3:
         """``T_world_frame`` at ``q`` (the tool frame by default): :func:`armkit.kinematics.fk`."""
         return _kin.fk(self._km, q, frame)
 
-    def fk_all(self, q: object) -> dict[str, SE3]:
+    def fk_all(self, q: ArrayLike) -> dict[str, SE3]:
         """Every joint frame at ``q``, as ``{name: T_world_frame}``.
 
         For a DH robot these are the DH frames ``link0`` … ``linkN`` (frame j moves with
@@ -328,7 +329,7 @@ class Robot:
 
     def fk_batch(
         self,
-        Q: object,
+        Q: ArrayLike,
         frame: str | None = None,
         *,
         backend: str | None = None,
@@ -354,31 +355,33 @@ class Robot:
             workers=workers,
         )
 
-    def jacobian(self, q: object, frame: str | None = None, reference: str = "world") -> np.ndarray:
+    def jacobian(
+        self, q: ArrayLike, frame: str | None = None, reference: str = "world"
+    ) -> np.ndarray:
         """Geometric Jacobian (6, nv), rows ``[v; ω]``; ``reference`` "world" or "local"."""
         return _kin.jacobian(self._km, q, frame, reference)  # type: ignore[arg-type]
 
     def jacobian_batch(
-        self, Q: object, frame: str | None = None, reference: str = "world"
+        self, Q: ArrayLike, frame: str | None = None, reference: str = "world"
     ) -> np.ndarray:
         """Geometric Jacobians for each row of ``Q`` (N, nq), as (N, 6, nv)."""
         return _kin.jacobian_batch(self._km, Q, frame, reference)  # type: ignore[arg-type]
 
     def jacobian_analytical(
-        self, q: object, representation: str = "rpy", frame: str | None = None
+        self, q: ArrayLike, representation: str = "rpy", frame: str | None = None
     ) -> np.ndarray:
         """Analytical Jacobian (6, nv) for ``"rpy"``, ``"euler"`` (ZYZ) or ``"exp"`` rates."""
         return _kin.jacobian_analytical(self._km, q, representation, frame)  # type: ignore[arg-type]
 
     def jacobian_dot(
-        self, q: object, qd: object, frame: str | None = None, reference: str = "world"
+        self, q: ArrayLike, qd: ArrayLike, frame: str | None = None, reference: str = "world"
     ) -> np.ndarray:
         """``dJ/dt`` (6, nv) along joint velocity ``qd``."""
         return _kin.jacobian_dot(self._km, q, qd, frame, reference)  # type: ignore[arg-type]
 
     def manipulability(
         self,
-        q: object,
+        q: ArrayLike,
         method: str = "yoshikawa",
         axes: str | Sequence[int] = "all",
         frame: str | None = None,
@@ -387,7 +390,7 @@ class Robot:
         return _kin.manipulability(self._km, q, method, axes, frame)  # type: ignore[arg-type]
 
     def velocity_ellipsoid(
-        self, q: object, axes: str = "trans", frame: str | None = None
+        self, q: ArrayLike, axes: str = "trans", frame: str | None = None
     ) -> Ellipsoid:
         """Radii, principal axes and centre of the velocity ellipsoid at ``q``."""
         return _kin.velocity_ellipsoid(self._km, q, axes, frame)  # type: ignore[arg-type]
@@ -417,7 +420,7 @@ class Robot:
             self._collision = cm
         return cm
 
-    def in_collision(self, q: object, scene: Scene | None = None) -> bool:
+    def in_collision(self, q: ArrayLike, scene: Scene | None = None) -> bool:
         """True if the robot collides with itself, or with ``scene``, at ``q``.
 
         See :attr:`collision` for the geometry and the pairs checked.
@@ -427,7 +430,7 @@ class Robot:
         """
         return self.collision.in_collision(q, scene)
 
-    def collisions(self, q: object, scene: Scene | None = None) -> list[tuple[str, str]]:
+    def collisions(self, q: ArrayLike, scene: Scene | None = None) -> list[tuple[str, str]]:
         """The pairs in collision at ``q``, by link and object name.
 
         Raises:
@@ -435,7 +438,7 @@ class Robot:
         """
         return self.collision.collisions(q, scene)
 
-    def in_collision_batch(self, Q: object, scene: Scene | None = None) -> np.ndarray:
+    def in_collision_batch(self, Q: ArrayLike, scene: Scene | None = None) -> np.ndarray:
         """:meth:`in_collision` for each row of ``Q`` (N, nq): an (N,) bool array.
 
         Raises:
@@ -443,7 +446,9 @@ class Robot:
         """
         return self.collision.in_collision_batch(Q, scene)
 
-    def distance(self, q: object, scene: Scene | None = None, model: str = "spheres") -> Distance:
+    def distance(
+        self, q: ArrayLike, scene: Scene | None = None, model: str = "spheres"
+    ) -> Distance:
         """Smallest distance at ``q`` between the robot's checked pairs (and the scene).
 
         On the sphere model by default (a lower bound of the true distance, in microseconds);
@@ -456,7 +461,11 @@ class Robot:
         return self.collision.distance(q, scene, model)
 
     def check_motion(
-        self, q_start: object, q_goal: object, scene: Scene | None = None, resolution: float = 0.01
+        self,
+        q_start: ArrayLike,
+        q_goal: ArrayLike,
+        scene: Scene | None = None,
+        resolution: float = 0.01,
     ) -> MotionCheck:
         """Is the straight joint-space motion from ``q_start`` to ``q_goal`` collision-free?
 
@@ -470,7 +479,7 @@ class Robot:
         return self.collision.check_motion(q_start, q_goal, scene, resolution)
 
     def attach(
-        self, scene: Scene, name: str, q: object, link: str | None = None, touch_links=()
+        self, scene: Scene, name: str, q: ArrayLike, link: str | None = None, touch_links=()
     ) -> None:
         """Attach scene object ``name`` to ``link`` (the tool frame) where it is at ``q``.
 
@@ -496,7 +505,7 @@ class Robot:
     def ik(
         self,
         target: SE3,
-        q0: object = None,
+        q0: ArrayLike | None = None,
         frame: str | None = None,
         *,
         scene: Scene | None = None,
@@ -545,7 +554,7 @@ class Robot:
     def ik_batch(
         self,
         targets: Sequence[SE3],
-        q0: object = None,
+        q0: ArrayLike | None = None,
         *,
         backend: str | None = None,
         client: Any = None,
@@ -575,7 +584,7 @@ class Robot:
         )
 
     def ik_path(
-        self, poses: Sequence[SE3], q0: object, scene: Scene | None = None, **options: Any
+        self, poses: Sequence[SE3], q0: ArrayLike, scene: Scene | None = None, **options: Any
     ) -> IKPathResult:
         """IK along a path, warm-starting each pose from the previous solution.
 

@@ -29,8 +29,10 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from .._native import c_float64
+from .._typing import RNGLike
 from .._validation import as_rng, as_scalar
 from ..errors import InvalidInput, ModelError
 from ..models.model import KinematicModel, as_model
@@ -153,7 +155,7 @@ class CollisionModel:
         return [o.name for o in self.geometry.geometryObjects]
 
     def disable_pairs_by_sampling(
-        self, n: int = 1000, rng: object = None, always: float = 0.95
+        self, n: int = 1000, rng: RNGLike = None, always: float = 0.95
     ) -> PairsRemoved:
         """Stop checking pairs that collide (almost) always or never in ``n`` random configurations.
 
@@ -221,7 +223,7 @@ class CollisionModel:
             c.view = Checks(self, scene, c)
         return c.view
 
-    def in_collision(self, q: object, scene: Scene | None = None) -> bool:
+    def in_collision(self, q: ArrayLike, scene: Scene | None = None) -> bool:
         """True if the robot collides with itself (or the scene) at ``q``; stops at the first.
 
         Raises:
@@ -231,7 +233,7 @@ class CollisionModel:
         qv = self.km.check_q(q)
         return not self.checks(scene).free(qv)
 
-    def collisions(self, q: object, scene: Scene | None = None) -> list[tuple[str, str]]:
+    def collisions(self, q: ArrayLike, scene: Scene | None = None) -> list[tuple[str, str]]:
         """Every checked pair in collision at ``q``, as (link or object, link or object) names.
 
         Raises:
@@ -241,7 +243,11 @@ class CollisionModel:
         return self.checks(scene).pairs_at(qv)
 
     def check_motion(
-        self, q_start: object, q_goal: object, scene: Scene | None = None, resolution: float = 0.01
+        self,
+        q_start: ArrayLike,
+        q_goal: ArrayLike,
+        scene: Scene | None = None,
+        resolution: float = 0.01,
     ) -> MotionCheck:
         """Is the straight joint-space segment from ``q_start`` to ``q_goal`` free?
 
@@ -266,7 +272,9 @@ class CollisionModel:
             built = self._spheres = (self._version, SphereModel(self))
         return built[1]
 
-    def distance(self, q: object, scene: Scene | None = None, model: str = "spheres") -> Distance:
+    def distance(
+        self, q: ArrayLike, scene: Scene | None = None, model: str = "spheres"
+    ) -> Distance:
         """The smallest distance between checked pairs at ``q``, the pair and witness points.
 
         ``model="spheres"`` (default) measures on the sphere model (fast, and never more than
@@ -288,7 +296,7 @@ class CollisionModel:
             return Distance(d, names, np.array([r.getNearestPoint1(), r.getNearestPoint2()]))
         return self.spheres.distance(qv, checks)
 
-    def in_collision_batch(self, Q: object, scene: Scene | None = None) -> np.ndarray:
+    def in_collision_batch(self, Q: ArrayLike, scene: Scene | None = None) -> np.ndarray:
         """:meth:`in_collision` for each row of ``Q`` (N, nq), as an (N,) bool array.
 
         Raises:

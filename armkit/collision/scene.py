@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import as_array, as_scalar, as_vector
 from ..errors import InvalidInput, ModelError
@@ -91,7 +92,9 @@ class Scene:
         self._state = next(_STATES)
         return obj
 
-    def add_box(self, name: str, size: object, pose: object = None) -> SceneObject:
+    def add_box(
+        self, name: str, size: ArrayLike, pose: SE3 | ArrayLike | None = None
+    ) -> SceneObject:
         """A box of edge lengths ``size`` (x, y, z) [m], centred at ``pose``.
 
         Raises:
@@ -99,7 +102,9 @@ class Scene:
         """
         return self._add(SceneObject(name, "box", _size(size, 3, "size"), _pose(pose, "pose")))
 
-    def add_sphere(self, name: str, radius: float, pose: object = None) -> SceneObject:
+    def add_sphere(
+        self, name: str, radius: float, pose: SE3 | ArrayLike | None = None
+    ) -> SceneObject:
         """A sphere of ``radius`` [m] centred at ``pose``.
 
         Raises:
@@ -110,7 +115,7 @@ class Scene:
         )
 
     def add_cylinder(
-        self, name: str, radius: float, length: float, pose: object = None
+        self, name: str, radius: float, length: float, pose: SE3 | ArrayLike | None = None
     ) -> SceneObject:
         """A cylinder of ``radius`` and ``length`` [m] along the z axis of ``pose``, centred.
 
@@ -121,7 +126,7 @@ class Scene:
         return self._add(SceneObject(name, "cylinder", size, _pose(pose, "pose")))
 
     def add_mesh(
-        self, name: str, path: str | Path, pose: object = None, scale: float = 1.0
+        self, name: str, path: str | Path, pose: SE3 | ArrayLike | None = None, scale: float = 1.0
     ) -> SceneObject:
         """A mesh from a file (STL, OBJ, DAE, ... as coal reads them), scaled by ``scale``.
 
@@ -177,7 +182,7 @@ class Scene:
         self._state = next(_STATES)
         return new
 
-    def detach(self, name: str, pose: object) -> SceneObject:
+    def detach(self, name: str, pose: SE3 | ArrayLike) -> SceneObject:
         """Detach an object, leaving it at ``pose`` (``T_world_object``).
 
         Raises:
@@ -353,7 +358,7 @@ def _source_text(source: object, caller: str, what: str, kind: str) -> str:
     return source
 
 
-def _one(size: object, name: str) -> float:
+def _one(size: ArrayLike, name: str) -> float:
     v = as_array(size, name).ravel()  # refuses strings, dicts, None and other objects
     if v.size != 1:
         raise InvalidInput(f"{name} must be one number, got {size!r}")

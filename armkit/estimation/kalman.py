@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import as_matrix, as_vector
 from ..errors import InvalidInput, SingularityError
@@ -34,7 +35,7 @@ def _sym(P: np.ndarray) -> np.ndarray:
 MAX_COVARIANCE = 1e150
 
 
-def check_covariance(P: object, n: int, name: str = "P") -> np.ndarray:
+def check_covariance(P: ArrayLike, n: int, name: str = "P") -> np.ndarray:
     """A symmetric positive semi-definite (n, n) covariance, or :class:`InvalidInput`.
 
     Raises:
@@ -66,12 +67,12 @@ def _finite(*arrays: np.ndarray) -> None:
 
 
 def kf_predict(
-    x: object,
-    P: object,
-    F: object,
-    V: object,
-    G: object = None,
-    u: object = None,
+    x: ArrayLike,
+    P: ArrayLike,
+    F: ArrayLike,
+    V: ArrayLike,
+    G: ArrayLike | None = None,
+    u: ArrayLike | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Linear prediction ``(F x + G u, F P Fᵀ + V)``: x (n,), P, F, V (n, n), G (n, m), u (m,).
 
@@ -98,7 +99,7 @@ def _kf_predict(x, P, F, V, G=None, u=None):  # the kernel, on validated arrays
 
 
 def ekf_predict(
-    x: object, P: object, fx: object, Fx: object, Fv: object, V: object
+    x: ArrayLike, P: ArrayLike, fx: object, Fx: ArrayLike, Fv: ArrayLike, V: ArrayLike
 ) -> tuple[np.ndarray, np.ndarray]:
     """EKF prediction: the new mean ``fx = f(x, u)`` and ``Fx P Fxᵀ + Fv V Fvᵀ``.
 
@@ -125,13 +126,13 @@ def _ekf_predict(x, P, fx, Fx, Fv, V):  # the kernel, on validated arrays
 
 
 def ekf_update(
-    x: object,
-    P: object,
-    z: object,
-    z_hat: object,
-    H: object,
-    W: object,
-    Hw: object = None,
+    x: ArrayLike,
+    P: ArrayLike,
+    z: ArrayLike,
+    z_hat: ArrayLike,
+    H: ArrayLike,
+    W: ArrayLike,
+    Hw: ArrayLike | None = None,
     residual: Residual = np.subtract,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """EKF (or KF) update with the Joseph form; see :func:`_ekf_update` for the arguments.
@@ -235,7 +236,14 @@ class KalmanFilter:
     """
 
     def __init__(
-        self, F: object, G: object, H: object, V: object, W: object, x0: object, P0: object
+        self,
+        F: ArrayLike,
+        G: ArrayLike,
+        H: ArrayLike,
+        V: ArrayLike,
+        W: ArrayLike,
+        x0: ArrayLike,
+        P0: ArrayLike,
     ):
         self.x = as_vector(x0, None, "x0")
         n = len(self.x)
@@ -248,7 +256,7 @@ class KalmanFilter:
         self.P = check_covariance(P0, n, "P0")
         self.history: list[Step] = []
 
-    def predict(self, u: object = None) -> tuple[np.ndarray, np.ndarray]:
+    def predict(self, u: ArrayLike | None = None) -> tuple[np.ndarray, np.ndarray]:
         """``x⁺ = F x + G u``, ``P⁺ = F P Fᵀ + V``; returns the new (x, P).
 
         Raises:
@@ -265,7 +273,7 @@ class KalmanFilter:
         self.history.append(Step(x0, P0, self.x, self.P))
         return self.x, self.P
 
-    def update(self, z: object) -> tuple[np.ndarray, np.ndarray]:
+    def update(self, z: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Correct with measurement ``z``; returns the new (x, P)."""
         zz = as_vector(z, self.H.shape[0], "z")
         x0, P0 = self.x, self.P
@@ -282,13 +290,13 @@ class EKF:
         residual: Default ``residual(z, z_hat)`` for updates (e.g. bearing wrapping).
     """
 
-    def __init__(self, x0: object, P0: object, residual: Residual = np.subtract):
+    def __init__(self, x0: ArrayLike, P0: ArrayLike, residual: Residual = np.subtract):
         self.x = as_vector(x0, None, "x0")
         self.P = check_covariance(P0, len(self.x), "P0")
         self.residual = residual
         self.history: list[Step] = []
 
-    def predict(self, fx: object, Fx: object, Fv: object, V: object) -> None:
+    def predict(self, fx: object, Fx: ArrayLike, Fv: ArrayLike, V: ArrayLike) -> None:
         """Prediction with the new mean ``f(x, u)`` and its Jacobians."""
         x0, P0 = self.x, self.P
         self.x, self.P = ekf_predict(self.x, self.P, fx, Fx, Fv, V)
@@ -296,11 +304,11 @@ class EKF:
 
     def update(
         self,
-        z: object,
-        z_hat: object,
-        H: object,
-        W: object,
-        Hw: object = None,
+        z: ArrayLike,
+        z_hat: ArrayLike,
+        H: ArrayLike,
+        W: ArrayLike,
+        Hw: ArrayLike | None = None,
         residual: Residual | None = None,
     ) -> None:
         """Correction with a measurement and its model evaluated at the current mean."""
@@ -311,7 +319,7 @@ class EKF:
         self.history.append(Step(x0, P0, self.x, self.P, nu, S, K))
 
 
-def uncertainty(P: object) -> float:
+def uncertainty(P: ArrayLike) -> float:
     """The scalar uncertainty ``sqrt(det P)`` of the notes (proportional to the ellipse area).
 
     Raises:

@@ -17,8 +17,10 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.stats import chi2
 
+from .._typing import RNGLike
 from .._validation import as_rng, as_scalar, as_vector
 from ..errors import InvalidInput, SingularityError
 from ..mobile.sensors import LandmarkMap, RangeBearingSensor, bearing_residual
@@ -81,13 +83,13 @@ class DeadReckoning:
         x0, P0: Initial estimate.
     """
 
-    def __init__(self, V: object, x0: object, P0: object):
+    def __init__(self, V: ArrayLike, x0: ArrayLike, P0: ArrayLike):
         self.V = check_covariance(V, 2, "V")
         self.x = as_vector(x0, 3, "x0")
         self.P = check_covariance(P0, 3, "P0")
         self.history: list[Step] = []
 
-    def predict(self, odo: object) -> None:
+    def predict(self, odo: ArrayLike) -> None:
         """Propagate with one odometry reading ``(δd, δθ)``."""
         o = check_odometry(odo)
         x0, P0 = self.x, self.P
@@ -112,7 +114,12 @@ class MapLocalization(DeadReckoning):
     """
 
     def __init__(
-        self, V: object, sensor: RangeBearingSensor, x0: object, P0: object, W: object = None
+        self,
+        V: ArrayLike,
+        sensor: RangeBearingSensor,
+        x0: ArrayLike,
+        P0: ArrayLike,
+        W: ArrayLike | None = None,
     ):
         super().__init__(V, x0, P0)
         if _check_sensor(sensor).map is None:
@@ -136,7 +143,7 @@ class MapLocalization(DeadReckoning):
             self.x[2] = wrap(self.x[2])
             self.history.append(Step(x0, P0, self.x, self.P, nu, S, K, {"landmark": int(i)}))
 
-    def step(self, odo: object, readings: list[tuple[int, np.ndarray]]) -> None:  # type: ignore[override]
+    def step(self, odo: ArrayLike, readings: list[tuple[int, np.ndarray]]) -> None:  # type: ignore[override]
         """One predict (odometry) and the updates for this time step's readings."""
         self.predict(odo)
         self.update(readings)
@@ -150,7 +157,7 @@ class MapBuilding:
         W: Measurement noise covariance the filter assumes (default: the sensor's).
     """
 
-    def __init__(self, sensor: RangeBearingSensor, W: object = None):
+    def __init__(self, sensor: RangeBearingSensor, W: ArrayLike | None = None):
         self.sensor = _check_sensor(sensor)
         self.W = sensor.W if W is None else check_covariance(W, 2, "W")
         self.x = np.zeros(0)
@@ -158,7 +165,7 @@ class MapBuilding:
         self.index: dict[int, int] = {}  # landmark id -> position in the state
         self.history: list[Step] = []
 
-    def update(self, x_vehicle: object, readings: list[tuple[int, np.ndarray]]) -> None:
+    def update(self, x_vehicle: ArrayLike, readings: list[tuple[int, np.ndarray]]) -> None:
         """Add new landmarks and correct the known ones, with the vehicle at ``x_vehicle``."""
         readings = check_readings(readings)
         xv = as_vector(x_vehicle, 3, "x_vehicle")
@@ -222,11 +229,11 @@ class EKFSLAM:
 
     def __init__(
         self,
-        V: object,
+        V: ArrayLike,
         sensor: RangeBearingSensor,
-        x0: object,
-        P0: object,
-        W: object = None,
+        x0: ArrayLike,
+        P0: ArrayLike,
+        W: ArrayLike | None = None,
         association: str = "known",
         gate: float = 0.99,
         new_gate: float = 0.99999,
@@ -254,7 +261,7 @@ class EKFSLAM:
         """Landmarks in the state."""
         return (len(self.x) - 3) // 2
 
-    def predict(self, odo: object) -> None:
+    def predict(self, odo: ArrayLike) -> None:
         """Vehicle prediction; only the vehicle rows and columns of P change (O(n))."""
         o = check_odometry(odo)
         xv = self.x[:3]
@@ -366,7 +373,7 @@ class EKFSLAM:
                 best, best_d = k, d
         return best, nearest
 
-    def step(self, odo: object, readings: list[tuple[int, np.ndarray]]) -> None:
+    def step(self, odo: ArrayLike, readings: list[tuple[int, np.ndarray]]) -> None:
         """One predict (odometry) and the updates for this time step's readings."""
         self.predict(odo)
         self.update(readings)
@@ -403,12 +410,12 @@ class ParticleFilter:
     def __init__(
         self,
         map: LandmarkMap,
-        V: object,
-        W: object,
+        V: ArrayLike,
+        W: ArrayLike,
         n: int,
-        x0: object,
-        P0: object,
-        rng: object = None,
+        x0: ArrayLike,
+        P0: ArrayLike,
+        rng: RNGLike = None,
         sensor: RangeBearingSensor | None = None,
     ):
         self.V = check_covariance(V, 2, "V")
@@ -427,7 +434,7 @@ class ParticleFilter:
         self.weights = np.full(n, 1.0 / n)
         self._Winv = np.linalg.inv(self.W)
 
-    def predict(self, odo: object) -> None:
+    def predict(self, odo: ArrayLike) -> None:
         """Move every particle by the odometry plus sampled noise."""
         o = check_odometry(odo)
         noise = self.rng.multivariate_normal(np.zeros(2), self.V, len(self.particles))
@@ -467,7 +474,7 @@ class ParticleFilter:
         self.particles = self.particles[idx].copy()
         self.weights = np.full(n, 1.0 / n)
 
-    def step(self, odo: object, readings: list[tuple[int, np.ndarray]]) -> None:
+    def step(self, odo: ArrayLike, readings: list[tuple[int, np.ndarray]]) -> None:
         """One predict and update."""
         self.predict(odo)
         self.update(readings)
@@ -489,7 +496,7 @@ class ParticleFilter:
         return (self.weights[:, None] * d).T @ d
 
 
-def nees(x_true: object, x_est: object, P: object, angle_index: int | None = 2) -> float:
+def nees(x_true: ArrayLike, x_est: ArrayLike, P: ArrayLike, angle_index: int | None = 2) -> float:
     """Normalised estimation error squared ``eᵀ P⁻¹ e`` (heading error wrapped).
 
     Raises:

@@ -24,6 +24,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import as_scalar
 from ..errors import InvalidInput
@@ -69,7 +70,7 @@ def _update(x: np.ndarray, P: np.ndarray, H: np.ndarray, nu: float, r: float):
     return x + K * nu, I_KH @ P @ I_KH.T + np.outer(K, K) * r, S, K
 
 
-def _pos(v: object, name: str) -> float:
+def _pos(v: ArrayLike, name: str) -> float:
     x = as_scalar(v, name)
     if not 0.0 <= x <= 1e100:
         raise InvalidInput(f"{name} must be in [0, 1e100], got {x}")
@@ -87,7 +88,7 @@ def _quiet(fn):
     return run
 
 
-def _positive(v: object, name: str) -> float:
+def _positive(v: ArrayLike, name: str) -> float:
     x = _pos(v, name)
     if x <= 0:
         raise InvalidInput(f"{name} must be > 0 (a range sensor has noise), got {x}")

@@ -6,12 +6,15 @@ import math
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import as_matrix, as_scalar, as_vector
 from ..errors import InvalidInput
 
 
-def ellipse_points(mean: object, P: object, confidence: float = 0.95, n: int = 72) -> np.ndarray:
+def ellipse_points(
+    mean: ArrayLike, P: ArrayLike, confidence: float = 0.95, n: int = 72
+) -> np.ndarray:
     """(n, 2) points of the ``confidence`` ellipse of a 2-D Gaussian.
 
     Raises:
@@ -33,7 +36,9 @@ def ellipse_points(mean: object, P: object, confidence: float = 0.95, n: int = 7
     return (V @ (np.sqrt(np.maximum(w, 0))[:, None] * np.vstack([np.cos(a), np.sin(a)])) * k).T + m
 
 
-def plot_ellipse(ax: Any, mean: object, P: object, confidence: float = 0.95, **kw: Any) -> Any:
+def plot_ellipse(
+    ax: Any, mean: ArrayLike, P: ArrayLike, confidence: float = 0.95, **kw: Any
+) -> Any:
     """Draw the ``confidence`` covariance ellipse on ``ax``."""
     pts = ellipse_points(mean, P, confidence)
     return ax.plot(pts[:, 0], pts[:, 1], **kw)[0]
@@ -41,7 +46,7 @@ def plot_ellipse(ax: Any, mean: object, P: object, confidence: float = 0.95, **k
 
 def plot_paths(
     true: object = None,
-    estimate: object = None,
+    estimate: ArrayLike | None = None,
     ax: Any = None,
     P: list[Any] | None = None,
     every: int = 20,
@@ -91,9 +96,9 @@ def plot_landmarks(
 
 
 def plot_error(
-    t: object,
+    t: ArrayLike,
     true: object,
-    estimate: object,
+    estimate: ArrayLike,
     P: list[Any],
     axes: Any = None,
     labels: tuple[str, ...] = ("x [m]", "y [m]", "θ [rad]"),

@@ -12,6 +12,7 @@ import itertools
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._native import kernel
 from .._validation import as_array
@@ -25,7 +26,7 @@ _C = kernel("closedform")  # nearest_row in C, when compiled
 LIMIT_SLACK = 1e-12
 
 
-def nearest_copies(km: KinematicModel, Q: object, ref: np.ndarray) -> np.ndarray:
+def nearest_copies(km: KinematicModel, Q: ArrayLike, ref: np.ndarray) -> np.ndarray:
     """Solutions ``Q`` (m, nq) as the copies nearest ``ref`` inside the limits, nearest first.
 
     Each revolute joint of each row is moved by the multiple of 2π that brings it nearest

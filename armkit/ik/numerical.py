@@ -40,7 +40,9 @@ from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from .._typing import RNGLike
 from .._validation import as_rng, as_scalar, as_vector
 from ..errors import InvalidInput
 from ..kinematics import fk
@@ -167,7 +169,7 @@ def check_settings(
     posture: object,
     posture_weight: object,
     solver: object,
-    rng: object,
+    rng: RNGLike,
 ) -> Settings:
     """Validate the options of :func:`solve_ik`.
 
@@ -271,7 +273,7 @@ def start_configuration(km: KinematicModel, q0: object, allow_outside: bool) -> 
 def solve_ik(
     km: KinematicModel,
     target: SE3,
-    q0: object = None,
+    q0: ArrayLike | None = None,
     frame: str | None = None,
     *,
     mask: str | Sequence[bool] | None = None,
@@ -282,8 +284,8 @@ def solve_ik(
     timeout: float | None = 0.05,
     damping: float = 1e-9,
     max_step: float | None = None,
-    joint_weights: object = None,
-    posture: object = None,
+    joint_weights: ArrayLike | None = None,
+    posture: ArrayLike | None = None,
     posture_weight: float = 1.0,
     solver: str = "daqp",
     rng: int | np.random.Generator | None = None,
@@ -512,7 +514,7 @@ class _Starts:
         km: KinematicModel,
         prob: Problem,
         seeds: Sequence[object] | Callable[[], Sequence[object]],
-        rng: object,
+        rng: RNGLike,
     ):
         self.km, self.prob, self.source, self.rng = km, prob, seeds, rng
         self.extra: list[np.ndarray] | None = None
@@ -572,7 +574,7 @@ def _iterate(
     st: Settings,
     q: np.ndarray,
     seeds: Sequence[object] | Callable[[], Sequence[object]],
-    rng: object,
+    rng: RNGLike,
     t_start: float,
 ) -> IKResult:
     """Attempts from q, then from restarts, until one converges or the budget ends."""
@@ -653,7 +655,9 @@ def _result(
     )
 
 
-def pose_error(km: KinematicModel, q: object, target: SE3, frame: str | None = None) -> np.ndarray:
+def pose_error(
+    km: KinematicModel, q: ArrayLike, target: SE3, frame: str | None = None
+) -> np.ndarray:
     """``log6(T_target⁻¹ T(q))`` (6,), ``[v; ω]``: the error measure of the IK benchmark."""
     if not isinstance(target, SE3):
         raise InvalidInput(f"target must be an SE3, got {type(target).__name__}")

@@ -6,6 +6,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._parallel import Progress, resolve_backend, run_chunks
 from .._validation import as_array, as_scalar, as_seed
@@ -41,7 +42,7 @@ def as_targets(poses: object, name: str) -> list[SE3]:
 def ik_batch(
     km: KinematicModel,
     targets: Sequence[SE3],
-    q0: object = None,
+    q0: ArrayLike | None = None,
     *,
     backend: str | None = None,
     client: Any = None,
@@ -147,7 +148,7 @@ def batch_jobs(
 def ik_path(
     km: KinematicModel,
     poses: Sequence[SE3],
-    q0: object,
+    q0: ArrayLike,
     *,
     jump_threshold: float = 0.5,
     **kwargs: Any,

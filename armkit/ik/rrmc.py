@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from .._validation import as_scalar
 from ..errors import InvalidInput
@@ -136,7 +137,7 @@ class ResolvedRateController:
         self.tol_p, self.tol_r = v["position_tolerance"], v["rotation_tolerance"]
         self.w0, self.lmax = w0, lmax
 
-    def step(self, q: object) -> RRMCStep:
+    def step(self, q: ArrayLike) -> RRMCStep:
         """One control step from ``q``."""
         km = self.km
         qv = np.array(km.check_q(q))
@@ -179,7 +180,7 @@ class ResolvedRateController:
             q_next = np.clip(qv + qd * self.dt, km.lower, km.upper)
         return RRMCStep(q_next, qd, pe, re, w, lam2, at_limit, False)
 
-    def run(self, q0: object, max_steps: int = 2000) -> RRMCResult:
+    def run(self, q0: ArrayLike, max_steps: int = 2000) -> RRMCResult:
         """Step from ``q0`` until arrival or ``max_steps``; the histories include the start.
 
         Raises:

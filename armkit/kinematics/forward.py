@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from .._parallel import resolve_backend, run_chunks
 from ..errors import InvalidInput
@@ -22,7 +23,7 @@ _forward = pin.forwardKinematics
 _update_frame = pin.updateFramePlacement
 
 
-def fk(km: KinematicModel, q: object, frame: str | None = None) -> SE3:
+def fk(km: KinematicModel, q: ArrayLike, frame: str | None = None) -> SE3:
     """``T_world_frame`` at configuration ``q``.
 
     Args:
@@ -57,7 +58,7 @@ def fk(km: KinematicModel, q: object, frame: str | None = None) -> SE3:
     return T
 
 
-def fk_frames(km: KinematicModel, q: object, frames: list[str]) -> dict[str, SE3]:
+def fk_frames(km: KinematicModel, q: ArrayLike, frames: list[str]) -> dict[str, SE3]:
     """Poses of several frames from one FK pass, as ``{name: T_world_frame}``.
 
     Raises:
@@ -79,7 +80,7 @@ def fk_frames(km: KinematicModel, q: object, frames: list[str]) -> dict[str, SE3
 
 def fk_batch(
     km: KinematicModel,
-    Q: object,
+    Q: ArrayLike,
     frame: str | None = None,
     *,
     backend: str | None = None,

@@ -24,6 +24,7 @@ from typing import Literal
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from .._validation import as_scalar, check_choice
 from ..errors import SingularityError
@@ -53,7 +54,7 @@ def _ref(reference: str) -> pin.ReferenceFrame:
 
 
 def jacobian(
-    km: KinematicModel, q: object, frame: str | None = None, reference: Reference = "world"
+    km: KinematicModel, q: ArrayLike, frame: str | None = None, reference: Reference = "world"
 ) -> np.ndarray:
     """Geometric Jacobian (6, nv), rows ``[v; ω]``, so that ``[v; ω] = J(q) q̇``.
 
@@ -81,7 +82,7 @@ def jacobian(
 
 
 def jacobian_batch(
-    km: KinematicModel, Q: object, frame: str | None = None, reference: Reference = "world"
+    km: KinematicModel, Q: ArrayLike, frame: str | None = None, reference: Reference = "world"
 ) -> np.ndarray:
     """Geometric Jacobians for each row of ``Q`` (N, nq), as an (N, 6, nv) array.
 
@@ -154,7 +155,7 @@ def rate_matrix(R: np.ndarray, representation: str, tol: float = SINGULARITY_TOL
 
 def jacobian_analytical(
     km: KinematicModel,
-    q: object,
+    q: ArrayLike,
     representation: Representation = "rpy",
     frame: str | None = None,
     tol: float = SINGULARITY_TOL,
@@ -181,8 +182,8 @@ def jacobian_analytical(
 
 def jacobian_dot(
     km: KinematicModel,
-    q: object,
-    qd: object,
+    q: ArrayLike,
+    qd: ArrayLike,
     frame: str | None = None,
     reference: Reference = "world",
 ) -> np.ndarray:

@@ -11,6 +11,7 @@ from typing import Literal, NamedTuple
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from .._validation import as_array, check_choice
 from ..errors import InvalidInput, NotSupported
@@ -55,7 +56,7 @@ def _rows(axes: object) -> slice | list[int]:
 
 def manipulability(
     km: KinematicModel,
-    q: object,
+    q: ArrayLike,
     method: Method = "yoshikawa",
     axes: Axes | list[int] = "all",
     frame: str | None = None,
@@ -102,7 +103,10 @@ def manipulability(
 
 
 def velocity_ellipsoid(
-    km: KinematicModel, q: object, axes: Literal["trans", "rot"] = "trans", frame: str | None = None
+    km: KinematicModel,
+    q: ArrayLike,
+    axes: Literal["trans", "rot"] = "trans",
+    frame: str | None = None,
 ) -> Ellipsoid:
     """Principal radii and directions of the velocity ellipsoid at ``q``.
 

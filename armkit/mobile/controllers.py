@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import as_matrix, as_scalar, as_vector
 from ..errors import InvalidInput
@@ -44,7 +45,9 @@ class Controller:
 class MoveToPoint(Controller):
     """Drive to a point. Args: goal (2,) [m], Kv [1/s], Kh [1/s], tolerance [m]."""
 
-    def __init__(self, goal: object, *, Kv: float = 0.5, Kh: float = 2.0, tolerance: float = 0.01):
+    def __init__(
+        self, goal: ArrayLike, *, Kv: float = 0.5, Kh: float = 2.0, tolerance: float = 0.01
+    ):
         self.goal = as_vector(goal, 2, "goal (x, y)")
         self.Kv, self.Kh = as_scalar(Kv, "Kv"), as_scalar(Kh, "Kh")
         if self.Kv <= 0 or self.Kh <= 0:
@@ -78,7 +81,7 @@ class MoveToPose(Controller):
 
     def __init__(
         self,
-        goal: object,
+        goal: ArrayLike,
         *,
         K_rho: float = 0.5,
         K_alpha: float = 2.5,
@@ -240,7 +243,7 @@ _MAX_STEPS = 10_000_000
 
 
 def simulate(
-    vehicle: Vehicle, controller: Controller, x0: object, duration: float, dt: float = 0.05
+    vehicle: Vehicle, controller: Controller, x0: ArrayLike, duration: float, dt: float = 0.05
 ) -> SimulationResult:
     """Run ``controller`` on ``vehicle`` from ``x0`` for up to ``duration`` seconds.
 

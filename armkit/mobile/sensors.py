@@ -15,7 +15,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from .._typing import RNGLike
 from .._validation import as_array, as_matrix, as_rng, as_scalar, as_vector
 from ..errors import InvalidInput
 from ..spatial._math import wrap
@@ -28,12 +30,12 @@ class LandmarkMap:
     Build with ``LandmarkMap(points)`` or ``LandmarkMap.random(n, size, rng)``.
     """
 
-    def __init__(self, points: object):
+    def __init__(self, points: ArrayLike):
         self.landmarks = as_matrix(points, (None, 2), "landmark coordinates")
         self.landmarks.flags.writeable = False
 
     @classmethod
-    def random(cls, n: int, size: float = 10.0, rng: object = None) -> LandmarkMap:
+    def random(cls, n: int, size: float = 10.0, rng: RNGLike = None) -> LandmarkMap:
         """``n`` landmarks uniform in the square ``[-size, size]²`` (seeded).
 
         Raises:
@@ -87,11 +89,11 @@ class RangeBearingSensor:
     def __init__(
         self,
         map: LandmarkMap | None = None,
-        W: object = None,
+        W: ArrayLike | None = None,
         *,
         range: object = math.inf,
         angle: object = math.pi,
-        rng: object = None,
+        rng: RNGLike = None,
         max_readings: int | None = None,
     ):
         self.map = map
@@ -124,7 +126,7 @@ class RangeBearingSensor:
             raise InvalidInput("max_readings must be a positive integer or None")
         self.max_readings = max_readings
 
-    def _p(self, p: object) -> np.ndarray:
+    def _p(self, p: ArrayLike) -> np.ndarray:
         if isinstance(p, (int, np.integer)) and not isinstance(p, (bool, np.bool_)):
             if self.map is None:
                 raise InvalidInput("a landmark id needs the sensor's map; pass coordinates instead")
@@ -132,13 +134,13 @@ class RangeBearingSensor:
         return as_vector(p, 2, "landmark p (an id or (2,) coordinates)")
 
     # ---------------------------------------------------------------- the model
-    def h(self, x: object, p: object) -> np.ndarray:
+    def h(self, x: ArrayLike, p: ArrayLike) -> np.ndarray:
         """Noise-free observation ``(r, β)`` of landmark ``p`` (id or coordinates) from ``x``."""
         s, q = as_state(x), self._p(p)
         dx, dy = q[0] - s[0], q[1] - s[1]
         return np.array([math.hypot(dx, dy), wrap(math.atan2(dy, dx) - s[2])])
 
-    def _d(self, x: object, p: object) -> tuple[float, float, float]:
+    def _d(self, x: ArrayLike, p: ArrayLike) -> tuple[float, float, float]:
         return _delta(as_state(x), self._p(p))
 
     def model_at(self, s: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -153,34 +155,34 @@ class RangeBearingSensor:
         h = np.array([math.hypot(dx, dy), wrap(math.atan2(dy, dx) - s[2])])
         return h, _dh_dx(dx, dy, r2)
 
-    def Hx(self, x: object, p: object) -> np.ndarray:
+    def Hx(self, x: ArrayLike, p: ArrayLike) -> np.ndarray:
         """∂h/∂x, (2, 3)."""
         return _dh_dx(*self._d(x, p))
 
-    def Hp(self, x: object, p: object) -> np.ndarray:
+    def Hp(self, x: ArrayLike, p: ArrayLike) -> np.ndarray:
         """∂h/∂p, (2, 2)."""
         dx, dy, r2 = self._d(x, p)
         r = math.sqrt(r2)
         return np.array([[dx / r, dy / r], [-dy / r2, dx / r2]])
 
-    def Hw(self, x: object = None, p: object = None) -> np.ndarray:
+    def Hw(self, x: ArrayLike | None = None, p: ArrayLike | None = None) -> np.ndarray:
         """∂h/∂w = I (additive noise), (2, 2)."""
         return np.eye(2)
 
-    def g(self, x: object, z: object) -> np.ndarray:
+    def g(self, x: ArrayLike, z: ArrayLike) -> np.ndarray:
         """Landmark position (2,) from the observation ``z = (r, β)`` made at ``x``."""
         s = as_state(x)
         r, b = as_vector(z, 2, "z = (r, beta)")
         return np.array([s[0] + r * math.cos(s[2] + b), s[1] + r * math.sin(s[2] + b)])
 
-    def Gx(self, x: object, z: object) -> np.ndarray:
+    def Gx(self, x: ArrayLike, z: ArrayLike) -> np.ndarray:
         """∂g/∂x, (2, 3)."""
         s = as_state(x)
         r, b = as_vector(z, 2, "z")
         a = s[2] + b
         return np.array([[1.0, 0.0, -r * math.sin(a)], [0.0, 1.0, r * math.cos(a)]])
 
-    def Gz(self, x: object, z: object) -> np.ndarray:
+    def Gz(self, x: ArrayLike, z: ArrayLike) -> np.ndarray:
         """∂g/∂z, (2, 2)."""
         s = as_state(x)
         r, b = as_vector(z, 2, "z")
@@ -188,7 +190,7 @@ class RangeBearingSensor:
         return np.array([[math.cos(a), -r * math.sin(a)], [math.sin(a), r * math.cos(a)]])
 
     # ---------------------------------------------------------------- readings
-    def visible(self, x: object) -> list[int]:
+    def visible(self, x: ArrayLike) -> list[int]:
         """Ids of the map's landmarks inside the range and field of view from ``x``.
 
         Raises:
@@ -209,7 +211,7 @@ class RangeBearingSensor:
         )
         return [int(i) for i in np.flatnonzero(ok)]
 
-    def reading(self, x: object) -> list[tuple[int, np.ndarray]]:
+    def reading(self, x: ArrayLike) -> list[tuple[int, np.ndarray]]:
         """Noisy observations ``[(id, z), ...]`` of the visible landmarks (β wrapped)."""
         ids = self.visible(x)
         if self.max_readings is not None and len(ids) > self.max_readings:
@@ -224,7 +226,7 @@ class RangeBearingSensor:
         return out
 
     @staticmethod
-    def residual(z: object, z_hat: object) -> np.ndarray:
+    def residual(z: ArrayLike, z_hat: ArrayLike) -> np.ndarray:
         """``z - ẑ`` with the bearing difference wrapped into [-π, π)."""
         return bearing_residual(as_vector(z, 2, "z"), as_vector(z_hat, 2, "z_hat"))
 
@@ -257,27 +259,27 @@ class CompassSensor:
         rng: Seed or Generator.
     """
 
-    def __init__(self, W: float = 0.0, rng: object = None):
+    def __init__(self, W: float = 0.0, rng: RNGLike = None):
         self.W = np.array([[as_scalar(W, "W")]])
         if self.W[0, 0] < 0:
             raise InvalidInput("W must be >= 0")
         self.rng = as_rng(rng)
 
-    def h(self, x: object) -> np.ndarray:
+    def h(self, x: ArrayLike) -> np.ndarray:
         """Noise-free heading (1,)."""
         return np.array([wrap(as_state(x)[2])])
 
-    def Hx(self, x: object = None) -> np.ndarray:
+    def Hx(self, x: ArrayLike | None = None) -> np.ndarray:
         """∂h/∂x = [0, 0, 1], (1, 3)."""
         return np.array([[0.0, 0.0, 1.0]])
 
-    def reading(self, x: object) -> np.ndarray:
+    def reading(self, x: ArrayLike) -> np.ndarray:
         """A noisy heading (1,)."""
         z = self.h(x) + (self.rng.normal(0.0, math.sqrt(self.W[0, 0])) if self.W[0, 0] > 0 else 0.0)
         return np.array([wrap(float(z[0]))])
 
     @staticmethod
-    def residual(z: object, z_hat: object) -> np.ndarray:
+    def residual(z: ArrayLike, z_hat: ArrayLike) -> np.ndarray:
         """Wrapped heading difference."""
         a, b = as_vector(z, 1, "z"), as_vector(z_hat, 1, "z_hat")
         return np.array([wrap(float(a[0] - b[0]))])

@@ -19,7 +19,9 @@ import math
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from .._typing import RNGLike
 from .._validation import as_limit, as_matrix, as_rng, as_scalar, as_vector
 from ..errors import InvalidInput, SingularityError
 from ..spatial import SE2
@@ -41,7 +43,7 @@ def _like(template: object, v: np.ndarray) -> Any:
 MAX_ODOMETRY = 1e6
 
 
-def check_odometry(odo: object) -> np.ndarray:
+def check_odometry(odo: ArrayLike) -> np.ndarray:
     """An odometry increment ``(δd, δθ)`` within ±``MAX_ODOMETRY``, or InvalidInput.
 
     Raises:
@@ -55,17 +57,17 @@ def check_odometry(odo: object) -> np.ndarray:
     return v
 
 
-def f(x: object, odo: object) -> np.ndarray:
+def f(x: ArrayLike, odo: ArrayLike) -> np.ndarray:
     """Odometry motion model: ``(x + δd cos θ, y + δd sin θ, θ + δθ)`` with θ wrapped."""
     return odometry_f(as_state(x), check_odometry(odo))
 
 
-def Fx(x: object, odo: object) -> np.ndarray:
+def Fx(x: ArrayLike, odo: ArrayLike) -> np.ndarray:
     """Jacobian of :func:`f` with respect to the state, (3, 3)."""
     return odometry_Fx(as_state(x), check_odometry(odo))
 
 
-def Fv(x: object, odo: object) -> np.ndarray:
+def Fv(x: ArrayLike, odo: ArrayLike) -> np.ndarray:
     """Jacobian of :func:`f` with respect to odometry noise ``(v_d, v_θ)``, (3, 2)."""
     check_odometry(odo)
     return odometry_Fv(as_state(x))
@@ -110,7 +112,9 @@ class Vehicle:
         speed_max: Largest speed ``|v|`` [m/s].
     """
 
-    def __init__(self, V: object = None, rng: object = None, speed_max: float = math.inf):
+    def __init__(
+        self, V: ArrayLike | None = None, rng: RNGLike = None, speed_max: float = math.inf
+    ):
         self.V = np.zeros((2, 2)) if V is None else as_matrix(V, (2, 2), "V")
         if float(np.abs(self.V).max()) > 1e150:
             raise InvalidInput("V has entries above 1e150; that is not a noise covariance")
@@ -130,7 +134,7 @@ class Vehicle:
         """The input that produces speed ``v`` and turn rate ``omega``."""
         raise NotImplementedError
 
-    def check_input(self, u: object) -> np.ndarray:
+    def check_input(self, u: ArrayLike) -> np.ndarray:
         """Validate a control input; raises if it is outside the vehicle's limits.
 
         Raises:
@@ -146,7 +150,7 @@ class Vehicle:
             )
         return uv
 
-    def limit(self, u: object) -> tuple[np.ndarray, bool]:
+    def limit(self, u: ArrayLike) -> tuple[np.ndarray, bool]:
         """``(u_saturated, saturated)``: the input clipped to the limits, and whether it was."""
         uv = as_vector(u, 2, "u")
         return uv, False
@@ -154,13 +158,13 @@ class Vehicle:
     def _limits_text(self) -> str:
         return f"|v| <= {self.speed_max}"
 
-    def deriv(self, x: object, u: object) -> np.ndarray:
+    def deriv(self, x: ArrayLike, u: ArrayLike) -> np.ndarray:
         """``ẋ = (v cos θ, v sin θ, ω)`` for input ``u``."""
         s = as_state(x)
         v, w = self.to_unicycle(self.check_input(u))
         return np.array([v * math.cos(s[2]), v * math.sin(s[2]), w])
 
-    def step(self, x: object, u: object, dt: float, method: str = "exact") -> Any:
+    def step(self, x: ArrayLike, u: ArrayLike, dt: float, method: str = "exact") -> Any:
         """State after ``dt`` seconds of constant input (same type as ``x``: SE2 or array).
 
         ``method="exact"`` follows the arc; ``"euler"`` is ``x + dt ẋ``.
@@ -191,13 +195,13 @@ class Vehicle:
         out[2] = wrap(out[2])
         return _like(x, out)
 
-    def odometry(self, u: object, dt: float) -> np.ndarray:
+    def odometry(self, u: ArrayLike, dt: float) -> np.ndarray:
         """Noise-free odometry ``(δd, δθ) = (v dt, ω dt)`` of one step."""
         v, w = self.to_unicycle(self.check_input(u))
         h = as_scalar(dt, "dt")
         return np.array([v * h, w * h])
 
-    def step_with_odometry(self, x: object, u: object, dt: float) -> tuple[Any, np.ndarray]:
+    def step_with_odometry(self, x: ArrayLike, u: ArrayLike, dt: float) -> tuple[Any, np.ndarray]:
         """``(x_next, odo)``: the true next state and the odometry reading, noise ``N(0, V)``."""
         odo = self.odometry(u, dt)
         noisy = odo + (self.rng.multivariate_normal(np.zeros(2), self.V) if np.any(self.V) else 0.0)
@@ -217,8 +221,8 @@ class Unicycle(Vehicle):
         *,
         speed_max: float = math.inf,
         turn_rate_max: float = math.inf,
-        V: object = None,
-        rng: object = None,
+        V: ArrayLike | None = None,
+        rng: RNGLike = None,
     ):
         super().__init__(V, rng, speed_max)
         self.turn_rate_max = as_limit(turn_rate_max, "turn_rate_max")
@@ -231,7 +235,7 @@ class Unicycle(Vehicle):
         """The input that produces speed ``v`` and turn rate ``omega``."""
         return np.array([v, omega])
 
-    def limit(self, u: object) -> tuple[np.ndarray, bool]:
+    def limit(self, u: ArrayLike) -> tuple[np.ndarray, bool]:
         """``(u_saturated, saturated)``: ``u`` clipped to this vehicle's limits."""
         uv = as_vector(u, 2, "u")
         return _clipped(uv, self.speed_max, self.turn_rate_max)
@@ -255,8 +259,8 @@ class Bicycle(Vehicle):
         *,
         steer_max: float = 0.5,
         speed_max: float = math.inf,
-        V: object = None,
-        rng: object = None,
+        V: ArrayLike | None = None,
+        rng: RNGLike = None,
     ):
         super().__init__(V, rng, speed_max)
         self.L = as_scalar(L, "L")
@@ -276,7 +280,7 @@ class Bicycle(Vehicle):
             return np.array([0.0, 0.0])
         return np.array([v, math.atan(omega * self.L / v)])
 
-    def limit(self, u: object) -> tuple[np.ndarray, bool]:
+    def limit(self, u: ArrayLike) -> tuple[np.ndarray, bool]:
         """``(u_saturated, saturated)``: ``u`` clipped to this vehicle's limits."""
         uv = as_vector(u, 2, "u")
         return _clipped(uv, self.speed_max, self.steer_max)
@@ -301,7 +305,7 @@ class Bicycle(Vehicle):
             )
         return R
 
-    def icr(self, x: object, gamma: float) -> np.ndarray:
+    def icr(self, x: ArrayLike, gamma: float) -> np.ndarray:
         """The instantaneous centre of rotation (2,): on the rear-axle line, R to the left.
 
         Raises:
@@ -326,7 +330,12 @@ class DifferentialDrive(Vehicle):
     """
 
     def __init__(
-        self, W: float = 0.5, *, speed_max: float = math.inf, V: object = None, rng: object = None
+        self,
+        W: float = 0.5,
+        *,
+        speed_max: float = math.inf,
+        V: ArrayLike | None = None,
+        rng: RNGLike = None,
     ):
         super().__init__(V, rng, speed_max)
         self.W = as_scalar(W, "W")
@@ -342,7 +351,7 @@ class DifferentialDrive(Vehicle):
         """The input that produces speed ``v`` and turn rate ``omega``."""
         return np.array([v - 0.5 * omega * self.W, v + 0.5 * omega * self.W])
 
-    def limit(self, u: object) -> tuple[np.ndarray, bool]:
+    def limit(self, u: ArrayLike) -> tuple[np.ndarray, bool]:
         """``(u_saturated, saturated)``: ``u`` clipped to this vehicle's limits."""
         uv = as_vector(u, 2, "u")
         m = float(np.max(np.abs(uv)))

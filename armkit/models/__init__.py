@@ -5,5 +5,6 @@ Importing this package does not import Pinocchio or yourdfpy; they load on first
 
 from .dh import DHLink, DHRobot
 from .library import BUNDLED
+from .model import KinematicModel
 
-__all__ = ["BUNDLED", "DHLink", "DHRobot"]
+__all__ = ["BUNDLED", "DHLink", "DHRobot", "KinematicModel"]

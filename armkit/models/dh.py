@@ -22,6 +22,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import as_vector
 from ..errors import InvalidInput
@@ -264,10 +265,10 @@ class DHRobot:
         return np.array([lo, hi])
 
     # ----------------------------------------------------------------- kinematics
-    def _q(self, q: object) -> np.ndarray:
+    def _q(self, q: ArrayLike) -> np.ndarray:
         return as_vector(q, self.n, "q")
 
-    def fk(self, q: object) -> SE3:
+    def fk(self, q: ArrayLike) -> SE3:
         """Tool pose ``base · A_1(q_1) ⋯ A_n(q_n) · tool`` as a plain NumPy product.
 
         Raises:
@@ -279,7 +280,7 @@ class DHRobot:
             T = T @ link.A(float(qi), self.mdh)
         return SE3._trusted(T @ self.tool.as_matrix())
 
-    def fk_all(self, q: object) -> list[SE3]:
+    def fk_all(self, q: ArrayLike) -> list[SE3]:
         """Poses of DH frames 0..n in the world (n + 1 poses; the tool is not included)."""
         qv = self._q(q)
         T = self.base.as_matrix()

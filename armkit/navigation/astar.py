@@ -14,6 +14,8 @@ import heapq
 import math
 from collections.abc import Sequence
 
+from numpy.typing import ArrayLike
+
 from .._native import kernel
 from .._threads import serialized
 from .grid import MOVES, STEP, OccupancyGrid, as_grid, padded_cells, padded_free, padded_index
@@ -39,7 +41,7 @@ class AStarPlanner:
         """Nothing to prepare: A* searches per query (kept for the common planner interface)."""
 
     @serialized
-    def query(self, start: object, goal: object) -> NavPath:
+    def query(self, start: ArrayLike, goal: ArrayLike) -> NavPath:
         """The shortest path from ``start`` to ``goal`` (x-y cells).
 
         Raises:

@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import math
 
+from numpy.typing import ArrayLike
+
 from .._threads import serialized
 from .grid import OccupancyGrid, as_grid
 from .path import NavPath, failure, from_cells
@@ -69,7 +71,7 @@ class Bug2:
         """Nothing to prepare: Bug2 is reactive (kept for the common planner interface)."""
 
     @serialized
-    def query(self, start: object, goal: object) -> NavPath:
+    def query(self, start: ArrayLike, goal: ArrayLike) -> NavPath:
         """Drive from ``start`` to ``goal``; ``expanded`` counts the cells driven through.
 
         Raises:

@@ -13,6 +13,7 @@ the path's cost equals the start's distance.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._threads import serialized
 from ..errors import InvalidInput
@@ -44,7 +45,7 @@ class DistanceTransformPlanner:
         self._graph = None
 
     @serialized
-    def plan(self, goal: object) -> np.ndarray:
+    def plan(self, goal: ArrayLike) -> np.ndarray:
         """The (H, W) distances [cells] of every cell to ``goal`` (inf: unreachable, occupied).
 
         Raises:
@@ -59,7 +60,7 @@ class DistanceTransformPlanner:
         return self.distance
 
     @serialized
-    def query(self, start: object, goal: object = None) -> NavPath:
+    def query(self, start: ArrayLike, goal: ArrayLike | None = None) -> NavPath:
         """The path from ``start`` to ``goal`` (default: the planned goal), by steepest descent.
 
         Raises:

@@ -28,6 +28,7 @@ import math
 from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._native import kernel
 from .._threads import serialized
@@ -104,7 +105,7 @@ class DStarLitePlanner:
 
     # ----------------------------------------------------------------- planning
     @serialized
-    def plan(self, goal: object) -> None:
+    def plan(self, goal: ArrayLike) -> None:
         """Distances of every cell to ``goal`` on the current map (all cells consistent).
 
         Raises:
@@ -126,7 +127,7 @@ class DStarLitePlanner:
         self._initial = int(np.isfinite(dist).sum())
 
     @serialized
-    def query(self, start: object, goal: object = None) -> NavPath:
+    def query(self, start: ArrayLike, goal: ArrayLike | None = None) -> NavPath:
         """The shortest path from ``start`` to ``goal`` on the current map.
 
         With the goal of the last plan (or none given) this repairs that plan for the cells
@@ -163,7 +164,7 @@ class DStarLitePlanner:
     @serialized
     def follow(
         self,
-        start: object,
+        start: ArrayLike,
         sense: Callable[[tuple[int, int]], Iterable[Sequence[int]]],
         max_steps: int | None = None,
     ) -> NavPath:

@@ -23,7 +23,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from .._typing import RNGLike
 from .._validation import as_rng, as_scalar, as_vector
 from ..errors import InvalidInput
 from .matfile import mat_arrays
@@ -50,7 +52,7 @@ class OccupancyGrid:
             first such cell is named), or a bad cell size or origin.
     """
 
-    def __init__(self, occupied: object, cell_size: float = 1.0, origin: object = (0.0, 0.0)):
+    def __init__(self, occupied: ArrayLike, cell_size: float = 1.0, origin: ArrayLike = (0.0, 0.0)):
         self.occupied = _binary(occupied)
         self.occupied.setflags(write=False)
         self.cell_size = as_scalar(cell_size, "cell_size")
@@ -64,7 +66,7 @@ class OccupancyGrid:
         cls,
         path: str | Path,
         cell_size: float = 1.0,
-        origin: object = (0.0, 0.0),
+        origin: ArrayLike = (0.0, 0.0),
         *,
         key: str | None = None,
         threshold: float = 0.5,
@@ -108,7 +110,7 @@ class OccupancyGrid:
         shape: tuple[int, int],
         kind: str = "clutter",
         density: float = 0.2,
-        rng: object = None,
+        rng: RNGLike = None,
         cell_size: float = 1.0,
     ) -> OccupancyGrid:
         """A seeded random map for tests.
@@ -149,7 +151,7 @@ class OccupancyGrid:
         """H: rows (the y extent in cells)."""
         return self.occupied.shape[0]
 
-    def world_to_cell(self, point: object) -> tuple[int, int]:
+    def world_to_cell(self, point: ArrayLike) -> tuple[int, int]:
         """The (x, y) cell whose square contains the world point (x, y) [m].
 
         Raises:
@@ -159,12 +161,12 @@ class OccupancyGrid:
         x, y = np.floor((p - self.origin) / self.cell_size + 0.5).astype(int)
         return self.check_cell((int(x), int(y)), "point", occupied_ok=True)
 
-    def cell_to_world(self, cell: object) -> np.ndarray:
+    def cell_to_world(self, cell: ArrayLike) -> np.ndarray:
         """World coordinates [m] of the centre of an (x, y) cell (or of (N, 2) cells)."""
         c = np.asarray(cell, dtype=float)
         return self.origin + c * self.cell_size
 
-    def is_occupied(self, cell: object) -> bool:
+    def is_occupied(self, cell: ArrayLike) -> bool:
         """True if the (x, y) cell is occupied.
 
         Raises:
@@ -302,7 +304,7 @@ def _integer_pair(cell: object, name: str) -> tuple[int, int]:
     return int(v[0]), int(v[1])
 
 
-def _binary(occupied: object) -> np.ndarray:
+def _binary(occupied: ArrayLike) -> np.ndarray:
     try:
         a = np.asarray(occupied)
     except (TypeError, ValueError) as e:

@@ -20,8 +20,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._threads import serialized
+from .._typing import RNGLike
 from .._validation import as_count, as_rng
 from ..errors import InvalidInput
 from .grid import OccupancyGrid, as_grid
@@ -68,7 +70,7 @@ class PRMPlanner:
             positive integers.
     """
 
-    def __init__(self, grid: OccupancyGrid, n_samples: int = 500, k: int = 10, rng: object = None):
+    def __init__(self, grid: OccupancyGrid, n_samples: int = 500, k: int = 10, rng: RNGLike = None):
         as_grid(grid)
         self.grid = grid
         self.n_samples, self.k = as_count(n_samples, "n_samples", 10**6), as_count(k, "k", 1000)
@@ -102,7 +104,7 @@ class PRMPlanner:
         self.edges = sorted(edges)
 
     @serialized
-    def query(self, start: object, goal: object) -> NavPath:
+    def query(self, start: ArrayLike, goal: ArrayLike) -> NavPath:
         """The shortest way through the roadmap from ``start`` to ``goal`` (x-y cells).
 
         Raises:

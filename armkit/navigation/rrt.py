@@ -21,10 +21,12 @@ import math
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._ompl import box_bounds, simple_setup
 from .._ompl import session as ompl_session
 from .._threads import serialized
+from .._typing import RNGLike
 from .._validation import as_rng, as_scalar, as_vector
 from ..errors import InvalidInput
 from ..spatial import SE2
@@ -56,7 +58,7 @@ class RRTPlanner:
         *,
         turning_radius: float | None = None,
         reverse: bool = False,
-        rng: object = None,
+        rng: RNGLike = None,
         timeout: float = 2.0,
         step: float = 0.1,
     ):
@@ -86,7 +88,7 @@ class RRTPlanner:
         """Nothing to prepare: each query grows its own tree (the common planner interface)."""
 
     @serialized
-    def query(self, start: object, goal: object) -> NavPath:
+    def query(self, start: ArrayLike, goal: ArrayLike) -> NavPath:
         """A drivable path between two poses (SE2, or (x, y, theta) in metres).
 
         Returns ``success=False`` with the reason when no path is found within the timeout.

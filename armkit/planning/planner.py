@@ -30,10 +30,12 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import trajectory as tj
 from .._ompl import box_bounds, simple_setup
 from .._ompl import session as ompl_session
+from .._typing import RNGLike
 from .._validation import as_array, as_rng, as_scalar
 from ..collision.checks import Checks
 from ..collision.motion import polyline, prepare, segment
@@ -135,18 +137,18 @@ def _goal_states(
 
 def plan(
     robot: Any,
-    q_start: object,
-    goal: object,
+    q_start: ArrayLike,
+    goal: ArrayLike | SE3,
     scene: Any = None,
     *,
     planner: str = "rrtconnect",
     timeout: float = 1.0,
-    rng: object = None,
+    rng: RNGLike = None,
     simplify: bool = True,
     resolution: float = 0.01,
-    max_velocity: object = None,
-    max_acceleration: object = 3.0,
-    max_jerk: object = 30.0,
+    max_velocity: ArrayLike | None = None,
+    max_acceleration: ArrayLike = 3.0,
+    max_jerk: ArrayLike = 30.0,
 ) -> PlanResult:
     """A collision-free, timed motion from ``q_start`` to ``goal`` (see the module docstring).
 

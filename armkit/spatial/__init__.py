@@ -6,6 +6,7 @@ Also the small helpers :func:`skew`, :func:`vex` and :func:`wrap_angle`.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import as_matrix, as_vector
 from . import _math
@@ -26,7 +27,7 @@ __all__ = [
 ]
 
 
-def skew(v: object) -> np.ndarray:
+def skew(v: ArrayLike) -> np.ndarray:
     """The 3x3 skew-symmetric matrix ``[v]x`` of a (3,) vector, so that ``[v]x u = v × u``.
 
     Raises:

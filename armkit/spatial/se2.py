@@ -6,6 +6,7 @@ import math
 from typing import overload
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import as_array, as_matrix, as_points, as_scalar, as_vector
 from ..errors import InvalidInput
@@ -78,13 +79,13 @@ class SE2:
         return cls._trusted(0.0, 0.0, 0.0)
 
     @classmethod
-    def from_vector(cls, v: object) -> SE2:
+    def from_vector(cls, v: ArrayLike) -> SE2:
         """From a state vector ``[x, y, θ]``."""
         a = as_vector(v, 3, "pose vector [x, y, theta]")
         return cls._trusted(a[0], a[1], a[2])
 
     @classmethod
-    def from_matrix(cls, T: object) -> SE2:
+    def from_matrix(cls, T: ArrayLike) -> SE2:
         """From a 3x3 homogeneous matrix ``[[R, t], [0, 0, 1]]``.
 
         Raises:
@@ -106,7 +107,7 @@ class SE2:
         return cls._trusted(M[0, 2], M[1, 2], math.atan2(R[1, 0], R[0, 0]))
 
     @classmethod
-    def exp(cls, xi: object) -> SE2:
+    def exp(cls, xi: ArrayLike) -> SE2:
         """Exponential map of ``[vx, vy, ω]``: constant-twist motion for unit time."""
         vx, vy, w = as_vector(xi, 3, "twist [vx, vy, omega]")
         if abs(w) < 1e-8:

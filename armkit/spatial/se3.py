@@ -6,6 +6,7 @@ import math
 from typing import Any, overload
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import as_matrix, as_points, as_scalar, as_vector, check_finite
 from ..errors import InvalidInput
@@ -49,7 +50,7 @@ class SE3(_math.Transform):
     __slots__ = ("_T",)
     _T: np.ndarray
 
-    def __init__(self, matrix: object = None, *, normalize: bool = False):
+    def __init__(self, matrix: ArrayLike | None = None, *, normalize: bool = False):
         if matrix is None:
             T = np.eye(4)
         else:
@@ -89,7 +90,7 @@ class SE3(_math.Transform):
         return cls._trusted(np.eye(4))
 
     @classmethod
-    def from_matrix(cls, T: object, normalize: bool = False) -> SE3:
+    def from_matrix(cls, T: ArrayLike, normalize: bool = False) -> SE3:
         """Transform from a 4x4 homogeneous matrix ``[[R, t], [0, 0, 0, 1]]``.
 
         Args:
@@ -108,7 +109,9 @@ class SE3(_math.Transform):
         return obj
 
     @classmethod
-    def from_rotation_translation(cls, rotation: object = None, translation: object = None) -> SE3:
+    def from_rotation_translation(
+        cls, rotation: object = None, translation: ArrayLike | None = None
+    ) -> SE3:
         """Transform from a rotation (SO3 or 3x3 matrix) and a translation (3,) [m].
 
         Either may be omitted (identity rotation, zero translation).
@@ -151,7 +154,7 @@ class SE3(_math.Transform):
         return cls._trusted_rt(SO3.Rz(angle)._R, np.zeros(3))
 
     @classmethod
-    def from_xyz_rpy(cls, xyz: object, rpy: object) -> SE3:
+    def from_xyz_rpy(cls, xyz: ArrayLike, rpy: object) -> SE3:
         """Transform from a translation [m] and roll-pitch-yaw [rad], as a URDF ``<origin>``.
 
         The rotation is ``Rz(yaw) Ry(pitch) Rx(roll)``.
@@ -160,7 +163,7 @@ class SE3(_math.Transform):
         return cls._trusted_rt(SO3.from_rpy(r[0], r[1], r[2])._R, as_vector(xyz, 3, "xyz"))
 
     @classmethod
-    def exp(cls, xi: object) -> SE3:
+    def exp(cls, xi: ArrayLike) -> SE3:
         """Exponential map of a twist ``xi = [v; ω]`` (6,): the screw motion for unit time.
 
         ``R = exp([ω]x)``, ``t = V(ω) v`` with ``V = I + B [ω]x + C [ω]x²``.
@@ -373,7 +376,7 @@ def as_se3(value: object, name: str) -> SE3:
     if isinstance(value, SE3):
         return value
     try:
-        return SE3.from_matrix(value)
+        return SE3.from_matrix(value)  # type: ignore[arg-type]  # anything: it validates
     except InvalidInput as e:
         raise InvalidInput(f"{name} must be an SE3 or a 4x4 homogeneous matrix: {e}") from e
 

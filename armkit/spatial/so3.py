@@ -6,6 +6,7 @@ import math
 from typing import TYPE_CHECKING, overload
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import as_array, as_matrix, as_points, as_scalar, as_vector, check_finite
 from ..errors import InvalidInput
@@ -92,7 +93,7 @@ class SO3:
     __slots__ = ("_R",)
     _R: np.ndarray
 
-    def __init__(self, matrix: object = None, *, normalize: bool = False):
+    def __init__(self, matrix: ArrayLike | None = None, *, normalize: bool = False):
         if matrix is None:
             R = np.eye(3)
         else:
@@ -123,7 +124,7 @@ class SO3:
         return cls._trusted(np.eye(3))
 
     @classmethod
-    def from_matrix(cls, R: object, normalize: bool = False) -> SO3:
+    def from_matrix(cls, R: ArrayLike, normalize: bool = False) -> SO3:
         """Rotation from a 3x3 matrix.
 
         Args:
@@ -200,7 +201,7 @@ class SO3:
         return cls._trusted(R)
 
     @classmethod
-    def from_quaternion_wxyz(cls, q: object, normalize: bool = False) -> SO3:
+    def from_quaternion_wxyz(cls, q: ArrayLike, normalize: bool = False) -> SO3:
         """Rotation from a unit quaternion ``(w, x, y, z)``.
 
         Args:
@@ -223,13 +224,13 @@ class SO3:
         return cls._trusted(_math.matrix_from_quat_wxyz(qv / n))
 
     @classmethod
-    def from_quaternion_xyzw(cls, q: object, normalize: bool = False) -> SO3:
+    def from_quaternion_xyzw(cls, q: ArrayLike, normalize: bool = False) -> SO3:
         """Rotation from a unit quaternion ``(x, y, z, w)`` (scalar last, as ROS and scipy)."""
         qv = as_vector(q, 4, "quaternion")
         return cls.from_quaternion_wxyz(qv[[3, 0, 1, 2]], normalize=normalize)
 
     @classmethod
-    def from_angle_axis(cls, theta: float, axis: object) -> SO3:
+    def from_angle_axis(cls, theta: float, axis: ArrayLike) -> SO3:
         """Rotation by ``theta`` [rad] about ``axis`` (any non-zero (3,) vector; it is normalized).
 
         Raises:
@@ -244,7 +245,7 @@ class SO3:
         return cls._trusted(_math.so3_exp(ax * (th / n)))
 
     @classmethod
-    def exp(cls, w: object) -> SO3:
+    def exp(cls, w: ArrayLike) -> SO3:
         """Exponential map: the rotation of rotation vector ``w`` (axis · angle [rad]), (3,)."""
         return cls._trusted(_math.so3_exp(as_vector(w, 3, "rotation vector")))
 

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import as_scalar
 from ..errors import InvalidInput, TrajectoryError
@@ -91,7 +92,7 @@ def _batch_slerp(R0: np.ndarray, w: np.ndarray, s: np.ndarray) -> np.ndarray:
 
 def cartesian(
     robot: Robot,
-    q_start: object,
+    q_start: ArrayLike,
     T_goal: SE3,
     *,
     max_linear_velocity: float,

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import as_array, as_scalar
 from ..errors import InvalidInput, TrajectoryError
@@ -34,7 +35,7 @@ MAX_DURATION = 1e6
 MIN_DURATION = 1e-6
 
 
-def check_duration(duration: object, name: str = "duration") -> float:
+def check_duration(duration: ArrayLike, name: str = "duration") -> float:
     """A duration in (0, MAX_DURATION] seconds.
 
     Raises:
@@ -164,7 +165,7 @@ class Trajectory:
 
     __call__ = sample
 
-    def sample_many(self, t: object) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def sample_many(self, t: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``(q, qd, qdd, jerk)`` at each time of an array ``t``, each (len(t), n).
 
         Raises:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import as_array, as_matrix, as_vector
 from ..errors import InvalidInput, TrajectoryError
@@ -11,7 +12,7 @@ from . import ruckig_
 from .core import Piece, Trajectory, check_dt, check_duration
 
 
-def _limit(x: object, n: int, name: str) -> np.ndarray:
+def _limit(x: ArrayLike, n: int, name: str) -> np.ndarray:
     arr = as_array(x, name)
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
@@ -26,17 +27,17 @@ def _state(x: object, n: int, name: str) -> np.ndarray:
 
 
 def joint(
-    q_start: object,
-    q_goal: object,
+    q_start: ArrayLike,
+    q_goal: ArrayLike,
     *,
-    max_velocity: object = None,
-    max_acceleration: object,
-    max_jerk: object,
-    v_start: object = None,
-    v_goal: object = None,
-    a_start: object = None,
-    a_goal: object = None,
-    waypoints: object = None,
+    max_velocity: ArrayLike | None = None,
+    max_acceleration: ArrayLike,
+    max_jerk: ArrayLike,
+    v_start: ArrayLike | None = None,
+    v_goal: ArrayLike | None = None,
+    a_start: ArrayLike | None = None,
+    a_goal: ArrayLike | None = None,
+    waypoints: ArrayLike | None = None,
     stop_at_waypoints: bool = False,
     dt: float = 0.001,
     robot: Robot | None = None,
@@ -188,7 +189,7 @@ def _via_velocities(
 
 # ----------------------------------------------------------------------------- classic
 def _ends(
-    q_start: object, q_goal: object, duration: object
+    q_start: ArrayLike, q_goal: ArrayLike, duration: ArrayLike
 ) -> tuple[np.ndarray, np.ndarray, int, float]:
     p0 = as_vector(q_start, None, "q_start")
     p1 = as_vector(q_goal, len(p0), "q_goal")
@@ -198,15 +199,15 @@ def _ends(
 
 
 def quintic(
-    q_start: object,
-    q_goal: object,
+    q_start: ArrayLike,
+    q_goal: ArrayLike,
     duration: float,
     *,
     dt: float = 0.001,
-    v_start: object = None,
-    v_goal: object = None,
-    a_start: object = None,
-    a_goal: object = None,
+    v_start: ArrayLike | None = None,
+    v_goal: ArrayLike | None = None,
+    a_start: ArrayLike | None = None,
+    a_goal: ArrayLike | None = None,
 ) -> Trajectory:
     """Quintic polynomial from one state to another in ``duration`` seconds (Corke's ``jtraj``).
 
@@ -245,12 +246,12 @@ def quintic(
 
 
 def trapezoidal(
-    q_start: object,
-    q_goal: object,
+    q_start: ArrayLike,
+    q_goal: ArrayLike,
     duration: float,
     *,
     dt: float = 0.001,
-    velocity: object = None,
+    velocity: ArrayLike | None = None,
 ) -> Trajectory:
     """Linear segment with parabolic blends (LSPB, a trapezoidal speed profile), rest to rest.
 

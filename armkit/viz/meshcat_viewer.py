@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any
 from urllib.parse import urlparse
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import as_matrix, as_scalar, as_vector
 from ..collision import Scene
@@ -223,7 +224,7 @@ class Viewer:
         viz.display(self._q)
         self.camera("iso")
 
-    def show(self, q: object, scene: Any = None, highlight: bool = False) -> None:
+    def show(self, q: ArrayLike, scene: Any = None, highlight: bool = False) -> None:
         """Draw the robot at configuration ``q``.
 
         With ``highlight`` the links in collision (with themselves, or with ``scene``) are
@@ -373,7 +374,7 @@ class Viewer:
         return name
 
     def ellipsoid(
-        self, q: object, axes: str = "trans", scale: float = 0.2, name: str = "ellipsoid"
+        self, q: ArrayLike, axes: str = "trans", scale: float = 0.2, name: str = "ellipsoid"
     ) -> None:
         """The velocity ellipsoid at the tool for configuration ``q``, radii scaled by ``scale``."""
         import meshcat.geometry as g
@@ -395,7 +396,7 @@ class Viewer:
         node.set_transform(T)
 
     def path(
-        self, points: object, name: str = "path", color: Sequence[float] = (0.9, 0.2, 0.2)
+        self, points: ArrayLike, name: str = "path", color: Sequence[float] = (0.9, 0.2, 0.2)
     ) -> None:
         """A polyline through (N, 3) points [m] (or (N, 2) points on the ground plane).
 
@@ -472,7 +473,7 @@ class Viewer:
         rmap: Any,
         name: str = "reachability",
         min_index: float = 0.0,
-        mask: object = None,
+        mask: ArrayLike | None = None,
         point_size: float | None = None,
     ) -> int:
         """A reachability map as a cloud of points coloured by index (viridis, 0-100).
@@ -514,7 +515,7 @@ class Viewer:
         return int(keep.sum())
 
     def base_placement(
-        self, candidates: Sequence[Any], task_poses: Sequence[SE3], q: object = None
+        self, candidates: Sequence[Any], task_poses: Sequence[SE3], q: ArrayLike | None = None
     ) -> None:
         """Base-placement candidates with the robot, drawn in the best candidate's base frame.
 
@@ -544,7 +545,7 @@ class Viewer:
         self.show(q)
 
     # ----------------------------------------------------------------- camera
-    def bounding_box(self, q: object = None) -> tuple[np.ndarray, np.ndarray]:
+    def bounding_box(self, q: ArrayLike | None = None) -> tuple[np.ndarray, np.ndarray]:
         """World-axis bounding box (lower, upper corners, (3,) each [m]) of the robot's visuals.
 
         At ``q``, or at the configuration last drawn. Each geometry's own box (coal's local
@@ -556,7 +557,7 @@ class Viewer:
         P = self._visual_corners(q)
         return P.min(axis=0), P.max(axis=0)
 
-    def _visual_corners(self, q: object = None) -> np.ndarray:
+    def _visual_corners(self, q: ArrayLike | None = None) -> np.ndarray:
         """(8 G, 3): the corners of each visual geometry's box, in world axes, at q."""
         import pinocchio as pin
 
@@ -697,7 +698,7 @@ class Viewer:
                 g.MeshLambertMaterial(color=_hex(color)),
             )
 
-    def landmarks(self, points: object, name: str = "landmarks", radius: float = 0.05) -> None:
+    def landmarks(self, points: ArrayLike, name: str = "landmarks", radius: float = 0.05) -> None:
         """Landmarks as small spheres at (N, 2) ground-plane positions [m]."""
         import meshcat.geometry as g
 
@@ -714,8 +715,8 @@ class Viewer:
 
     def covariance_ellipse(
         self,
-        mean: object,
-        P: object,
+        mean: ArrayLike,
+        P: ArrayLike,
         name: str = "cov",
         confidence: float = 0.95,
         color: Sequence[float] = (0.9, 0.4, 0.1),

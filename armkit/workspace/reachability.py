@@ -41,6 +41,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import __version__
 from .._validation import as_count, as_points, as_scalar, as_seed
@@ -158,7 +159,7 @@ class ReachabilityMap:
         n = round(2.0 * self.extent / self.resolution)
         return (n, n, n)
 
-    def index_at(self, point: object) -> float | np.ndarray:
+    def index_at(self, point: ArrayLike) -> float | np.ndarray:
         """The reachability index of the voxel containing ``point`` [m] (0 outside the box).
 
         ``point`` may be one (3,) point (a float back) or (K, 3) points (a (K,) array back).
