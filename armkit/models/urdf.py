@@ -28,7 +28,7 @@ from ..errors import ModelError
 from ..spatial import SE3, SO3
 
 if TYPE_CHECKING:
-    from .dh import DHRobot
+    from .dh import DHLink, DHRobot
 
 #: Tolerance for "unit axis" and "rigid origin" in the strict (writer) checks.
 STRICT_TOL = 1e-12
@@ -128,93 +128,121 @@ def dh_to_urdf(dh: DHRobot) -> str:
     """
     import yourdfpy as yd
 
-    links = dh.links
-    n = len(links)
-    length = sum(
-        abs(lk.a) + abs(lk.d) + (abs(lk.offset) if lk.joint == "P" else 0.0) for lk in links
-    )
-    length += float(np.linalg.norm(dh.tool.translation))
-    radius = round(float(np.clip(0.035 * length, 0.01, 0.05)), 4)
+    ylinks, yjoints, bodies = _kinematic_chain(yd, dh)
+    _add_inertials(yd, dh, ylinks)
+    _add_visuals(yd, ylinks, bodies, _drawing_radius(dh))
+    _add_collisions(yd, ylinks)
+    materials = [
+        yd.Material(name=_material_name(rgba), color=yd.Color(rgba=np.array(rgba)))
+        for rgba in (_LINK_RGBA, _JOINT_RGBA, _TOOL_RGBA, _BASE_RGBA)
+    ]
+    robot = yd.Robot(name=dh.name, links=list(ylinks.values()), joints=yjoints, materials=materials)
+    check_structure(robot)
+    text = _urdf_text(yd, robot)
+    _check_origins_round_trip(text, {jt.name: jt.origin for jt in yjoints})
+    return text
 
+
+def _joint_origin(dh: DHRobot, i: int) -> np.ndarray:
+    """Origin of joint i (0-based) relative to its parent link in the generated URDF.
+
+    Standard DH: the joint motion comes first in ``A_i = Rz(θ) Tz(d) Tx(a) Rx(α)``, so the
+    origin holds only the offset; modified DH: ``Rx(α) Tx(a)`` precede it.
+    """
+    lk = dh.links[i]
+    if not dh.mdh:
+        if lk.joint == "R":
+            return _Rz(lk.offset)
+        return _Rz(lk.theta) @ _Tz(lk.offset)
+    pre = _Rx(lk.alpha) @ _Tx(lk.a)
+    if lk.joint == "R":
+        return pre @ _Rz(lk.offset) @ _Tz(lk.d)
+    return pre @ _Rz(lk.theta) @ _Tz(lk.offset)
+
+
+def _after_joint(lk: DHLink) -> np.ndarray:
+    """Standard DH only: the fixed part of A_i after the joint motion."""
+    if lk.joint == "R":
+        return _Tz(lk.d) @ _Tx(lk.a) @ _Rx(lk.alpha)
+    return _Tx(lk.a) @ _Rx(lk.alpha)
+
+
+def _joint(yd: Any, dh: DHRobot, i: int, parent: str, child: str) -> Any:
+    """The URDF joint of DH row i (0-based): its type, limits, origin and axis."""
+    lk = dh.links[i]
+    velocity = lk.qd_max if lk.qd_max is not None else 0.0
+    if lk.is_continuous:
+        jtype = "continuous"
+        limit = yd.Limit(effort=0.0, velocity=velocity)
+    else:
+        lo, hi = lk.qlim or (0.0, 0.0)  # DHLink guarantees limits for non-continuous rows
+        jtype = "revolute" if lk.joint == "R" else "prismatic"
+        limit = yd.Limit(effort=0.0, velocity=velocity, lower=lo, upper=hi)
+    return yd.Joint(
+        name=f"joint{i + 1}",
+        type=jtype,
+        parent=parent,
+        child=child,
+        origin=_joint_origin(dh, i),
+        axis=np.array([0.0, 0.0, -1.0 if lk.flip else 1.0]),
+        limit=limit,
+    )
+
+
+def _body(dh: DHRobot, i: int, name: str) -> _Body:
+    """The moving body of DH row i: where the chain continues in its frame, and its travel."""
+    lk, n = dh.links[i], dh.n
+    following = _joint_origin(dh, i + 1) if i + 1 < n else dh.tool.as_matrix()
+    T_next = following if dh.mdh else _after_joint(lk) @ following
+    travel = (0.0, 0.0)
+    if lk.joint == "P":
+        lo, hi = lk.qlim or (0.0, 0.0)
+        s = -1.0 if lk.flip else 1.0
+        ends = (lk.offset + s * lo, lk.offset + s * hi)  # the body moves this far along z
+        travel = (-max(*ends, 0.0), -min(*ends, 0.0))
+    return _Body(name, T_next[:3, 3], prismatic=lk.joint == "P", travel=travel)
+
+
+def _kinematic_chain(yd: Any, dh: DHRobot) -> tuple[dict[str, Any], list[Any], list[_Body]]:
+    """The links (by name), the joints and the moving bodies of the generated URDF.
+
+    ``base_link`` -> ``link0`` (the base transform) -> one joint per row -> ``tool``. A
+    standard-DH row j moves ``rotor{j}``, which carries ``link{j}`` through the fixed part of
+    ``A_j``; a modified-DH row moves ``link{j}`` itself.
+    """
     ylinks: dict[str, Any] = {}
     yjoints: list[Any] = []
 
-    def add_link(name: str) -> Any:
-        link = yd.Link(name=name)
-        ylinks[name] = link
-        return link
+    def add_link(name: str) -> None:
+        ylinks[name] = yd.Link(name=name)
 
     def add_fixed(name: str, parent: str, child: str, origin: np.ndarray) -> None:
         yjoints.append(yd.Joint(name=name, type="fixed", parent=parent, child=child, origin=origin))
 
-    def joint_origin(i: int) -> np.ndarray:
-        """Origin of joint i (0-based) relative to its parent link in the generated URDF."""
-        lk = links[i]
-        if not dh.mdh:
-            if lk.joint == "R":
-                return _Rz(lk.offset)
-            return _Rz(lk.theta) @ _Tz(lk.offset)
-        pre = _Rx(lk.alpha) @ _Tx(lk.a)
-        if lk.joint == "R":
-            return pre @ _Rz(lk.offset) @ _Tz(lk.d)
-        return pre @ _Rz(lk.theta) @ _Tz(lk.offset)
-
-    def after_joint(i: int) -> np.ndarray:
-        """Standard DH only: the fixed part of A_i after the joint motion."""
-        lk = links[i]
-        if lk.joint == "R":
-            return _Tz(lk.d) @ _Tx(lk.a) @ _Rx(lk.alpha)
-        return _Tx(lk.a) @ _Rx(lk.alpha)
-
     add_link("base_link")
     add_link("link0")
     add_fixed("base_fixed", "base_link", "link0", dh.base.as_matrix())
-    bodies: list[_Body] = []
-    for i, lk in enumerate(links):
+    bodies = []
+    for i, lk in enumerate(dh.links):
         j = i + 1
-        parent = f"link{j - 1}"
         child = f"rotor{j}" if not dh.mdh else f"link{j}"
         add_link(child)
-        limit = None
-        velocity = lk.qd_max if lk.qd_max is not None else 0.0
-        if lk.is_continuous:
-            jtype = "continuous"
-            limit = yd.Limit(effort=0.0, velocity=velocity)
-        else:
-            lo, hi = lk.qlim or (0.0, 0.0)  # DHLink guarantees limits for non-continuous rows
-            jtype = "revolute" if lk.joint == "R" else "prismatic"
-            limit = yd.Limit(effort=0.0, velocity=velocity, lower=lo, upper=hi)
-        yjoints.append(
-            yd.Joint(
-                name=f"joint{j}",
-                type=jtype,
-                parent=parent,
-                child=child,
-                origin=joint_origin(i),
-                axis=np.array([0.0, 0.0, -1.0 if lk.flip else 1.0]),
-                limit=limit,
-            )
-        )
+        yjoints.append(_joint(yd, dh, i, f"link{j - 1}", child))
         if not dh.mdh:
             add_link(f"link{j}")
-            add_fixed(f"link{j}_fixed", child, f"link{j}", after_joint(i))
-        # where the chain continues, in the frame of the moving body
-        if dh.mdh:
-            T_next = joint_origin(i + 1) if i + 1 < n else dh.tool.as_matrix()
-        else:
-            T_next = after_joint(i) @ (joint_origin(i + 1) if i + 1 < n else dh.tool.as_matrix())
-        travel = (0.0, 0.0)
-        if lk.joint == "P":
-            lo, hi = lk.qlim or (0.0, 0.0)
-            s = -1.0 if lk.flip else 1.0
-            ends = (lk.offset + s * lo, lk.offset + s * hi)  # the body moves this far along z
-            travel = (-max(*ends, 0.0), -min(*ends, 0.0))
-        bodies.append(_Body(child, T_next[:3, 3], prismatic=lk.joint == "P", travel=travel))
+            add_fixed(f"link{j}_fixed", child, f"link{j}", _after_joint(lk))
+        bodies.append(_body(dh, i, child))
     add_link("tool")
-    add_fixed("tool_fixed", f"link{n}", "tool", dh.tool.as_matrix())
+    add_fixed("tool_fixed", f"link{dh.n}", "tool", dh.tool.as_matrix())
+    return ylinks, yjoints, bodies
 
-    # inertial parameters, in the DH link frame j (Corke's convention for r and I)
-    for j, lk in enumerate(links, start=1):
+
+def _add_inertials(yd: Any, dh: DHRobot, ylinks: dict[str, Any]) -> None:
+    """The rows' mass, centre of mass and inertia, in DH link frame j (Corke's convention).
+
+    ``I`` is ``(Ixx, Iyy, Izz)`` or ``(Ixx, Iyy, Izz, Ixy, Iyz, Ixz)`` about the centre of mass.
+    """
+    for j, lk in enumerate(dh.links, start=1):
         if lk.m is None and lk.I is None:
             continue
         inertia = np.zeros((3, 3))
@@ -233,7 +261,18 @@ def dh_to_urdf(dh: DHRobot) -> str:
             origin=origin, mass=float(lk.m or 0.0), inertia=inertia
         )
 
-    # visual geometry
+
+def _drawing_radius(dh: DHRobot) -> float:
+    """The radius [m] the drawing uses: 3.5 % of the arm's length, in [1, 5] cm."""
+    length = sum(
+        abs(lk.a) + abs(lk.d) + (abs(lk.offset) if lk.joint == "P" else 0.0) for lk in dh.links
+    )
+    length += float(np.linalg.norm(dh.tool.translation))
+    return round(float(np.clip(0.035 * length, 0.01, 0.05)), 4)
+
+
+def _add_visuals(yd: Any, ylinks: dict[str, Any], bodies: list[_Body], radius: float) -> None:
+    """A pedestal, a hub on each joint axis, bones along the common normals, a tool tip."""
     ylinks["link0"].visuals.append(
         yd.Visual(
             name="pedestal",
@@ -245,36 +284,7 @@ def dh_to_urdf(dh: DHRobot) -> str:
         )
     )
     for body in bodies:
-        vis = ylinks[body.name].visuals
-        hub = yd.Geometry(cylinder=yd.Cylinder(radius=_r6(1.2 * radius), length=_r6(2.6 * radius)))
-        if body.prismatic:
-            hub = yd.Geometry(box=yd.Box(size=np.round(np.array([1.8, 1.8, 2.6]) * radius, 6)))
-        vis.append(
-            yd.Visual(
-                name=f"{body.name}_hub",
-                origin=np.eye(4),
-                geometry=hub,
-                material=yd.Material(name=_material_name(_JOINT_RGBA)),
-            )
-        )
-        if body.prismatic:  # the sliding boom, from the previous frame to the body
-            z0, z1 = body.travel
-            boom = _segment_visual(
-                yd,
-                f"{body.name}_boom",
-                np.array([0.0, 0.0, z0]),
-                np.array([0.0, 0.0, z1]),
-                0.55 * radius,
-                _LINK_RGBA,
-            )
-            if boom is not None:
-                vis.append(boom)
-        p = body.next_origin
-        foot = np.array([0.0, 0.0, p[2]])
-        for k, (a, b) in enumerate(((np.zeros(3), foot), (foot, p))):
-            v = _segment_visual(yd, f"{body.name}_bone{k}", a, b, 0.8 * radius, _LINK_RGBA)
-            if v is not None:
-                vis.append(v)
+        ylinks[body.name].visuals += _body_visuals(yd, body, radius)
     ylinks["tool"].visuals.append(
         yd.Visual(
             name="tool_tip",
@@ -284,9 +294,41 @@ def dh_to_urdf(dh: DHRobot) -> str:
         )
     )
 
-    # collision geometry: the links as drawn (bones, booms, pedestal), without the joint
-    # housings: the hubs of neighbouring and co-located joints (a spherical wrist's three)
-    # overlap by construction, while the links themselves only meet where the arm folds
+
+def _body_visuals(yd: Any, body: _Body, radius: float) -> list[Any]:
+    """One body's drawing: its hub, a prismatic joint's boom, and two bones to the next origin."""
+    hub = yd.Geometry(cylinder=yd.Cylinder(radius=_r6(1.2 * radius), length=_r6(2.6 * radius)))
+    if body.prismatic:
+        hub = yd.Geometry(box=yd.Box(size=np.round(np.array([1.8, 1.8, 2.6]) * radius, 6)))
+    out = [
+        yd.Visual(
+            name=f"{body.name}_hub",
+            origin=np.eye(4),
+            geometry=hub,
+            material=yd.Material(name=_material_name(_JOINT_RGBA)),
+        )
+    ]
+    if body.prismatic:  # the sliding boom, from the previous frame to the body
+        z0, z1 = body.travel
+        a, b = np.array([0.0, 0.0, z0]), np.array([0.0, 0.0, z1])
+        boom = _segment_visual(yd, f"{body.name}_boom", a, b, 0.55 * radius, _LINK_RGBA)
+        if boom is not None:
+            out.append(boom)
+    p = body.next_origin
+    foot = np.array([0.0, 0.0, p[2]])
+    for k, (a, b) in enumerate(((np.zeros(3), foot), (foot, p))):
+        v = _segment_visual(yd, f"{body.name}_bone{k}", a, b, 0.8 * radius, _LINK_RGBA)
+        if v is not None:
+            out.append(v)
+    return out
+
+
+def _add_collisions(yd: Any, ylinks: dict[str, Any]) -> None:
+    """Collision geometry: the links as drawn (bones, booms, pedestal), without the hubs.
+
+    The hubs of neighbouring and co-located joints (a spherical wrist's three) overlap by
+    construction, while the links themselves only meet where the arm folds.
+    """
     for link in ylinks.values():
         link.collisions = [
             yd.Collision(name=v.name, origin=v.origin, geometry=v.geometry)
@@ -294,21 +336,16 @@ def dh_to_urdf(dh: DHRobot) -> str:
             if "_bone" in v.name or "_boom" in v.name or v.name == "pedestal"
         ]
 
-    materials = [
-        yd.Material(name=_material_name(rgba), color=yd.Color(rgba=np.array(rgba)))
-        for rgba in (_LINK_RGBA, _JOINT_RGBA, _TOOL_RGBA, _BASE_RGBA)
-    ]
-    robot = yd.Robot(name=dh.name, links=list(ylinks.values()), joints=yjoints, materials=materials)
-    check_structure(robot)
-    urdf = yd.URDF(robot=robot, build_scene_graph=False, load_meshes=False)
+
+def _urdf_text(yd: Any, robot: Any) -> str:
+    """The URDF document of a yourdfpy robot, as pretty-printed UTF-8 text."""
     from lxml import etree
 
+    urdf = yd.URDF(robot=robot, build_scene_graph=False, load_meshes=False)
     text = etree.tostring(
         urdf.write_xml(), pretty_print=True, xml_declaration=True, encoding="utf-8"
     )
-    text_str = text.decode("utf-8")
-    _check_origins_round_trip(text_str, {jt.name: jt.origin for jt in yjoints})
-    return text_str
+    return text.decode("utf-8")
 
 
 def _check_origins_round_trip(text: str, intended: dict[str, np.ndarray]) -> None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -72,20 +74,10 @@ def joint(
             or the motion leaves the robot's joint position limits (the violations are listed
             in ``details``).
     """
-    if robot is not None:
-        if not isinstance(robot, Robot):
-            raise InvalidInput(f"robot must be a Robot or None, got {type(robot).__name__}")
     p0 = as_vector(q_start, None, "q_start")
     n = len(p0)
     p1 = as_vector(q_goal, n, "q_goal")
-    if max_velocity is None:
-        if robot is None or not np.all(np.isfinite(robot.velocity_limit)):
-            raise InvalidInput(
-                "max_velocity is required (pass it, or a robot whose URDF gives every joint a "
-                "velocity limit)"
-            )
-        max_velocity = robot.velocity_limit
-    vmax = _limit(max_velocity, n, "max_velocity")
+    vmax = _limit(_default_velocity(max_velocity, robot), n, "max_velocity")
     amax = _limit(max_acceleration, n, "max_acceleration")
     jmax = _limit(max_jerk, n, "max_jerk")
     dt = check_dt(dt)
@@ -93,48 +85,22 @@ def joint(
     a0, a1 = _state(a_start, n, "a_start"), _state(a_goal, n, "a_goal")
     points = [p0]
     if waypoints is not None:
-        W = as_matrix(waypoints, (None, n), "waypoints")
-        points += list(W)
+        points += list(as_matrix(waypoints, (None, n), "waypoints"))
     points.append(p1)
     if robot is not None:
-        if robot.nq != n:
-            raise InvalidInput(f"the robot has {robot.nq} joints, the trajectory {n}")
-        lo, hi = robot.qlim
-        for k, p in enumerate(points):
-            if not robot.within_limits(p):
-                raise TrajectoryError(
-                    f"point {k} of the trajectory ({np.round(p, 4).tolist()}) is outside the joint "
-                    f"limits [{np.round(lo, 4).tolist()}, {np.round(hi, 4).tolist()}]"
-                )
+        _check_points(robot, points)
     vias = _via_velocities(points, vmax, amax, stop_at_waypoints)
-    pieces = []
-    seg_durations = []
-    t0 = 0.0
-    violations = []
+    pieces, durations, violations = [], [], []
+    t0, last = 0.0, len(points) - 2
     for k in range(len(points) - 1):
-        va = v0 if k == 0 else vias[k]
-        vb = v1 if k == len(points) - 2 else vias[k + 1]
-        aa = a0 if k == 0 else np.zeros(n)
-        ab = a1 if k == len(points) - 2 else np.zeros(n)
+        va, aa = (v0, a0) if k == 0 else (vias[k], np.zeros(n))
+        vb, ab = (v1, a1) if k == last else (vias[k + 1], np.zeros(n))
         tr = ruckig_.state_to_state(points[k], va, aa, points[k + 1], vb, ab, vmax, amax, jmax)
         d = ruckig_.duration(tr)
         if robot is not None:
-            mn, mx, tmn, tmx = ruckig_.position_extrema(tr)
-            lo, hi = robot.qlim
-            for j in range(n):
-                name = robot.joint_names[j]
-                if mn[j] < lo[j] - 1e-12:
-                    at = t0 + tmn[j]
-                    violations.append(
-                        f"joint {name} reaches {mn[j]:.6g} < {lo[j]:.6g} at {at:.4g} s"
-                    )
-                if mx[j] > hi[j] + 1e-12:
-                    at = t0 + tmx[j]
-                    violations.append(
-                        f"joint {name} reaches {mx[j]:.6g} > {hi[j]:.6g} at {at:.4g} s"
-                    )
+            violations += _limit_violations(robot, tr, t0)
         pieces.append(Piece(t0, d, ruckig_.evaluator(tr)))
-        seg_durations.append(d)
+        durations.append(d)
         t0 += d
     if violations:
         raise TrajectoryError(
@@ -144,17 +110,65 @@ def joint(
             details=violations,
         )
     limits = {"qd": vmax, "qdd": amax, "jerk": jmax}
-    names = None
     if robot is not None:
         limits["q"] = robot.qlim
-        names = robot.joint_names
     return Trajectory(
         pieces,
         dt,
         limits=limits,
-        joint_names=names,
-        info={"segments": seg_durations, "via_velocities": vias},
+        joint_names=None if robot is None else robot.joint_names,
+        info={"segments": durations, "via_velocities": vias},
     )
+
+
+def _default_velocity(max_velocity: ArrayLike | None, robot: Robot | None) -> ArrayLike:
+    """``max_velocity``, or the robot's URDF velocity limits when it is None.
+
+    Raises:
+        InvalidInput: ``robot`` is not a Robot, or neither gives a limit for every joint.
+    """
+    if robot is not None and not isinstance(robot, Robot):
+        raise InvalidInput(f"robot must be a Robot or None, got {type(robot).__name__}")
+    if max_velocity is not None:
+        return max_velocity
+    if robot is None or not np.all(np.isfinite(robot.velocity_limit)):
+        raise InvalidInput(
+            "max_velocity is required (pass it, or a robot whose URDF gives every joint a "
+            "velocity limit)"
+        )
+    return robot.velocity_limit
+
+
+def _check_points(robot: Robot, points: list[np.ndarray]) -> None:
+    """The start, the waypoints and the goal are the robot's and inside its joint limits.
+
+    Raises:
+        InvalidInput: The robot has another number of joints.
+        TrajectoryError: A point outside the limits.
+    """
+    n = len(points[0])
+    if robot.nq != n:
+        raise InvalidInput(f"the robot has {robot.nq} joints, the trajectory {n}")
+    lo, hi = robot.qlim
+    for k, p in enumerate(points):
+        if not robot.within_limits(p):
+            raise TrajectoryError(
+                f"point {k} of the trajectory ({np.round(p, 4).tolist()}) is outside the joint "
+                f"limits [{np.round(lo, 4).tolist()}, {np.round(hi, 4).tolist()}]"
+            )
+
+
+def _limit_violations(robot: Robot, tr: Any, t0: float) -> list[str]:
+    """Where one Ruckig segment (starting at ``t0`` [s]) leaves the robot's joint limits."""
+    mn, mx, tmn, tmx = ruckig_.position_extrema(tr)
+    lo, hi = robot.qlim
+    out = []
+    for j, name in enumerate(robot.joint_names):
+        if mn[j] < lo[j] - 1e-12:
+            out.append(f"joint {name} reaches {mn[j]:.6g} < {lo[j]:.6g} at {t0 + tmn[j]:.4g} s")
+        if mx[j] > hi[j] + 1e-12:
+            out.append(f"joint {name} reaches {mx[j]:.6g} > {hi[j]:.6g} at {t0 + tmx[j]:.4g} s")
+    return out
 
 
 def _via_velocities(
