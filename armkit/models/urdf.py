@@ -553,107 +553,25 @@ def prepare_for_pinocchio(text: str) -> PreparedURDF:
         ModelError: Not XML, no ``<robot>``, more than ``MAX_JOINTS`` movable joints (refused
             before anything else is read), or a structural problem (all are listed).
     """
-    try:
-        root = ET.fromstring(text)
-    except ET.ParseError as e:
-        raise ModelError(f"not a valid URDF (XML parse error: {e})") from e
-    if root.tag != "robot":
-        raise ModelError(f"not a URDF: the root element is <{root.tag}>, expected <robot>")
-    changed = False  # the text is written anew only if something was rewritten
-    problems: list[str] = []
-    link_els = root.findall("link")
-    link_names = [el.get("name", "") for el in link_els]
+    root = _robot_element(text)
+    link_names = [el.get("name", "") for el in root.findall("link")]
     if not link_names:
         raise ModelError("not a valid URDF: it has no <link>")
-    problems += [f"duplicate link {n!r}" for n in _duplicates(link_names)]
     joint_els = root.findall("joint")
-    movable = sum(el.get("type", "") in ("revolute", "continuous", "prismatic") for el in joint_els)
-    if movable > MAX_JOINTS:
-        raise ModelError(
-            f"the URDF has {movable} movable joints; armkit loads at most {MAX_JOINTS} "
-            "(MAX_JOINTS: Pinocchio's work space grows with the cube of the joint count, "
-            "about 70 MB at 100 joints and 0.5 GB at 200)"
-        )
+    _check_joint_count(joint_els)
+    problems = [f"duplicate link {n!r}" for n in _duplicates(link_names)]
     problems += [
         f"duplicate joint {n!r}" for n in _duplicates([el.get("name", "") for el in joint_els])
     ]
     edges: list[_JointInfo] = []
     continuous: list[str] = []
+    changed = False  # the text is written anew only if something was rewritten
     for el in joint_els:
-        name = el.get("name", "")
-        jtype = el.get("type", "")
-        where = f"joint {name!r}"
-        p, c = el.find("parent"), el.find("child")
-        parent = "" if p is None else p.get("link", "")
-        child = "" if c is None else c.get("link", "")
-        try:
-            _origin_of(el, where)
-        except ModelError as e:
-            problems.append(str(e))
-        axis = None
-        lower = upper = None
-        if jtype in ("revolute", "continuous", "prismatic"):
-            ax_el = el.find("axis")
-            try:
-                axis = _floats(
-                    None if ax_el is None else ax_el.get("xyz"), 3, f"{where} axis", "1 0 0"
-                )
-            except ModelError as e:
-                problems.append(str(e))
-            if axis is not None:
-                nrm = float(np.linalg.norm(axis))
-                if nrm < 1e-9:
-                    problems.append(
-                        f"{where}: axis {axis.tolist()} is zero; a joint needs a direction"
-                    )
-                elif abs(nrm - 1.0) > 1e-15:
-                    axis = axis / nrm
-                    changed = True
-                    if ax_el is None:
-                        ax_el = ET.SubElement(el, "axis")
-                    ax_el.set("xyz", " ".join(repr(float(v)) for v in axis))
-            lim = el.find("limit")
-            if lim is not None:
-                try:
-                    lower = float(lim.get("lower", "0"))
-                    upper = float(lim.get("upper", "0"))
-                except ValueError:
-                    problems.append(f"{where}: limits must be numbers")
-            elif jtype != "continuous":
-                problems.append(
-                    f"{where}: a {jtype} joint needs a <limit> (lower, upper, effort, velocity)"
-                )
-            if jtype == "continuous":
-                continuous.append(name)
-                changed = True
-                el.set("type", "revolute")
-                if lim is None:
-                    lim = ET.SubElement(el, "limit")
-                lim.set("lower", "-3.141592653589793")
-                lim.set("upper", "3.141592653589793")
-                lim.set("effort", lim.get("effort", "0"))
-                lim.set("velocity", lim.get("velocity", "0"))
-            elif lim is not None and (lim.get("effort") is None or lim.get("velocity") is None):
-                changed = True
-                lim.set("effort", lim.get("effort", "0"))
-                lim.set("velocity", lim.get("velocity", "0"))
-        elif jtype not in ("fixed",):
-            problems.append(
-                f"{where}: joint type {jtype!r} is not supported (armkit loads serial chains of "
-                "revolute, continuous, prismatic and fixed joints)"
-            )
-        edges.append(
-            _JointInfo(
-                name,
-                "revolute" if jtype == "continuous" else jtype,
-                parent,
-                child,
-                axis,
-                None,
-                lower,
-                upper,
-            )
-        )
+        edge, rewritten, was_continuous = _read_joint(el, problems)
+        edges.append(edge)
+        changed |= rewritten
+        if was_continuous:
+            continuous.append(edge.name)
     for edge in edges:
         limited = edge.type in ("revolute", "prismatic") and edge.name not in continuous
         if limited and edge.lower is not None:
@@ -662,13 +580,130 @@ def prepare_for_pinocchio(text: str) -> PreparedURDF:
     if problems:
         raise ModelError("invalid URDF:\n  - " + "\n  - ".join(problems))
     parents = {e.child for e in edges}
-    root_link = next(lk for lk in link_names if lk not in parents)
     return PreparedURDF(
         text=ET.tostring(root, encoding="unicode") if changed else text,
         name=root.get("name", "robot"),
         continuous=continuous,
-        root=root_link,
+        root=next(lk for lk in link_names if lk not in parents),
         link_parent={e.child: e.name for e in edges},
         joint_names=tuple(e.name for e in edges),
         meshes=tuple(el.get("filename", "") for el in root.iter("mesh")),
     )
+
+
+def _robot_element(text: str) -> ET.Element:
+    """The ``<robot>`` root of URDF text.
+
+    Raises:
+        ModelError: Not XML, or another root element.
+    """
+    try:
+        root = ET.fromstring(text)
+    except ET.ParseError as e:
+        raise ModelError(f"not a valid URDF (XML parse error: {e})") from e
+    if root.tag != "robot":
+        raise ModelError(f"not a URDF: the root element is <{root.tag}>, expected <robot>")
+    return root
+
+
+def _check_joint_count(joint_els: list[ET.Element]) -> None:
+    """Refuse more than ``MAX_JOINTS`` movable joints, before anything else is read.
+
+    Raises:
+        ModelError: Too many movable joints.
+    """
+    movable = sum(el.get("type", "") in ("revolute", "continuous", "prismatic") for el in joint_els)
+    if movable > MAX_JOINTS:
+        raise ModelError(
+            f"the URDF has {movable} movable joints; armkit loads at most {MAX_JOINTS} "
+            "(MAX_JOINTS: Pinocchio's work space grows with the cube of the joint count, "
+            "about 70 MB at 100 joints and 0.5 GB at 200)"
+        )
+
+
+def _read_joint(el: ET.Element, problems: list[str]) -> tuple[_JointInfo, bool, bool]:
+    """One ``<joint>``: (its edge of the tree, rewritten?, was it continuous?).
+
+    Its problems are appended to ``problems``; a continuous joint is rewritten as revolute.
+    """
+    name, jtype = el.get("name", ""), el.get("type", "")
+    where = f"joint {name!r}"
+    p, c = el.find("parent"), el.find("child")
+    parent = "" if p is None else p.get("link", "")
+    child = "" if c is None else c.get("link", "")
+    try:
+        _origin_of(el, where)
+    except ModelError as e:
+        problems.append(str(e))
+    axis: np.ndarray | None = None
+    lower = upper = None
+    changed = False
+    if jtype in ("revolute", "continuous", "prismatic"):
+        axis, changed = _unit_axis(el, where, problems)
+        lower, upper, rewritten = _joint_limits(el, jtype, where, problems)
+        changed |= rewritten
+    elif jtype not in ("fixed",):
+        problems.append(
+            f"{where}: joint type {jtype!r} is not supported (armkit loads serial chains of "
+            "revolute, continuous, prismatic and fixed joints)"
+        )
+    kind = "revolute" if jtype == "continuous" else jtype
+    edge = _JointInfo(name, kind, parent, child, axis, None, lower, upper)
+    return edge, changed, jtype == "continuous"
+
+
+def _unit_axis(el: ET.Element, where: str, problems: list[str]) -> tuple[np.ndarray | None, bool]:
+    """(the joint's axis, normalized?): a non-unit axis is scaled to length 1 in the XML.
+
+    None when it cannot be read; a zero axis is a problem.
+    """
+    ax_el = el.find("axis")
+    try:
+        axis = _floats(None if ax_el is None else ax_el.get("xyz"), 3, f"{where} axis", "1 0 0")
+    except ModelError as e:
+        problems.append(str(e))
+        return None, False
+    nrm = float(np.linalg.norm(axis))
+    if nrm < 1e-9:
+        problems.append(f"{where}: axis {axis.tolist()} is zero; a joint needs a direction")
+        return axis, False
+    if abs(nrm - 1.0) <= 1e-15:
+        return axis, False
+    axis = axis / nrm
+    if ax_el is None:
+        ax_el = ET.SubElement(el, "axis")
+    ax_el.set("xyz", " ".join(repr(float(v)) for v in axis))
+    return axis, True
+
+
+def _joint_limits(
+    el: ET.Element, jtype: str, where: str, problems: list[str]
+) -> tuple[float | None, float | None, bool]:
+    """(lower, upper, rewritten?) of a movable joint's ``<limit>``.
+
+    A continuous joint becomes revolute on [-π, π] (the loader widens it to ±inf); a missing
+    effort or velocity is written as 0, which Pinocchio's parser requires.
+    """
+    lower = upper = None
+    lim = el.find("limit")
+    if lim is not None:
+        try:
+            lower = float(lim.get("lower", "0"))
+            upper = float(lim.get("upper", "0"))
+        except ValueError:
+            problems.append(f"{where}: limits must be numbers")
+    elif jtype != "continuous":
+        problems.append(
+            f"{where}: a {jtype} joint needs a <limit> (lower, upper, effort, velocity)"
+        )
+    if jtype == "continuous":
+        el.set("type", "revolute")
+        if lim is None:
+            lim = ET.SubElement(el, "limit")
+        lim.set("lower", "-3.141592653589793")
+        lim.set("upper", "3.141592653589793")
+    elif lim is None or (lim.get("effort") is not None and lim.get("velocity") is not None):
+        return lower, upper, False
+    lim.set("effort", lim.get("effort", "0"))
+    lim.set("velocity", lim.get("velocity", "0"))
+    return lower, upper, True
