@@ -373,73 +373,127 @@ def reachability_map(
             or it cannot be written (permissions, a full disk). Raised before any IK
             solve where it can be known then.
     """
-    if not isinstance(robot, Robot):
-        raise InvalidInput(f"robot must be an armkit Robot, got {type(robot).__name__}")
-    res = as_scalar(resolution, "resolution")
-    if not 1e-3 <= res <= 10.0:
-        raise InvalidInput(f"resolution must be in [0.001, 10] m, got {res}")
-    n_orientations, n_spins = (
-        as_count(n_orientations, "n_orientations"),
-        as_count(n_spins, "n_spins"),
-    )
-    as_seed(rng)
-    for name, v in (("progress", progress), ("prune", prune), ("overwrite", overwrite)):
-        if not isinstance(v, (bool, np.bool_)):
-            raise InvalidInput(f"{name} must be True or False, got {v!r:.80}")
-    if path is not None and not isinstance(path, (str, Path)):
-        raise InvalidInput(f"path must be a file path (str or Path) or None, got {path!r:.80}")
-    if ik_options is not None and not isinstance(ik_options, dict):
-        raise InvalidInput(f"ik_options must be a dict of solve_ik options, got {ik_options!r:.80}")
-    if extent is None:
-        found = _tool_positions(robot)  # the fill seeds too
-        tools: np.ndarray | None = found
-        ext = _extent(found, res)
-    else:
-        tools = _tool_positions(robot) if prune else None
-        ext = as_scalar(extent, "extent")
-    if not res <= ext <= 100.0:
-        raise InvalidInput(f"extent must be in [resolution, 100] m, got {ext}")
-    ext = math.ceil(ext / res - 1e-9) * res  # whole voxels
-    n_req = round(2.0 * ext / res) ** 3 * int(n_orientations) * int(n_spins)
+    res, n_orientations, n_spins = _check_settings(
+        robot, resolution, n_orientations, n_spins, rng, path, ik_options,
+        progress=progress, prune=prune, overwrite=overwrite,
+    )  # fmt: skip
+    ext, tools = _box(robot, res, extent, prune)
+    n = round(2.0 * ext / res)
+    n_req = n**3 * n_orientations * n_spins
     if n_req > MAX_REQUESTS:
         raise InvalidInput(
             f"the map needs {n_req:,} IK requests (at most {MAX_REQUESTS:,}); use a coarser "
             "resolution, a smaller extent or fewer orientations"
         )
     centers = voxel_centers(res, ext)
-    rotations = orientation_set(int(n_orientations), int(n_spins), robot.model.approach_axis)
+    rotations = orientation_set(n_orientations, n_spins, robot.model.approach_axis)
     options = {"max_restarts": 5, **(ik_options or {})}
-    n_rot = len(rotations)
     init = {
         "model": robot.model.init_args(), "analytic": robot._analytic_solver(),
         "rotations": rotations, "options": options,
-        "rng": int(rng), "n": round(2.0 * ext / res), "resolution": res, "extent": ext,
+        "rng": int(rng), "n": n, "resolution": res, "extent": ext,
     }  # fmt: skip
     settings = {
         "robot": robot.name, "tool_frame": robot.tool_frame, "resolution": res, "extent": ext,
-        "n_orientations": int(n_orientations), "n_spins": int(n_spins), "rng": int(rng),
+        "n_orientations": n_orientations, "n_spins": n_spins, "rng": int(rng),
         "pruned": bool(prune),
     }  # fmt: skip
     fp = fingerprint(robot, settings, options, init["analytic"] is not None)
+    run = (backend, client, chunk_size, progress)
     p = None if path is None else Path(path)
     with store.locked(p):
-        fresh = p is None or overwrite or not p.exists()
-        ok, best, done = _resume(p, fp, len(centers), n_rot, overwrite)
-        progress_file = _Checkpoints(p, {**settings, **fp}, ok, best, done)
-        if fresh:  # before any solve: a path that cannot be written says so now
-            progress_file.write()  # (a file resumed from is left whole until the next write)
-        try:
-            _solve_all(robot, init, tools, prune, progress_file, backend, client, chunk_size,
-                       progress)  # fmt: skip
-        except BaseException:
-            with contextlib.suppress(StorageError):
-                progress_file.write()  # what was solved is kept for the next run
-            raise
+        ok, best, done = _checkpointed_solve(
+            robot, init, tools, prune, p, fp, settings, overwrite, run
+        )
         rmap = _finished(robot, centers, rotations, res, ext, ok, best, done, settings, fp)
         if p is not None:
             store.write(p, {**rmap._arrays(), "ok": ok, "best": best, "done": done},
                         {**rmap._attrs(), **settings})  # fmt: skip
     return rmap
+
+
+def _check_settings(
+    robot: Any,
+    resolution: float,
+    n_orientations: int,
+    n_spins: int,
+    rng: int,
+    path: object,
+    ik_options: object,
+    **flags: object,
+) -> tuple[float, int, int]:
+    """(resolution [m], n_orientations, n_spins), checked with the other settings.
+
+    Raises:
+        InvalidInput: Not a Robot, a resolution outside [1 mm, 10 m], bad counts, seed,
+            flags, path or IK options.
+    """
+    if not isinstance(robot, Robot):
+        raise InvalidInput(f"robot must be an armkit Robot, got {type(robot).__name__}")
+    res = as_scalar(resolution, "resolution")
+    if not 1e-3 <= res <= 10.0:
+        raise InvalidInput(f"resolution must be in [0.001, 10] m, got {res}")
+    n_orientations = as_count(n_orientations, "n_orientations")
+    n_spins = as_count(n_spins, "n_spins")
+    as_seed(rng)
+    for name, v in flags.items():
+        if not isinstance(v, (bool, np.bool_)):
+            raise InvalidInput(f"{name} must be True or False, got {v!r:.80}")
+    if path is not None and not isinstance(path, (str, Path)):
+        raise InvalidInput(f"path must be a file path (str or Path) or None, got {path!r:.80}")
+    if ik_options is not None and not isinstance(ik_options, dict):
+        raise InvalidInput(f"ik_options must be a dict of solve_ik options, got {ik_options!r:.80}")
+    return res, n_orientations, n_spins
+
+
+def _box(
+    robot: Any, res: float, extent: float | None, prune: bool
+) -> tuple[float, np.ndarray | None]:
+    """(the box's half-size [m] in whole voxels, the sampled tool positions or None).
+
+    The tool positions size the box when ``extent`` is None and seed the flood fill.
+
+    Raises:
+        InvalidInput: An extent outside [resolution, 100 m].
+    """
+    if extent is None:
+        found = _tool_positions(robot)
+        return _whole_voxels(_extent(found, res), res), found
+    ext = _whole_voxels(as_scalar(extent, "extent"), res)
+    return ext, _tool_positions(robot) if prune else None
+
+
+def _whole_voxels(ext: float, res: float) -> float:
+    """``ext`` [m] in [res, 100 m], rounded up to whole voxels.
+
+    Raises:
+        InvalidInput: Outside the range.
+    """
+    if not res <= ext <= 100.0:
+        raise InvalidInput(f"extent must be in [resolution, 100] m, got {ext}")
+    return math.ceil(ext / res - 1e-9) * res
+
+
+def _checkpointed_solve(robot, init, tools, prune, p, fp, settings, overwrite, run):
+    """Resume from ``p``'s checkpoint (or start), solve what is left, checkpointing.
+
+    Returns the (ok, best, done) arrays. A fresh file is written before any solve (a path
+    that cannot be written says so now); on any exception, Ctrl-C included, what was solved
+    is written for the next run.
+    """
+    n_voxels, n_rot = round(init["n"]) ** 3, len(init["rotations"])
+    fresh = p is None or overwrite or not p.exists()
+    ok, best, done = _resume(p, fp, n_voxels, n_rot, overwrite)
+    progress_file = _Checkpoints(p, {**settings, **fp}, ok, best, done)
+    if fresh:
+        progress_file.write()  # (a file resumed from is left whole until the next write)
+    try:
+        _solve_all(robot, init, tools, prune, progress_file, *run)
+    except BaseException:
+        with contextlib.suppress(StorageError):
+            progress_file.write()  # what was solved is kept for the next run
+        raise
+    return ok, best, done
 
 
 def _solve_all(robot, init, tools, prune, progress_file, backend, client, chunk_size, progress):
