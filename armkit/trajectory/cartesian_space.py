@@ -146,54 +146,30 @@ def cartesian(
     q0 = np.array(km.check_q(q_start, "q_start"))
     if not km.within_limits(q0):
         raise InvalidInput("q_start is outside the joint limits")
-    if not isinstance(T_goal, SE3):
-        raise InvalidInput(f"T_goal must be an SE3, got {type(T_goal).__name__}")
-    lim = {}
-    for name, v in (
-        ("max_linear_velocity", max_linear_velocity),
-        ("max_linear_acceleration", max_linear_acceleration),
-        ("max_linear_jerk", max_linear_jerk),
-        ("max_angular_velocity", max_angular_velocity),
-        ("max_angular_acceleration", max_angular_acceleration),
-        ("max_angular_jerk", max_angular_jerk),
-    ):
-        x = as_scalar(v, name)
-        if x <= 0:
-            raise InvalidInput(f"{name} must be > 0, got {x}")
-        lim[name] = x
+    lim = _limits(
+        max_linear_velocity=max_linear_velocity,
+        max_linear_acceleration=max_linear_acceleration,
+        max_linear_jerk=max_linear_jerk,
+        max_angular_velocity=max_angular_velocity,
+        max_angular_acceleration=max_angular_acceleration,
+        max_angular_jerk=max_angular_jerk,
+    )
     dt = check_dt(dt)
     tol = as_scalar(ik_tolerance, "ik_tolerance")
-    poses = [robot.fk(q0, frame)]
-    for k, W in enumerate(waypoints or []):
-        if not isinstance(W, SE3):
-            raise InvalidInput(f"waypoints[{k}] must be an SE3, got {type(W).__name__}")
-        poses.append(W)
-    poses.append(T_goal)
+    poses = _poses(robot.fk(q0, frame), waypoints, T_goal)
     vlin, vang = lim["max_linear_velocity"], lim["max_angular_velocity"]
+    # one path parameter s: its acceleration and jerk bounds are the tighter of the two
     a_s = min(lim["max_linear_acceleration"] / vlin, lim["max_angular_acceleration"] / vang)
     j_s = min(lim["max_linear_jerk"] / vlin, lim["max_angular_jerk"] / vang)
     qd_max = robot.velocity_limit
     slow = 1.0
-    retimed = False
     for _ in range(max_retime + 1):
         t, Ts, segs = _sample_path(poses, vlin, vang, a_s, j_s, slow, dt)
-        Q, pe, re, _ = track_poses(
-            km, Ts, q0, frame=frame, position_tolerance=tol, rotation_tolerance=tol
-        )
-        bad = np.flatnonzero((pe > tol) | (re > tol))
-        if len(bad):
-            k = int(bad[0])
-            raise TrajectoryError(
-                f"IK fails along the Cartesian path at t = {t[k]:.4g} s (sample {k}): error "
-                f"{pe[k]:.3g} m / {re[k]:.3g} rad; the path leaves the workspace or the joint "
-                "limits block it",
-                details={"sample": k, "t": t[k], "pose": SE3._trusted(Ts[k].copy())},
-            )
+        Q, pe, re = _joint_path(km, t, Ts, q0, frame, tol)
         qd = np.gradient(Q, t, axis=0)
         ratio = float(np.max(np.abs(qd) / qd_max))  # qd_max is inf where the URDF gives none
         if ratio <= 1.0:
             break
-        retimed = True
         slow *= ratio * 1.05
     else:
         raise TrajectoryError(
@@ -202,14 +178,12 @@ def cartesian(
         )
     if scene is not None:
         _check_samples(robot, t, Q, scene)
-    qdd = np.gradient(qd, t, axis=0)
-    ev = hermite_evaluator(t, Q, qd)
     joint_traj = Trajectory(
-        [Piece(0.0, float(t[-1]), ev)],
+        [Piece(0.0, float(t[-1]), hermite_evaluator(t, Q, qd))],
         dt,
         limits={"q": robot.qlim, "qd": qd_max},
         joint_names=robot.joint_names,
-        info={"qdd_samples": qdd},
+        info={"qdd_samples": np.gradient(qd, t, axis=0)},
     )
     return CartesianTrajectory(
         t=t,
@@ -217,10 +191,65 @@ def cartesian(
         joint=joint_traj,
         position_error=pe,
         rotation_error=re,
-        retimed=retimed,
+        retimed=slow != 1.0,
         slowdown=slow,
         segments=tuple(segs),
     )
+
+
+def _limits(**given: float) -> dict[str, float]:
+    """The Cartesian limits by name, each a positive number.
+
+    Raises:
+        InvalidInput: A limit that is not a number > 0.
+    """
+    out = {}
+    for name, v in given.items():
+        x = as_scalar(v, name)
+        if x <= 0:
+            raise InvalidInput(f"{name} must be > 0, got {x}")
+        out[name] = x
+    return out
+
+
+def _poses(start: SE3, waypoints: list[SE3] | None, T_goal: SE3) -> list[SE3]:
+    """The corners of the path: the start pose, the waypoints and the goal.
+
+    Raises:
+        InvalidInput: A waypoint or goal that is not an SE3.
+    """
+    if not isinstance(T_goal, SE3):
+        raise InvalidInput(f"T_goal must be an SE3, got {type(T_goal).__name__}")
+    poses = [start]
+    for k, W in enumerate(waypoints or []):
+        if not isinstance(W, SE3):
+            raise InvalidInput(f"waypoints[{k}] must be an SE3, got {type(W).__name__}")
+        poses.append(W)
+    poses.append(T_goal)
+    return poses
+
+
+def _joint_path(
+    km: Any, t: np.ndarray, Ts: Any, q0: np.ndarray, frame: str | None, tol: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Q, position errors, rotation errors): IK at every sample, warm-started.
+
+    Raises:
+        TrajectoryError: A sample whose IK error exceeds ``tol`` (the first is named).
+    """
+    Q, pe, re, _ = track_poses(
+        km, Ts, q0, frame=frame, position_tolerance=tol, rotation_tolerance=tol
+    )
+    bad = np.flatnonzero((pe > tol) | (re > tol))
+    if len(bad):
+        k = int(bad[0])
+        raise TrajectoryError(
+            f"IK fails along the Cartesian path at t = {t[k]:.4g} s (sample {k}): error "
+            f"{pe[k]:.3g} m / {re[k]:.3g} rad; the path leaves the workspace or the joint "
+            "limits block it",
+            details={"sample": k, "t": t[k], "pose": SE3._trusted(Ts[k].copy())},
+        )
+    return Q, pe, re
 
 
 def _check_samples(robot: Robot, t: np.ndarray, Q: np.ndarray, scene: Any) -> None:
