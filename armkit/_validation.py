@@ -222,19 +222,24 @@ def as_rng(rng: object) -> np.random.Generator:
     )
 
 
-def as_seed(rng: object, name: str = "rng", default: int | None = None) -> int:
-    """An int seed >= 0 (``default`` for None when given), for work split into seeded parts.
+def as_seed(rng: object, name: str = "rng", default: int = 0) -> int:
+    """An int seed >= 0, for work split into seeded parts; ``rng`` as every call takes it.
 
-    Batches and maps seed part k with ``seed + k``, so they take a seed, not a Generator.
+    Batches and maps seed part k with ``seed + k``: an int seed is used as is, None gives
+    ``default`` (0, as :func:`as_rng`), and a Generator gives one seed drawn from it (so equal
+    Generators give equal batches).
 
     Raises:
-        InvalidInput: Not an int (bools are refused), negative, or None without a default.
+        InvalidInput: Not an int, a Generator or None (bools are refused), or negative.
     """
-    if rng is None and default is not None:
+    if rng is None:
         return default
+    if isinstance(rng, np.random.Generator):
+        return int(rng.integers(0, 2**31 - 1))
     if not isinstance(rng, (int, np.integer)) or isinstance(rng, (bool, np.bool_)):
         raise InvalidInput(
-            f"{name} must be an int seed (part k of the work uses seed + k), got {rng!r:.80}"
+            f"{name} must be an int seed (part k of the work uses seed + k), a numpy Generator "
+            f"(one seed is drawn from it) or None (seed 0), got {rng!r:.80}"
         )
     if rng < 0:
         raise InvalidInput(f"{name} seed must be an integer >= 0, got {rng}")

@@ -216,7 +216,7 @@ def _fk(args: argparse.Namespace) -> int:
 
     robot = _load(args.name)
     q = _q_arg(robot, args.q)
-    T = robot.fk(q, args.frame)
+    T = robot.fk(q, frame=args.frame)
     if args.json:
         print(
             json.dumps(
@@ -301,7 +301,9 @@ def _plan(args: argparse.Namespace) -> int:
         if args.goal is not None
         else SE3.from_xyz_rpy(args.xyz, args.rpy or [0.0, 0.0, 0.0])
     )
-    res = plan(robot, start, goal, scene, planner=args.planner, timeout=args.timeout, rng=args.seed)
+    res = plan(
+        robot, start, goal, scene=scene, planner=args.planner, timeout=args.timeout, rng=args.seed
+    )
     if args.html and res.success:
         from .viz import Viewer
 

@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import kinematics as _kin
+from ._deprecation import by_keyword
 from ._validation import as_scalar
 from .errors import InvalidInput, RobotNotFound
 from .ik import solve_ik
@@ -311,9 +312,11 @@ class Robot:
         return self._km.within_limits(self._km.check_q(q), t)
 
     # ----------------------------------------------------------------- kinematics
-    def fk(self, q: ArrayLike, frame: str | None = None) -> SE3:
+    def fk(self, q: ArrayLike, *positional: Any, frame: str | None = None) -> SE3:
         """``T_world_frame`` at ``q`` (the tool frame by default): :func:`armkit.kinematics.fk`."""
-        return _kin.fk(self._km, q, frame)
+        if positional:
+            (frame,) = by_keyword(positional, "Robot.fk", frame=(frame, None))
+        return _kin.fk(self._km, q, frame=frame)
 
     def fk_all(self, q: ArrayLike) -> dict[str, SE3]:
         """Every joint frame at ``q``, as ``{name: T_world_frame}``.
@@ -330,8 +333,8 @@ class Robot:
     def fk_batch(
         self,
         Q: ArrayLike,
+        *positional: Any,
         frame: str | None = None,
-        *,
         backend: str | None = None,
         client: Any = None,
         chunk_size: int | None = None,
@@ -345,10 +348,12 @@ class Robot:
         Raises:
             InvalidInput: Bad ``Q``, frame or back end.
         """
+        if positional:
+            (frame,) = by_keyword(positional, "Robot.fk_batch", frame=(frame, None))
         return _kin.fk_batch(
             self._km,
             Q,
-            frame,
+            frame=frame,
             backend=backend,
             client=client,
             chunk_size=chunk_size,
@@ -356,44 +361,74 @@ class Robot:
         )
 
     def jacobian(
-        self, q: ArrayLike, frame: str | None = None, reference: str = "world"
+        self, q: ArrayLike, *positional: Any, frame: str | None = None, reference: str = "world"
     ) -> np.ndarray:
         """Geometric Jacobian (6, nv), rows ``[v; ω]``; ``reference`` "world" or "local"."""
-        return _kin.jacobian(self._km, q, frame, reference)  # type: ignore[arg-type]
+        if positional:
+            frame, reference = by_keyword(
+                positional, "Robot.jacobian", frame=(frame, None), reference=(reference, "world")
+            )
+        return _kin.jacobian(self._km, q, frame=frame, reference=reference)  # type: ignore[arg-type]
 
     def jacobian_batch(
-        self, Q: ArrayLike, frame: str | None = None, reference: str = "world"
+        self, Q: ArrayLike, *positional: Any, frame: str | None = None, reference: str = "world"
     ) -> np.ndarray:
         """Geometric Jacobians for each row of ``Q`` (N, nq), as (N, 6, nv)."""
-        return _kin.jacobian_batch(self._km, Q, frame, reference)  # type: ignore[arg-type]
+        if positional:
+            frame, reference = by_keyword(
+                positional,
+                "Robot.jacobian_batch",
+                frame=(frame, None),
+                reference=(reference, "world"),
+            )
+        return _kin.jacobian_batch(self._km, Q, frame=frame, reference=reference)  # type: ignore[arg-type]
 
     def jacobian_analytical(
-        self, q: ArrayLike, representation: str = "rpy", frame: str | None = None
+        self, q: ArrayLike, representation: str = "rpy", *positional: Any, frame: str | None = None
     ) -> np.ndarray:
         """Analytical Jacobian (6, nv) for ``"rpy"``, ``"euler"`` (ZYZ) or ``"exp"`` rates."""
-        return _kin.jacobian_analytical(self._km, q, representation, frame)  # type: ignore[arg-type]
+        if positional:
+            (frame,) = by_keyword(positional, "Robot.jacobian_analytical", frame=(frame, None))
+        return _kin.jacobian_analytical(self._km, q, representation, frame=frame)  # type: ignore[arg-type]
 
     def jacobian_dot(
-        self, q: ArrayLike, qd: ArrayLike, frame: str | None = None, reference: str = "world"
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        *positional: Any,
+        frame: str | None = None,
+        reference: str = "world",
     ) -> np.ndarray:
         """``dJ/dt`` (6, nv) along joint velocity ``qd``."""
-        return _kin.jacobian_dot(self._km, q, qd, frame, reference)  # type: ignore[arg-type]
+        if positional:
+            frame, reference = by_keyword(
+                positional,
+                "Robot.jacobian_dot",
+                frame=(frame, None),
+                reference=(reference, "world"),
+            )
+        return _kin.jacobian_dot(self._km, q, qd, frame=frame, reference=reference)  # type: ignore[arg-type]
 
     def manipulability(
         self,
         q: ArrayLike,
         method: str = "yoshikawa",
         axes: str | Sequence[int] = "all",
+        *positional: Any,
         frame: str | None = None,
     ) -> float:
         """Manipulability at ``q``: "yoshikawa", "invcondition", "minsingular" or "asada"."""
-        return _kin.manipulability(self._km, q, method, axes, frame)  # type: ignore[arg-type]
+        if positional:
+            (frame,) = by_keyword(positional, "Robot.manipulability", frame=(frame, None))
+        return _kin.manipulability(self._km, q, method, axes, frame=frame)  # type: ignore[arg-type]
 
     def velocity_ellipsoid(
-        self, q: ArrayLike, axes: str = "trans", frame: str | None = None
+        self, q: ArrayLike, axes: str = "trans", *positional: Any, frame: str | None = None
     ) -> Ellipsoid:
         """Radii, principal axes and centre of the velocity ellipsoid at ``q``."""
-        return _kin.velocity_ellipsoid(self._km, q, axes, frame)  # type: ignore[arg-type]
+        if positional:
+            (frame,) = by_keyword(positional, "Robot.velocity_ellipsoid", frame=(frame, None))
+        return _kin.velocity_ellipsoid(self._km, q, axes, frame=frame)  # type: ignore[arg-type]
 
     # ----------------------------------------------------------------- collision
     @property
@@ -420,7 +455,7 @@ class Robot:
             self._collision = cm
         return cm
 
-    def in_collision(self, q: ArrayLike, scene: Scene | None = None) -> bool:
+    def in_collision(self, q: ArrayLike, *positional: Any, scene: Scene | None = None) -> bool:
         """True if the robot collides with itself, or with ``scene``, at ``q``.
 
         See :attr:`collision` for the geometry and the pairs checked.
@@ -428,42 +463,61 @@ class Robot:
         Raises:
             InvalidInput: Bad ``q`` or scene.
         """
-        return self.collision.in_collision(q, scene)
+        if positional:
+            (scene,) = by_keyword(positional, "Robot.in_collision", scene=(scene, None))
+        return self.collision.in_collision(q, scene=scene)
 
-    def collisions(self, q: ArrayLike, scene: Scene | None = None) -> list[tuple[str, str]]:
+    def collisions(
+        self, q: ArrayLike, *positional: Any, scene: Scene | None = None
+    ) -> list[tuple[str, str]]:
         """The pairs in collision at ``q``, by link and object name.
 
         Raises:
             InvalidInput: Bad ``q`` or scene.
         """
-        return self.collision.collisions(q, scene)
+        if positional:
+            (scene,) = by_keyword(positional, "Robot.collisions", scene=(scene, None))
+        return self.collision.collisions(q, scene=scene)
 
-    def in_collision_batch(self, Q: ArrayLike, scene: Scene | None = None) -> np.ndarray:
+    def in_collision_batch(
+        self, Q: ArrayLike, *positional: Any, scene: Scene | None = None
+    ) -> np.ndarray:
         """:meth:`in_collision` for each row of ``Q`` (N, nq): an (N,) bool array.
 
         Raises:
             InvalidInput: Bad ``Q`` or scene.
         """
-        return self.collision.in_collision_batch(Q, scene)
+        if positional:
+            (scene,) = by_keyword(positional, "Robot.in_collision_batch", scene=(scene, None))
+        return self.collision.in_collision_batch(Q, scene=scene)
 
     def distance(
-        self, q: ArrayLike, scene: Scene | None = None, model: str = "spheres"
+        self,
+        q: ArrayLike,
+        *positional: Any,
+        scene: Scene | None = None,
+        model: str = "meshes",
     ) -> Distance:
         """Smallest distance at ``q`` between the robot's checked pairs (and the scene).
 
-        On the sphere model by default (a lower bound of the true distance, in microseconds);
-        ``model="meshes"`` for coal's exact distance (milliseconds on meshes). See
-        :meth:`armkit.collision.CollisionModel.distance`.
+        On the collision meshes by default (coal's exact distance, milliseconds on meshes);
+        ``model="spheres"`` for the sphere model's bound (never more than the true distance,
+        in microseconds). See :meth:`armkit.collision.CollisionModel.distance`.
 
         Raises:
             InvalidInput: Bad ``q``, scene or model.
         """
-        return self.collision.distance(q, scene, model)
+        if positional:
+            scene, model = by_keyword(
+                positional, "Robot.distance", scene=(scene, None), model=(model, "meshes")
+            )
+        return self.collision.distance(q, scene=scene, model=model)
 
     def check_motion(
         self,
         q_start: ArrayLike,
         q_goal: ArrayLike,
+        *positional: Any,
         scene: Scene | None = None,
         resolution: float = 0.01,
     ) -> MotionCheck:
@@ -476,7 +530,19 @@ class Robot:
         Raises:
             InvalidInput: Bad configurations, scene or resolution.
         """
-        return self.collision.check_motion(q_start, q_goal, scene, resolution)
+        if positional:
+            scene, resolution = by_keyword(
+                positional,
+                "Robot.check_motion",
+                scene=(scene, None),
+                resolution=(resolution, 0.01),
+            )
+        return self.collision.check_motion(
+            q_start,
+            q_goal,
+            scene=scene,
+            resolution=resolution,
+        )
 
     def attach(
         self, scene: Scene, name: str, q: ArrayLike, link: str | None = None, touch_links=()
@@ -498,7 +564,7 @@ class Robot:
         if obj.attached_to is not None:
             raise InvalidInput(f"object {name!r} is already attached to {obj.attached_to!r}")
         link = self.tool_frame if link is None else link
-        T_world_link = self.fk(q, link)
+        T_world_link = self.fk(q, frame=link)
         scene.attach(name, link, T_world_link.inverse() @ obj.pose, tuple(touch_links))
 
     # ----------------------------------------------------------------- inverse kinematics
@@ -506,8 +572,8 @@ class Robot:
         self,
         target: SE3,
         q0: ArrayLike | None = None,
+        *positional: Any,
         frame: str | None = None,
-        *,
         scene: Scene | None = None,
         collision_free: bool = False,
         margin: float = 0.0,
@@ -533,18 +599,20 @@ class Robot:
         Raises:
             InvalidInput: Bad target, q0, scene or options (see :func:`armkit.ik.solve_ik`).
         """
+        if positional:
+            (frame,) = by_keyword(positional, "Robot.ik", frame=(frame, None))
         clearance = as_scalar(margin, "margin")
         if not 0.0 <= clearance <= 10.0:
             raise InvalidInput(f"margin must be in [0, 10] m, got {clearance}")
         if scene is None and not collision_free and clearance == 0.0:
-            return solve_ik(self._km, target, q0, frame, **options)
+            return solve_ik(self._km, target, q0, frame=frame, **options)
         cm = self.collision
         free = cm.checks(scene).free_with_clearance(clearance)  # validates the scene first
-        res = solve_ik(self._km, target, q0, frame, feasible=free, **options)
+        res = solve_ik(self._km, target, q0, frame=frame, feasible=free, **options)
         if res.reason == "in collision":
             import dataclasses
 
-            res = dataclasses.replace(res, collisions=tuple(cm.collisions(res.q, scene)))
+            res = dataclasses.replace(res, collisions=tuple(cm.collisions(res.q, scene=scene)))
         return res
 
     def _analytic_solver(self):
@@ -584,7 +652,12 @@ class Robot:
         )
 
     def ik_path(
-        self, poses: Sequence[SE3], q0: ArrayLike, scene: Scene | None = None, **options: Any
+        self,
+        poses: Sequence[SE3],
+        q0: ArrayLike,
+        *positional: Any,
+        scene: Scene | None = None,
+        **options: Any,
     ) -> IKPathResult:
         """IK along a path, warm-starting each pose from the previous solution.
 
@@ -594,6 +667,8 @@ class Robot:
         Raises:
             InvalidInput: Bad poses, q0, scene or options.
         """
+        if positional:
+            (scene,) = by_keyword(positional, "Robot.ik_path", scene=(scene, None))
         if scene is None:
             return ik_path(self._km, poses, q0, **options)
         cm = self.collision
@@ -604,7 +679,7 @@ class Robot:
         import dataclasses
 
         k = bad[0]
-        pairs = tuple(cm.collisions(res.results[k].q, scene))
+        pairs = tuple(cm.collisions(res.results[k].q, scene=scene))
         return dataclasses.replace(res, collision_index=k, collision_pairs=pairs)
 
     def ik_analytic(self, target: SE3, within_limits: bool = True) -> list[AnalyticSolution]:

@@ -102,7 +102,7 @@ def main() -> None:
         order = pair if tried % 2 else pair[::-1]  # alternate which runs first
         for name, robot in order:
             t0 = time.perf_counter()
-            res = plan(robot, qs, qg, scene, rng=int(index))
+            res = plan(robot, qs, qg, scene=scene, rng=int(index))
             times[name].append(time.perf_counter() - t0)
             if res.success:
                 solved[name] += 1

@@ -174,7 +174,7 @@ def problem(robot: Robot, family: str, index: int) -> Problem:
     rng = np.random.default_rng([FAMILIES.index(family), index])
     for _ in range(100):
         scene, target = GENERATORS[family](rng)
-        if robot.in_collision(READY, scene):
+        if robot.in_collision(READY, scene=scene):
             continue
         for k in range(6):
             q0 = None if k == 0 else robot.random_q(rng)
@@ -197,7 +197,7 @@ def problems(robot: Robot, family: str, n: int) -> list[Problem]:
             out.append(problem(robot, family, k))
             continue
         scene, goal = Scene.from_dict(stored[k]["scene"]), np.array(stored[k]["goal"])
-        if robot.in_collision(READY, scene) or robot.in_collision(goal, scene):
+        if robot.in_collision(READY, scene=scene) or robot.in_collision(goal, scene=scene):
             raise RuntimeError(f"stored {family} problem {k}: start or goal in collision")
         out.append(Problem(family, k, scene, READY.copy(), goal))
     return out

@@ -60,9 +60,9 @@ def check_rows(robot: Robot, scene: Scene) -> None:
     rng = np.random.default_rng(0)
     Q = rng.uniform(robot.qlim[0], robot.qlim[1], size=(2000, robot.nq))
     cm = robot.collision
-    mean_us(lambda q: cm.in_collision(q, scene), Q[:200])  # warm-up, builds the scene cache
+    mean_us(lambda q: cm.in_collision(q, scene=scene), Q[:200])  # warm-up, builds the scene cache
     self_us = mean_us(cm.in_collision, Q)
-    scene_us = mean_us(lambda q: cm.in_collision(q, scene), Q)
+    scene_us = mean_us(lambda q: cm.in_collision(q, scene=scene), Q)
     mesh_self, mesh_scene = cm._first_hit(None), cm._first_hit(scene)  # the meshes alone
     mesh_self_us = mean_us(mesh_self, Q)
     mesh_scene_us = mean_us(mesh_scene, Q)
@@ -167,7 +167,7 @@ def main(n: int, families: list[str]) -> None:
         res = {"armkit": ([], [], [], []), "plain OMPL": ([], [], [], [])}
         for p in problems(robot, fam, n):
             t0 = time.perf_counter()
-            r = plan(robot, p.q_start, p.q_goal, p.scene, rng=p.index, timeout=TIMEOUT)
+            r = plan(robot, p.q_start, p.q_goal, scene=p.scene, rng=p.index, timeout=TIMEOUT)
             walls.append(time.perf_counter() - t0)
             b_ok, b_t, b_n, b_path = ompl_baseline(
                 robot, p.scene, p.q_start, p.q_goal, p.index, TIMEOUT

@@ -78,7 +78,7 @@ def main() -> None:
                 continue
             tried += 1
             t0 = time.perf_counter()
-            res = plan(robot, qs, qg, scene, rng=int(p["index"]), **kwargs)
+            res = plan(robot, qs, qg, scene=scene, rng=int(p["index"]), **kwargs)
             times.append(time.perf_counter() - t0)
             if res.success:
                 solved += 1

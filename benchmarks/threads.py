@@ -76,7 +76,7 @@ def main() -> None:
     q0 = 0.5 * (robot.qlim[0] + robot.qlim[1])
     cases = {
         "in_collision_batch": ([Q[k : k + 1000] for k in range(0, n, 1000)],
-                               lambda B: robot.in_collision_batch(B, sc), n),
+                               lambda B: robot.in_collision_batch(B, scene=sc), n),
         "ik": (targets[: n // 10], lambda T: robot.ik(T, q0, timeout=None), n // 10),
     }  # fmt: skip
     print(__doc__.split("Protocol")[0].strip())

@@ -31,7 +31,7 @@ def _calls(robot, scene, n, seed=0):
     """``n`` (name, args) calls, seeded: mostly cheap queries, some motions and plans."""
     gen = np.random.default_rng(seed)
     Q = np.array([robot.random_q(gen) for _ in range(n + 1)])
-    free = Q[~robot.in_collision_batch(Q, scene)]
+    free = Q[~robot.in_collision_batch(Q, scene=scene)]
     targets = robot.fk_batch(np.array([robot.random_q(gen) for _ in range(n)]))
     kinds = gen.choice(
         ["fk", "jacobian", "ik", "in_collision", "in_collision_batch", "check_motion", "plan"],
@@ -64,15 +64,15 @@ def _run(robot, scene, call):
         res = robot.ik(args[0], args[1], rng=args[2], max_restarts=3, timeout=None)  # no clock
         return (res.success, res.q, res.iterations)
     if kind == "in_collision":
-        return robot.in_collision(args[0], scene)
+        return robot.in_collision(args[0], scene=scene)
     if kind == "in_collision_batch":
-        return robot.in_collision_batch(args[0], scene)
+        return robot.in_collision_batch(args[0], scene=scene)
     if kind == "check_motion":
-        m = robot.check_motion(args[0], args[1], scene)
+        m = robot.check_motion(args[0], args[1], scene=scene)
         return (m.free, m.states)
     from armkit.planning import plan
 
-    res = plan(robot, args[0], args[1], scene, rng=args[2], timeout=5.0)
+    res = plan(robot, args[0], args[1], scene=scene, rng=args[2], timeout=5.0)
     return (res.success, res.path)
 
 

@@ -80,7 +80,7 @@ class Checks:
         def free(q: np.ndarray) -> bool:
             if hit is not None and hit(q):
                 return False
-            return cm.distance(q, scene, "meshes").distance >= clearance
+            return cm.distance(q, scene=scene, model="meshes").distance >= clearance
 
         return free
 

@@ -31,6 +31,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
+from .._deprecation import by_keyword
 from .._native import c_float64
 from .._typing import RNGLike
 from .._validation import as_rng, as_scalar
@@ -223,22 +224,28 @@ class CollisionModel:
             c.view = Checks(self, scene, c)
         return c.view
 
-    def in_collision(self, q: ArrayLike, scene: Scene | None = None) -> bool:
+    def in_collision(self, q: ArrayLike, *positional: Any, scene: Scene | None = None) -> bool:
         """True if the robot collides with itself (or the scene) at ``q``; stops at the first.
 
         Raises:
             InvalidInput: Bad ``q``, a scene that is not a :class:`Scene`, or an object
                 attached to a link the robot does not have.
         """
+        if positional:
+            (scene,) = by_keyword(positional, "CollisionModel.in_collision", scene=(scene, None))
         qv = self.km.check_q(q)
         return not self.checks(scene).free(qv)
 
-    def collisions(self, q: ArrayLike, scene: Scene | None = None) -> list[tuple[str, str]]:
+    def collisions(
+        self, q: ArrayLike, *positional: Any, scene: Scene | None = None
+    ) -> list[tuple[str, str]]:
         """Every checked pair in collision at ``q``, as (link or object, link or object) names.
 
         Raises:
             InvalidInput: Bad ``q`` or scene (see :meth:`in_collision`).
         """
+        if positional:
+            (scene,) = by_keyword(positional, "CollisionModel.collisions", scene=(scene, None))
         qv = self.km.check_q(q)
         return self.checks(scene).pairs_at(qv)
 
@@ -246,6 +253,7 @@ class CollisionModel:
         self,
         q_start: ArrayLike,
         q_goal: ArrayLike,
+        *positional: Any,
         scene: Scene | None = None,
         resolution: float = 0.01,
     ) -> MotionCheck:
@@ -259,6 +267,13 @@ class CollisionModel:
         Raises:
             InvalidInput: Bad configurations, scene or resolution.
         """
+        if positional:
+            scene, resolution = by_keyword(
+                positional,
+                "CollisionModel.check_motion",
+                scene=(scene, None),
+                resolution=(resolution, 0.01),
+            )
         return check_motion(self, q_start, q_goal, scene, resolution)
 
     @property
@@ -273,18 +288,23 @@ class CollisionModel:
         return built[1]
 
     def distance(
-        self, q: ArrayLike, scene: Scene | None = None, model: str = "spheres"
+        self, q: ArrayLike, *positional: Any, scene: Scene | None = None, model: str = "meshes"
     ) -> Distance:
         """The smallest distance between checked pairs at ``q``, the pair and witness points.
 
-        ``model="spheres"`` (default) measures on the sphere model (fast, and never more than
-        the true distance: the spheres contain the geometry); ``"meshes"`` runs coal's exact
-        distance on the collision geometry (milliseconds on meshes). Negative values are
-        penetration depths on the spheres (an overlap) and 0 or less on the meshes.
+        ``model="meshes"`` (default) runs coal's exact distance on the collision geometry
+        (milliseconds on meshes); ``"spheres"`` measures on the sphere model (microseconds,
+        and never more than the true distance: the spheres contain the geometry). Negative
+        values are penetration depths on the spheres (an overlap) and 0 or less on the meshes.
+        (The default was ``"spheres"`` before 0.2.)
 
         Raises:
             InvalidInput: Bad ``q``, scene or model.
         """
+        if positional:
+            scene, model = by_keyword(
+                positional, "CollisionModel.distance", scene=(scene, None), model=(model, "meshes")
+            )
         qv = self.km.check_q(q)
         if not isinstance(model, str) or model not in ("spheres", "meshes"):
             raise InvalidInput(f"model must be 'spheres' or 'meshes', got {model!r}")
@@ -296,12 +316,18 @@ class CollisionModel:
             return Distance(d, names, np.array([r.getNearestPoint1(), r.getNearestPoint2()]))
         return self.spheres.distance(qv, checks)
 
-    def in_collision_batch(self, Q: ArrayLike, scene: Scene | None = None) -> np.ndarray:
+    def in_collision_batch(
+        self, Q: ArrayLike, *positional: Any, scene: Scene | None = None
+    ) -> np.ndarray:
         """:meth:`in_collision` for each row of ``Q`` (N, nq), as an (N,) bool array.
 
         Raises:
             InvalidInput: Bad ``Q`` or scene.
         """
+        if positional:
+            (scene,) = by_keyword(
+                positional, "CollisionModel.in_collision_batch", scene=(scene, None)
+            )
         Qv = self.km.check_Q(Q)
         out = np.zeros(len(Qv), dtype=bool)
         checks = self.checks(scene)

@@ -22,9 +22,11 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from functools import partial
+from typing import Any
 
 import numpy as np
 
+from .._deprecation import by_keyword
 from .._native import c_float64, kernel
 from ..errors import InvalidInput, NotSupported
 from ..models.dh import DHRobot
@@ -589,6 +591,7 @@ def solve_analytic(
     T: object,
     dh: DHRobot | None = None,
     within_limits: bool = True,
+    *positional: Any,
     frame: str | None = None,
 ) -> list[AnalyticSolution]:
     """Every closed-form solution for ``T`` (SE3), optionally only those inside the limits.
@@ -606,6 +609,8 @@ def solve_analytic(
         NotSupported: No closed-form solver for this robot.
         InvalidInput: ``T`` is not an SE3.
     """
+    if positional:
+        (frame,) = by_keyword(positional, "solve_analytic", frame=(frame, None))
     km = as_model(km)
     if dh is not None and not isinstance(dh, DHRobot):
         raise InvalidInput(f"dh must be a DHRobot or None, got {type(dh).__name__}")

@@ -37,11 +37,12 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Sequence
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .._deprecation import by_keyword
 from .._typing import RNGLike
 from .._validation import as_rng, as_scalar, as_vector
 from ..errors import InvalidInput
@@ -274,8 +275,8 @@ def solve_ik(
     km: KinematicModel,
     target: SE3,
     q0: ArrayLike | None = None,
+    *positional: Any,
     frame: str | None = None,
-    *,
     mask: str | Sequence[bool] | None = None,
     position_tolerance: float = 1e-6,
     rotation_tolerance: float = 1e-6,
@@ -301,6 +302,8 @@ def solve_ik(
         km: The model.
         target: ``T_world_target`` (SE3).
         q0: (nq,) start configuration; None starts from the model's neutral configuration.
+        *positional: The keyword-only parameters below, by position: the old spelling,
+            deprecated (a ``DeprecationWarning``; removed in 0.3).
         frame: Frame to place on the target; None for the tool frame.
         mask: Task rows to satisfy: "full" (default), "position", "orientation", "5dof" (free
             spin about the target z axis), "pointing" (position and the direction of the tool's
@@ -358,6 +361,8 @@ def solve_ik(
         FrameNotFound: Unknown frame.
         SolverError: The QP solver failed on a step (the problem is attached).
     """
+    if positional:
+        (frame,) = by_keyword(positional, "solve_ik", frame=(frame, None))
     t_start = time.perf_counter()
     if km.__class__ is not KinematicModel:
         km = as_model(km)
@@ -656,9 +661,11 @@ def _result(
 
 
 def pose_error(
-    km: KinematicModel, q: ArrayLike, target: SE3, frame: str | None = None
+    km: KinematicModel, q: ArrayLike, target: SE3, *positional: Any, frame: str | None = None
 ) -> np.ndarray:
     """``log6(T_target⁻¹ T(q))`` (6,), ``[v; ω]``: the error measure of the IK benchmark."""
+    if positional:
+        (frame,) = by_keyword(positional, "pose_error", frame=(frame, None))
     if not isinstance(target, SE3):
         raise InvalidInput(f"target must be an SE3, got {type(target).__name__}")
-    return (target.inverse() @ fk(km, q, frame)).log()
+    return (target.inverse() @ fk(km, q, frame=frame)).log()

@@ -54,7 +54,8 @@ def ik_batch(
     """Solve many independent targets; the same options as :func:`solve_ik`.
 
     Each target is solved as :func:`solve_ik` would (closed form first where the model has
-    one), target k with seed ``rng + k`` (``rng`` an int), so the results do not depend on
+    one), target k with seed ``rng + k`` (``rng`` a seed, or a Generator that one seed is
+    drawn from), so the results do not depend on
     where they are computed.
 
     Args:
@@ -118,7 +119,8 @@ def batch_jobs(
 ) -> tuple[dict[str, Any], list[tuple[np.ndarray, Any, int]]]:
     """The options every target shares, and ``(T as a 4x4 array, q0 or None, seed)`` each.
 
-    ``rng`` must be an int seed (or None, 0): target k is solved with seed ``rng + k``, so
+    ``rng`` is a seed, None (0) or a Generator (one seed drawn from it): target k is solved
+    with seed ``rng + k``, so
     the results do not depend on how the batch is split or where it runs. The shared options
     (the closed-form solver among them) are kept apart so that a back end ships them once
     per chunk, not once per target.
@@ -139,7 +141,7 @@ def batch_jobs(
         else:
             raise InvalidInput(f"q0 must be ({km.nq},) or ({n}, {km.nq}), got shape {arr.shape}")
     opts = dict(kwargs)
-    base = as_seed(opts.pop("rng", None), default=0)
+    base = as_seed(opts.pop("rng", None))
     return opts, [
         (T.as_matrix(), s, base + k) for k, (T, s) in enumerate(zip(Ts, starts, strict=True))
     ]

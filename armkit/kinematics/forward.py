@@ -10,6 +10,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
+from .._deprecation import by_keyword
 from .._parallel import resolve_backend, run_chunks
 from ..errors import InvalidInput
 from ..models.model import KinematicModel, as_model, worker_model
@@ -23,12 +24,14 @@ _forward = pin.forwardKinematics
 _update_frame = pin.updateFramePlacement
 
 
-def fk(km: KinematicModel, q: ArrayLike, frame: str | None = None) -> SE3:
+def fk(km: KinematicModel, q: ArrayLike, *positional: Any, frame: str | None = None) -> SE3:
     """``T_world_frame`` at configuration ``q``.
 
     Args:
         km: The model.
         q: (nq,) joint coordinates [rad or m].
+        *positional: The keyword-only parameters below, by position: the old spelling,
+            deprecated (a ``DeprecationWarning``; removed in 0.3).
         frame: Frame name; None for the tool frame.
 
     Returns:
@@ -38,6 +41,8 @@ def fk(km: KinematicModel, q: ArrayLike, frame: str | None = None) -> SE3:
         InvalidInput: ``q`` has the wrong shape or is not finite.
         FrameNotFound: Unknown frame (the message lists the frames).
     """
+    if positional:
+        (frame,) = by_keyword(positional, "fk", frame=(frame, None))
     # The common case (a float64 array of the right shape, all finite) is checked inline: this
     # function is the hot path of IK and trajectory loops.
     if km.__class__ is not KinematicModel:
@@ -81,8 +86,8 @@ def fk_frames(km: KinematicModel, q: ArrayLike, frames: list[str]) -> dict[str, 
 def fk_batch(
     km: KinematicModel,
     Q: ArrayLike,
+    *positional: Any,
     frame: str | None = None,
-    *,
     backend: str | None = None,
     client: Any = None,
     chunk_size: int | None = None,
@@ -99,6 +104,8 @@ def fk_batch(
         InvalidInput: Bad ``Q`` or back end.
         FrameNotFound: Unknown frame.
     """
+    if positional:
+        (frame,) = by_keyword(positional, "fk_batch", frame=(frame, None))
     km = as_model(km)
     where = resolve_backend(backend, client, workers)
     Qv = km.check_Q(Q)
@@ -127,4 +134,4 @@ def fk_batch(
 def fk_chunk(init: dict[str, Any], rows: Sequence[Any]) -> list:
     """FK of one chunk of configurations (vectorised): a list of 4x4 arrays."""
     km = worker_model(init["model"])
-    return list(fk_batch(km, np.asarray(rows), init["frame"]))
+    return list(fk_batch(km, np.asarray(rows), frame=init["frame"]))

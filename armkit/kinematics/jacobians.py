@@ -20,12 +20,13 @@ rates of an orientation representation, :math:`\dot\Gamma = B(\Gamma)^{-1} \omeg
 from __future__ import annotations
 
 import math
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
+from .._deprecation import by_keyword
 from .._validation import as_scalar, check_choice
 from ..errors import SingularityError
 from ..models.model import KinematicModel, as_model
@@ -54,7 +55,11 @@ def _ref(reference: str) -> pin.ReferenceFrame:
 
 
 def jacobian(
-    km: KinematicModel, q: ArrayLike, frame: str | None = None, reference: Reference = "world"
+    km: KinematicModel,
+    q: ArrayLike,
+    *positional: Any,
+    frame: str | None = None,
+    reference: Reference = "world",
 ) -> np.ndarray:
     """Geometric Jacobian (6, nv), rows ``[v; ω]``, so that ``[v; ω] = J(q) q̇``.
 
@@ -62,6 +67,10 @@ def jacobian(
         InvalidInput: Bad ``q`` or ``reference``.
         FrameNotFound: Unknown frame.
     """
+    if positional:
+        frame, reference = by_keyword(
+            positional, "jacobian", frame=(frame, None), reference=(reference, "world")
+        )
     if km.__class__ is not KinematicModel:
         km = as_model(km)
     if not (
@@ -82,7 +91,11 @@ def jacobian(
 
 
 def jacobian_batch(
-    km: KinematicModel, Q: ArrayLike, frame: str | None = None, reference: Reference = "world"
+    km: KinematicModel,
+    Q: ArrayLike,
+    *positional: Any,
+    frame: str | None = None,
+    reference: Reference = "world",
 ) -> np.ndarray:
     """Geometric Jacobians for each row of ``Q`` (N, nq), as an (N, 6, nv) array.
 
@@ -90,6 +103,10 @@ def jacobian_batch(
         InvalidInput: Bad ``Q`` or ``reference``.
         FrameNotFound: Unknown frame.
     """
+    if positional:
+        frame, reference = by_keyword(
+            positional, "jacobian_batch", frame=(frame, None), reference=(reference, "world")
+        )
     km = as_model(km)
     Qv = km.check_Q(Q)
     rf = _ref(reference)
@@ -157,6 +174,7 @@ def jacobian_analytical(
     km: KinematicModel,
     q: ArrayLike,
     representation: Representation = "rpy",
+    *positional: Any,
     frame: str | None = None,
     tol: float = SINGULARITY_TOL,
 ) -> np.ndarray:
@@ -170,6 +188,10 @@ def jacobian_analytical(
         InvalidInput: Bad ``q`` or representation.
         FrameNotFound: Unknown frame.
     """
+    if positional:
+        frame, tol = by_keyword(
+            positional, "jacobian_analytical", frame=(frame, None), tol=(tol, SINGULARITY_TOL)
+        )
     km = as_model(km)
     qv = km.check_q(q)
     check_choice(representation, ["rpy", "euler", "exp"], "representation")
@@ -184,6 +206,7 @@ def jacobian_dot(
     km: KinematicModel,
     q: ArrayLike,
     qd: ArrayLike,
+    *positional: Any,
     frame: str | None = None,
     reference: Reference = "world",
 ) -> np.ndarray:
@@ -193,6 +216,10 @@ def jacobian_dot(
         InvalidInput: Bad ``q``, ``qd`` or ``reference``.
         FrameNotFound: Unknown frame.
     """
+    if positional:
+        frame, reference = by_keyword(
+            positional, "jacobian_dot", frame=(frame, None), reference=(reference, "world")
+        )
     km = as_model(km)
     qv = km.check_q(q)
     vd = km.check_q(qd, "qd")

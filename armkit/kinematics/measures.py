@@ -7,12 +7,13 @@ or a list of row indices (``[0, 1]``: x and y, for a planar arm).
 
 from __future__ import annotations
 
-from typing import Literal, NamedTuple
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
+from .._deprecation import by_keyword
 from .._validation import as_array, check_choice
 from ..errors import InvalidInput, NotSupported
 from ..models.model import KinematicModel, as_model
@@ -59,6 +60,7 @@ def manipulability(
     q: ArrayLike,
     method: Method = "yoshikawa",
     axes: Axes | list[int] = "all",
+    *positional: Any,
     frame: str | None = None,
 ) -> float:
     """A scalar measure of how well the arm can move its frame at ``q``.
@@ -73,11 +75,13 @@ def manipulability(
         InvalidInput: Unknown method or axes, bad ``q``.
         NotSupported: ``asada`` on a model without inertial parameters.
     """
+    if positional:
+        (frame,) = by_keyword(positional, "manipulability", frame=(frame, None))
     km = as_model(km)
     check_choice(method, METHODS, "method")
     sl = _rows(axes)
     qv = km.check_q(q)
-    J = jacobian(km, qv, frame, "world")[sl]
+    J = jacobian(km, qv, frame=frame, reference="world")[sl]
     if method in ("yoshikawa", "invcondition", "minsingular"):
         s = np.linalg.svd(J, compute_uv=False)
         m = J.shape[0]
@@ -106,6 +110,7 @@ def velocity_ellipsoid(
     km: KinematicModel,
     q: ArrayLike,
     axes: Literal["trans", "rot"] = "trans",
+    *positional: Any,
     frame: str | None = None,
 ) -> Ellipsoid:
     """Principal radii and directions of the velocity ellipsoid at ``q``.
@@ -116,11 +121,13 @@ def velocity_ellipsoid(
     Raises:
         InvalidInput: ``axes`` not "trans" or "rot", bad ``q``.
     """
+    if positional:
+        (frame,) = by_keyword(positional, "velocity_ellipsoid", frame=(frame, None))
     km = as_model(km)
     check_choice(axes, ["trans", "rot"], "axes")
     qv = km.check_q(q)
     fid = km.frame_id(frame)
-    J = jacobian(km, qv, frame, "world")[_ROWS[axes]]
+    J = jacobian(km, qv, frame=frame, reference="world")[_ROWS[axes]]
     U, s, _ = np.linalg.svd(J)
     radii = np.zeros(3)
     radii[: len(s)] = s

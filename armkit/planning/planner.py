@@ -33,6 +33,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import trajectory as tj
+from .._deprecation import by_keyword
 from .._ompl import box_bounds, simple_setup
 from .._ompl import session as ompl_session
 from .._typing import RNGLike
@@ -139,8 +140,8 @@ def plan(
     robot: Any,
     q_start: ArrayLike,
     goal: ArrayLike | SE3,
+    *positional: Any,
     scene: Any = None,
-    *,
     planner: str = "rrtconnect",
     timeout: float = 1.0,
     rng: RNGLike = None,
@@ -157,6 +158,8 @@ def plan(
         q_start: (nq,) start configuration.
         goal: (nq,) goal configuration, a list of them (any one will do), or an SE3 (then
             several collision-free IK solutions become goal states).
+        *positional: The keyword-only parameters below, by position: the old spelling,
+            deprecated (a ``DeprecationWarning``; removed in 0.3).
         scene: Obstacles (:class:`~armkit.Scene`), or None for self-collision only.
         planner: One of ``PLANNERS`` (those that take an extension step, RRT-Connect, RRT,
             RRT* and KPIECE, extend by ``RANGE_FRACTION`` of the joint box's diagonal).
@@ -181,6 +184,8 @@ def plan(
     Raises:
         InvalidInput: Bad arguments (unknown planner, malformed configurations, ...).
     """
+    if positional:
+        (scene,) = by_keyword(positional, "plan", scene=(scene, None))
     if not isinstance(robot, Robot):
         raise InvalidInput(f"robot must be an armkit Robot, got {type(robot).__name__}")
     if not isinstance(planner, str) or planner.lower() not in PLANNERS:
@@ -195,7 +200,7 @@ def plan(
     checker = cm.checks(scene)  # validates the scene
     qs = robot.model.check_q(q_start, "q_start")
     empty = np.zeros((0, robot.nq))
-    hit = cm.collisions(qs, scene)
+    hit = cm.collisions(qs, scene=scene)
 
     def since() -> float:
         return time.perf_counter() - t_call
@@ -205,10 +210,12 @@ def plan(
         return PlanResult(False, why, empty, None, since(), 1, planner)
     prepare(checker, resolution)  # the scene's collision structures, once per scene
     goals = _goal_states(robot, goal, scene, gen, deadline)
-    free_goals = [g for g in goals if robot.within_limits(g) and not cm.in_collision(g, scene)]
+    free_goals = [
+        g for g in goals if robot.within_limits(g) and not cm.in_collision(g, scene=scene)
+    ]
     if not free_goals:
         if goals:
-            pair = cm.collisions(goals[0], scene)
+            pair = cm.collisions(goals[0], scene=scene)
             why = f"goal in collision: {pair[0]}" if pair else "goal outside the joint limits"
         elif time.perf_counter() >= deadline:
             why = f"timeout: no goal configuration found in {budget:g} s"

@@ -156,7 +156,7 @@ def cartesian(
     )
     dt = check_dt(dt)
     tol = as_scalar(ik_tolerance, "ik_tolerance")
-    poses = _poses(robot.fk(q0, frame), waypoints, T_goal)
+    poses = _poses(robot.fk(q0, frame=frame), waypoints, T_goal)
     vlin, vang = lim["max_linear_velocity"], lim["max_angular_velocity"]
     # one path parameter s: its acceleration and jerk bounds are the tighter of the two
     a_s = min(lim["max_linear_acceleration"] / vlin, lim["max_angular_acceleration"] / vang)
@@ -254,10 +254,10 @@ def _joint_path(
 
 def _check_samples(robot: Robot, t: np.ndarray, Q: np.ndarray, scene: Any) -> None:
     """Raise at the first sample in collision (self or scene), with its time and pair."""
-    hit = robot.in_collision_batch(Q, scene)
+    hit = robot.in_collision_batch(Q, scene=scene)
     if hit.any():
         k = int(np.argmax(hit))
-        pairs = robot.collisions(Q[k], scene)
+        pairs = robot.collisions(Q[k], scene=scene)
         raise TrajectoryError(
             f"the Cartesian motion is in collision at t = {t[k]:.4g} s (sample {k}): "
             f"{pairs[0] if pairs else 'self-collision'}",

@@ -27,6 +27,7 @@ from urllib.parse import urlparse
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .._deprecation import by_keyword
 from .._validation import as_matrix, as_scalar, as_vector
 from ..collision import Scene
 from ..errors import InvalidInput, ModelError
@@ -224,7 +225,9 @@ class Viewer:
         viz.display(self._q)
         self.camera("iso")
 
-    def show(self, q: ArrayLike, scene: Any = None, highlight: bool = False) -> None:
+    def show(
+        self, q: ArrayLike, *positional: Any, scene: Any = None, highlight: bool = False
+    ) -> None:
         """Draw the robot at configuration ``q``.
 
         With ``highlight`` the links in collision (with themselves, or with ``scene``) are
@@ -233,11 +236,15 @@ class Viewer:
         Raises:
             InvalidInput: Bad ``q`` or scene.
         """
+        if positional:
+            scene, highlight = by_keyword(
+                positional, "Viewer.show", scene=(scene, None), highlight=(highlight, False)
+            )
         robot = self._need_robot()
         self._q = np.array(robot.model.check_q(q))
         self._viz.display(self._q)
         if highlight:
-            hit = {n for pair in robot.collisions(self._q, scene) for n in pair}
+            hit = {n for pair in robot.collisions(self._q, scene=scene) for n in pair}
             self._colour_links(hit)
 
     def _colour_links(self, links: set[str]) -> None:
@@ -307,7 +314,7 @@ class Viewer:
                 extra = np.diag([obj.size[0]] * 3 + [1.0])
             T = obj.pose.as_matrix()
             if obj.attached_to is not None and self.robot is not None:
-                T = self.robot.fk(self._q, obj.attached_to).as_matrix() @ T
+                T = self.robot.fk(self._q, frame=obj.attached_to).as_matrix() @ T
             node.set_transform(T @ extra)
 
     def _need_robot(self) -> Robot:
@@ -576,7 +583,7 @@ class Viewer:
             M = viz.visual_data.oMg[gid]
             pts.append((lo + corners * (hi - lo)) @ M.rotation.T + M.translation)
         if not pts:  # a robot without visual geometry: its joint origins
-            pts = [np.array([robot.fk(q, f).translation for f in robot.frames])]
+            pts = [np.array([robot.fk(q, frame=f).translation for f in robot.frames])]
         return np.vstack(pts)
 
     def camera(

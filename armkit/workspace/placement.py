@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from .._typing import RNGLike
 from .._validation import as_count, as_scalar, as_seed
 from ..errors import InvalidInput
 from ..ik.path import as_targets
@@ -55,7 +56,7 @@ def base_placement(
     n_candidates: int = 10,
     n_yaw: int = 16,
     resolution: float | None = None,
-    rng: int = 0,
+    rng: RNGLike = 0,
 ) -> list[BaseCandidate]:
     """Base poses on the floor ranked best first (see the module docstring).
 
@@ -66,7 +67,8 @@ def base_placement(
         n_candidates: Candidates checked by IK and returned.
         n_yaw: Base headings tried.
         resolution: Spacing of the x-y grid [m] (default: half the map's).
-        rng: Int seed of the IK checks (task k with seed rng + k).
+        rng: Seed (int), Generator (one seed is drawn from it) or None (0) of the IK
+            checks (task k with seed rng + k).
 
     Raises:
         InvalidInput: Not a Robot, no task poses, not a map (or a map of another robot), a
@@ -77,7 +79,7 @@ def base_placement(
     tasks = as_targets(task_poses, "task_poses")
     if rmap is not None and not isinstance(rmap, ReachabilityMap):
         raise InvalidInput(f"rmap must be a ReachabilityMap or None, got {type(rmap).__name__}")
-    as_seed(rng)
+    seed = as_seed(rng)
     if resolution is not None:
         resolution = as_scalar(resolution, "resolution")
         if not 1e-3 <= resolution <= 10.0:
@@ -110,9 +112,7 @@ def base_placement(
     for score, x, y, psi in scored[: CHECKED * int(n_candidates)]:
         base = SE3.Trans(x, y, 0.0) @ SE3.Rz(psi)
         inv = base.inverse()
-        reached = sum(
-            bool(robot.ik(inv @ T, rng=int(rng) + k).success) for k, T in enumerate(tasks)
-        )
+        reached = sum(bool(robot.ik(inv @ T, rng=seed + k).success) for k, T in enumerate(tasks))
         out.append(BaseCandidate(base, reached, score))
     out.sort(key=lambda b: (-b.reached, -b.score))
     return out[: int(n_candidates)]

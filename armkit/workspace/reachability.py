@@ -44,6 +44,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import __version__
+from .._typing import RNGLike
 from .._validation import as_count, as_points, as_scalar, as_seed
 from ..errors import InvalidInput, StorageError
 from ..robot import Robot
@@ -332,7 +333,7 @@ def reachability_map(
     client: Any = None,
     path: str | Path | None = None,
     progress: bool = True,
-    rng: int = 0,
+    rng: RNGLike = 0,
     chunk_size: int | None = None,
     ik_options: dict[str, Any] | None = None,
     prune: bool = True,
@@ -357,7 +358,8 @@ def reachability_map(
             joints, tool frame, IK options, settings, format): another map's file is
             refused, not mixed in. Writes are atomic; one process at a time per path.
         progress: Show a progress bar.
-        rng: Int seed: request k is solved with seed ``rng + k``.
+        rng: Seed (int), Generator (one seed is drawn from it) or None (0): request k is
+            solved with seed ``rng + k``.
         chunk_size: Requests per chunk (default: 1,000 to 100,000).
         ik_options: Options for the numerical IK of robots without a closed form (default
             ``max_restarts=5``: an unreachable pose costs six attempts).
@@ -374,9 +376,10 @@ def reachability_map(
             solve where it can be known then.
     """
     res, n_orientations, n_spins = _check_settings(
-        robot, resolution, n_orientations, n_spins, rng, path, ik_options,
+        robot, resolution, n_orientations, n_spins, path, ik_options,
         progress=progress, prune=prune, overwrite=overwrite,
     )  # fmt: skip
+    seed = as_seed(rng)
     ext, tools = _box(robot, res, extent, prune)
     n = round(2.0 * ext / res)
     n_req = n**3 * n_orientations * n_spins
@@ -391,11 +394,11 @@ def reachability_map(
     init = {
         "model": robot.model.init_args(), "analytic": robot._analytic_solver(),
         "rotations": rotations, "options": options,
-        "rng": int(rng), "n": n, "resolution": res, "extent": ext,
+        "rng": seed, "n": n, "resolution": res, "extent": ext,
     }  # fmt: skip
     settings = {
         "robot": robot.name, "tool_frame": robot.tool_frame, "resolution": res, "extent": ext,
-        "n_orientations": n_orientations, "n_spins": n_spins, "rng": int(rng),
+        "n_orientations": n_orientations, "n_spins": n_spins, "rng": seed,
         "pruned": bool(prune),
     }  # fmt: skip
     fp = fingerprint(robot, settings, options, init["analytic"] is not None)
@@ -417,7 +420,6 @@ def _check_settings(
     resolution: float,
     n_orientations: int,
     n_spins: int,
-    rng: int,
     path: object,
     ik_options: object,
     **flags: object,
@@ -425,8 +427,8 @@ def _check_settings(
     """(resolution [m], n_orientations, n_spins), checked with the other settings.
 
     Raises:
-        InvalidInput: Not a Robot, a resolution outside [1 mm, 10 m], bad counts, seed,
-            flags, path or IK options.
+        InvalidInput: Not a Robot, a resolution outside [1 mm, 10 m], bad counts, flags,
+            path or IK options.
     """
     if not isinstance(robot, Robot):
         raise InvalidInput(f"robot must be an armkit Robot, got {type(robot).__name__}")
@@ -435,7 +437,6 @@ def _check_settings(
         raise InvalidInput(f"resolution must be in [0.001, 10] m, got {res}")
     n_orientations = as_count(n_orientations, "n_orientations")
     n_spins = as_count(n_spins, "n_spins")
-    as_seed(rng)
     for name, v in flags.items():
         if not isinstance(v, (bool, np.bool_)):
             raise InvalidInput(f"{name} must be True or False, got {v!r:.80}")

@@ -82,18 +82,18 @@ def test_the_hand_mesh_really_passes_through_the_cylinder(robot):
 def test_every_check_calls_the_goal_in_collision(robot):
     cm = robot.collision
     scene = Scene.from_dict(SCENE)
-    assert cm.in_collision(GOAL, scene)  # first, on a fresh checker (the C kernel's path)
-    assert ("panda_hand", "obj1") in cm.collisions(GOAL, scene)
-    assert cm.in_collision_batch(np.array([GOAL]), scene).tolist() == [True]
+    assert cm.in_collision(GOAL, scene=scene)  # first, on a fresh checker (the C kernel's path)
+    assert ("panda_hand", "obj1") in cm.collisions(GOAL, scene=scene)
+    assert cm.in_collision_batch(np.array([GOAL]), scene=scene).tolist() == [True]
     assert not cm.checks(scene).free(np.array(GOAL))
     assert cm.checks(scene).hit_test()(np.array(GOAL))  # coal's broad phase alone
     rng = np.random.default_rng(3)  # after other queries too
     for _ in range(200):
-        cm.in_collision(robot.random_q(rng), scene)
-    assert cm.in_collision(GOAL, scene)
+        cm.in_collision(robot.random_q(rng), scene=scene)
+    assert cm.in_collision(GOAL, scene=scene)
 
 
 def test_planning_to_it_is_refused(robot):
-    res = plan(robot, START, GOAL, Scene.from_dict(SCENE), rng=0, timeout=0.5)
+    res = plan(robot, START, GOAL, scene=Scene.from_dict(SCENE), rng=0, timeout=0.5)
     assert not res.success and res.reason.startswith("goal in collision")
     assert "obj1" in res.reason

@@ -23,15 +23,15 @@ def test_closed_form_solutions_in_collision_are_skipped():
         q = free_config(robot, rng)
         T = robot.fk(q)
         scene = Scene()
-        scene.add_sphere("obstacle", 0.06, SE3.Trans(robot.fk(q, "forearm_link").translation))
-        if not robot.in_collision(q, scene):
+        scene.add_sphere("obstacle", 0.06, SE3.Trans(robot.fk(q, frame="forearm_link").translation))
+        if not robot.in_collision(q, scene=scene):
             continue
         res = robot.ik(T, q, scene=scene)
         if not res.success:  # every branch blocked: then the reason says so
             assert res.reason == "in collision" and res.collisions
             continue
         checked += 1
-        assert not robot.in_collision(res.q, scene)
+        assert not robot.in_collision(res.q, scene=scene)
         assert robot.fk(res.q).isclose(T, atol=1e-6)
         assert np.abs(res.q - q).max() > 1e-3  # not the blocked branch
     assert checked >= 5
@@ -82,7 +82,7 @@ def test_ik_path_and_cartesian_motion_report_the_first_sample_in_collision():
         tj.cartesian(robot, q0, T1, dt=0.01, scene=blocker, **limits)
     d = err.value.details
     assert 0.0 < d["t"] < ok.duration and any("blocker" in p for p in d["pairs"])
-    assert robot.in_collision(d["q"], blocker)
+    assert robot.in_collision(d["q"], scene=blocker)
     poses = [T0.interpolate(T1, s) for s in np.linspace(0, 1, 11)]
     path = robot.ik_path(poses, q0, scene=blocker)
     assert path.collision_index is not None and 0 < path.collision_index < 10

@@ -96,8 +96,8 @@ def test_the_broad_phase_gives_the_pair_loop_answer_with_and_without_a_scene(nam
             ref = np.array([plain_pair_loop(cm, q, scene) for q in Q])
             if scene is wall:
                 assert ref.any() and not ref.all()  # both answers occur
-            assert [cm.in_collision(q, scene) for q in Q] == ref.tolist()
-            np.testing.assert_array_equal(cm.in_collision_batch(Q, scene), ref)
+            assert [cm.in_collision(q, scene=scene) for q in Q] == ref.tolist()
+            np.testing.assert_array_equal(cm.in_collision_batch(Q, scene=scene), ref)
 
 
 def test_sampling_removes_always_and_never_colliding_pairs_reproducibly():
@@ -154,15 +154,15 @@ def test_distances_spheres_bound_the_meshes_and_witness_points_agree():
     rng = np.random.default_rng(18)
     for _ in range(20):
         q = robot.random_q(rng)
-        exact = robot.distance(q, scene, "meshes")
-        fast = robot.distance(q, scene)
+        exact = robot.distance(q, scene=scene, model="meshes")
+        fast = robot.distance(q, scene=scene, model="spheres")
         assert fast.distance <= exact.distance + 1e-9  # the spheres contain the geometry
         if exact.distance > 1e-6:
             gap = np.linalg.norm(exact.points[0] - exact.points[1])
             assert gap == pytest.approx(exact.distance, abs=1e-6)
-            assert not robot.in_collision(q, scene)
+            assert not robot.in_collision(q, scene=scene)
     with pytest.raises(InvalidInput):
-        robot.distance(robot.neutral(), scene, "octree")
+        robot.distance(robot.neutral(), scene=scene, model="octree")
 
 
 @pytest.mark.erd
@@ -176,10 +176,10 @@ def test_ik_with_a_margin_keeps_its_clearance():
         q = robot.random_q(rng)
     T = robot.fk(q)
     scene = Scene()
-    scene.add_sphere("near", 0.05, SE3.Trans(robot.fk(q, "forearm_link").translation + 0.12))
+    scene.add_sphere("near", 0.05, SE3.Trans(robot.fk(q, frame="forearm_link").translation + 0.12))
     res = robot.ik(T, q, scene=scene, margin=0.02)
     if res.success:
-        assert robot.distance(res.q, scene, "meshes").distance >= 0.02
+        assert robot.distance(res.q, scene=scene, model="meshes").distance >= 0.02
     else:
         assert res.reason in ("in collision", "timeout", "max_restarts", "unreachable-looking")
     with pytest.raises(InvalidInput):
@@ -198,17 +198,17 @@ def test_an_open_hand_from_load_moves_the_fingers_and_their_collision_geometry()
 
     for width in (0.0, 0.04):
         robot = panda(width)
-        hand = robot.fk(READY, "panda_hand").inverse()
+        hand = robot.fk(READY, frame="panda_hand").inverse()
         # the Panda URDF: finger joints at (0, 0, 0.0584) in the hand, sliding along +y / -y
         for finger, sign in (("panda_leftfinger", 1.0), ("panda_rightfinger", -1.0)):
-            t = (hand @ robot.fk(READY, finger)).translation
+            t = (hand @ robot.fk(READY, frame=finger)).translation
             np.testing.assert_allclose(t, [0.0, sign * width, 0.0584], atol=1e-12)
         part = Scene()
         part.add_box("part", (0.02, 0.02, 0.02), robot.fk(READY))  # between the fingertips
-        hits = {frozenset(p) for p in robot.collisions(READY, part)}
+        hits = {frozenset(p) for p in robot.collisions(READY, scene=part)}
         fingers = {frozenset((f, "part")) for f in ("panda_leftfinger", "panda_rightfinger")}
         assert (hits == fingers) if width == 0.0 else not hits
-        assert robot.in_collision(READY, part) == (width == 0.0)
+        assert robot.in_collision(READY, scene=part) == (width == 0.0)
     with pytest.raises(InvalidInput, match="outside its limits"):
         panda(0.05)
     with pytest.raises(InvalidInput):

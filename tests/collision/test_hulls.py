@@ -107,7 +107,7 @@ def test_checks_give_the_meshes_answers():
     for k in range(600):
         q = robot.random_q(rng)
         truth = pin.computeCollisions(model, data, geom, gdata, q, True)
-        assert cm.in_collision(q, scene) == truth
+        assert cm.in_collision(q, scene=scene) == truth
         assert cm.checks(scene).hit_test()(q) == truth
         if k < 40 and not truth and not padded(q):  # clear by 2 cm
-            assert cm.distance(q, scene, "meshes").distance >= 0.02 - 1e-9
+            assert cm.distance(q, scene=scene, model="meshes").distance >= 0.02 - 1e-9

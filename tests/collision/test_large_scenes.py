@@ -78,14 +78,16 @@ def test_blocks_give_the_one_model_answers(held):
         }
         ref_pairs.append(hit)
     assert any(ref_hit) and not all(ref_hit)
-    assert [robot.in_collision(q, scene) for q in Q] == ref_hit
-    np.testing.assert_array_equal(robot.in_collision_batch(Q, scene), ref_hit)
+    assert [robot.in_collision(q, scene=scene) for q in Q] == ref_hit
+    np.testing.assert_array_equal(robot.in_collision_batch(Q, scene=scene), ref_hit)
     for q, want in zip(Q, ref_pairs, strict=True):
-        assert set(robot.collisions(q, scene)) == want
+        assert set(robot.collisions(q, scene=scene)) == want
     for q in Q[:10]:
         pin.computeDistances(model, data, geom, gdata, q)
         d = min(r.min_distance for r in gdata.distanceResults)
-        assert robot.distance(q, scene, model="meshes").distance == pytest.approx(d, abs=1e-12)
+        assert robot.distance(q, scene=scene, model="meshes").distance == pytest.approx(
+            d, abs=1e-12
+        )
 
 
 def test_no_model_grows_with_the_scene():

@@ -56,12 +56,12 @@ def test_a_wall_across_the_motion_is_found_and_a_clear_motion_is_free():
     qa[0], qb[0] = -1.2, 1.2  # swing the arm about the base
     wall = Scene()
     wall.add_box("wall", (0.6, 0.02, 1.0), SE3.Trans(0.45, 0.0, 0.5))
-    assert not robot.in_collision(qa, wall) and not robot.in_collision(qb, wall)
-    check = robot.check_motion(qa, qb, wall, resolution=0.01)
+    assert not robot.in_collision(qa, scene=wall) and not robot.in_collision(qb, scene=wall)
+    check = robot.check_motion(qa, qb, scene=wall, resolution=0.01)
     assert not check.free and 0.0 < check.s < 1.0
     assert any("wall" in pair for pair in check.pairs)
-    assert robot.in_collision(check.q, wall)
-    clear = robot.check_motion(qa, qa + 0.05, wall)
+    assert robot.in_collision(check.q, scene=wall)
+    clear = robot.check_motion(qa, qa + 0.05, scene=wall)
     assert clear.free and clear.q is None
 
 
@@ -121,9 +121,9 @@ def test_a_free_motion_is_free_between_its_checked_states_too():
                 far = lam
         for eps in np.linspace(0.0, 0.004, 9):
             scene = _ball(mid + (near - eps) * u)
-            if robot.in_collision(a, scene) or robot.in_collision(b, scene):
+            if robot.in_collision(a, scene=scene) or robot.in_collision(b, scene=scene):
                 continue
             if _fine_collision(robot, scene, a, b, 2e-3):
                 grazing += 1
-                assert not robot.check_motion(a, b, scene, resolution=0.02).free
+                assert not robot.check_motion(a, b, scene=scene, resolution=0.02).free
     assert grazing >= 20

@@ -124,7 +124,7 @@ def test_sphere_clearance_certifies_the_margin_on_the_meshes():
         for margin in (0.0, 0.01, 0.05):
             if clear(q, margin):
                 certified += 1
-                assert cm.distance(q, s, "meshes").distance >= margin - 1e-9
+                assert cm.distance(q, scene=s, model="meshes").distance >= margin - 1e-9
     assert certified > 50
 
 
@@ -134,8 +134,8 @@ def test_batch_and_single_checks_agree_with_the_meshes_alone(monkeypatch):
     s = scene()
     rng = np.random.default_rng(24)
     Q = np.array([robot.random_q(rng) for _ in range(200)])
-    fast = robot.in_collision_batch(Q, s)
-    single = [robot.in_collision(q, s) for q in Q]
+    fast = robot.in_collision_batch(Q, scene=s)
+    single = [robot.in_collision(q, scene=s) for q in Q]
     monkeypatch.setattr(spheres_module, "_C", None)
     robot2 = Robot.load("kr5")  # a fresh collision model, without the kernel
     slow = np.array([robot2.collision.checks(s).hit_test()(q) for q in Q])

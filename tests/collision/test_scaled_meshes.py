@@ -102,5 +102,5 @@ def test_a_mesh_obstacle_is_checked_on_its_mesh(tmp_path):
     Q = np.array([robot.random_q(rng) for _ in range(300)])
     truth = [pin.computeCollisions(model, mdata, geom, gdata, q, True) for q in Q]
     assert 0 < sum(truth) < len(Q)
-    assert [robot.in_collision(q, scene) for q in Q] == truth
-    np.testing.assert_array_equal(robot.in_collision_batch(Q, scene), truth)
+    assert [robot.in_collision(q, scene=scene) for q in Q] == truth
+    np.testing.assert_array_equal(robot.in_collision_batch(Q, scene=scene), truth)

@@ -108,18 +108,18 @@ def test_robot_against_obstacles():
     q = robot.neutral()
     far = Scene()
     far.add_box("far", (0.1, 0.1, 0.1), SE3.Trans(3, 3, 3))
-    assert not robot.in_collision(q, far) and robot.collisions(q, far) == []
+    assert not robot.in_collision(q, scene=far) and robot.collisions(q, scene=far) == []
     base = Scene()
     base.add_sphere("at_base", 0.05, SE3.Trans(0.0, 0.0, 0.05))  # inside the base's housing
-    assert ("panda_link0", "at_base") in robot.collisions(q, base)
-    assert robot.in_collision(q, base)
+    assert ("panda_link0", "at_base") in robot.collisions(q, scene=base)
+    assert robot.in_collision(q, scene=base)
     # batch equals one by one
     rng = np.random.default_rng(6)
     Q = np.array([robot.random_q(rng) for _ in range(30)])
     table = Scene()
     table.add_box("table", (2.0, 2.0, 0.05), SE3.Trans(0.0, 0.0, 0.3))
     np.testing.assert_array_equal(
-        robot.in_collision_batch(Q, table), [robot.in_collision(x, table) for x in Q]
+        robot.in_collision_batch(Q, scene=table), [robot.in_collision(x, scene=table) for x in Q]
     )
 
 
@@ -133,13 +133,15 @@ def test_an_attached_object_moves_with_the_tool():
     s.add_box("table", (1.0, 1.0, 0.05), SE3.Trans(tcp.translation[0], 0.0, 0.05))
     robot.attach(s, "part", q)
     assert s["part"].attached_to == robot.tool_frame
-    assert "part" not in {n for pair in robot.collisions(q, s) for n in pair}  # fingers may touch
+    assert "part" not in {
+        n for pair in robot.collisions(q, scene=s) for n in pair
+    }  # fingers may touch
     # lower the tool until the part (not the hand) touches the table
     res = robot.ik(tcp @ SE3.Trans(0.0, 0.0, 0.0), q)  # (same pose: a sanity check of the path)
     assert res.success
     lowered = SE3.Trans(0.0, 0.0, -(tcp.translation[2] - 0.09)) @ tcp
     q_low = robot.ik(lowered, q).q
-    hits = robot.collisions(q_low, s)
+    hits = robot.collisions(q_low, scene=s)
     assert ("part", "table") in hits or ("table", "part") in hits
     with pytest.raises(InvalidInput):
         robot.attach(s, "part", q)  # already attached
@@ -155,8 +157,8 @@ def test_every_scene_state_is_checked_as_it_is():
     for i in range(400):
         scene = Scene()
         scene.add_sphere("ball", 0.1, on_link1 if i % 2 else far)
-        assert robot.in_collision(q, scene) == bool(i % 2)
-        assert robot.check_motion(q, q + 0.01, scene).free != bool(i % 2)
+        assert robot.in_collision(q, scene=scene) == bool(i % 2)
+        assert robot.check_motion(q, q + 0.01, scene=scene).free != bool(i % 2)
         del scene
 
 
@@ -169,13 +171,13 @@ def test_a_copied_scene_is_its_own(how):
     q = np.array([0.0, 0.0])
     scene = Scene()
     scene.add_sphere("ball", 0.1, SE3.Trans(0.5, 0.0, 0.0))
-    assert robot.in_collision(q, scene)
+    assert robot.in_collision(q, scene=scene)
     dup = {
         "copy": copy.copy,
         "deepcopy": copy.deepcopy,
         "pickle": lambda s: pickle.loads(pickle.dumps(s)),
     }[how](scene)
-    assert robot.in_collision(q, dup)
+    assert robot.in_collision(q, scene=dup)
     dup.remove("ball")
-    assert not robot.in_collision(q, dup)
-    assert "ball" in scene and robot.in_collision(q, scene)
+    assert not robot.in_collision(q, scene=dup)
+    assert "ball" in scene and robot.in_collision(q, scene=scene)

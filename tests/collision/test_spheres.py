@@ -62,7 +62,7 @@ def test_spheres_never_clear_a_mesh_collision():
     rng = np.random.default_rng(16)
     Q = np.array([robot.random_q(rng) for _ in range(400)])
     flagged = cm.checks(scene).sphere_candidates(Q)
-    mesh = robot.in_collision_batch(Q, scene)
+    mesh = robot.in_collision_batch(Q, scene=scene)
     assert not np.any(mesh & ~flagged)  # a state the spheres clear is free on the meshes
     assert flagged.mean() < 0.9  # and the spheres do clear states
 
@@ -77,9 +77,9 @@ def test_a_free_motion_check_is_free_on_a_fine_plain_mesh_check():
     geom, gdata, _ = cm.checks(scene).geometry
     for _ in range(20):
         a, b = robot.random_q(rng), robot.random_q(rng)
-        check = robot.check_motion(a, b, scene, 0.02)
+        check = robot.check_motion(a, b, scene=scene, resolution=0.02)
         if not check.free:
-            assert robot.in_collision(check.q, scene)
+            assert robot.in_collision(check.q, scene=scene)
             continue
         n = int(np.ceil(np.max(np.abs(b - a)) / 2e-3))
         assert not any(

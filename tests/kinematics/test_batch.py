@@ -29,11 +29,11 @@ def test_fk_many_equals_pinocchio_on_urdf_arms(name):
     for frame in (robot.tool_frame, robot.frames[len(robot.frames) // 2]):
         fid = robot.model.frame_id(frame)
         np.testing.assert_allclose(
-            fk_many(robot.model, Q, fid), robot.fk_batch(Q, frame), atol=1e-12
+            fk_many(robot.model, Q, fid), robot.fk_batch(Q, frame=frame), atol=1e-12
         )
         R32, p32 = chain_placements(robot.model, Q, fid, np.float32)
         assert R32.dtype == p32.dtype == np.float32
-        np.testing.assert_allclose(p32, robot.fk_batch(Q, frame)[:, :3, 3], atol=2e-6)
+        np.testing.assert_allclose(p32, robot.fk_batch(Q, frame=frame)[:, :3, 3], atol=2e-6)
 
 
 def test_joint_placements_equal_pinocchio_for_every_joint():

@@ -32,7 +32,7 @@ def fd_twist_world(robot, q, frame=None, h=H):
     for i in range(robot.nv):
         dq = np.zeros(robot.nq)
         dq[i] = h
-        Tp, Tm = robot.fk(q + dq, frame), robot.fk(q - dq, frame)
+        Tp, Tm = robot.fk(q + dq, frame=frame), robot.fk(q - dq, frame=frame)
         J[:3, i] = (Tp.translation - Tm.translation) / (2 * h)
         J[3:, i] = (Tp.rotation @ Tm.rotation.inverse()).log() / (2 * h)
     return J
@@ -44,7 +44,9 @@ def fd_body_twist(robot, q, frame=None, h=H):
     for i in range(robot.nv):
         dq = np.zeros(robot.nq)
         dq[i] = h
-        J[:, i] = (robot.fk(q - dq, frame).inverse() @ robot.fk(q + dq, frame)).log() / (2 * h)
+        J[:, i] = (
+            robot.fk(q - dq, frame=frame).inverse() @ robot.fk(q + dq, frame=frame)
+        ).log() / (2 * h)
     return J
 
 
@@ -100,7 +102,7 @@ def test_fk_of_named_frames():
     robot = ROBOTS["planar2"]
     q = np.array([0.3, -0.5])
     np.testing.assert_allclose(
-        robot.fk(q, "link1").translation, [np.cos(0.3), np.sin(0.3), 0], atol=1e-15
+        robot.fk(q, frame="link1").translation, [np.cos(0.3), np.sin(0.3), 0], atol=1e-15
     )
     assert "link1" in robot.frames and "joint2" in robot.frames
 
@@ -143,7 +145,7 @@ def test_jacobian_of_other_frames():
     robot = ROBOTS["puma560"]
     q = np.array([0.3, -0.4, 0.5, 0.1, 0.9, -0.2])
     np.testing.assert_allclose(
-        robot.jacobian(q, "link3"), fd_twist_world(robot, q, "link3"), atol=1e-8
+        robot.jacobian(q, frame="link3"), fd_twist_world(robot, q, "link3"), atol=1e-8
     )
 
 

@@ -44,7 +44,7 @@ def test_fk_agrees_with_yourdfpy(erd_robot):
         middle = "panda_link4" if erd_robot.name == "panda" else "forearm_link"
         for name in (erd_robot.tool_frame, middle):
             T_ref = u.get_transform(name, root)
-            np.testing.assert_allclose(erd_robot.fk(q, name).as_matrix(), T_ref, atol=1e-12)
+            np.testing.assert_allclose(erd_robot.fk(q, frame=name).as_matrix(), T_ref, atol=1e-12)
 
 
 def test_panda_mdh_table_matches_franka_urdf():
@@ -55,7 +55,7 @@ def test_panda_mdh_table_matches_franka_urdf():
     for _ in range(30):
         q = urdf.random_q(rng)
         np.testing.assert_allclose(
-            dh.fk(q).as_matrix(), urdf.fk(q, "panda_link8").as_matrix(), atol=1e-12
+            dh.fk(q).as_matrix(), urdf.fk(q, frame="panda_link8").as_matrix(), atol=1e-12
         )
 
 

@@ -294,8 +294,8 @@ def test_prismatic_boom_bridges_the_joint_at_any_travel(name):
         z0, z1 = xyz[2] - length / 2, xyz[2] + length / 2
         for _ in range(20):
             q = robot.random_q(rng)
-            T_prev = robot.fk(q, f"link{j - 1}")
-            T_body = robot.fk(q, f"rotor{j}")
+            T_prev = robot.fk(q, frame=f"link{j - 1}")
+            T_body = robot.fk(q, frame=f"rotor{j}")
             p = (T_body.inverse() @ T_prev).translation  # previous origin in the body frame
             np.testing.assert_allclose(p[:2], 0.0, atol=1e-9)
             assert z0 - 1e-6 <= p[2] <= z1 + 1e-6

@@ -21,19 +21,19 @@ def assert_really_free(robot, res, scene, resolution=0.01):
     assert res.success, res.reason
     P = res.path
     np.testing.assert_allclose(P[0], START, atol=1e-9)
-    assert not robot.in_collision(P[-1], scene)
+    assert not robot.in_collision(P[-1], scene=scene)
     for a, b in zip(P[:-1], P[1:], strict=True):
-        assert robot.check_motion(a, b, scene, resolution / 4).free
+        assert robot.check_motion(a, b, scene=scene, resolution=resolution / 4).free
     Q = res.trajectory.q
-    assert not robot.in_collision_batch(Q, scene).any()
+    assert not robot.in_collision_batch(Q, scene=scene).any()
     np.testing.assert_allclose(Q[0], P[0], atol=1e-9)
     np.testing.assert_allclose(Q[-1], P[-1], atol=1e-9)
 
 
 def test_the_straight_swing_collides_and_the_plan_goes_around():
     scene = obstacle_scene()
-    assert not ROBOT.check_motion(START, GOAL, scene).free
-    res = plan(ROBOT, START, GOAL, scene, rng=3, timeout=2.0)
+    assert not ROBOT.check_motion(START, GOAL, scene=scene).free
+    res = plan(ROBOT, START, GOAL, scene=scene, rng=3, timeout=2.0)
     assert_really_free(ROBOT, res, scene)
     np.testing.assert_allclose(res.path[-1], GOAL, atol=1e-9)
     assert res.checks > 0 and res.planning_time > 0
@@ -41,8 +41,8 @@ def test_the_straight_swing_collides_and_the_plan_goes_around():
 
 def test_equal_seeds_give_equal_plans():
     scene = obstacle_scene()
-    a = plan(ROBOT, START, GOAL, scene, rng=5, timeout=2.0)
-    b = plan(ROBOT, START, GOAL, scene, rng=5, timeout=2.0)
+    a = plan(ROBOT, START, GOAL, scene=scene, rng=5, timeout=2.0)
+    b = plan(ROBOT, START, GOAL, scene=scene, rng=5, timeout=2.0)
     assert a.success and b.success
     np.testing.assert_array_equal(a.path, b.path)
 
@@ -52,7 +52,7 @@ def test_other_planners(planner):
     scene = obstacle_scene()
     # 2 s as in the tests above: FMT* checks ~24,000 motions here, about 0.55 s with or without
     # the compiled core (OMPL's callbacks dominate), so 0.5 s failed whenever the machine was busy
-    res = plan(ROBOT, START, GOAL, scene, planner=planner, rng=1, timeout=2.0)
+    res = plan(ROBOT, START, GOAL, scene=scene, planner=planner, rng=1, timeout=2.0)
     assert_really_free(ROBOT, res, scene)
 
 
@@ -61,7 +61,7 @@ def test_a_pose_goal_becomes_collision_free_ik_goals():
     scene = Scene()
     scene.add_sphere("post", 0.3, SE3.Trans(0.0, 1.6, 0.0))
     goal_q = np.array([0.3, 0.4, -0.2])
-    res = plan(robot, np.array([-1.5, 0.5, 0.2]), robot.fk(goal_q), scene, rng=2, timeout=2.0)
+    res = plan(robot, np.array([-1.5, 0.5, 0.2]), robot.fk(goal_q), scene=scene, rng=2, timeout=2.0)
     assert res.success, res.reason
     assert robot.fk(res.path[-1]).isclose(robot.fk(goal_q), atol=1e-6)
 
@@ -69,18 +69,18 @@ def test_a_pose_goal_becomes_collision_free_ik_goals():
 def test_failures_are_results_with_reasons():
     scene = Scene()
     scene.add_sphere("on_link1", 0.1, SE3.Trans(0.5, 0.0, 0.0))
-    bad = plan(ROBOT, np.array([0.0, 0.0]), GOAL, scene, rng=1)
+    bad = plan(ROBOT, np.array([0.0, 0.0]), GOAL, scene=scene, rng=1)
     assert not bad.success and bad.reason.startswith("start in collision")
     assert "on_link1" in bad.reason and bad.path.shape == (0, 2) and bad.trajectory is None
-    bad = plan(ROBOT, GOAL, np.array([0.0, 0.0]), scene, rng=1)
+    bad = plan(ROBOT, GOAL, np.array([0.0, 0.0]), scene=scene, rng=1)
     assert not bad.success and bad.reason.startswith("goal in collision")
     # link 1 boxed in on both sides: nothing can move joint 1, so no plan exists
     cage = Scene()
     cage.add_box("above", (0.8, 0.05, 0.5), SE3.Trans(0.6, 0.12, 0.0))
     cage.add_box("below", (0.8, 0.05, 0.5), SE3.Trans(0.6, -0.12, 0.0))
     q0 = np.array([0.0, 0.0])
-    assert not ROBOT.in_collision(q0, cage)
-    res = plan(ROBOT, q0, np.array([1.5, 0.0]), cage, rng=1, timeout=0.3)
+    assert not ROBOT.in_collision(q0, scene=cage)
+    res = plan(ROBOT, q0, np.array([1.5, 0.0]), scene=cage, rng=1, timeout=0.3)
     assert not res.success and res.reason.startswith("timeout")
 
 
@@ -147,7 +147,7 @@ def test_the_timeout_covers_the_goal_ik(timeout):
     scene = Scene()
     scene.add_box("block", (0.3, 0.3, 0.3), T_goal)
     start = np.array([-1.5, 0.0, 0.0, -1.8, 0.0, 1.9, 0.6])
-    assert not robot.in_collision(start, scene)
+    assert not robot.in_collision(start, scene=scene)
     res, elapsed = _timed_plan(robot, start, T_goal, scene, rng=0, timeout=timeout)
     assert not res.success and res.reason.startswith(("timeout", "no valid goal"))
     assert elapsed <= timeout + 0.05

@@ -184,7 +184,7 @@ def test_bounding_box_holds_every_link_frame(viewer):
     viewer.show(Q)
     lo, hi = viewer.bounding_box()
     for j in range(PUMA.nq + 1):  # the DH frames carry geometry: each origin is inside the box
-        p = PUMA.fk(Q, f"link{j}").translation
+        p = PUMA.fk(Q, frame=f"link{j}").translation
         assert np.all(p >= lo - 1e-9) and np.all(p <= hi + 1e-9)
     with pytest.raises(InvalidInput):
         Viewer().bounding_box()
@@ -231,8 +231,8 @@ def test_scene_obstacles_and_highlights_are_in_the_page():
         v.scene(scene)
         q = PUMA.neutral()
         q[1] = 0.6  # the upper arm swings into the block
-        assert PUMA.collisions(q, scene)
-        v.show(q, scene, highlight=True)
+        assert PUMA.collisions(q, scene=scene)
+        v.show(q, scene=scene, highlight=True)
         html = v.static_html()
         with pytest.raises(InvalidInput):
             v.scene("not a scene")
