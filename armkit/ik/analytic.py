@@ -226,9 +226,12 @@ def _puma_rows_py(dh: DHRobot, T: np.ndarray) -> tuple[list[str], list[tuple[flo
     return names, rows
 
 
-def puma(dh: DHRobot, T: SE3) -> list[AnalyticSolution]:
-    """The (up to) eight solutions of a Puma560-type arm for pose ``T`` (see :func:`puma_rows`)."""
-    return _solutions(*puma_rows(dh, T._T))
+def puma(dh: DHRobot, T: SE3, packed: np.ndarray | None = None) -> list[AnalyticSolution]:
+    """The (up to) eight solutions of a Puma560-type arm for pose ``T`` (see :func:`puma_rows`).
+
+    ``packed``: :func:`puma_constants` of ``dh``, when the caller keeps it.
+    """
+    return _solutions(*puma_rows(dh, T._T, packed))
 
 
 def _solutions(names: list[str], rows: list[tuple[float, ...]]) -> list[AnalyticSolution]:
@@ -522,7 +525,7 @@ def solver_for(
         if _is_planar(dh, 3):
             return partial(planar3, dh)
         if _is_puma(dh):
-            return partial(puma, dh)
+            return partial(puma, dh, packed=puma_constants(dh))
     if km is not None and fid is not None:
         solver = ThreeParallelSolver.from_model(km, fid)
         if solver is not None:
@@ -575,7 +578,8 @@ def rows_form(solver: Callable[[SE3], list[AnalyticSolution]]) -> RowsSolver:
         return solver.solve_rows
     if isinstance(solver, partial) and solver.func is puma:
         (dh,) = solver.args
-        return partial(puma_rows, dh, packed=puma_constants(dh))
+        packed = solver.keywords.get("packed")
+        return partial(puma_rows, dh, packed=puma_constants(dh) if packed is None else packed)
     return partial(_rows_of, solver)
 
 
