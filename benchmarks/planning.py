@@ -63,14 +63,14 @@ def check_rows(robot: Robot, scene: Scene) -> None:
     mean_us(lambda q: cm.in_collision(q, scene=scene), Q[:200])  # warm-up, builds the scene cache
     self_us = mean_us(cm.in_collision, Q)
     scene_us = mean_us(lambda q: cm.in_collision(q, scene=scene), Q)
-    mesh_self, mesh_scene = cm._first_hit(None), cm._first_hit(scene)  # the meshes alone
+    mesh_self, mesh_scene = cm.checks(None).hit_test(), cm.checks(scene).hit_test()  # the meshes alone
     mesh_self_us = mean_us(mesh_self, Q)
     mesh_scene_us = mean_us(mesh_scene, Q)
     batches = Q.reshape(2, 1000, robot.nq)
-    cm._sphere_candidates(batches[0], scene)
+    cm.checks(scene).sphere_candidates(batches[0])
     t0 = time.perf_counter()
     for B in batches:
-        cm._sphere_candidates(B, scene)
+        cm.checks(scene).sphere_candidates(B)
     sphere_us = (time.perf_counter() - t0) / Q.shape[0] * 1e6
     print(f"compiled kernels: {compiled()}")
     print(
@@ -86,7 +86,7 @@ def check_rows(robot: Robot, scene: Scene) -> None:
 
 def unsafe(robot: Robot, scene: Scene, Q: np.ndarray, step: float = 0.002) -> bool:
     """Any state in collision along the polyline Q, re-checked with plain Pinocchio."""
-    geom, gdata, _ = robot.collision._checker(scene)
+    geom, gdata, _ = robot.collision.checks(scene).geometry
     model = robot.model.model
     mdata = model.createData()
     for a, b in itertools.pairwise(Q):
@@ -105,7 +105,7 @@ def ompl_baseline(robot: Robot, scene: Scene, qa, qb, seed: int, timeout: float)
     ou.setLogLevel(ou.LogLevel.LOG_NONE)
     ou.RNG.setSeed(seed + 1)
     n = robot.nq
-    geom, gdata, _ = robot.collision._checker(scene)
+    geom, gdata, _ = robot.collision.checks(scene).geometry
     model, mdata = robot.model.model, robot.model.model.createData()
     space = ob.RealVectorStateSpace(n)
     bounds = ob.RealVectorBounds(n)

@@ -54,7 +54,7 @@ def scene_of(p: dict) -> Scene:
 
 
 def in_collision(robot: Robot, scene: Scene, q: np.ndarray) -> bool:
-    geom, gdata, _ = robot.collision._checker(scene)
+    geom, gdata, _ = robot.collision.checks(scene).geometry
     model = robot.model.model
     return bool(pin.computeCollisions(model, model.createData(), geom, gdata, q, True))
 
