@@ -35,8 +35,7 @@ def as_array(x: object, name: str) -> np.ndarray:
     with only a warning), None, dicts and other objects, ragged nesting.
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: Not an array of real numbers (strings, objects, complex values).
     """
     if isinstance(x, (str, bytes, bytearray)):
         raise InvalidInput(f"{name} must be numeric (real numbers), got {_describe(x)}")
@@ -71,8 +70,7 @@ def check_finite(arr: np.ndarray, name: str) -> np.ndarray:
     """Raise :class:`InvalidInput` if ``arr`` holds NaN or infinity.
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: An entry is NaN or infinite.
     """
     small = arr.size <= _SMALL  # math.isfinite over a few floats is ~8x faster than the ufunc
     if not (all(map(math.isfinite, arr.ravel().tolist())) if small else np.isfinite(arr).all()):
@@ -86,8 +84,7 @@ def as_scalar(x: object, name: str) -> float:
     """Return a finite Python float, raising :class:`InvalidInput` otherwise.
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: Not a real number (bools refused), or not finite.
     """
     if type(x) is float or type(x) is int:
         v = float(x)
@@ -127,8 +124,8 @@ def as_vector(x: object, dim: int | None, name: str, *, finite: bool = True) -> 
         finite: Also reject NaN/inf.
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: Bad ``x``, ``dim``, ``name`` or ``finite`` (the message says which, and what
+            is allowed).
     """
     arr = as_array(x, name)
     if arr.ndim != 1 or (dim is not None and arr.shape[0] != dim):
@@ -145,8 +142,8 @@ def as_matrix(
     """Return ``x`` as a float array of the given shape (None = any size on that axis).
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: Bad ``x``, ``shape``, ``name`` or ``finite`` (the message says which, and what
+            is allowed).
     """
     arr = as_array(x, name)
     if arr.ndim != len(shape) or any(
@@ -163,8 +160,7 @@ def as_points(x: object, dim: int, name: str) -> tuple[np.ndarray, bool]:
     """Return (points as (N, dim), was_single) for a (dim,) point or an (N, dim) array.
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: Bad ``x``, ``dim`` or ``name`` (the message says which, and what is allowed).
     """
     arr = as_array(x, name)
     if arr.ndim == 1 and arr.shape[0] == dim:
@@ -193,8 +189,7 @@ def check_choice(value: object, allowed: Sequence[str], name: str) -> str:
     """Return ``value`` if it is one of ``allowed`` strings, else raise :class:`InvalidInput`.
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: ``value`` is not one of ``allowed``.
     """
     if not isinstance(value, str) or value not in allowed:
         raise InvalidInput(f"{name} must be one of {list(allowed)}, got {value!r}")

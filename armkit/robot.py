@@ -104,8 +104,7 @@ class Robot:
         """The robot of a DH table, through its generated URDF; the tool frame is ``"tool"``.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``dh`` (the message says which, and what is allowed).
         """
         if not isinstance(dh, DHRobot):
             raise InvalidInput(f"from_dh takes a DHRobot, got {type(dh).__name__}")

@@ -39,8 +39,7 @@ def check_covariance(P: ArrayLike, n: int, name: str = "P") -> np.ndarray:
     """A symmetric positive semi-definite (n, n) covariance, or :class:`InvalidInput`.
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: Bad ``P``, ``n`` or ``name`` (the message says which, and what is allowed).
     """
     if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or n < 1:
         raise InvalidInput(f"n must be a positive integer, got {n!r}")
@@ -260,8 +259,7 @@ class KalmanFilter:
         """``x⁺ = F x + G u``, ``P⁺ = F P Fᵀ + V``; returns the new (x, P).
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``u`` (the message says which, and what is allowed).
         """
         uu = None
         if u is not None:
@@ -323,8 +321,7 @@ def uncertainty(P: ArrayLike) -> float:
     """The scalar uncertainty ``sqrt(det P)`` of the notes (proportional to the ellipse area).
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: Bad ``P`` (the message says which, and what is allowed).
     """
     M = as_matrix(P, (None, None), "P")
     M = check_covariance(M, max(len(M), 1), "P")

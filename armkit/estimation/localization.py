@@ -196,8 +196,7 @@ class MapBuilding:
         """(position, 2x2 covariance) of landmark id ``i``.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``i`` (the message says which, and what is allowed).
         """
         return _landmark_block(self.x, self.P, self.index, i)
 
@@ -382,8 +381,7 @@ class EKFSLAM:
         """(position, 2x2 covariance) of landmark ``i``.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``i`` (the message says which, and what is allowed).
         """
         return _landmark_block(self.x, self.P, self.index, i)
 

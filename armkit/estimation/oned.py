@@ -153,8 +153,8 @@ def localization_1d(
     Predict with each odometry, then update with that step's range (``None``: no reading).
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: Bad ``x0``, ``P0``, ``odometry``, ``ranges``, ``landmark``, ``sigma_d`` or
+            ``sigma_r`` (the message says which, and what is allowed).
     """
     odometry, ranges = _seq(odometry, "odometry"), _seq(ranges, "ranges")
     if len(odometry) != len(ranges):
@@ -190,8 +190,8 @@ def mapping_1d(
     Returns the run and ``{landmark id: index in the state}``.
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: Bad ``robot_positions``, ``readings`` or ``sigma_r`` (the message says which,
+            and what is allowed).
     """
     robot_positions, readings = _seq(robot_positions, "robot_positions"), _seq(readings, "readings")
     if len(robot_positions) != len(readings):
@@ -237,8 +237,8 @@ def slam_1d(
     """SLAM on a line: the state is ``[x_v, x_1, ..., x_M]``; landmarks enter by ``Y_z``.
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: Bad ``x0``, ``P0``, ``odometry``, ``readings``, ``sigma_d`` or ``sigma_r``
+            (the message says which, and what is allowed).
     """
     odometry, readings = _seq(odometry, "odometry"), _seq(readings, "readings")
     if len(odometry) != len(readings):

@@ -18,8 +18,8 @@ def ellipse_points(
     """(n, 2) points of the ``confidence`` ellipse of a 2-D Gaussian.
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: Bad ``mean``, ``P``, ``confidence`` or ``n`` (the message says which, and what
+            is allowed).
     """
     from scipy.stats import chi2
 

@@ -170,8 +170,8 @@ def ik_path(
         **kwargs: Passed to :func:`solve_ik`.
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: Bad ``km``, ``poses``, ``q0`` or ``jump_threshold`` (the message says which,
+            and what is allowed).
     """
     km = as_model(km)
     Ts = as_targets(poses, "poses")

@@ -184,8 +184,7 @@ class ResolvedRateController:
         """Step from ``q0`` until arrival or ``max_steps``; the histories include the start.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``q0`` or ``max_steps`` (the message says which, and what is allowed).
         """
         if not isinstance(max_steps, int) or max_steps < 1:
             raise InvalidInput(f"max_steps must be a positive integer, got {max_steps!r}")

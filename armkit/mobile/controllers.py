@@ -252,8 +252,8 @@ def simulate(
     Stops early when the controller reports arrival.
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: Bad ``vehicle``, ``controller``, ``x0``, ``duration`` or ``dt`` (the message
+            says which, and what is allowed).
     """
     if not isinstance(vehicle, Vehicle) or not isinstance(controller, Controller):
         raise InvalidInput(

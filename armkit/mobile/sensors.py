@@ -39,8 +39,7 @@ class LandmarkMap:
         """``n`` landmarks uniform in the square ``[-size, size]²`` (seeded).
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: ``n`` not an integer in [1, 1e7], or ``size`` not in (0, 1e12].
         """
         if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or not 1 <= n <= 10**7:
             raise InvalidInput(f"n must be an integer in [1, 1e7], got {n!r}")
@@ -194,8 +193,7 @@ class RangeBearingSensor:
         """Ids of the map's landmarks inside the range and field of view from ``x``.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``x`` (the message says which, and what is allowed).
         """
         if self.map is None:
             raise InvalidInput("visible() needs the sensor's map")

@@ -138,8 +138,7 @@ class Vehicle:
         """Validate a control input; raises if it is outside the vehicle's limits.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``u`` (the message says which, and what is allowed).
         """
         uv = as_vector(u, 2, "u")
         _, was = self.limit(uv)
@@ -170,8 +169,8 @@ class Vehicle:
         ``method="exact"`` follows the arc; ``"euler"`` is ``x + dt ẋ``.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``x``, ``u``, ``dt`` or ``method`` (the message says which, and what
+                is allowed).
         """
         s = as_state(x)
         h = as_scalar(dt, "dt")
@@ -309,8 +308,7 @@ class Bicycle(Vehicle):
         """The instantaneous centre of rotation (2,): on the rear-axle line, R to the left.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``x`` or ``gamma`` (the message says which, and what is allowed).
         """
         s = as_state(x)
         R = self.turning_radius(gamma)

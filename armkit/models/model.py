@@ -240,8 +240,7 @@ class KinematicModel:
         """Return q as a finite float (nq,) array, or raise :class:`InvalidInput` (fast path).
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Not a finite (nq,) array of real numbers.
         """
         if type(q) is _ndarray and q.dtype is _F64 and q.shape == self._shape:
             arr = q
@@ -263,8 +262,7 @@ class KinematicModel:
         """Return Q as a finite (N, nq) float array, or raise :class:`InvalidInput`.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Not a finite (N, nq) array of real numbers.
         """
         arr = as_array(Q, name)
         if arr.ndim != 2 or arr.shape[1] != self.nq:
@@ -287,8 +285,7 @@ class KinematicModel:
         """A configuration uniform within the limits; continuous joints uniform in [-π, π).
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``rng`` (the message says which, and what is allowed).
         """
         if not isinstance(rng, np.random.Generator):
             raise InvalidInput(

@@ -197,8 +197,7 @@ class SE2:
         """True if x, y agree to ``atol`` and the headings differ by at most ``atol`` (wrapped).
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``other`` or ``atol`` (the message says which, and what is allowed).
         """
         if not isinstance(other, SE2):
             raise InvalidInput(f"other must be an SE2, got {type(other).__name__}")

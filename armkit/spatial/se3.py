@@ -125,8 +125,7 @@ class SE3(_math.Transform):
         """Pure translation, ``SE3.Trans(x, y, z)`` or ``SE3.Trans([x, y, z])`` [m].
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``x``, ``y`` or ``z`` (the message says which, and what is allowed).
         """
         if y is None and z is None:
             t = as_vector(x, 3, "translation")
@@ -201,8 +200,7 @@ class SE3(_math.Transform):
         """From a ``pinocchio.SE3``.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``M`` (the message says which, and what is allowed).
         """
         try:
             T = np.array(M.homogeneous, dtype=float)
@@ -315,8 +313,7 @@ class SE3(_math.Transform):
         (the geodesic of R³ × SO(3)); ``s = 0`` gives ``self``, ``s = 1`` gives ``other``.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``other`` or ``s`` (the message says which, and what is allowed).
         """
         if not isinstance(other, SE3):
             raise InvalidInput(f"other must be an SE3, got {type(other).__name__}")
@@ -334,8 +331,7 @@ class SE3(_math.Transform):
         """True if the homogeneous matrices agree to ``atol`` element-wise.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``other`` or ``atol`` (the message says which, and what is allowed).
         """
         if not isinstance(other, SE3):
             raise InvalidInput(f"other must be an SE3, got {type(other).__name__}")

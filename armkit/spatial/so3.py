@@ -254,8 +254,7 @@ class SO3:
         """A rotation drawn uniformly (Haar measure) with the given numpy Generator.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``rng`` (the message says which, and what is allowed).
         """
         if not isinstance(rng, np.random.Generator):
             raise InvalidInput(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
@@ -342,8 +341,7 @@ class SO3:
         """Slerp: the rotation a fraction ``s`` in [0, 1] along the shortest arc to ``other``.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``other`` or ``s`` (the message says which, and what is allowed).
         """
         if not isinstance(other, SO3):
             raise InvalidInput(f"other must be an SO3, got {type(other).__name__}")
@@ -358,8 +356,7 @@ class SO3:
         """True if the rotation matrices agree to ``atol`` element-wise.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``other`` or ``atol`` (the message says which, and what is allowed).
         """
         if not isinstance(other, SO3):
             raise InvalidInput(f"other must be an SO3, got {type(other).__name__}")

@@ -79,8 +79,7 @@ def check_dt(dt: object) -> float:
     """A positive, finite sampling period [s].
 
     Raises:
-        InvalidInput: An argument has the wrong shape, type or value (the message says which and
-            what is allowed).
+        InvalidInput: Not a finite number > 0.
     """
     v = as_scalar(dt, "dt")
     if v <= 0:
@@ -169,8 +168,7 @@ class Trajectory:
         """``(q, qd, qdd, jerk)`` at each time of an array ``t``, each (len(t), n).
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``t`` (the message says which, and what is allowed).
             TrajectoryError: The trajectory cannot be computed or sampled as asked (the message says
                 why).
         """

@@ -343,8 +343,8 @@ class Viewer:
         """A coordinate triad (x red, y green, z blue) of ``length`` [m] at pose ``T``.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``name``, ``T`` or ``length`` (the message says which, and what is
+                allowed).
         """
         import meshcat.geometry as g
 
@@ -360,8 +360,8 @@ class Viewer:
         """A target marker (sphere and triad) at pose ``T``; returns its name.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``T``, ``name`` or ``radius`` (the message says which, and what is
+                allowed).
         """
         import meshcat.geometry as g
 
@@ -408,8 +408,8 @@ class Viewer:
         """A polyline through (N, 3) points [m] (or (N, 2) points on the ground plane).
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``points``, ``name`` or ``color`` (the message says which, and what is
+                allowed).
         """
         import meshcat.geometry as g
 
@@ -446,8 +446,8 @@ class Viewer:
         The animation is part of the scene, so :meth:`save_html` keeps it.
 
         Raises:
-            InvalidInput: An argument has the wrong shape, type or value (the message says which and
-                what is allowed).
+            InvalidInput: Bad ``trajectory``, ``fps``, ``repetitions`` or ``draw_path`` (the message
+                says which, and what is allowed).
         """
         from meshcat.animation import Animation
 
