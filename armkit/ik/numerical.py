@@ -349,8 +349,7 @@ def solve_ik(
             reason is "in collision".
 
     The first request for a frame of a model that iterates builds its restart bank
-    (``SEED_BANK_SIZE`` configurations, one vectorised FK: about 4 ms for a Panda); the time
-    budget starts after it.
+    (``SEED_BANK_SIZE`` configurations, one vectorised FK); the time budget starts after it.
 
     Returns:
         An :class:`IKResult`; an unreachable target gives ``success=False`` with a reason.
@@ -593,17 +592,15 @@ def _iterate(
 def _attempts(
     prob: Problem, st: Settings, q: np.ndarray, starts: _Starts, deadline: float | None
 ) -> _Tally:
-    simple = prob.simple and st.max_step is None
     if st.max_restarts > 0 and prob.full:  # (a masked cost is not start_cost's full pose)
         q = starts.instead_of_far(q)
     best_q, best_cost = q.copy(), math.inf
     iterations = restarts = attempts = stalled = 0
-    run = prob.attempt_simple if simple else prob.attempt
     feasible = prob.feasible
     infeasible_q = None
     while True:
         attempts += 1
-        q, cost, its, outcome = run(
+        q, cost, its, outcome = prob.attempt(
             q, st.tol_p, st.tol_r, st.max_iterations, deadline, window_after(restarts)
         )
         iterations += its

@@ -43,6 +43,8 @@ _EXTRA_DOWN = 0.6  # Levenberg-Marquardt: damping factor after an accepted step 
 _EXTRA_MIN = 1e-3  # ... down to this
 _MARGIN = 0.5  # attempts iterate to this fraction of the tolerances
 _LOCAL = pin.LOCAL
+_cjj, _upd, _gfj = pin.computeJointJacobians, pin.updateFramePlacement, pin.getFrameJacobian
+_log6, _jlog6 = pin.log6, pin.Jlog6
 
 
 def window_after(restarts: int) -> int:
@@ -206,133 +208,11 @@ class Problem:
         return q
 
     # -- one attempt ---------------------------------------------------------------------
-    def attempt_simple(
-        self,
-        q: np.ndarray,
-        tol_p: float,
-        tol_r: float,
-        max_iterations: int,
-        deadline: float | None,
-        window: int = 2,
-    ) -> tuple[np.ndarray, float, int, str]:
-        """:meth:`attempt` for the common case, with the kernels inlined.
-
-        The common case is a full pose with no posture, joint weights or step bound; the
-        iteration is the same, with about half the Python overhead: the Jacobian and the normal
-        equations are formed only at accepted points (a rejected step reuses them with more
-        damping), and a step that crosses a limit goes straight to daqp.
-        """
-        bank, fid, n, wbar = self.bank, self.fid, self.n, self.wbar
-        model, data = bank.scaled_model, bank.scaled_data  # lengths scaled by pw (see SeedBank)
-        lo, hi, lob, hib = bank.lo_s, bank.hi_s, bank.lob_s, bank.hib_s
-        pw = self.pw
-        Mt_inv = self.Mt_inv_scaled
-        scaled_q = bank.any_prismatic
-        damp_diag = bank.damp_diag
-        if scaled_q:
-            q = q * bank.q_scale
-        cjj, upd, gfj, log6, jlog6 = (
-            pin.computeJointJacobians,
-            pin.updateFramePlacement,
-            pin.getFrameJacobian,
-            pin.log6,
-            pin.Jlog6,
-        )
-        one_dof = n == 1
-        solver = self.solver
-        use_daqp = solver == "daqp"
-        empty, sense = _EMPTY[n], _SENSE[n]
-        chol = cholesky(n)
-        sqrt = math.sqrt
-        perf = time.perf_counter
-        wrap = self.any_cont
-        near = 4.0 * (pw * pw * tol_p * tol_p + tol_r * tol_r)  # below it, test the tolerances
-        # iterate to half the tolerances: the last Gauss-Newton step usually lands far below
-        # them anyway, and the margin keeps |log6| itself below the tolerance
-        tp, tr = _MARGIN * tol_p * pw, _MARGIN * tol_r  # tp: scaled translation
-        tol_ps = tol_p * pw
-        H = np.empty((n, n))
-        Hd = H.reshape(-1)[:: n + 1]  # a view of H's diagonal
-        g = added = None
-
-        cjj(model, data, q)
-        Me = Mt_inv * upd(model, data, fid)
-        e = log6(Me).vector
-        cost = float(e.dot(e))
-        pe = re = math.inf
-        if cost < near:  # |v| and |t| differ at second order, so test the true errors here
-            t, w = Me.translation, e[3:]
-            pe, re = sqrt(t.dot(t)), sqrt(w.dot(w))
-        window = window or _first_window(cost)
-        extra = 1.0
-        it = 0
-        history = [cost]
-        outcome = "converged"
-        while True:
-            if pe <= tp and re <= tr:
-                break
-            if it >= max_iterations:
-                outcome = "converged" if pe <= tol_ps and re <= tol_r else "max_iterations"
-                break
-            if deadline is not None and perf() > deadline:
-                outcome = "converged" if pe <= tol_ps and re <= tol_r else "timeout"
-                break
-            if g is None:  # normal equations at the current (just accepted) q
-                J = gfj(model, data, fid, _LOCAL)
-                if one_dof:
-                    J = J.reshape(6, 1)
-                A = jlog6(Me) @ J
-                At = A.T
-                np.matmul(At, A, out=H)
-                g = At @ e
-                added = 0.0
-            lam = (wbar + _DAMP_C * cost) * extra + 1e-12
-            if damp_diag is None:
-                Hd += lam - added
-            else:
-                Hd += (lam - added) * damp_diag
-            added = lam
-            x = q - chol(H, g)  # a failed factorisation gives a step rejected below
-            xc = clip(x, lo, hi)
-            if xc.tobytes() != x.tobytes():  # a limit is active: the QP decides
-                sol = None
-                if use_daqp:
-                    sol, _, flag, _ = _qp._daqp_solve(H, g, empty, hib - q, lob - q, sense)
-                    if flag != 1:
-                        sol = None
-                if sol is None:
-                    x = bounded_step(H.copy(), g, q, lo, hi, solver)
-                else:
-                    x = clip(q + sol, lo, hi)
-            if wrap:
-                x = self.wrap(x)
-            it += 1
-            cjj(model, data, x)
-            Mx = Mt_inv * upd(model, data, fid)
-            ex = log6(Mx).vector
-            cx = float(ex.dot(ex))
-            if cx <= cost:
-                q, e, Me, cost = x, ex, Mx, cx
-                if cost < near:
-                    t, w = Me.translation, e[3:]
-                    pe, re = sqrt(t.dot(t)), sqrt(w.dot(w))
-                extra = max(extra * _EXTRA_DOWN, _EXTRA_MIN)
-                g = None
-            else:
-                extra *= 10.0  # reject the step, damp harder (H and g stay those of q)
-                if extra > 1e6:
-                    outcome = "converged" if pe <= tol_ps and re <= tol_r else "stalled"
-                    break
-            history.append(cost)
-            if len(history) > window and cost > _STALL_RATIO * history[-window - 1]:
-                # too little progress over the window: a local minimum -- unless already close
-                # and still improving (linear convergence at a workspace-boundary target)
-                if cost > _CLOSE or (
-                    len(history) > _NEAR_WINDOW and cost > 0.999 * history[-_NEAR_WINDOW - 1]
-                ):  # (or as close as it gets, e.g. near a singularity: then within tolerance)
-                    outcome = "converged" if pe <= tol_ps and re <= tol_r else "stalled"
-                    break
-        return (q / bank.q_scale if scaled_q else q), cost, it, outcome
+    @cached_property
+    def linear(self) -> _Scaled | _General:
+        """How this request's error is measured and stepped (:class:`_Scaled` if it can be)."""
+        fast = self.simple and self.max_step is None
+        return _Scaled(self) if fast else _General(self)
 
     def attempt(
         self,
@@ -345,48 +225,184 @@ class Problem:
     ) -> tuple[np.ndarray, float, int, str]:
         """Iterate from q; returns (q, cost, iterations, outcome).
 
-        The outcome is one of "converged", "stalled", "max_iterations" or "timeout".
+        Levenberg-Marquardt on the weighted error: a damped step bounded by the joint limits,
+        kept if the cost does not rise, else retried with ten times the damping. The attempt
+        ends on target, at the iteration or time budget, or when it stalls (the cost has not
+        halved over ``window`` iterations). The outcome is one of "converged", "stalled",
+        "max_iterations" or "timeout".
         """
-        e, A, pe, re = self.evaluate(q)
-        cost = float(e.dot(e))
+        lin = self.linear
+        q = lin.enter(q, tol_p, tol_r)
+        cost, pe, re = lin.at(q)
+        lin.accept()
         window = window or _first_window(cost)
-        extra = 1.0
-        it = 0
+        tol_p *= lin.length_unit  # lengths in the linearisation's unit
+        # iterate to half the tolerances: the last Gauss-Newton step usually lands far below
+        # them anyway, and the margin keeps |log6| itself below the tolerance
+        tp, tr = _MARGIN * tol_p, _MARGIN * tol_r
         posture = self.posture is not None
-        history = [cost]
-        perf = time.perf_counter
-        tp, tr = _MARGIN * tol_p, _MARGIN * tol_r  # as in attempt_simple
+        extra, it, history, perf = 1.0, 0, [cost], time.perf_counter
         while True:
             on_target = pe <= tp and re <= tr
             if on_target and not posture:
-                return q, cost, it, "converged"
+                outcome = "converged"
+                break
             if it >= max_iterations:
-                done = pe <= tol_p and re <= tol_r
-                return q, cost, it, "converged" if done else "max_iterations"
+                outcome = "max_iterations"
+                break
             if deadline is not None and perf() > deadline:
-                return q, cost, it, "converged" if pe <= tol_p and re <= tol_r else "timeout"
-            lam = (self.wbar + _DAMP_C * cost) * extra + 1e-12
-            x = self.step(q, e, A, lam)
+                outcome = "timeout"
+                break
+            x = lin.step(q, (self.wbar + _DAMP_C * cost) * extra + 1e-12)
             it += 1
             if on_target and float(np.abs(x - q).max()) < 1e-7:
-                return q, cost, it, "converged"  # posture: settled in the null space
+                outcome = "converged"  # posture: settled in the null space
+                break
             if self.any_cont:
                 x = self.wrap(x)
-            e2, A2, pe2, re2 = self.evaluate(x)
-            cost2 = float(e2.dot(e2))
+            cost2, pe2, re2 = lin.at(x)
             if cost2 <= cost or (posture and pe2 <= tp and re2 <= tr):
-                q, e, A, pe, re, cost = x, e2, A2, pe2, re2, cost2
+                lin.accept()
+                q, cost, pe, re = x, cost2, pe2, re2
                 extra = max(extra * _EXTRA_DOWN, _EXTRA_MIN)
             else:
                 extra *= 10.0  # reject the step, damp harder
                 if extra > 1e6:
-                    done = not posture and pe <= tol_p and re <= tol_r
-                    return q, cost, it, "converged" if done else "stalled"
+                    outcome = "stalled"
+                    break
             history.append(cost)
-            w = window
-            if len(history) > w and cost > _STALL_RATIO * history[-w - 1] and not on_target:
-                if cost > _CLOSE or (
-                    len(history) > _NEAR_WINDOW and cost > 0.999 * history[-_NEAR_WINDOW - 1]
-                ):  # too little progress: a local minimum (or as close as it gets)
-                    done = not posture and pe <= tol_p and re <= tol_r
-                    return q, cost, it, "converged" if done else "stalled"
+            if len(history) > window and cost > _STALL_RATIO * history[-window - 1]:
+                # too little progress over the window: a local minimum -- unless already close
+                # and still improving (linear convergence at a workspace-boundary target)
+                if not on_target and (
+                    cost > _CLOSE
+                    or (len(history) > _NEAR_WINDOW and cost > 0.999 * history[-_NEAR_WINDOW - 1])
+                ):  # (or as close as it gets, e.g. near a singularity: then within tolerance)
+                    outcome = "stalled"
+                    break
+        if outcome != "converged" and pe <= tol_p and re <= tol_r:
+            if not (posture and outcome == "stalled"):  # a posture's optimum was not reached
+                outcome = "converged"
+        return lin.leave(q), cost, it, outcome
+
+
+class _General:
+    """Error and step of any request: :meth:`Problem.evaluate` and :meth:`Problem.step`."""
+
+    length_unit = 1.0
+
+    def __init__(self, prob: Problem):
+        self.prob = prob
+        self.trial: tuple[np.ndarray, np.ndarray] | None = None
+
+    def enter(self, q: np.ndarray, tol_p: float, tol_r: float) -> np.ndarray:
+        return q
+
+    def leave(self, q: np.ndarray) -> np.ndarray:
+        return q
+
+    def at(self, q: np.ndarray) -> tuple[float, float, float]:
+        """(cost, position error, rotation error) at q; q becomes the trial point."""
+        e, A, pe, re = self.prob.evaluate(q)
+        self.trial = (e, A)
+        return float(e.dot(e)), pe, re
+
+    def accept(self) -> None:
+        """The trial point becomes the point the next step is taken from."""
+        self.e, self.A = self.trial  # type: ignore[misc]
+
+    def step(self, q: np.ndarray, lam: float) -> np.ndarray:
+        return self.prob.step(q, self.e, self.A, lam)
+
+
+class _Scaled:
+    """Error and step of the common request: a full pose; no posture, joint weights or step bound.
+
+    The same iteration as :class:`_General`, with about half the Python overhead. It works on
+    the restart bank's length-scaled model (lengths times the position weight, see
+    :class:`~armkit.ik.seeds.SeedBank`), where ``|log6|²`` is the weighted cost itself; the
+    normal equations are formed only at accepted points (a rejected step reuses them with more
+    damping), and a step goes to the QP only when it crosses a limit. The errors (scaled
+    lengths) are measured only near the target, where they and ``|log6|``'s parts differ at
+    second order; farther away they are reported as infinite.
+    """
+
+    def __init__(self, prob: Problem):
+        bank, n = prob.bank, prob.n
+        self.model, self.data, self.fid = bank.scaled_model, bank.scaled_data, prob.fid
+        self.length_unit = prob.pw
+        self.Mt_inv = prob.Mt_inv_scaled
+        self.q_scale = bank.q_scale if bank.any_prismatic else None
+        self.lo, self.hi, self.lob, self.hib = bank.lo_s, bank.hi_s, bank.lob_s, bank.hib_s
+        self.damp_diag = bank.damp_diag
+        self.one_dof = n == 1
+        self.solver = prob.solver
+        self.use_daqp = prob.solver == "daqp"
+        self.empty, self.sense = _EMPTY[n], _SENSE[n]
+        self.chol = cholesky(n)
+        self.H = np.empty((n, n))
+        self.Hd = self.H.reshape(-1)[:: n + 1]  # a view of H's diagonal
+        self.g: np.ndarray | None = None
+        self.added = 0.0
+        self.near = math.inf
+
+    def enter(self, q: np.ndarray, tol_p: float, tol_r: float) -> np.ndarray:
+        """The start in scaled coordinates; errors are measured below 4x the tolerances."""
+        pw = self.length_unit
+        self.near = 4.0 * (pw * pw * tol_p * tol_p + tol_r * tol_r)
+        return q if self.q_scale is None else q * self.q_scale
+
+    def leave(self, q: np.ndarray) -> np.ndarray:
+        return q if self.q_scale is None else q / self.q_scale
+
+    def at(self, q: np.ndarray) -> tuple[float, float, float]:
+        """(cost, scaled position error, rotation error) at q; q becomes the trial point."""
+        _cjj(self.model, self.data, q)
+        Me = self.Mt_inv * _upd(self.model, self.data, self.fid)
+        e = _log6(Me).vector
+        cost = float(e.dot(e))
+        self.trial = (e, Me)
+        if cost < self.near:  # |v| and |t| differ at second order, so the true errors here
+            t, w = Me.translation, e[3:]
+            return cost, math.sqrt(t.dot(t)), math.sqrt(w.dot(w))
+        return cost, math.inf, math.inf
+
+    def accept(self) -> None:
+        """The trial point becomes the point the next step is taken from.
+
+        Its Jacobians are the ones last computed, so the next step forms the normal equations.
+        """
+        self.e, self.Me = self.trial
+        self.g = None
+
+    def step(self, q: np.ndarray, lam: float) -> np.ndarray:
+        """The damped step from q, bounded by the limits (the QP only if one is crossed)."""
+        H, g = self.H, self.g
+        if g is None:  # normal equations at the current (just accepted) q
+            J = _gfj(self.model, self.data, self.fid, _LOCAL)
+            if self.one_dof:
+                J = J.reshape(6, 1)
+            A = _jlog6(self.Me) @ J
+            At = A.T
+            np.matmul(At, A, out=H)
+            self.g = g = At @ self.e
+            self.added = 0.0
+        if self.damp_diag is None:
+            self.Hd += lam - self.added
+        else:
+            self.Hd += (lam - self.added) * self.damp_diag
+        self.added = lam
+        x = q - self.chol(H, g)  # a failed factorisation gives a step the caller rejects
+        xc = clip(x, self.lo, self.hi)
+        if xc.tobytes() == x.tobytes():
+            return x
+        sol = None  # a limit is active: the QP decides
+        if self.use_daqp:
+            sol, _, flag, _ = _qp._daqp_solve(
+                H, g, self.empty, self.hib - q, self.lob - q, self.sense
+            )
+            if flag != 1:
+                sol = None
+        if sol is None:
+            return bounded_step(H.copy(), g, q, self.lo, self.hi, self.solver)
+        return clip(q + sol, self.lo, self.hi)
