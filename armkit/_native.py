@@ -41,8 +41,8 @@ def stale_sources(core: ModuleType, native: Path) -> list[str]:
 
     A file whose size and modification time are those of the build is unchanged; any other
     is compared by its SHA-256 (so a checkout or ``touch`` that keeps the content is not
-    stale). The first test costs a stat per file; hashlib (5 ms to import) loads only when
-    a file's time or size moved.
+    stale). The first test costs a stat per file; hashlib loads only when a file's time or
+    size moved.
     """
     built: dict[str, tuple[str, int, int]] = dict(core.sources)
     now = {f"native/{p.name}": p for p in native.iterdir() if p.is_file()}

@@ -40,10 +40,9 @@ BACKENDS = ("serial", "processes", "dask")
 #: Requests per chunk: at least, at most.
 CHUNK_MIN, CHUNK_MAX = 1_000, 100_000
 
-#: Dask settings of the LocalClusters armkit makes itself. A worker's event loop wakes every
-#: 20 ms for its tick, every 10 ms for its statistical profiler and every 0.1-0.5 s for its
-#: monitors; each wake-up takes the GIL from the solve running beside it, and together they
-#: cost a Python-heavy IK chunk about a quarter of its speed (benchmarks/reachability.py).
+#: Dask settings of the LocalClusters armkit makes itself. A worker's event loop wakes for
+#: its tick, its statistical profiler and its monitors; each wake-up takes the GIL from the
+#: solve running beside it, which slows a Python-heavy IK chunk (benchmarks/RESULTS.md).
 #: Without a dashboard nobody reads what they measure.
 QUIET_WORKERS = {
     "distributed.worker.profile.enabled": False,

@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 FloatArray = NDArray[np.float64]
 
 #: A seed (an int >= 0), a NumPy Generator, or None (seed 0): the ``rng`` of every call.
-#: (The Generator by name: ``np.random`` costs 20 ms to load, and a first IK needs none of it.)
+#: (The Generator by name: a first IK needs nothing of ``np.random``, which is slow to load.)
 RNGLike = Union[int, np.integer, "np.random.Generator", None]
 
 __all__ = ["ArrayLike", "FloatArray", "NDArray", "RNGLike"]

@@ -1,8 +1,8 @@
 """Collision checking on the robot's URDF collision geometry (coal, through Pinocchio).
 
-The only package that uses coal's collision queries. Part 1 of issue 13: the robot's
-self-collision model (:class:`CollisionModel`, ``robot.collision``) and scenes of obstacles
-(:class:`Scene`); distances, a sphere model and planning build on them.
+The only package that uses coal's collision queries: the robot's self-collision model
+(:class:`CollisionModel`, ``robot.collision``) and scenes of obstacles (:class:`Scene`);
+distances, a sphere model and planning build on them.
 """
 
 from .model import CollisionModel, PairsRemoved

@@ -89,8 +89,8 @@ class Checks:
 
         Through coal's naive broad phase (Pinocchio's ``BroadPhaseManager``): it tests the
         axis-aligned boxes of the checked pairs and runs the narrow phase only where two
-        boxes overlap -- the same pairs and the same answer as the plain pair loop, about five
-        times faster on the Panda (see benchmarks/planning.py). With ``margin`` > 0 a pair
+        boxes overlap -- the same pairs and the same answer as the plain pair loop, and faster
+        (benchmarks/RESULTS.md). With ``margin`` > 0 a pair
         counts as colliding when closer than ``margin`` [m] (coal's security margin; the
         manager inflates the boxes by it). One manager per margin, built on first use.
         """
@@ -108,7 +108,7 @@ class Checks:
         """The broad-phase test of one margin, one manager per block of the checker.
 
         At margin 0 on the block's own GeometryData (every user of it places the geometry
-        first; a GeometryData costs about 6 kB and 7 µs per pair), at others on one of its own.
+        first, and a GeometryData is made per pair), at others on one of its own.
         """
         c, km = self._entry, self.cm.km
         model, mdata, cc = km.model, self.cm.model_data, pin.computeCollisions

@@ -16,11 +16,11 @@ exact sphere-box, sphere-sphere and sphere-cylinder signed distances) and the sp
 geometry one by one only where its bounding sphere reaches something. The sphere model
 answers "free" finally and "collision" only as a candidate, to be confirmed on the meshes.
 
-The kernel runs in C when armkit was built with a compiler (``native/spheres.c``: float64, 0.7 µs
-per Panda configuration alone and 1.0-1.3 µs among eight obstacles, benchmarks/planning.py),
+The kernel runs in C when armkit was built with a compiler (``native/spheres.c``, float64),
 else in NumPy (one vectorised FK in float32, :func:`armkit.kinematics.batch.joint_placements`,
 radii grown by ``FLOAT32_SLACK`` to cover the rounding; the centres coordinate-major,
-(3, N, S), so that every operation runs along a long axis: 5-10 µs). With the C kernel the
+(3, N, S), so that every operation runs along a long axis; several times slower, see
+benchmarks/RESULTS.md). With the C kernel the
 spheres are the broad phase of every check: ``in_collision``, ``in_collision_batch``, the
 planner's state test and the motion checks' margin tests (a state whose spheres clear the
 margin needs no mesh check; the pairs they do not clear go to GJK and coal,

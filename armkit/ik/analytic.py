@@ -411,7 +411,7 @@ class ThreeParallelSolver:
         """(names, joint rows) of every solution for the 4x4 pose ``M``; angles not wrapped.
 
         The subproblems of the class docstring, with every vector operation written out on
-        floats (this runs in about 20 µs for all eight solutions). Rotations about the fixed
+        floats. Rotations about the fixed
         axis h₅ of the fixed vectors x and y use precomputed Rodrigues terms
         ``rot(k, θ) v = cos θ (v - (k·v) k) + sin θ (k × v) + (k·v) k``, and subproblem 1
         is ``atan2(k · (p × q), p · q - (k·p)(k·q))``. The C kernel (``native/closedform.cpp``) runs

@@ -216,8 +216,7 @@ def ik_rows(jobs: Sequence[tuple[Any, Any, int]], nq: int) -> Any:
     """IK jobs ``(T 4x4, q0 or None, seed)`` packed as one float array, a row each.
 
     Row: the 16 entries of T, a flag (1: q0 given), q0 (nq; zeros when not), the seed. Dask
-    ships one array as one buffer, but a list of small arrays one by one, with a header each
-    (measured: that cost more than the closed-form solves themselves).
+    ships one array as one buffer, but a list of small arrays one by one, with a header each.
     """
     rows = np.zeros((len(jobs), 18 + nq))
     for k, (T, q0, seed) in enumerate(jobs):

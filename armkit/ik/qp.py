@@ -31,8 +31,8 @@ _C = kernel("cholesky")  # the Cholesky solve, when compiled
 def _daqp_solve(*args: Any) -> tuple:
     """``daqp.solve``, daqp imported on the first step that needs the QP.
 
-    (Importing it up front cost 1.5-2 ms of a robot's first IK request; most steps stay
-    inside the limits and never call it. After the first call the import is a lookup.)
+    Most steps stay inside the limits and never call it; after the first call the import is
+    a lookup.
     """
     import daqp
 
@@ -68,8 +68,8 @@ def solve_box_qp(
 ) -> np.ndarray:
     """``argmin ½ xᵀHx + gᵀx`` subject to ``lb <= x <= ub`` (H positive definite).
 
-    daqp is called through its own Python API (qpsolvers' wrapper adds ~9 µs per call, more
-    than the solve itself); the other solvers go through qpsolvers. The answer is projected
+    daqp is called through its own Python API (qpsolvers' wrapper costs more per call than the
+    solve itself); the other solvers go through qpsolvers. The answer is projected
     onto the box, since solver tolerances (osqp's in particular) can leave it slightly outside.
 
     Raises:
@@ -176,9 +176,8 @@ class _Sense(dict):
 class _CholeskySolvers(threading.local):
     """n -> ``solve(H, g) = H⁻¹ g`` for a symmetric positive definite (n, n) float64 H.
 
-    The ``cholesky`` kernel (native/cholesky.cpp: no import cost, and a Panda's IK request
-    10-20 % faster than with Eigen's) when compiled, else Eigen's LLT through eigenpy, which
-    comes with Pinocchio (7 ms to import, paid by a robot's first IK request). One factorisation
+    The ``cholesky`` kernel (native/cholesky.cpp) when compiled, else Eigen's LLT through
+    eigenpy, which comes with Pinocchio (imported by a robot's first IK request). One factorisation
     per size and per thread. A failed factorisation gives a step that is not finite (NaN),
     which the callers reject.
     """

@@ -38,8 +38,8 @@ class SeedBank:
 
     Candidates are the ``_BANK_CANDIDATES`` configurations nearest the target position, ranked
     by the full distance of :meth:`nearest`. The bank's poses come from one vectorised FK of
-    all its configurations in float32 (:func:`armkit.kinematics.batch.chain_placements`,
-    about 3 ms for a Panda): seeds need no more than 1e-6 relative accuracy.
+    all its configurations in float32 (:func:`armkit.kinematics.batch.chain_placements`):
+    seeds need no more than 1e-6 relative accuracy.
     """
 
     def __init__(self, km: KinematicModel, fid: int):
@@ -85,16 +85,16 @@ class SeedBank:
     def nearest(self, T: np.ndarray, k: int) -> np.ndarray | list[int]:
         """Indices of (up to) k bank configurations nearest to pose T, nearest first.
 
-        Distance: ``|p - p_t|² + _ROT_WEIGHT · ½ |R - R_t|²_F``, where ``½ |R - R_t|²_F =
-        2 (1 - cos θ)`` for the rotation angle θ between them, so a half turn weighs like
-        0.63 m. Position dominates because a seed near the target *position* converges far
-        more often than one near its orientation: with this weight, 20 % fewer iterations per
-        restart on the Panda and UR5 than with equal weights (1 m like a half turn). The
-        candidates are the ``_BANK_CANDIDATES`` nearest by position (one float32
-        matrix-vector product and a partition: 19 µs for 8000, as fast as a k-d tree query).
-        The ``bank`` kernel (native/bank.c) answers the same on a grid of the positions, visiting a
-        few hundred of them (2-5 µs) when compiled; this is its reference. The two differ
-        only in the order of seeds at equal distances (to float32 rounding).
+        Distance: ``|p - p_t|² + _ROT_WEIGHT · ½ |R - R_t|²_F``, where
+        ``½ |R - R_t|²_F = 2 (1 - cos θ)`` for the rotation angle θ between them, so a half
+        turn weighs like 0.63 m.
+        Position dominates because a seed near the target *position* converges far more often
+        than one near its orientation (fewer iterations per restart on the Panda and UR5 than
+        with equal weights, 1 m like a half turn). The candidates are the ``_BANK_CANDIDATES``
+        nearest by position (one float32 matrix-vector product and a partition). The ``bank``
+        kernel (native/bank.c) answers the same on a grid of the positions, visiting a few
+        hundred of them, when compiled; this is its reference. The two differ only in the order
+        of seeds at equal distances (to float32 rounding).
         """
         if self._grid is not None:
             return _C.nearest(*self._grid, c_float64(T), k, _BANK_CANDIDATES, _ROT_WEIGHT)
@@ -113,8 +113,8 @@ def _uniform(seed: int, lo: np.ndarray, hi: np.ndarray, n: int) -> np.ndarray:
 
     ``lo + (hi - lo) u``, u the 53 high bits of :func:`_splitmix64`'s outputs / 2⁵³.
 
-    Not ``numpy.random``: NumPy 2 imports it on first use, 20 ms that a user's first
-    ``robot.ik`` would otherwise wait for.
+    Not ``numpy.random``: NumPy 2 imports it on first use, which a user's first ``robot.ik``
+    would otherwise wait for.
     """
     lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
     u = (_splitmix64(seed, n * len(lo)) >> np.uint64(11)).astype(float) * 2.0**-53

@@ -6,8 +6,8 @@ the joint placement in its parent and :math:`\xi_j` the joint axis in the joint 
 revolute joint about the unit axis a, Rodrigues' formula gives
 :math:`R(q) = I + \sin q\, [a]_\times + (1 - \cos q)\, [a]_\times^2`; a prismatic joint moves
 by :math:`q\, a`. Written per joint over all N configurations, the batch costs a few NumPy
-operations on (N, 3, 3) arrays per joint instead of N Python calls into Pinocchio: about ten
-times faster for thousands of configurations (IK restart banks, workspace sampling).
+operations on (N, 3, 3) arrays per joint instead of N Python calls into Pinocchio, for
+thousands of configurations at once (IK restart banks, workspace sampling).
 """
 
 from __future__ import annotations

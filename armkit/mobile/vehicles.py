@@ -96,7 +96,7 @@ def odometry_Fv(s: np.ndarray) -> np.ndarray:
 def _clipped(u: np.ndarray, a_max: float, b_max: float) -> tuple[np.ndarray, bool]:
     """``u`` (checked) clipped to ``|u[0]| <= a_max``, ``|u[1]| <= b_max``; and whether it moved.
 
-    On Python floats: ``np.clip`` on a scalar costs about 5 µs, a filter step's largest share.
+    On Python floats: ``np.clip`` on a scalar would be a filter step's largest cost.
     """
     a, b = float(u[0]), float(u[1])
     ca, cb = min(max(a, -a_max), a_max), min(max(b, -b_max), b_max)

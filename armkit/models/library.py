@@ -213,8 +213,7 @@ def urdf_path(name: str):
 
     In an installed wheel the files live in ``armkit/urdf/``; in a source checkout (editable
     install) in the repository's ``urdf/`` folder. Both are found from this file's location
-    (wheels install unpacked; ``importlib.resources`` would cost 15 ms of imports on a cold
-    start).
+    (wheels install unpacked, so no ``importlib.resources`` is needed).
 
     Raises:
         RobotNotFound: ``name`` is not a bundled robot.

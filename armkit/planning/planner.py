@@ -45,18 +45,15 @@ from ..robot import Robot
 from ..spatial import SE3
 from .shortcut import greedy, random_shortcuts
 
-#: Random shortcut attempts after the greedy pass (:mod:`armkit.planning.shortcut`): on the
-#: MotionBenchMaker-style problems of benchmarks/planning.py, 4 attempts shorten the paths by
-#: about 9 % for a third to a half more planning time; 10 attempts by 12 % for twice the time.
+#: Random shortcut attempts after the greedy pass (:mod:`armkit.planning.shortcut`): more
+#: attempts shorten the paths a little more for proportionally more planning time (the
+#: sweep is in benchmarks/RESULTS.md).
 SHORTCUT_ATTEMPTS = 4
 
 #: The extension step of the planners that take one (RRT-Connect, RRT, RRT*, KPIECE, ...), as
-#: a fraction of the joint box's diagonal: OMPL's own default is 0.2 (3.1 rad on the Panda).
-#: Half of it, 1.5 rad on the Panda, cuts the collision checks per plan by 28 % on the
-#: MotionBenchMaker-style problems of benchmarks/planning.py: by 32 % in the cage, where long
-#: extensions mostly fail, while the open scenes take up to 30 % more (under-table) or fewer
-#: (bookshelf). Of 0.065, 0.1, 0.125, 0.15 and 0.2, 0.1 needs the fewest checks in all
-#: (benchmarks/RESULTS.md).
+#: a fraction of the joint box's diagonal: OMPL's own default is 0.2 (3.1 rad on the Panda);
+#: half of it needs the fewest collision checks per plan of the fractions swept (the sweep
+#: is in benchmarks/RESULTS.md).
 RANGE_FRACTION = 0.1
 
 #: The most one goal IK solve may take [s] (robot.ik's default budget), within the plan's.

@@ -12,8 +12,8 @@ Two passes, each edge accepted only when the motion check certifies it free:
    shorter. A fixed number of attempts from the plan's seed, so equal seeds give equal paths.
 
 OMPL's full ``simplifySolution`` adds B-spline smoothing on top, which cuts a path into many
-short edges and cost ten times the planning itself on the MotionBenchMaker-style problems
-(benchmarks/planning.py); the Ruckig timing blends through the waypoints instead.
+short edges and costs more than the planning itself (benchmarks/RESULTS.md); the Ruckig timing
+blends through the waypoints instead.
 """
 
 from __future__ import annotations

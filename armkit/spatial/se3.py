@@ -388,8 +388,8 @@ def _validated(matrix: object, normalize: bool) -> np.ndarray:
     """An owned, checked 4x4 homogeneous matrix from user input (see ``from_matrix``).
 
     A float64 (4, 4) array that is rigid within ``ORTHONORMAL_TOL`` is accepted by the float
-    kernel :func:`armkit.spatial._math.is_rigid` (the same criteria as the array path,
-    about 1 µs); anything else goes through the array path, which repairs (``normalize``) or
+    kernel :func:`armkit.spatial._math.is_rigid` (the same criteria as the array path);
+    anything else goes through the array path, which repairs (``normalize``) or
     raises with the measured errors.
     """
     if matrix.__class__ is _ndarray and matrix.shape == (4, 4) and matrix.dtype is _F64:
