@@ -1,7 +1,7 @@
 # armkit's build: the Python package, the bundled URDF files, and the optional compiled core.
 #
 # scikit-build-core runs this (pyproject.toml). The core is one extension module, armkit._core,
-# built from native/ with nanobind; native/core.cpp lists its kernels. Without a C and C++
+# built from native/ with nanobind; native/core.cpp lists its kernels. Without a C++
 # compiler, or with ARMKIT_NO_NATIVE set, the package installs without it and armkit runs the
 # Python paths (slower, same results). -DARMKIT_SANITIZE=ON builds it with AddressSanitizer
 # and UBSan (docs/design/native.md says how to run the tests on that build).
@@ -16,18 +16,16 @@ if(NOT "$ENV{ARMKIT_NO_NATIVE}" STREQUAL "")
   return()
 endif()
 include(CheckLanguage)
-check_language(C)
 check_language(CXX)
-if(NOT CMAKE_C_COMPILER OR NOT CMAKE_CXX_COMPILER)
-  message(WARNING "armkit: no working C and C++ compiler, so no compiled core: armkit will run "
+if(NOT CMAKE_CXX_COMPILER)
+  message(WARNING "armkit: no working C++ compiler, so no compiled core: armkit will run "
                   "its Python paths (slower, same results). Install one (e.g. build-essential) "
                   "and reinstall armkit to get the kernels.")
   return()
 endif()
-enable_language(C CXX)
+enable_language(CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_C_STANDARD 11)
 
 find_package(Python 3.10 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(nanobind CONFIG REQUIRED)
@@ -49,12 +47,11 @@ file(CONFIGURE OUTPUT "${PROJECT_BINARY_DIR}/generated/sources.h" CONTENT
 
 # Every source file of native/ goes in: native/core.cpp alone says which kernels there are.
 set(ARMKIT_CORE_SOURCES ${ARMKIT_NATIVE_FILES})
-list(FILTER ARMKIT_CORE_SOURCES INCLUDE REGEX "\\.(c|cpp)$")
+list(FILTER ARMKIT_CORE_SOURCES INCLUDE REGEX "\\.cpp$")
 nanobind_add_module(_core NB_STATIC NOMINSIZE ${ARMKIT_CORE_SOURCES})  # NOMINSIZE: -O3, not -Os
 target_include_directories(_core PRIVATE "${PROJECT_BINARY_DIR}/generated" native)
-# The C kernels round as their Python twins do: no fused multiply-adds.
-set(gnu_like "$<C_COMPILER_ID:GNU,Clang,AppleClang>")
-target_compile_options(_core PRIVATE "$<$<AND:$<COMPILE_LANGUAGE:C>,${gnu_like}>:-ffp-contract=off;-Wall>")
+# The kernels round as their Python twins and references do: no fused multiply-adds.
+target_compile_options(_core PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-ffp-contract=off;-Wall>")
 if(ARMKIT_SANITIZE)
   target_compile_options(_core PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                                        -fno-sanitize-recover=undefined)

@@ -2,7 +2,7 @@
 
 armkit's few hot loops also exist as compiled kernels, one submodule each of the extension
 module ``armkit._core`` (sources in ``native/``, listed in ``native/core.cpp``, built by
-``CMakeLists.txt`` when a C and C++ compiler are there). Each Python module that has a kernel
+``CMakeLists.txt`` when a C++ compiler is there). Each Python module that has a kernel
 keeps its Python path, which is what runs without a compiler and what the tests compare the
 kernel with. ``ARMKIT_NO_NATIVE=1`` in the environment makes armkit run the Python paths even
 where the core is built (read at import).

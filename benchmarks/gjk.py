@@ -4,7 +4,7 @@ Run: python benchmarks/gjk.py [published|generated] [LIMIT]   (default: publishe
 
 Two Panda robots in one process, alternated problem by problem with the same seeds:
   * "GJK + coal": today's narrow phase. The pairs the spheres do not clear go to the
-    hand-written GJK in native/spheres.c (on hulls, boxes, cylinders, the scene's primitives),
+    hand-written GJK in native/spheres.cpp (on hulls, boxes, cylinders, the scene's primitives),
     which decides most; only the pairs it leaves go to coal on the meshes.
   * "coal only": every geometry marked as a shape the kernel's GJK does not model (kind 0), so
     every pair the spheres do not clear goes straight to coal on the meshes

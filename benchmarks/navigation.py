@@ -82,7 +82,7 @@ KERNEL = astar_module._C
 
 
 def use_loops(python: bool) -> None:
-    """Run A* and D* Lite on their Python loops (True) or on the C kernel when built."""
+    """Run A* and D* Lite on their Python loops (True) or on the compiled kernel when built."""
     astar_module._C = dstar_module._C = None if python else KERNEL
 
 
@@ -135,7 +135,7 @@ def main(seeds: int) -> None:
         rows["replan_py"].append(t)
         use_loops(python=False)
         if not (same(a, a_py) and same(again, again_py)):
-            raise SystemExit("the C kernel and the Python loops disagree")
+            raise SystemExit("the compiled kernel and the Python loops disagree")
         changed = grid.occupied.copy()
         for x, y in block:
             changed[y, x] = True

@@ -9,7 +9,7 @@ Protocol (fixed; printed with the results):
     function of (family, k); start at the ready configuration, a collision-free joint goal.
   * Check rows (on the first bookshelf scene): mean wall time of one mesh check (coal's
     broad phase and narrow phase on the meshes: the collision model's exact test) and of
-    robot.in_collision(q) (the sphere broad phase first when the C kernels are compiled)
+    robot.in_collision(q) (the sphere broad phase first when the compiled kernels are compiled)
     over 2000 random configurations inside the limits (default_rng(0)), self only and with
     the scene; the sphere model's cost per configuration in batches of 1000.
   * armkit: armkit.planning.plan(robot, start, goal, scene, rng=k, timeout=2.0), RRT-Connect,
@@ -63,7 +63,8 @@ def check_rows(robot: Robot, scene: Scene) -> None:
     mean_us(lambda q: cm.in_collision(q, scene=scene), Q[:200])  # warm-up, builds the scene cache
     self_us = mean_us(cm.in_collision, Q)
     scene_us = mean_us(lambda q: cm.in_collision(q, scene=scene), Q)
-    mesh_self, mesh_scene = cm.checks(None).hit_test(), cm.checks(scene).hit_test()  # the meshes alone
+    # the meshes alone
+    mesh_self, mesh_scene = cm.checks(None).hit_test(), cm.checks(scene).hit_test()
     mesh_self_us = mean_us(mesh_self, Q)
     mesh_scene_us = mean_us(mesh_scene, Q)
     batches = Q.reshape(2, 1000, robot.nq)

@@ -13,25 +13,15 @@
 
 namespace nb = nanobind;
 
-// The kernels bound with nanobind (each fills its submodule).
+// The kernels (each fills its submodule).
 void bind_bank(nb::module_ m);
 void bind_cholesky(nb::module_ m);
 void bind_closedform(nb::module_ m);
 void bind_gridsearch(nb::module_ m);
-
-// The kernels still written against Python's C API (each returns a new module or NULL).
-extern "C" {
-PyObject *armkit_init_spheres(void);
-}
+void bind_spheres(nb::module_ m);
 
 static void add(nb::module_ &core, const char *name, void (*bind)(nb::module_)) {
     bind(core.def_submodule(name));
-}
-
-static void add(nb::module_ &core, const char *name, PyObject *(*init)(void)) {
-    PyObject *sub = init();
-    if (sub == nullptr) throw nb::python_error();
-    core.attr(name) = nb::steal(sub);
 }
 
 NB_MODULE(_core, m) {
@@ -40,7 +30,7 @@ NB_MODULE(_core, m) {
     add(m, "cholesky", bind_cholesky);         // the solve of an IK step
     add(m, "closedform", bind_closedform);     // closed-form IK of the Puma and UR arms
     add(m, "gridsearch", bind_gridsearch);     // A* and D* Lite on occupancy grids
-    add(m, "spheres", armkit_init_spheres);    // the sphere-model collision checks
+    add(m, "spheres", bind_spheres);           // the sphere-model collision checks
     nb::dict sources;  // name -> (sha256, size [bytes], mtime [s])
     for (const auto &s : ARMKIT_SOURCES) sources[s.name] = nb::make_tuple(s.sha256, s.size, s.mtime);
     m.attr("sources") = sources;

@@ -35,15 +35,27 @@
  *   (spheres._convex_shapes); obstacles (O, 20) float64: shape (0 sphere, 1 box, 2 cylinder,
  *   3 a mesh's bounding box: a box for the spheres, left to coal by GJK), size (radius;
  *   x, y, z; radius, length), T_world_obstacle (16, row-major).
+ *
+ * The binding (bottom) checks each array's dtype, shape, layout and (outputs) writability: a
+ * TypeError otherwise, never a silent copy. The code checks that their sizes and indices fit
+ * together (a ValueError).
  */
-#define PY_SSIZE_T_CLEAN
 #include <Python.h>
-#include <math.h>
-#include <stdlib.h>
-#include <string.h>
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/array.h>
 
-#include "buffer.h"
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <vector>
+
 #include "chain.h"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace {
 
 #define MAX_JOINTS 64
 #define MAX_GEOMETRIES 1024
@@ -429,259 +441,6 @@ static int candidate(const Model *m, const double *q, double margin, double *R, 
     return uncleared(m, q, margin, margin, R, p, C, Gc, NULL, NULL, NULL);
 }
 
-/* ------------------------------------------------------------------ the Checker type */
-typedef struct {
-    Py_buffer v;
-    int held;
-} Buf;
-
-#define NBUF 16 /* the model's 15 arrays and the obstacles */
-
-typedef struct {
-    PyObject_HEAD
-    Buf b[NBUF];
-    Model m;
-    double *work;   /* R, p, C, Gc, reach */
-    double *lb, *ub; /* the listed pairs' distance bounds (uncleared) */
-} Checker;
-
-/* A buffer of rows of `width` items (see get_buffer), held in b (released by the caller). */
-static int take(PyObject *o, Buf *b, const char *fmt, Py_ssize_t width, Py_ssize_t *rows, const char *what) {
-    if (get_buffer(o, &b->v, fmt, 0, what)) return -1;
-    b->held = 1;
-    Py_ssize_t item = b->v.itemsize;
-    if (b->v.len % (item * width)) {
-        PyErr_Format(PyExc_ValueError, "%s must be contiguous rows of %zd %s", what, width,
-                     item == 8 ? "float64" : "int32");
-        return -1;
-    }
-    *rows = b->v.len / (item * width);
-    return 0;
-}
-
-static int in_range(const int *x, Py_ssize_t n, Py_ssize_t hi, const char *what) {
-    for (Py_ssize_t i = 0; i < n; i++)
-        if (x[i] < 0 || x[i] >= hi) {
-            PyErr_Format(PyExc_ValueError, "%s holds %d, outside [0, %zd)", what, x[i], hi);
-            return -1;
-        }
-    return 0;
-}
-
-static int offsets_ok(const int *start, Py_ssize_t n, Py_ssize_t total, const char *what) {
-    if (start[0] != 0 || start[n] != total) goto bad;
-    for (Py_ssize_t i = 0; i < n; i++)
-        if (start[i + 1] < start[i]) goto bad;
-    return 0;
-bad:
-    PyErr_Format(PyExc_ValueError, "%s must rise from 0 to %zd", what, total);
-    return -1;
-}
-
-static void checker_dealloc(Checker *c) {
-    for (int i = 0; i < NBUF; i++)
-        if (c->b[i].held) PyBuffer_Release(&c->b[i].v);
-    free(c->work);
-    free(c->m.warm);
-    free(c->m.axis_start);
-    Py_TYPE(c)->tp_free((PyObject *)c);
-}
-
-static int checker_init(Checker *c, PyObject *args, PyObject *kw) {
-    PyObject *o[NBUF];
-    for (int i = 0; i < NBUF; i++)
-        if (c->work || c->b[i].held) {
-            PyErr_SetString(PyExc_RuntimeError, "a Checker is initialised once");
-            return -1;
-        }
-    if (!PyArg_ParseTuple(args, "OOOOOOOOOOOOOOOO", &o[0], &o[1], &o[2], &o[3], &o[4], &o[5], &o[6], &o[7], &o[8],
-                          &o[9], &o[10], &o[11], &o[12], &o[13], &o[14], &o[15]))
-        return -1;
-    Buf *b = c->b;
-    Model *m = &c->m;
-    Py_ssize_t nj, nj2, S, S2, G, G2, P, P1, K, G1, E, G3, V, V1, A, O;
-    if (take(o[0], &b[0], "d", 15, &nj, "joints") || take(o[1], &b[1], "i", 3, &nj2, "jint") ||
-        take(o[2], &b[2], "d", 4, &S, "spheres") || take(o[3], &b[3], "i", 1, &S2, "sjoint") ||
-        take(o[4], &b[4], "d", 4, &G, "coarse") || take(o[5], &b[5], "i", 1, &G2, "cjoint") ||
-        take(o[6], &b[6], "i", 2, &P, "gpairs") || take(o[7], &b[7], "i", 1, &P1, "pair_start") ||
-        take(o[8], &b[8], "i", 2, &K, "spairs") || take(o[9], &b[9], "i", 1, &G1, "geo_start") ||
-        take(o[10], &b[10], "i", 1, &E, "geo_spheres") || take(o[11], &b[11], "d", 11, &G3, "shapes") ||
-        take(o[12], &b[12], "d", 3, &V, "verts") || take(o[13], &b[13], "i", 1, &V1, "adj_start") ||
-        take(o[14], &b[14], "i", 1, &A, "adj") || take(o[15], &b[15], "d", 20, &O, "obstacles"))
-        return -1;
-    if (nj != nj2 || nj < 1 || nj > MAX_JOINTS || S2 != S || G2 != G || G > MAX_GEOMETRIES || P1 != P + 1 ||
-        G1 != G + 1 || G3 != G || V1 != V + 1) {
-        PyErr_SetString(PyExc_ValueError, "the sphere model's arrays do not fit together");
-        return -1;
-    }
-    m->joints = b[0].v.buf;
-    m->jint = b[1].v.buf;
-    m->spheres = b[2].v.buf;
-    m->sjoint = b[3].v.buf;
-    m->coarse = b[4].v.buf;
-    m->cjoint = b[5].v.buf;
-    m->gpairs = b[6].v.buf;
-    m->pair_start = b[7].v.buf;
-    m->spairs = b[8].v.buf;
-    m->geo_start = b[9].v.buf;
-    m->geo_spheres = b[10].v.buf;
-    m->shapes = b[11].v.buf;
-    m->verts = b[12].v.buf;
-    m->adj_start = b[13].v.buf;
-    m->adj = b[14].v.buf;
-    m->obstacles = b[15].v.buf;
-    m->V = V;
-    m->nj = nj;
-    m->S = S;
-    m->G = G;
-    m->P = P;
-    m->O = O;
-    m->nq = chain_nq(m->jint, nj);
-    if (m->nq < 0) return -1;
-    if (in_range(m->sjoint, S, nj, "sjoint") || in_range(m->cjoint, G, nj, "cjoint") ||
-        in_range(m->gpairs, 2 * P, G, "gpairs") || in_range(m->spairs, 2 * K, S, "spairs") ||
-        in_range(m->geo_spheres, E, S, "geo_spheres") || offsets_ok(m->pair_start, P, K, "pair_start") ||
-        offsets_ok(m->geo_start, G, E, "geo_start") || offsets_ok(m->adj_start, V, A, "adj_start"))
-        return -1;
-    for (Py_ssize_t g = 0; g < G; g++) { /* kind, first vertex, count, ... */
-        const double *row = m->shapes + 11 * g;
-        int kind = (int)row[0];
-        if (row[0] != kind || kind < SHAPE_NONE || kind > SHAPE_CYLINDER ||
-            (kind == SHAPE_POINTS && !(row[1] >= 0 && row[2] >= 1 && row[1] + row[2] <= V &&
-                                       row[1] == (int)row[1] && row[2] == (int)row[2]))) {
-            PyErr_Format(PyExc_ValueError, "shapes row %zd: a kind in [0, 3] and its vertices in verts", g);
-            return -1;
-        }
-        if (kind != SHAPE_POINTS) continue;
-        int first = (int)row[1], count = (int)row[2];
-        for (int e = m->adj_start[first]; e < m->adj_start[first + count]; e++)
-            if (m->adj[e] < 0 || m->adj[e] >= count) {
-                PyErr_Format(PyExc_ValueError, "adj: shape %zd's neighbours must be among its vertices", g);
-                return -1;
-            }
-        for (int i = first; count > 16 && i < first + count; i++) /* hill climbing needs its edges */
-            if (m->adj_start[i + 1] - m->adj_start[i] < 3) {
-                PyErr_Format(PyExc_ValueError, "adj: every vertex of shape %zd needs its hull edges", g);
-                return -1;
-            }
-    }
-    Py_ssize_t codes = P + O * G + 1;
-    c->work = malloc((12 * nj + 3 * S + 3 * G + O + 1 + 2 * codes) * sizeof(double));
-    if (!c->work) {
-        PyErr_NoMemory();
-        return -1;
-    }
-    m->warm = calloc((size_t)(2 * (P + O * G) + 1), sizeof(int)); /* per pair, per side */
-    m->axis_start = calloc((size_t)(6 * G + 1), sizeof(int));
-    if (!m->warm || !m->axis_start) {
-        PyErr_NoMemory();
-        return -1;
-    }
-    for (Py_ssize_t g = 0; g < G; g++) { /* each shape's farthest vertices along the axes */
-        const double *row = m->shapes + 11 * g;
-        if ((int)row[0] != SHAPE_POINTS) continue;
-        const double *pts = m->verts + 3 * (Py_ssize_t)row[1];
-        for (int d = 0; d < 6; d++) {
-            int axis = d / 2, best = 0;
-            double sign = d % 2 ? -1.0 : 1.0;
-            for (int i = 1; i < (int)row[2]; i++)
-                if (sign * pts[3 * i + axis] > sign * pts[3 * best + axis]) best = i;
-            m->axis_start[6 * g + d] = best;
-        }
-    }
-    m->reach = c->work + 12 * nj + 3 * S + 3 * G;
-    c->lb = m->reach + O + 1;
-    c->ub = c->lb + codes;
-    for (Py_ssize_t k = 0; k < O; k++) m->reach[k] = bounding_radius(m->obstacles + 20 * k);
-    return 0;
-}
-
-static int parse_margin(double margin) {
-    if (!(margin >= 0.0 && margin < 1e3)) {
-        PyErr_Format(PyExc_ValueError, "margin must be in [0, 1000) m, got %g", margin);
-        return -1;
-    }
-    return 0;
-}
-
-#define SCRATCH(c) double *R = (c)->work, *p = R + 9 * (c)->m.nj, *C = p + 3 * (c)->m.nj, *Gc = C + 3 * (c)->m.S
-
-static PyObject *checker_candidates(Checker *c, PyObject *args) {
-    PyObject *qo;
-    double margin = 0.0;
-    if (!PyArg_ParseTuple(args, "O|d", &qo, &margin) || parse_margin(margin)) return NULL;
-    Buf q = {{0}};
-    Py_ssize_t N;
-    if (take(qo, &q, "d", c->m.nq ? c->m.nq : 1, &N, "Q")) {
-        if (q.held) PyBuffer_Release(&q.v);
-        return NULL;
-    }
-    PyObject *out = PyByteArray_FromStringAndSize(NULL, N);
-    if (out) {
-        char *flags = PyByteArray_AS_STRING(out);
-        const double *Q = q.v.buf;
-        SCRATCH(c);
-        Py_BEGIN_ALLOW_THREADS; /* the buffers are this Checker's; a Checker serves one thread */
-        for (Py_ssize_t i = 0; i < N; i++) flags[i] = (char)candidate(&c->m, Q + c->m.nq * i, margin, R, p, C, Gc);
-        Py_END_ALLOW_THREADS;
-    }
-    PyBuffer_Release(&q.v);
-    return out;
-}
-
-/* One configuration q (a buffer of nq float64), held in b (released by the caller). */
-static int take_q(const Checker *c, PyObject *o, Buf *b) {
-    Py_ssize_t N;
-    if (take(o, b, "d", c->m.nq ? c->m.nq : 1, &N, "q")) return -1;
-    if (N != 1) {
-        PyErr_SetString(PyExc_ValueError, "q must be one configuration");
-        return -1;
-    }
-    return 0;
-}
-
-static PyObject *checker_clear(Checker *c, PyObject *args) {
-    PyObject *qo;
-    double margin;
-    if (!PyArg_ParseTuple(args, "Od", &qo, &margin) || parse_margin(margin)) return NULL;
-    Buf q = {{0}};
-    if (take_q(c, qo, &q)) {
-        if (q.held) PyBuffer_Release(&q.v);
-        return NULL;
-    }
-    SCRATCH(c);
-    int hit = candidate(&c->m, q.v.buf, margin, R, p, C, Gc);
-    PyBuffer_Release(&q.v);
-    return PyBool_FromLong(!hit);
-}
-
-/* A writable int32 buffer for every pair code (P + O G), held in b. */
-static int take_codes(const Checker *c, PyObject *o, Buf *b) {
-    Py_ssize_t n;
-    if (take(o, b, "i", 1, &n, "pairs")) return -1;
-    if (b->v.readonly || n < c->m.P + c->m.O * c->m.G) {
-        PyErr_Format(PyExc_ValueError, "pairs must be a writable int32 buffer of at least %zd items",
-                     c->m.P + c->m.O * c->m.G);
-        return -1;
-    }
-    return 0;
-}
-
-static PyObject *checker_uncleared(Checker *c, PyObject *args) {
-    PyObject *qo, *po;
-    double margin;
-    if (!PyArg_ParseTuple(args, "OdO", &qo, &margin, &po) || parse_margin(margin)) return NULL;
-    Buf q = {{0}}, pairs = {{0}};
-    PyObject *out = NULL;
-    if (take_q(c, qo, &q) || take_codes(c, po, &pairs)) goto done;
-    SCRATCH(c);
-    out = PyLong_FromLong(uncleared(&c->m, q.v.buf, margin, margin, R, p, C, Gc, pairs.v.buf, c->lb, c->ub));
-done:
-    if (q.held) PyBuffer_Release(&q.v);
-    if (pairs.held) PyBuffer_Release(&pairs.v);
-    return out;
-}
-
 /* The verdict at `margin` on the n listed pairs' bounds: 1 all apart, -1 one closer, 0 neither. */
 static int level(const double *lb, const double *ub, int n, double margin) {
     int all = 1;
@@ -725,68 +484,235 @@ static int decide(const Model *m, const double *q, double margin, double base, d
     return 0; /* touching on the checking geometry: coal decides (on the meshes) */
 }
 
-static PyObject *checker_state(Checker *c, PyObject *args) {
-    PyObject *qo, *po;
-    double margin, base;
-    if (!PyArg_ParseTuple(args, "OddO", &qo, &margin, &base, &po) || parse_margin(margin) || parse_margin(base))
-        return NULL;
-    Buf q = {{0}}, pairs = {{0}};
-    PyObject *out = NULL;
-    if (take_q(c, qo, &q) || take_codes(c, po, &pairs)) goto done;
-    SCRATCH(c);
-    double certified;
-    long long checks;
-    int n;
-    if (decide(&c->m, q.v.buf, margin, base, R, p, C, Gc, pairs.v.buf, c->lb, c->ub, &certified, &checks, &n))
-        out = Py_BuildValue("(OdL)", Py_True, certified, checks);
-    else
-        out = Py_BuildValue("(OdL)", Py_False, 0.0, (long long)n);
-done:
-    if (q.held) PyBuffer_Release(&q.v);
-    if (pairs.held) PyBuffer_Release(&pairs.v);
-    return out;
+/* ------------------------------------------------------------------ the binding */
+template <typename T, typename Shape>
+using In = nb::ndarray<const T, Shape, nb::c_contig, nb::device::cpu>;
+template <typename T, typename Shape>
+using Out = nb::ndarray<T, Shape, nb::c_contig, nb::device::cpu>;
+using Rows = In<double, nb::ndim<2>>;
+using Vec = In<double, nb::ndim<1>>;
+using Ints = In<int, nb::ndim<1>>;
+using Codes = Out<int, nb::ndim<1>>;
+
+static void in_range(const int *x, size_t n, Py_ssize_t hi, const char *what) {
+    for (size_t i = 0; i < n; i++)
+        if (x[i] < 0 || x[i] >= hi)
+            throw nb::value_error(("Checker: " + std::string(what) + " holds " + std::to_string(x[i]) +
+                                   ", outside [0, " + std::to_string(hi) + ")").c_str());
 }
 
-/* GJK's verdict on one checked pair (by code) at q: 1 at least margin apart, -1 closer, 0
-   undecided (or a shape GJK does not model). For tests. */
-static PyObject *checker_verdict(Checker *c, PyObject *args) {
-    PyObject *qo;
-    int code;
-    double margin;
-    if (!PyArg_ParseTuple(args, "Oid", &qo, &code, &margin) || parse_margin(margin)) return NULL;
-    const Model *m = &c->m;
-    if (code < 0 || code >= m->P + m->O * m->G) {
-        PyErr_Format(PyExc_ValueError, "code must be in [0, %zd)", m->P + m->O * m->G);
-        return NULL;
+static void offsets_ok(const int *start, size_t n, Py_ssize_t total, const char *what) {
+    bool ok = start[0] == 0 && start[n] == total;
+    for (size_t i = 0; ok && i < n; i++) ok = start[i + 1] >= start[i];
+    if (!ok)
+        throw nb::value_error(
+            ("Checker: " + std::string(what) + " must rise from 0 to " + std::to_string(total)).c_str());
+}
+
+static void check_margin(double margin) {
+    if (!(margin >= 0.0 && margin < 1e3))
+        throw nb::value_error(("margin must be in [0, 1000) m, got " + std::to_string(margin)).c_str());
+}
+
+/* One scene's checker: the sphere model's arrays (held, so they outlive it), the obstacles,
+   and its scratch space. A Checker serves one thread at a time (armkit keeps one per thread). */
+class Checker {
+  public:
+    Checker(In<double, nb::shape<-1, 15>> joints, In<int, nb::shape<-1, 3>> jint, In<double, nb::shape<-1, 4>> spheres,
+            Ints sjoint, In<double, nb::shape<-1, 4>> coarse, Ints cjoint, In<int, nb::shape<-1, 2>> gpairs,
+            Ints pair_start, In<int, nb::shape<-1, 2>> spairs, Ints geo_start, Ints geo_spheres,
+            In<double, nb::shape<-1, 11>> shapes, In<double, nb::shape<-1, 3>> verts, Ints adj_start, Ints adj,
+            In<double, nb::shape<-1, 20>> obstacles)
+        : joints_(joints), jint_(jint), spheres_(spheres), sjoint_(sjoint), coarse_(coarse), cjoint_(cjoint),
+          gpairs_(gpairs), pair_start_(pair_start), spairs_(spairs), geo_start_(geo_start),
+          geo_spheres_(geo_spheres), shapes_(shapes), verts_(verts), adj_start_(adj_start), adj_(adj),
+          obstacles_(obstacles) {
+        Py_ssize_t nj = joints.shape(0), S = spheres.shape(0), G = coarse.shape(0), P = gpairs.shape(0),
+                   K = spairs.shape(0), E = geo_spheres.shape(0), V = verts.shape(0), A = adj.shape(0),
+                   O = obstacles.shape(0);
+        if ((Py_ssize_t)jint.shape(0) != nj || nj < 1 || nj > MAX_JOINTS || (Py_ssize_t)sjoint.shape(0) != S ||
+            (Py_ssize_t)cjoint.shape(0) != G || G > MAX_GEOMETRIES || (Py_ssize_t)pair_start.shape(0) != P + 1 ||
+            (Py_ssize_t)geo_start.shape(0) != G + 1 || (Py_ssize_t)shapes.shape(0) != G ||
+            (Py_ssize_t)adj_start.shape(0) != V + 1)
+            throw nb::value_error("Checker: the sphere model's arrays do not fit together");
+        Model *m = &m_;
+        m->joints = joints.data(), m->jint = jint.data(), m->spheres = spheres.data();
+        m->sjoint = sjoint.data(), m->coarse = coarse.data(), m->cjoint = cjoint.data();
+        m->gpairs = gpairs.data(), m->pair_start = pair_start.data(), m->spairs = spairs.data();
+        m->geo_start = geo_start.data(), m->geo_spheres = geo_spheres.data(), m->shapes = shapes.data();
+        m->verts = verts.data(), m->adj_start = adj_start.data(), m->adj = adj.data();
+        m->obstacles = obstacles.data();
+        m->nj = nj, m->S = S, m->G = G, m->P = P, m->O = O, m->V = V;
+        m->nq = chain_nq(m->jint, nj);
+        if (m->nq < 0) throw nb::python_error();
+        in_range(m->sjoint, S, nj, "sjoint");
+        in_range(m->cjoint, G, nj, "cjoint");
+        in_range(m->gpairs, 2 * P, G, "gpairs");
+        in_range(m->spairs, 2 * K, S, "spairs");
+        in_range(m->geo_spheres, E, S, "geo_spheres");
+        offsets_ok(m->pair_start, P, K, "pair_start");
+        offsets_ok(m->geo_start, G, E, "geo_start");
+        offsets_ok(m->adj_start, V, A, "adj_start");
+        for (Py_ssize_t g = 0; g < G; g++) check_shape(g);
+        codes_ = P + O * G;
+        work_.assign((size_t)(12 * nj + 3 * S + 3 * G + O + 1 + 2 * (codes_ + 1)), 0.0);
+        warm_.assign((size_t)(2 * codes_ + 1), 0); /* per pair, per side */
+        axis_start_.assign((size_t)(6 * G + 1), 0);
+        m->warm = warm_.data();
+        m->axis_start = axis_start_.data();
+        for (Py_ssize_t g = 0; g < G; g++) { /* each shape's farthest vertices along the axes */
+            const double *row = m->shapes + 11 * g;
+            if ((int)row[0] != SHAPE_POINTS) continue;
+            const double *pts = m->verts + 3 * (Py_ssize_t)row[1];
+            for (int d = 0; d < 6; d++) {
+                int axis = d / 2, best = 0;
+                double sign = d % 2 ? -1.0 : 1.0;
+                for (int i = 1; i < (int)row[2]; i++)
+                    if (sign * pts[3 * i + axis] > sign * pts[3 * best + axis]) best = i;
+                m->axis_start[6 * g + d] = best;
+            }
+        }
+        R_ = work_.data(), p_ = R_ + 9 * nj, C_ = p_ + 3 * nj, Gc_ = C_ + 3 * S;
+        m->reach = Gc_ + 3 * G;
+        lb_ = m->reach + O + 1;
+        ub_ = lb_ + codes_ + 1;
+        for (Py_ssize_t k = 0; k < O; k++) m->reach[k] = bounding_radius(m->obstacles + 20 * k);
     }
-    Buf q = {{0}};
-    if (take_q(c, qo, &q)) {
-        if (q.held) PyBuffer_Release(&q.v);
-        return NULL;
+
+    /* One byte per row of Q (N, nq): 1 where the spheres come closer than margin. */
+    nb::bytes candidates(Rows Q, double margin) {
+        check_margin(margin);
+        need_q(Q.shape(1), "Q must be (N, nq)");
+        size_t N = Q.shape(0);
+        std::vector<char> flags(N);
+        const double *q = Q.data();
+        {
+            nb::gil_scoped_release nogil; /* reads Q (held by the caller) and this Checker's scratch */
+            for (size_t i = 0; i < N; i++) flags[i] = (char)candidate(&m_, q + m_.nq * i, margin, R_, p_, C_, Gc_);
+        }
+        return nb::bytes(flags.data(), N);
     }
-    double *R = c->work, *p = R + 9 * m->nj;
-    chain_placements(m->joints, m->jint, m->nj, q.v.buf, R, p);
-    PyBuffer_Release(&q.v);
-    Shape sa, sb;
-    double frame[12];
-    int ok, verdict = 0;
-    if (code < m->P)
-        ok = robot_shape(m, m->gpairs[2 * code], R, p, &sa) && robot_shape(m, m->gpairs[2 * code + 1], R, p, &sb);
-    else
-        ok = robot_shape(m, (int)((code - m->P) % m->G), R, p, &sa) &&
-             obstacle_shape(m->obstacles + 20 * ((code - m->P) / m->G), frame, &sb);
-    if (ok) {
+
+    bool clear(Vec q, double margin) {
+        check_margin(margin);
+        return !candidate(&m_, one(q), margin, R_, p_, C_, Gc_);
+    }
+
+    int uncleared(Vec q, double margin, Codes pairs) {
+        check_margin(margin);
+        return ::uncleared(&m_, one(q), margin, margin, R_, p_, C_, Gc_, codes(pairs), lb_, ub_);
+    }
+
+    nb::tuple state(Vec q, double margin, double base, Codes pairs) {
+        check_margin(margin);
+        check_margin(base);
+        double certified;
+        long long checks;
+        int n;
+        if (decide(&m_, one(q), margin, base, R_, p_, C_, Gc_, codes(pairs), lb_, ub_, &certified, &checks, &n))
+            return nb::make_tuple(true, certified, checks);
+        return nb::make_tuple(false, 0.0, (long long)n);
+    }
+
+    int verdict(Vec q, int code, double margin) {
+        check_margin(margin);
+        const Model *m = &m_;
+        if (code < 0 || code >= codes_)
+            throw nb::value_error(("code must be in [0, " + std::to_string(codes_) + ")").c_str());
+        chain_placements(m->joints, m->jint, m->nj, one(q), R_, p_);
+        Shape sa, sb;
+        double frame[12];
+        int ok;
+        if (code < m->P)
+            ok = robot_shape(m, m->gpairs[2 * code], R_, p_, &sa) &&
+                 robot_shape(m, m->gpairs[2 * code + 1], R_, p_, &sb);
+        else
+            ok = robot_shape(m, (int)((code - m->P) % m->G), R_, p_, &sa) &&
+                 obstacle_shape(m->obstacles + 20 * ((code - m->P) / m->G), frame, &sb);
+        if (!ok) return 0;
         double u[3] = {sa.t[0] - sb.t[0], sa.t[1] - sb.t[1], sa.t[2] - sb.t[2]}, low, high;
         gjk_bounds(&sa, &sb, margin, margin, u, &low, &high);
-        verdict = verdict_at(low, high, margin);
+        return verdict_at(low, high, margin);
     }
-    return PyLong_FromLong(verdict);
-}
+
+    nb::object support(Vec q, int g, std::array<double, 3> u) {
+        if (g < 0 || g >= m_.G)
+            throw nb::value_error(("geometry must be in [0, " + std::to_string(m_.G) + ")").c_str());
+        chain_placements(m_.joints, m_.jint, m_.nj, one(q), R_, p_);
+        Shape s;
+        if (!robot_shape(&m_, g, R_, p_, &s)) return nb::none();
+        double x[3];
+        ::support(&s, u.data(), x);
+        return nb::make_tuple(x[0], x[1], x[2]);
+    }
+
+    nb::tuple segment(Vec a, Vec b, double moved, Vec rungs, double min_step, double left, double right,
+                      Out<double, nb::ndim<1>> qbuf, Codes pairs, nb::callable mesh);
+
+  private:
+    void check_shape(Py_ssize_t g) const { /* kind, first vertex, count, ... */
+        const Model *m = &m_;
+        const double *row = m->shapes + 11 * g;
+        int kind = (int)row[0];
+        if (row[0] != kind || kind < SHAPE_NONE || kind > SHAPE_CYLINDER ||
+            (kind == SHAPE_POINTS && !(row[1] >= 0 && row[2] >= 1 && row[1] + row[2] <= m->V &&
+                                       row[1] == (int)row[1] && row[2] == (int)row[2])))
+            throw nb::value_error(("Checker: shapes row " + std::to_string(g) +
+                                   ": a kind in [0, 3] and its vertices in verts").c_str());
+        if (kind != SHAPE_POINTS) return;
+        int first = (int)row[1], count = (int)row[2];
+        for (int e = m->adj_start[first]; e < m->adj_start[first + count]; e++)
+            if (m->adj[e] < 0 || m->adj[e] >= count)
+                throw nb::value_error(("Checker: adj: shape " + std::to_string(g) +
+                                       "'s neighbours must be among its vertices").c_str());
+        for (int i = first; count > 16 && i < first + count; i++) /* hill climbing needs its edges */
+            if (m->adj_start[i + 1] - m->adj_start[i] < 3)
+                throw nb::value_error(("Checker: adj: every vertex of shape " + std::to_string(g) +
+                                       " needs its hull edges").c_str());
+    }
+
+    void need_q(size_t n, const char *what) const {
+        if ((Py_ssize_t)n != m_.nq) throw nb::value_error((std::string(what) + ", nq = " + std::to_string(m_.nq)).c_str());
+    }
+
+    const double *one(const Vec &q) const {
+        need_q(q.shape(0), "q must be one configuration (nq,)");
+        return q.data();
+    }
+
+    int *codes(Codes &pairs) const {
+        if ((Py_ssize_t)pairs.shape(0) < codes_)
+            throw nb::value_error(
+                ("pairs must be a writable int32 array of at least " + std::to_string(codes_) + " items").c_str());
+        return pairs.data();
+    }
+
+    Model m_{};
+    /* the arrays the model points into, held */
+    In<double, nb::shape<-1, 15>> joints_;
+    In<int, nb::shape<-1, 3>> jint_;
+    In<double, nb::shape<-1, 4>> spheres_;
+    Ints sjoint_;
+    In<double, nb::shape<-1, 4>> coarse_;
+    Ints cjoint_;
+    In<int, nb::shape<-1, 2>> gpairs_;
+    Ints pair_start_;
+    In<int, nb::shape<-1, 2>> spairs_;
+    Ints geo_start_, geo_spheres_;
+    In<double, nb::shape<-1, 11>> shapes_;
+    In<double, nb::shape<-1, 3>> verts_;
+    Ints adj_start_, adj_;
+    In<double, nb::shape<-1, 20>> obstacles_;
+    Py_ssize_t codes_ = 0; /* P + O G: a code per checked pair */
+    std::vector<double> work_; /* R, p, C, Gc, reach, lb, ub */
+    std::vector<int> warm_, axis_start_;
+    double *R_ = nullptr, *p_ = nullptr, *C_ = nullptr, *Gc_ = nullptr, *lb_ = nullptr, *ub_ = nullptr;
+};
 
 /* motion._Tests.margin: the ladder's rung that certifies `need`, or a halving of the base. */
-static double ladder(const double *rungs, Py_ssize_t n_rungs, double need, double min_step) {
+static double ladder(const double *rungs, size_t n_rungs, double need, double min_step) {
     if (need >= rungs[0]) {
-        for (Py_ssize_t i = 0; i < n_rungs; i++)
+        for (size_t i = 0; i < n_rungs; i++)
             if (rungs[i] > need) return rungs[i];
         return rungs[n_rungs - 1];
     }
@@ -795,172 +721,80 @@ static double ladder(const double *rungs, Py_ssize_t n_rungs, double need, doubl
     return margin;
 }
 
-typedef struct {
+struct Interval {
     double lo, hi, left, right;
-} Interval;
+};
 
 /* motion.segment's bisection (breadth first), the spheres and GJK first at every state
    (decide) and the meshes through `mesh(margin, n) -> (certified margin, checks)`, which
    reads the state from `qbuf` and the codes of the n pairs left from `pairs`, only where
-   those do not decide. Returns (1, 0, count) when the
-   segment is certified free, (0, s, count) for a collision at s, (2, s, count) for a motion
-   still grazing below min_step at s. */
-static PyObject *checker_segment(Checker *c, PyObject *args) {
-    PyObject *ao, *bo, *ro, *qo, *po, *mesh;
-    double moved, min_step, left0, right0;
-    if (!PyArg_ParseTuple(args, "OOdOdddOOO", &ao, &bo, &moved, &ro, &min_step, &left0, &right0, &qo, &po,
-                          &mesh))
-        return NULL;
-    Buf a = {{0}}, b = {{0}}, r = {{0}}, qb = {{0}}, pairs = {{0}};
-    Py_ssize_t na, nb, n_rungs, nq_buf, nq = c->m.nq ? c->m.nq : 1;
-    PyObject *out = NULL;
-    Interval *queue = NULL;
-    if (take(ao, &a, "d", nq, &na, "a") || take(bo, &b, "d", nq, &nb, "b") ||
-        take(ro, &r, "d", 1, &n_rungs, "rungs") || take(qo, &qb, "d", nq, &nq_buf, "qbuf") ||
-        take_codes(c, po, &pairs))
-        goto done;
-    if (na != 1 || nb != 1 || nq_buf != 1 || n_rungs < 1 || qb.v.readonly || !PyCallable_Check(mesh) ||
-        !(moved >= 0.0) || !(min_step > 0.0)) {
-        PyErr_SetString(PyExc_ValueError, "segment: one configuration each, rungs, a writable qbuf, a callable");
-        goto done;
-    }
-    const double *qa = a.v.buf, *qbv = b.v.buf, *rungs = r.v.buf;
-    double *q = qb.v.buf, d[MAX_JOINTS];
-    for (Py_ssize_t i = 0; i < c->m.nq; i++) d[i] = qbv[i] - qa[i];
-    size_t cap = 256, head = 0, n = 1;
-    queue = malloc(cap * sizeof(Interval));
-    if (!queue) {
-        PyErr_NoMemory();
-        goto done;
-    }
-    queue[0] = (Interval){0.0, 1.0, left0, right0};
+   those do not decide. Returns (1, 0, count) when the segment is certified free, (0, s,
+   count) for a collision at s, (2, s, count) for a motion still grazing below min_step at s. */
+nb::tuple Checker::segment(Vec a, Vec b, double moved, Vec rungs_a, double min_step, double left0, double right0,
+                           Out<double, nb::ndim<1>> qbuf, Codes pairs, nb::callable mesh) {
+    const double *qa = one(a), *qb = one(b), *rungs = rungs_a.data();
+    size_t n_rungs = rungs_a.shape(0);
+    need_q(qbuf.shape(0), "qbuf must be one configuration (nq,)");
+    if (n_rungs < 1 || !(moved >= 0.0) || !(min_step > 0.0))
+        throw nb::value_error("segment: at least one rung, moved >= 0, min_step > 0");
+    int *codes_out = codes(pairs);
+    double *q = qbuf.data(), d[MAX_JOINTS];
+    for (Py_ssize_t i = 0; i < m_.nq; i++) d[i] = qb[i] - qa[i];
+    std::deque<Interval> queue{{0.0, 1.0, left0, right0}};
     long long count = 0;
-    SCRATCH(c);
-    while (n) {
-        Interval iv = queue[head];
-        head = (head + 1) % cap;
-        n--;
+    while (!queue.empty()) {
+        Interval iv = queue.front();
+        queue.pop_front();
         double m = (iv.hi - iv.lo) * moved;
         if (iv.left + iv.right > m) continue;
         double mid = 0.5 * (iv.lo + iv.hi);
-        for (Py_ssize_t i = 0; i < c->m.nq; i++) q[i] = qa[i] + mid * d[i];
+        for (Py_ssize_t i = 0; i < m_.nq; i++) q[i] = qa[i] + mid * d[i];
         double margin = ladder(rungs, n_rungs, 0.5 * m, min_step), certified;
         long long checks;
         int n_pairs;
-        if (!decide(&c->m, q, margin, rungs[0], R, p, C, Gc, pairs.v.buf, c->lb, c->ub, &certified, &checks,
-                    &n_pairs)) {
-            PyObject *res = PyObject_CallFunction(mesh, "di", margin, n_pairs);
-            if (!res) goto done;
-            int ok = PyArg_ParseTuple(res, "dL", &certified, &checks);
-            Py_DECREF(res);
-            if (!ok) goto done;
+        if (!decide(&m_, q, margin, rungs[0], R_, p_, C_, Gc_, codes_out, lb_, ub_, &certified, &checks, &n_pairs)) {
+            nb::tuple res = nb::cast<nb::tuple>(mesh(margin, n_pairs));
+            certified = nb::cast<double>(res[0]);
+            checks = nb::cast<long long>(res[1]);
         }
         count += checks;
-        if (certified < 0.0) {
-            out = Py_BuildValue("(idL)", 0, mid, count);
-            goto done;
-        }
-        if (certified == 0.0 && m < min_step) {
-            out = Py_BuildValue("(idL)", 2, mid, count);
-            goto done;
-        }
-        if (n + 2 > cap) { /* grow the ring, unrolled from head */
-            Interval *bigger = malloc(2 * cap * sizeof(Interval));
-            if (!bigger) {
-                PyErr_NoMemory();
-                goto done;
-            }
-            for (size_t k = 0; k < n; k++) bigger[k] = queue[(head + k) % cap];
-            free(queue);
-            queue = bigger;
-            cap *= 2;
-            head = 0;
-        }
-        queue[(head + n) % cap] = (Interval){iv.lo, mid, iv.left, certified};
-        n++;
-        queue[(head + n) % cap] = (Interval){mid, iv.hi, certified, iv.right};
-        n++;
+        if (certified < 0.0) return nb::make_tuple(0, mid, count);
+        if (certified == 0.0 && m < min_step) return nb::make_tuple(2, mid, count);
+        queue.push_back({iv.lo, mid, iv.left, certified});
+        queue.push_back({mid, iv.hi, certified, iv.right});
     }
-    out = Py_BuildValue("(idL)", 1, 0.0, count);
-done:
-    free(queue);
-    if (a.held) PyBuffer_Release(&a.v);
-    if (b.held) PyBuffer_Release(&b.v);
-    if (r.held) PyBuffer_Release(&r.v);
-    if (qb.held) PyBuffer_Release(&qb.v);
-    if (pairs.held) PyBuffer_Release(&pairs.v);
-    return out;
+    return nb::make_tuple(1, 0.0, count);
 }
 
-/* The support point of robot geometry g at q along world direction u (for tests). */
-static PyObject *checker_support(Checker *c, PyObject *args) {
-    PyObject *qo;
-    int g;
-    double u[3];
-    if (!PyArg_ParseTuple(args, "Oi(ddd)", &qo, &g, &u[0], &u[1], &u[2])) return NULL;
-    const Model *m = &c->m;
-    if (g < 0 || g >= m->G) {
-        PyErr_Format(PyExc_ValueError, "geometry must be in [0, %zd)", m->G);
-        return NULL;
-    }
-    Buf q = {{0}};
-    if (take_q(c, qo, &q)) {
-        if (q.held) PyBuffer_Release(&q.v);
-        return NULL;
-    }
-    double *R = c->work, *p = R + 9 * m->nj, x[3];
-    chain_placements(m->joints, m->jint, m->nj, q.v.buf, R, p);
-    PyBuffer_Release(&q.v);
-    Shape s;
-    if (!robot_shape(m, g, R, p, &s)) Py_RETURN_NONE;
-    support(&s, u, x);
-    return Py_BuildValue("(ddd)", x[0], x[1], x[2]);
-}
+}  // namespace
 
-static PyMethodDef checker_methods[] = {
-    {"support", (PyCFunction)checker_support, METH_VARARGS,
-     "support(q, g, u) -> the point of robot geometry g farthest along u at q (None: not modelled)"},
-    {"segment", (PyCFunction)checker_segment, METH_VARARGS,
-     "segment(a, b, moved, rungs, min_step, left, right, qbuf, pairs, mesh) -> (status, s, checks)"},
-    {"state", (PyCFunction)checker_state, METH_VARARGS,
-     "state(q, margin, base, pairs) -> (True, certified, checks), or (False, 0, n) for coal"},
-    {"verdict", (PyCFunction)checker_verdict, METH_VARARGS,
-     "verdict(q, code, margin) -> GJK's 1 (apart), -1 (closer) or 0 (undecided) on one pair"},
-    {"uncleared", (PyCFunction)checker_uncleared, METH_VARARGS,
-     "uncleared(q, margin, pairs) -> n: the codes of the n pairs the spheres and GJK leave, into pairs"},
-    {"candidates", (PyCFunction)checker_candidates, METH_VARARGS,
-     "candidates(Q, margin=0) -> bytearray: 1 where the spheres come closer than margin"},
-    {"clear", (PyCFunction)checker_clear, METH_VARARGS,
-     "clear(q, margin) -> bool: every checked sphere pair and obstacle at least margin apart"},
-    {NULL, NULL, 0, NULL},
-};
-
-static PyTypeObject CheckerType = {
-    PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "armkit._core.spheres.Checker",
-    .tp_doc = PyDoc_STR("Checker(joints, jint, spheres, sjoint, coarse, cjoint, gpairs, pair_start, "
-                        "spairs, geo_start, geo_spheres, obstacles): a sphere model with a scene"),
-    .tp_basicsize = sizeof(Checker),
-    .tp_flags = Py_TPFLAGS_DEFAULT,
-    .tp_new = PyType_GenericNew,
-    .tp_init = (initproc)checker_init,
-    .tp_dealloc = (destructor)checker_dealloc,
-    .tp_methods = checker_methods,
-};
-
-static struct PyModuleDef module = {
-    PyModuleDef_HEAD_INIT, "_spheres", "armkit.collision's sphere-model checks in C (optional).", -1, NULL,
-};
-
-PyObject *armkit_init_spheres(void) {
-    if (PyType_Ready(&CheckerType) < 0) return NULL;
-    PyObject *mod = PyModule_Create(&module);
-    if (!mod) return NULL;
-    Py_INCREF(&CheckerType);
-    if (PyModule_AddObject(mod, "Checker", (PyObject *)&CheckerType) < 0) {
-        Py_DECREF(&CheckerType);
-        Py_DECREF(mod);
-        return NULL;
-    }
-    return mod;
+void bind_spheres(nb::module_ m) {
+    m.doc() = "The sphere-model collision checks, with GJK on the pairs the spheres do not clear.";
+    nb::class_<Checker>(m, "Checker",
+                        "Checker(joints, jint, spheres, sjoint, coarse, cjoint, gpairs, pair_start, spairs, "
+                        "geo_start, geo_spheres, shapes, verts, adj_start, adj, obstacles): a sphere model with "
+                        "one scene's obstacles")
+        .def(nb::init<In<double, nb::shape<-1, 15>>, In<int, nb::shape<-1, 3>>, In<double, nb::shape<-1, 4>>, Ints,
+                      In<double, nb::shape<-1, 4>>, Ints, In<int, nb::shape<-1, 2>>, Ints, In<int, nb::shape<-1, 2>>,
+                      Ints, Ints, In<double, nb::shape<-1, 11>>, In<double, nb::shape<-1, 3>>, Ints, Ints,
+                      In<double, nb::shape<-1, 20>>>(),
+             "joints"_a.noconvert(), "jint"_a.noconvert(), "spheres"_a.noconvert(), "sjoint"_a.noconvert(),
+             "coarse"_a.noconvert(), "cjoint"_a.noconvert(), "gpairs"_a.noconvert(), "pair_start"_a.noconvert(),
+             "spairs"_a.noconvert(), "geo_start"_a.noconvert(), "geo_spheres"_a.noconvert(), "shapes"_a.noconvert(),
+             "verts"_a.noconvert(), "adj_start"_a.noconvert(), "adj"_a.noconvert(), "obstacles"_a.noconvert())
+        .def("candidates", &Checker::candidates, "Q"_a.noconvert(), "margin"_a = 0.0,
+             "candidates(Q, margin=0) -> bytes: 1 where the spheres come closer than margin")
+        .def("clear", &Checker::clear, "q"_a.noconvert(), "margin"_a,
+             "clear(q, margin) -> bool: every checked sphere pair and obstacle at least margin apart")
+        .def("uncleared", &Checker::uncleared, "q"_a.noconvert(), "margin"_a, "pairs"_a.noconvert(),
+             "uncleared(q, margin, pairs) -> n: the codes of the n pairs the spheres and GJK leave, into pairs")
+        .def("state", &Checker::state, "q"_a.noconvert(), "margin"_a, "base"_a, "pairs"_a.noconvert(),
+             "state(q, margin, base, pairs) -> (True, certified, checks), or (False, 0, n) for coal")
+        .def("verdict", &Checker::verdict, "q"_a.noconvert(), "code"_a, "margin"_a,
+             "verdict(q, code, margin) -> GJK's 1 (apart), -1 (closer) or 0 (undecided) on one pair")
+        .def("support", &Checker::support, "q"_a.noconvert(), "g"_a, "u"_a,
+             "support(q, g, u) -> the point of robot geometry g farthest along u at q (None: not modelled)")
+        .def("segment", &Checker::segment, "a"_a.noconvert(), "b"_a.noconvert(), "moved"_a, "rungs"_a.noconvert(),
+             "min_step"_a, "left"_a, "right"_a, "qbuf"_a.noconvert(), "pairs"_a.noconvert(), "mesh"_a,
+             "segment(a, b, moved, rungs, min_step, left, right, qbuf, pairs, mesh) -> (status, s, checks)");
 }

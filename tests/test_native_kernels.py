@@ -68,13 +68,13 @@ def test_an_edited_source_makes_the_import_refuse_and_say_what_to_run(tmp_path):
     """A copy of native/ with one file changed stands for an editable checkout after an edit."""
     changed = tmp_path / "native"
     shutil.copytree(ROOT / "native", changed)
-    (changed / "spheres.c").write_text((changed / "spheres.c").read_text() + "\n/* edit */\n")
+    (changed / "spheres.cpp").write_text((changed / "spheres.cpp").read_text() + "\n/* edit */\n")
     (changed / "new_kernel.cpp").write_text("// a file the core was not built from\n")
     os.utime(changed / "core.cpp")  # a new time, the same content: not stale
     assert native.stale_sources(native._CORE, ROOT / "native") == []
     assert native.stale_sources(native._CORE, changed) == [
         "native/new_kernel.cpp",
-        "native/spheres.c",
+        "native/spheres.cpp",
     ]
     script = textwrap.dedent(
         f"""
@@ -89,13 +89,13 @@ def test_an_edited_source_makes_the_import_refuse_and_say_what_to_run(tmp_path):
     )
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
     assert out.stdout.startswith("NativeBuildError"), out
-    assert "native/spheres.c" in out.stdout and "pip install -e ." in out.stdout
+    assert "native/spheres.cpp" in out.stdout and "pip install -e ." in out.stdout
     assert "ARMKIT_NO_NATIVE=1" in out.stdout
 
 
 @pytest.mark.slow
 def test_without_a_compiler_the_package_builds_without_its_core(tmp_path):
-    """What a machine with no C or C++ compiler gets: a wheel without armkit._core, and a
+    """What a machine with no C++ compiler gets: a wheel without armkit._core, and a
     warning that says what is missing (the build tools come with the [test] extra)."""
     pytest.importorskip("scikit_build_core")
     env = {**os.environ, "CC": "/bin/false", "CXX": "/bin/false"}
@@ -109,7 +109,7 @@ def test_without_a_compiler_the_package_builds_without_its_core(tmp_path):
         timeout=300,
     )
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
-    assert "no working C and C++ compiler" in out.stdout + out.stderr
+    assert "no working C++ compiler" in out.stdout + out.stderr
     (wheel,) = tmp_path.glob("armkit-*.whl")
     with zipfile.ZipFile(wheel) as zf:
         names = zf.namelist()

@@ -207,12 +207,12 @@ class Checks:
 
     @cached_property
     def sphere_checker(self) -> Any:
-        """The C kernel's sphere ``Checker`` for the scene, or None.
+        """The compiled kernel's sphere ``Checker`` for the scene, or None.
 
         Its ``clear(q, margin)`` is True where the spheres certify every checked pair
         ``margin`` [m] apart (then so is the geometry, which the spheres contain; False says
         nothing), ``uncleared`` lists the pairs neither they nor GJK certify (:mod:`.narrow`).
-        None when the C kernel is not compiled, or the scene holds parts the spheres do not
+        None when the compiled kernel is not compiled, or the scene holds parts the spheres do not
         model.
         """
         if not self.spheres_apply:

@@ -1,4 +1,4 @@
-r"""Convex hulls of nearly convex collision meshes: the shapes the C kernel's GJK runs on.
+r"""Convex hulls of nearly convex collision meshes: the shapes the compiled kernel's GJK runs on.
 
 GJK (:mod:`armkit.collision.narrow`) bounds the distance of two convex shapes from their
 support points; a triangle mesh is not convex, but many arms ship meshes that are (the

@@ -20,9 +20,9 @@ least :math:`\delta_a` and :math:`\delta_b` apart and the interval's bound is be
 apart" is one broad-phase collision check with coal's security margin :math:`\delta` (a pair
 counts as colliding when closer than the margin), about as cheap as a plain check; with the
 compiled sphere kernel, spheres that clear the margin certify it first (they contain the
-geometry), the pairs they do not clear go to GJK in C, and only those it leaves undecided to
+geometry), the pairs they do not clear go to compiled GJK, and only those it leaves undecided to
 coal (:mod:`armkit.collision.narrow`): one pass per state decides the whole ladder below when
-it can (``Checker.state``). The kernel also runs the bisection below (``native/spheres.c``'s
+it can (``Checker.state``). The kernel also runs the bisection below (``native/spheres.cpp``'s
 ``Checker.segment``, calling back the mesh checks), state for state as this module's Python
 loop does: the same verdicts, states and counts.
 
@@ -155,7 +155,7 @@ def segment(
             count += 1
             if t.exact(a + s * d):
                 return _collision(checks, a + s * d, s, count, pairs)
-    if t.native is not None:  # the same bisection in C, the spheres first at every state
+    if t.native is not None:  # the same compiled bisection, the spheres first at every state
         status, s, more = t.native(a, b, moved, *margins)
         count += more
         if status == 1:
@@ -220,15 +220,15 @@ class _Tests:
             margin *= 2.0
         self.exact = checks.hit_test()
         self.weights = np.where(checks.cm.km.prismatic, 1.0, checks.reach)
-        found = checks.pair_tests  # the C kernel (spheres, GJK), coal on the rest; or None
+        found = checks.pair_tests  # the compiled kernel (spheres, GJK), coal on the rest; or None
         # without the kernel: the broad phase at each margin
         self.by_margin = {} if found else {m: checks.hit_test(m) for m in self.rungs}
         self.state = self.pairs = None
-        self.native = None  # segment's bisection in C, when the sphere kernel is there
+        self.native = None  # segment's compiled bisection, when the sphere kernel is there
         if found is not None and self.exact is not None:
             checker, self.pairs = found
             self.state = checker.state  # the ladder on the spheres and GJK, where they decide
-            q = np.empty(checks.cm.km.nq)  # the C loop writes each state here for the meshes
+            q = np.empty(checks.cm.km.nq)  # the compiled loop writes each state here for the meshes
             rungs, codes = np.array(self.rungs), self.pairs.codes
 
             def mesh(margin: float, n: int) -> tuple[float, int]:

@@ -1,13 +1,13 @@
-r"""The narrow phase on the pairs the sphere model does not clear: GJK in C, then coal.
+r"""The narrow phase on the pairs the sphere model does not clear: compiled GJK, then coal.
 
 The spheres contain every collision geometry (:mod:`armkit.collision.spheres`), so a checked
 pair whose spheres are at least a margin apart is at least that far apart on the meshes too.
-Only the other pairs need a narrow phase. The C kernel runs GJK (Gilbert, Johnson and
+Only the other pairs need a narrow phase. The compiled kernel runs GJK (Gilbert, Johnson and
 Keerthi's distance algorithm) on them first, on the checking geometry itself (the hulls of
 nearly convex meshes, boxes, cylinders, the scene's primitives): it bounds each pair's distance
 from below (a separating direction) and from above (a pair of points), exactly whatever the
 iteration does, so "at least the margin apart" and "closer than the margin" are both decided
-where the bounds allow (``native/spheres.c``'s GJK section). What it leaves -- touching pairs, a
+where the bounds allow (``native/spheres.cpp``'s GJK section). What it leaves -- touching pairs, a
 distance within round-off of the margin, shapes it does not model (concave meshes,
 capsules, mesh obstacles) -- comes here: ``Checker.uncleared`` lists those pairs by their
 index in the scene checker's pairs (see :func:`armkit.collision.model._with_scene`), and

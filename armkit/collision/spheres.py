@@ -16,16 +16,16 @@ exact sphere-box, sphere-sphere and sphere-cylinder signed distances) and the sp
 geometry one by one only where its bounding sphere reaches something. The sphere model
 answers "free" finally and "collision" only as a candidate, to be confirmed on the meshes.
 
-The kernel runs in C when armkit was built with a compiler (``native/spheres.c``, float64),
-else in NumPy (one vectorised FK in float32, :func:`armkit.kinematics.batch.joint_placements`,
-radii grown by ``FLOAT32_SLACK`` to cover the rounding; the centres coordinate-major,
-(3, N, S), so that every operation runs along a long axis; several times slower, see
-benchmarks/RESULTS.md). With the C kernel the
-spheres are the broad phase of every check: ``in_collision``, ``in_collision_batch``, the
-planner's state test and the motion checks' margin tests (a state whose spheres clear the
-margin needs no mesh check; the pairs they do not clear go to GJK and coal,
-:mod:`armkit.collision.narrow`, so every answer is the meshes'). Without it they serve
-distances only (``robot.distance``, which never exceed the true ones).
+The kernel runs compiled when armkit was built with a compiler (``native/spheres.cpp``,
+float64), else in NumPy (one vectorised FK in float32,
+:func:`armkit.kinematics.batch.joint_placements`, radii grown by ``FLOAT32_SLACK`` to cover the
+rounding; the centres coordinate-major, (3, N, S), so that every operation runs along a long
+axis; several times slower, see benchmarks/RESULTS.md). With the compiled kernel the spheres are
+the broad phase of every check: ``in_collision``, ``in_collision_batch``, the planner's state
+test and the motion checks' margin tests (a state whose spheres clear the margin needs no mesh
+check; the pairs they do not clear go to GJK and coal, :mod:`armkit.collision.narrow`, so every
+answer is the meshes'). Without it they serve distances only (``robot.distance``, which never
+exceed the true ones).
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ from .hulls import robot_hulls
 from .meshes import mesh_arrays
 from .results import Distance
 
-_C = kernel("spheres")  # candidates() in C, when compiled
+_C = kernel("spheres")  # candidates(), compiled when built
 
 #: Surface sampling spacing [m] used for fitting, also the slack added to every radius (5 mm
 #: let the spheres certify 2-3 % more of the planner's margin tests than 1 cm did).
@@ -280,7 +280,7 @@ class SphereModel:
         return Distance(*best)
 
     def checker(self, key: object, obstacles: list) -> Any:
-        """The C kernel's ``Checker`` of this model with ``obstacles``, or None; one per key.
+        """The compiled kernel's ``Checker`` of this model with ``obstacles``, or None; one per key.
 
         ``key`` is the collision model's cached scene entry the obstacles came from (kept
         alive here, so that its ``id`` is not reused while the checker is cached). None when
@@ -306,9 +306,9 @@ class SphereModel:
         every NumPy operation runs along a long axis, each geometry's bounding sphere tested
         first (against the other geometries of its checked pairs and against each free
         obstacle ``(shape, size, T)``), and only the spheres of geometries whose bounding
-        sphere reaches something tested one by one. The C kernel (``native/spheres.c``) runs the
-        same test in float64 when compiled (this one, in float32 with grown radii, flags a
-        superset of its candidates).
+        sphere reaches something tested one by one. The compiled kernel
+        (``native/spheres.cpp``) runs the same test in float64 when built (this one, in float32
+        with grown radii, flags a superset of its candidates).
         """
         checker = self.checker(key if key is not None else obstacles, obstacles)
         if checker is not None and placements is None:
@@ -322,7 +322,7 @@ class SphereModel:
         return out
 
     def _c_model(self) -> tuple[np.ndarray, ...] | None:
-        """The model's arrays for ``native/spheres.c``'s Checker (see its header), or None; once."""
+        """The model's arrays for ``native/spheres.cpp``'s Checker (see its header), or None."""
         if "_c_pack" not in self.__dict__:
             self._c_pack = _pack_for_c(self)
         return self._c_pack
@@ -353,7 +353,7 @@ class SphereModel:
 
 
 def _pack_for_c(sm: SphereModel) -> tuple[np.ndarray, ...] | None:
-    """The sphere model as ``native/spheres.c`` reads it, or None for joints it does not model."""
+    """The sphere model as ``native/spheres.cpp`` reads it, or None for joints it does not model."""
     chain = chain_arrays(sm.cm.km)
     if chain is None:
         return None  # (joints of several coordinates, e.g. unbounded ones as cos/sin)
@@ -382,7 +382,7 @@ def _pack_for_c(sm: SphereModel) -> tuple[np.ndarray, ...] | None:
 def _convex_shapes(cm: Any) -> tuple[np.ndarray, ...]:
     """(shapes (G, 11), verts (V, 3), adj_start (V + 1,), adj): the robot's geometry for GJK.
 
-    Each geometry as ``native/spheres.c``'s GJK sees it, in its joint's frame: the vertices of its
+    Each geometry as ``native/spheres.cpp``'s GJK sees it, in its joint's frame: the vertices of its
     hull (:mod:`armkit.collision.hulls`; a nearly convex mesh is checked as its hull) with the
     hull's edges (vertex i's neighbours, as indices among the geometry's vertices, are
     ``adj[adj_start[i]:adj_start[i + 1]]``), or a box's corners; a sphere or cylinder by
@@ -433,13 +433,13 @@ def _convex_shapes(cm: Any) -> tuple[np.ndarray, ...]:
     return np.array(shapes).reshape(-1, 11), np.ascontiguousarray(V), adj_start, flat
 
 
-#: ``native/spheres.c``'s obstacle codes; a mesh is its bounding box for the spheres (and left to
+#: ``native/spheres.cpp``'s obstacle codes; a mesh is its bounding box for the spheres (and left to
 #: coal by GJK).
 _SHAPES = {"sphere": 0, "box": 1, "cylinder": 2, "mesh": 3}
 
 
 def _packed_obstacles(obstacles: list) -> np.ndarray:
-    """(O, 20) rows of shape code, size (3) and T_world_obstacle (16) for ``native/spheres.c``."""
+    """(O, 20) rows of shape code, size (3) and T_world_obstacle (16) for ``native/spheres.cpp``."""
     out = np.zeros((len(obstacles), 20))
     for row, (shape, size, T) in zip(out, obstacles, strict=True):
         row[0] = _SHAPES[shape]

@@ -35,7 +35,7 @@ from ..spatial import SE3
 from .copies import copies_within_limits
 from .result import AnalyticSolution
 
-_C = kernel("closedform")  # puma_rows and solve_rows in C, when compiled
+_C = kernel("closedform")  # puma_rows and solve_rows, compiled when built
 _TOL = 1e-9
 pi = math.pi
 _IDENTITY = SE3.identity()
@@ -414,8 +414,8 @@ class ThreeParallelSolver:
         floats. Rotations about the fixed
         axis h₅ of the fixed vectors x and y use precomputed Rodrigues terms
         ``rot(k, θ) v = cos θ (v - (k·v) k) + sin θ (k × v) + (k·v) k``, and subproblem 1
-        is ``atan2(k · (p × q), p · q - (k·p)(k·q))``. The C kernel (``native/closedform.cpp``) runs
-        the same steps when compiled; this is its reference.
+        is ``atan2(k · (p × q), p · q - (k·p)(k·q))``. The compiled kernel
+        (``native/closedform.cpp``) runs the same steps when built; this is its reference.
         """
         if _C is not None:
             return _C.ur_rows(self._packed, c_float64(M))

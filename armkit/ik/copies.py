@@ -20,7 +20,7 @@ from ..errors import InvalidInput
 from ..models.model import KinematicModel, as_model
 from ..spatial._math import TWO_PI
 
-_C = kernel("closedform")  # nearest_row in C, when compiled
+_C = kernel("closedform")  # nearest_row, compiled when built
 
 #: A solution this close outside a limit (round-off of the closed form) counts as on it.
 LIMIT_SLACK = 1e-12
@@ -65,7 +65,7 @@ def nearest_row(
 
     The same rule written on floats, for a closed form's handful of rows: about half the cost
     of the array version on eight rows of six joints, which matters on the hot path of
-    ``robot.ik``. The C kernel (``native/closedform.cpp``) runs it when compiled; this is its
+    ``robot.ik``. The compiled kernel (``native/closedform.cpp``) runs it when compiled; this is its
     reference. ``ref`` is a float64 array of the model's size.
     """
     if _C is not None:

@@ -29,8 +29,8 @@ _BANK_CANDIDATES = 128  # bank configurations nearest the target position, ranke
 _POSITION_WEIGHT = 1.3
 _ROT_WEIGHT = 0.1  # weight of orientation against position when picking restart seeds
 _BANK_SEED = 12345
-_C = kernel("bank")  # nearest() on a grid in C, when compiled
-_PER_CELL = 4  # bank configurations per grid cell, on average, for the C query
+_C = kernel("bank")  # nearest() on a grid, compiled when built
+_PER_CELL = 4  # bank configurations per grid cell, on average, for the compiled query
 
 
 class SeedBank:

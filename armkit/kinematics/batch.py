@@ -48,7 +48,7 @@ def _joint_axes(km: KinematicModel) -> list[tuple[str, np.ndarray]]:
 
 
 def chain_arrays(km: KinematicModel) -> tuple[np.ndarray, np.ndarray] | None:
-    """The model's joints as armkit's C kernels read them (``native/chain.h``), or None.
+    """The model's joints as armkit's compiled kernels read them (``native/chain.h``), or None.
 
     ``joints`` (nj, 15) float64: each joint placement's rotation (row-major) and translation
     and the joint's unit axis; ``jint`` (nj, 3) int32: parent, kind (0 revolute, 1

@@ -48,7 +48,7 @@ class KinematicModel:
         tool_frame_id: Pinocchio frame index of ``tool_frame`` (kept in step by its setter;
             a plain attribute, read on every FK call).
         cache: The model's one cache of derived constants, keyed ``"module.name"`` (with the
-            frame id or dtype where they depend on one): joint axes and the C kernels'
+            frame id or dtype where they depend on one): joint axes and the compiled kernels'
             arrays (:mod:`armkit.kinematics.batch`), joint-copy specs
             (:mod:`armkit.ik.copies`), closed-form solvers (:mod:`armkit.ik.analytic`), IK
             restart banks (:mod:`armkit.ik.seeds`). Each entry depends on the model alone,

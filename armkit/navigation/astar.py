@@ -21,7 +21,7 @@ from .._threads import serialized
 from .grid import MOVES, STEP, OccupancyGrid, as_grid, padded_cells, padded_free, padded_index
 from .path import NavPath, failure, from_cells
 
-_C = kernel("gridsearch")  # the same search in C, when compiled
+_C = kernel("gridsearch")  # the same search, compiled when built
 
 
 class AStarPlanner:
@@ -61,7 +61,7 @@ class AStarPlanner:
 
 
 def _search(free: Sequence[int], W: int, s: int, g: int) -> tuple[list[int] | None, int]:
-    """(flat cells from s to g, or None; cells expanded): the loop the C kernel runs too."""
+    """(flat cells from s to g, or None; cells expanded): the loop the compiled kernel runs too."""
     steps = [(dy * W + dx, dx, dy, c) for (dx, dy), c in zip(MOVES, STEP, strict=True)]
     r2m1 = math.sqrt(2.0) - 1.0
     cost = [math.inf] * len(free)

@@ -37,7 +37,7 @@ from .distance_transform import DistanceTransformPlanner
 from .grid import MOVES, STEP, OccupancyGrid, as_grid, padded_cells, padded_free, padded_index
 from .path import NavPath, failure, from_cells
 
-_C = kernel("gridsearch")  # _Core in C, when compiled
+_C = kernel("gridsearch")  # _Core, compiled when built
 INF = math.inf
 _R2M1 = math.sqrt(2.0) - 1.0
 #: Decimals a key's first component is rounded to. The same sum of steps added in another order
@@ -212,7 +212,7 @@ class DStarLitePlanner:
 
 
 class _Core:
-    """D* Lite's state and ComputeShortestPath on a padded grid (the C kernel's reference).
+    """D* Lite's state and ComputeShortestPath on a padded grid (the compiled kernel's reference).
 
     ``g`` and ``rhs`` per flat cell, the key of every queued cell, and the queue, which
     persists between replans. ``free`` is the planner's bytearray, shared: the cells its

@@ -1,6 +1,6 @@
 """A goal that coal's GJK calls free on the hand's convex hull although the hand's mesh passes
 through a cylinder (coal 3.0.3, from the initial direction it starts with): armkit must say
-"in collision", on every path (the C kernel's and coal's broad phase), and refuse to plan to it.
+"in collision", on every path (the compiled kernel's and coal's broad phase), and refuse to plan to it.
 
 The scene and configuration are a table-pick problem of benchmarks/planning.py's generator
 (an IK grasp goal): the cylinder ``obj1`` enters the hand's palm through a face, with no hull
@@ -82,7 +82,8 @@ def test_the_hand_mesh_really_passes_through_the_cylinder(robot):
 def test_every_check_calls_the_goal_in_collision(robot):
     cm = robot.collision
     scene = Scene.from_dict(SCENE)
-    assert cm.in_collision(GOAL, scene=scene)  # first, on a fresh checker (the C kernel's path)
+    # first, on a fresh checker (the compiled kernel's path)
+    assert cm.in_collision(GOAL, scene=scene)
     assert ("panda_hand", "obj1") in cm.collisions(GOAL, scene=scene)
     assert cm.in_collision_batch(np.array([GOAL]), scene=scene).tolist() == [True]
     assert not cm.checks(scene).free(np.array(GOAL))

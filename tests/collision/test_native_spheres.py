@@ -1,8 +1,8 @@
-"""The C sphere-model check (native/spheres.c) against an independent brute force.
+"""The compiled sphere-model check (native/spheres.cpp) against an independent brute force.
 
 The brute force here places every sphere with Pinocchio's own forward kinematics and tests
 every checked sphere pair and every sphere against every obstacle, in float64, with no
-bounding-sphere shortcut. The C kernel must flag exactly the configurations it flags (but for
+bounding-sphere shortcut. The compiled kernel must flag exactly the configurations it flags (but for
 configurations within 1e-9 m of touching), and the NumPy float32 kernel, whose radii are grown
 by FLOAT32_SLACK, a superset of them.
 """
@@ -17,7 +17,8 @@ from armkit._native import kernel
 
 C = kernel("spheres")
 pytestmark = pytest.mark.skipif(
-    C is None, reason="the C sphere check is not in use (not compiled, or ARMKIT_NO_NATIVE is set)"
+    C is None,
+    reason="the compiled sphere check is not in use (not compiled, or ARMKIT_NO_NATIVE is set)",
 )
 
 
@@ -101,14 +102,26 @@ def test_the_kernel_refuses_arrays_that_do_not_fit():
     bad[3] = np.full_like(packed[3], 99)  # a sphere on a joint that does not exist
     with pytest.raises(ValueError, match="sjoint"):
         C.Checker(*bad, np.zeros((0, 20)))
-    with pytest.raises(ValueError, match="obstacles"):
+    # dtype, shape, layout and writability are the binding's (a TypeError, never a copy) ...
+    with pytest.raises(TypeError, match="obstacles"):
         C.Checker(*packed, np.zeros((1, 7)))
-    with pytest.raises(ValueError, match="float64"):
+    with pytest.raises(TypeError, match="float64"):
         checker.candidates(Q.astype(np.float32))
+    with pytest.raises(TypeError):
+        checker.candidates(np.zeros((2, 2 * robot.nq))[:, ::2])  # not C-contiguous
+    with pytest.raises(TypeError):
+        checker.clear(Q, 0.0)  # two configurations where one is asked for
+    codes = np.zeros(64, dtype=np.int32)
+    codes.flags.writeable = False
+    with pytest.raises(TypeError):
+        checker.uncleared(Q[0], 0.0, codes)  # an output that cannot be written
+    # ... sizes and values the code's (a ValueError)
     with pytest.raises(ValueError, match="margin"):
         checker.clear(Q[0], -1.0)
     with pytest.raises(ValueError, match="one configuration"):
-        checker.clear(Q, 0.0)
+        checker.clear(np.zeros(robot.nq + 1), 0.0)
+    with pytest.raises(ValueError, match="nq"):
+        checker.candidates(np.zeros((2, robot.nq + 1)))
 
 
 def test_sphere_clearance_certifies_the_margin_on_the_meshes():

@@ -14,7 +14,8 @@ from armkit.ik.seeds import _BANK_CANDIDATES, _ROT_WEIGHT, SeedBank
 
 C = kernel("bank")
 pytestmark = pytest.mark.skipif(
-    C is None, reason="the C bank query is not in use (not compiled, or ARMKIT_NO_NATIVE is set)"
+    C is None,
+    reason="the compiled bank query is not in use (not compiled, or ARMKIT_NO_NATIVE is set)",
 )
 
 

@@ -1,7 +1,7 @@
 """The C closed forms (native/closedform.cpp) against their Python reference functions.
 
 Both transcribe the same steps: the same solutions, by name and in order, equal to round-off
-(the C kernel rounds its 3x3 and 4x4 products and hypot differently from NumPy and Python,
+(the compiled kernel rounds its 3x3 and 4x4 products and hypot differently from NumPy and Python,
 and the closed forms amplify it near their singularities), and the
 same nearest copy inside the limits. Poses are random, with the singular and unreachable
 cases among them; the Puma-type arm also with a base and a tool transform.
@@ -20,7 +20,8 @@ from tests.ik.test_closed_form_limits import CASES, with_limits
 
 C = kernel("closedform")
 pytestmark = pytest.mark.skipif(
-    C is None, reason="the C closed forms are not in use (not compiled, or ARMKIT_NO_NATIVE is set)"
+    C is None,
+    reason="the compiled closed forms are not in use (not compiled, or ARMKIT_NO_NATIVE is set)",
 )
 
 

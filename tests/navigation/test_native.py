@@ -16,7 +16,7 @@ from armkit.navigation import AStarPlanner, DStarLitePlanner, OccupancyGrid
 C = kernel("gridsearch")
 needs_kernel = pytest.mark.skipif(
     C is None,
-    reason="the C grid searches are not in use (not compiled, or ARMKIT_NO_NATIVE is set)",
+    reason="the compiled grid searches are not in use (not compiled, or ARMKIT_NO_NATIVE is set)",
 )
 
 
