@@ -14,7 +14,7 @@
  *   Checker(joints, jint, spheres, sjoint, coarse, cjoint, gpairs, pair_start, spairs,
  *           geo_start, geo_spheres, shapes, verts, adj_start, adj, obstacles)
  *                                                  the model with one scene's obstacles
- *   .candidates(Q, margin=0) -> bytearray (N)     one byte per configuration, 1: a candidate
+ *   .candidates(Q, margin=0) -> (N,) bool          per configuration, True: a candidate
  *   .clear(q, margin) -> bool                      q's spheres at least margin from all
  *   .uncleared(q, margin, pairs) -> n              the n checked pairs neither the spheres nor
  *                                                  GJK find at least margin apart, their codes
@@ -579,18 +579,19 @@ class Checker {
         for (Py_ssize_t k = 0; k < O; k++) m->reach[k] = bounding_radius(m->obstacles + 20 * k);
     }
 
-    /* One byte per row of Q (N, nq): 1 where the spheres come closer than margin. */
-    nb::bytes candidates(Rows Q, double margin) {
+    /* (N,) bool, a row of Q (N, nq) each: true where the spheres come closer than margin. */
+    nb::ndarray<nb::numpy, bool, nb::ndim<1>> candidates(Rows Q, double margin) {
         check_margin(margin);
         need_q(Q.shape(1), "Q must be (N, nq)");
         size_t N = Q.shape(0);
-        std::vector<char> flags(N);
+        bool *flags = new bool[N ? N : 1];
+        nb::capsule owner(flags, [](void *p) noexcept { delete[] static_cast<bool *>(p); });
         const double *q = Q.data();
         {
             nb::gil_scoped_release nogil; /* reads Q (held by the caller) and this Checker's scratch */
-            for (size_t i = 0; i < N; i++) flags[i] = (char)candidate(&m_, q + m_.nq * i, margin, R_, p_, C_, Gc_);
+            for (size_t i = 0; i < N; i++) flags[i] = candidate(&m_, q + m_.nq * i, margin, R_, p_, C_, Gc_) != 0;
         }
-        return nb::bytes(flags.data(), N);
+        return nb::ndarray<nb::numpy, bool, nb::ndim<1>>(flags, {N}, owner);
     }
 
     bool clear(Vec q, double margin) {
@@ -783,7 +784,7 @@ void bind_spheres(nb::module_ m) {
              "spairs"_a.noconvert(), "geo_start"_a.noconvert(), "geo_spheres"_a.noconvert(), "shapes"_a.noconvert(),
              "verts"_a.noconvert(), "adj_start"_a.noconvert(), "adj"_a.noconvert(), "obstacles"_a.noconvert())
         .def("candidates", &Checker::candidates, "Q"_a.noconvert(), "margin"_a = 0.0,
-             "candidates(Q, margin=0) -> bytes: 1 where the spheres come closer than margin")
+             "candidates(Q, margin=0) -> (N,) bool: True where the spheres come closer than margin")
         .def("clear", &Checker::clear, "q"_a.noconvert(), "margin"_a,
              "clear(q, margin) -> bool: every checked sphere pair and obstacle at least margin apart")
         .def("uncleared", &Checker::uncleared, "q"_a.noconvert(), "margin"_a, "pairs"_a.noconvert(),

@@ -340,7 +340,7 @@ class CollisionModel:
                 out[i] = hit(Qv[i])
             return out
         # states the spheres clear are free: only the others go to the meshes
-        for k in np.flatnonzero(np.frombuffer(checker.candidates(c_float64(Qv)), dtype=bool)):
+        for k in np.flatnonzero(checker.candidates(c_float64(Qv))):
             out[k] = narrowed(Qv[k])
         return out
 

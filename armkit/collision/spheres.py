@@ -312,8 +312,7 @@ class SphereModel:
         """
         checker = self.checker(key if key is not None else obstacles, obstacles)
         if checker is not None and placements is None:
-            flags = checker.candidates(c_float64(Q))
-            return np.frombuffer(flags, dtype=bool)
+            return checker.candidates(c_float64(Q))
 
         out = np.zeros(len(Q), dtype=bool)
         for k in range(0, len(Q), CHUNK):  # chunks that stay in the cache
