@@ -212,7 +212,7 @@ class Checks:
         Its ``clear(q, margin)`` is True where the spheres certify every checked pair
         ``margin`` [m] apart (then so is the geometry, which the spheres contain; False says
         nothing), ``uncleared`` lists the pairs neither they nor GJK certify (:mod:`.narrow`).
-        None when the compiled kernel is not compiled, or the scene holds parts the spheres do not
+        None when the kernel is not compiled, or the scene holds parts the spheres do not
         model.
         """
         if not self.spheres_apply:

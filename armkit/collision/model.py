@@ -11,7 +11,7 @@ bodies, minus bodies joined by one joint (adjacent links always touch at the joi
 pairs an SRDF disables (example-robot-data ships one for the Panda, UR and other arms), minus
 the pairs :meth:`CollisionModel.disable_pairs_by_sampling` finds always or never colliding.
 
-Checks run, when the compiled kernels are compiled, on the sphere model and GJK first (their "apart"
+Checks run, when the kernels are compiled, on the sphere model and GJK first (their "apart"
 is certified: :mod:`armkit.collision.narrow`), and coal's narrow phase on the meshes decides
 the pairs they leave; without the kernels (or with held parts), through coal's broad phase on
 the meshes. Every answer is the meshes'. coal never decides on the convex hulls of the
