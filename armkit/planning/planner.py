@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import itertools
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -92,6 +92,10 @@ class PlanResult:
         planner: The planner's name.
         retimed: True if the blended trajectory collided and was re-timed to stop at every
             waypoint.
+        phases: Wall time [s] of each part of the call that ran, in order: "setup"
+            (validation, the start's check, the scene's collision structures), "goals" (the
+            goal's IK and checks), "search" (the straight segment, then OMPL), "shortcut"
+            and "timing". Their sum is at most ``planning_time``.
     """
 
     success: bool
@@ -102,6 +106,7 @@ class PlanResult:
     checks: int
     planner: str
     retimed: bool = False
+    phases: dict[str, float] = field(default_factory=dict)
 
 
 def _goal_states(
@@ -199,17 +204,22 @@ def plan(
     empty = np.zeros((0, robot.nq))
     hit = cm.collisions(qs, scene=scene)
 
+    laps = _Laps(t_call)
+
     def since() -> float:
         return time.perf_counter() - t_call
 
     if hit or not robot.within_limits(qs):
         why = f"start in collision: {hit[0]}" if hit else "start outside the joint limits"
-        return PlanResult(False, why, empty, None, since(), 1, planner)
+        phases = laps("setup")
+        return PlanResult(False, why, empty, None, since(), 1, planner, phases=phases)
     prepare(checker, resolution)  # the scene's collision structures, once per scene
+    laps("setup")
     goals = _goal_states(robot, goal, scene, gen, deadline)
     free_goals = [
         g for g in goals if robot.within_limits(g) and not cm.in_collision(g, scene=scene)
     ]
+    laps("goals")
     if not free_goals:
         if goals:
             pair = cm.collisions(goals[0], scene=scene)
@@ -218,21 +228,39 @@ def plan(
             why = f"timeout: no goal configuration found in {budget:g} s"
         else:
             why = "no valid goal: no collision-free IK solution of the target pose"
-        return PlanResult(False, why, empty, None, since(), 1 + len(goals), planner)
+        return PlanResult(
+            False, why, empty, None, since(), 1 + len(goals), planner, phases=laps.times
+        )
     path, checks, solved = _search(
         robot, checker, qs, free_goals, planner.lower(), deadline, gen, resolution
     )
+    laps("search")
     if not solved:
-        return PlanResult(
-            False, f"timeout: no plan in {budget:g} s", empty, None, since(), checks, planner
-        )
+        why = f"timeout: no plan in {budget:g} s"
+        return PlanResult(False, why, empty, None, since(), checks, planner, phases=laps.times)
     if simplify:
         path, more = _shortcut(checker, path, resolution, gen, deadline)
         checks += more
+        laps("shortcut")
     traj, retimed = _timed(
         robot, checker, path, resolution, max_velocity, max_acceleration, max_jerk
     )
-    return PlanResult(True, "planned", path, traj, since(), checks, planner, retimed)
+    phases = laps("timing")
+    return PlanResult(True, "planned", path, traj, since(), checks, planner, retimed, phases)
+
+
+class _Laps:
+    """The wall time [s] of each part of a call, by name, in order (:attr:`PlanResult.phases`)."""
+
+    def __init__(self, t0: float):
+        self.t = t0
+        self.times: dict[str, float] = {}
+
+    def __call__(self, name: str) -> dict[str, float]:
+        """End the part ``name`` now; returns the times so far."""
+        now = time.perf_counter()
+        self.times[name], self.t = now - self.t, now
+        return self.times
 
 
 def _search(robot, checker, qs, goals, name, deadline, gen, resolution):

@@ -1,5 +1,7 @@
 """Planning: paths and trajectories re-checked independently, reproducible, honest failures."""
 
+import time
+
 import numpy as np
 import pytest
 
@@ -164,3 +166,21 @@ def test_the_timeout_covers_the_whole_search(timeout):
     res, elapsed = _timed_plan(ROBOT, q0, np.array([1.5, 0.0]), cage, rng=1, timeout=timeout)
     assert not res.success and res.reason.startswith("timeout")
     assert elapsed <= timeout + 0.05
+
+
+def test_the_phases_are_the_parts_of_the_call_in_order():
+    """The parts that ran, in order, each measured, together no longer than the whole call."""
+    scene = obstacle_scene()
+    t0 = time.perf_counter()
+    res = plan(ROBOT, START, GOAL, scene=scene, rng=3, timeout=2.0)
+    wall = time.perf_counter() - t0
+    assert list(res.phases) == ["setup", "goals", "search", "shortcut", "timing"]
+    assert all(t >= 0.0 for t in res.phases.values())
+    assert sum(res.phases.values()) <= res.planning_time <= wall
+    blocked = Scene()
+    blocked.add_sphere("on the start", 0.3, SE3.Trans(*ROBOT.fk(START).translation))
+    failed = plan(ROBOT, START, GOAL, scene=blocked, rng=3, timeout=2.0)
+    assert not failed.success and list(failed.phases) == ["setup"]
+    assert failed.phases["setup"] <= failed.planning_time
+    raw = plan(ROBOT, START, GOAL, scene=scene, rng=3, timeout=2.0, simplify=False)
+    assert list(raw.phases) == ["setup", "goals", "search", "timing"]
