@@ -1,6 +1,9 @@
-"""Collision checking and planning benchmark (issue 13).
+"""Planning on generated MotionBenchMaker-style problems, and the collision checks (issue 13).
 
-Run: python benchmarks/planning.py [N] [FAMILY ...]   (default: 100 problems per family, all five)
+The planning benchmark is benchmarks/planning.py, on the published problems; these seeded,
+generated ones are extra cases.
+
+Run: python benchmarks/generated.py [N] [FAMILY ...]   (default: 100 problems per family, all five)
 
 Protocol (fixed; printed with the results):
   * Robot: Robot.load("panda") with its collision model (SRDF-pruned pairs).
@@ -9,7 +12,7 @@ Protocol (fixed; printed with the results):
     function of (family, k); start at the ready configuration, a collision-free joint goal.
   * Check rows (on the first bookshelf scene): mean wall time of one mesh check (coal's
     broad phase and narrow phase on the meshes: the collision model's exact test) and of
-    robot.in_collision(q) (the sphere broad phase first when the compiled kernels are compiled)
+    robot.in_collision(q) (the sphere broad phase first when the kernels are compiled)
     over 2000 random configurations inside the limits (default_rng(0)), self only and with
     the scene; the sphere model's cost per configuration in batches of 1000.
   * armkit: armkit.planning.plan(robot, start, goal, scene, rng=k, timeout=2.0), RRT-Connect,
@@ -34,13 +37,12 @@ Targets (issue 13): success >= 99.5 %, median <= 5 ms, mean <= 25 ms per plan; a
 
 from __future__ import annotations
 
-import itertools
 import sys
 import time
 
 import numpy as np
-import pinocchio as pin
 from mbm import FAMILIES, problems
+from planning import ompl_baseline, unsafe
 
 from armkit import Robot, Scene
 from armkit._native import compiled
@@ -83,65 +85,6 @@ def check_rows(robot: Robot, scene: Scene) -> None:
         f"{self_us:.1f} us, with the scene {scene_us:.1f} us"
     )
     print(f"sphere model: {sphere_us:.2f} us per configuration in batches of 1000")
-
-
-def unsafe(robot: Robot, scene: Scene, Q: np.ndarray, step: float = 0.002) -> bool:
-    """Any state in collision along the polyline Q, re-checked with plain Pinocchio."""
-    geom, gdata, _ = robot.collision.checks(scene).geometry
-    model = robot.model.model
-    mdata = model.createData()
-    for a, b in itertools.pairwise(Q):
-        n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
-        for s in np.linspace(0.0, 1.0, n + 1):
-            if pin.computeCollisions(model, mdata, geom, gdata, a + s * (b - a), True):
-                return True
-    return False
-
-
-def ompl_baseline(robot: Robot, scene: Scene, qa, qb, seed: int, timeout: float) -> tuple:
-    from ompl import base as ob
-    from ompl import geometric as og
-    from ompl import util as ou
-
-    ou.setLogLevel(ou.LogLevel.LOG_NONE)
-    ou.RNG.setSeed(seed + 1)
-    n = robot.nq
-    geom, gdata, _ = robot.collision.checks(scene).geometry
-    model, mdata = robot.model.model, robot.model.model.createData()
-    space = ob.RealVectorStateSpace(n)
-    bounds = ob.RealVectorBounds(n)
-    for i in range(n):
-        bounds.setLow(i, float(robot.qlim[0][i]))
-        bounds.setHigh(i, float(robot.qlim[1][i]))
-    space.setBounds(bounds)
-    ss = og.SimpleSetup(space)
-    count = [0]
-
-    def valid(s) -> bool:
-        count[0] += 1
-        q = np.array([s[i] for i in range(n)])
-        return not pin.computeCollisions(model, mdata, geom, gdata, q, True)
-
-    ss.setStateValidityChecker(valid)
-    ss.getSpaceInformation().setStateValidityCheckingResolution(0.005)
-    start, goal = space.allocState(), space.allocState()
-    for i in range(n):
-        start[i], goal[i] = float(qa[i]), float(qb[i])
-    ss.setStartAndGoalStates(start, goal)
-    ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
-    t0 = time.perf_counter()
-    ss.solve(timeout)
-    solved = bool(ss.haveExactSolutionPath())
-    path = np.zeros((0, n))
-    if solved:
-        ss.simplifySolution()
-        sol = ss.getSolutionPath()
-        path = np.array(
-            [[sol.getState(k)[i] for i in range(n)] for k in range(sol.getStateCount())]
-        )
-    elapsed = time.perf_counter() - t0
-    ss.clear()
-    return solved, elapsed, count[0], path
 
 
 def row(name: str, times, ok, lengths, checks) -> str:

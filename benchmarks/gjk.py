@@ -12,7 +12,7 @@ Two Panda robots in one process, alternated problem by problem with the same see
     meshes already take.
 Everything else (spheres, planner, shortcutting, timing) is the same. Each plan is a whole
 plan() call; every path and trajectory is re-checked on the meshes at 0.01 rad.
-"published": benchmarks/published.py's problems and protocol (../shared/data); "generated":
+"published": benchmarks/published.py's problems (as benchmarks/planning.py) (../shared/data); "generated":
 benchmarks/mbm.py's seeded problems.
 """
 
