@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 import threading
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -42,6 +43,7 @@ from .motion import MotionCheck, check_motion
 from .results import Distance
 from .scene import Scene, SceneObject
 from .spheres import SphereModel, obstacles
+from .srdf import disabled_pairs, write_disabled
 
 
 @dataclass(frozen=True)
@@ -109,7 +111,8 @@ class CollisionModel:
         self.srdf = srdf
         self.cache: dict[str, Any] = {}
         self.sampled: PairsRemoved | None = None
-        disabled = _srdf_disabled(srdf) if srdf else set()
+        disabled = disabled_pairs(srdf) if srdf else set()
+        self._srdf_disabled = disabled
         pairs = [
             (i, j) for i, j in pairs if frozenset((self._link[i], self._link[j])) not in disabled
         ]
@@ -189,6 +192,40 @@ class CollisionModel:
 
         self.sampled = PairsRemoved(names(always_), names(never), int(n), len(keep))
         return self.sampled
+
+    def write_srdf(self, path: str | Path) -> Path:
+        """Write the link pairs this model does not check as an SRDF that MoveIt reads.
+
+        One ``<disable_collisions link1= link2= reason=>`` element per pair of links with
+        collision geometry none of whose geometry pairs is checked, with MoveIt's reason:
+        "Adjacent" (joined by one joint), "User" (disabled by the SRDF the model was built
+        with), "Always" or "Never" (removed by :meth:`disable_pairs_by_sampling`). A link pair
+        only some of whose geometry pairs are checked stays checked (an SRDF names links). A
+        model built with the written file (``CollisionModel(km, srdf=path)``) checks the same
+        link pairs. Returns the path.
+
+        Raises:
+            ModelError: The file cannot be written.
+        """
+        model, links = self.km.model, self._link
+        checked = {frozenset(p) for p in self.pairs}
+        sampled = self.sampled
+        always = {frozenset(p) for p in sampled.always} if sampled else set()
+        reasons: dict[frozenset[str], str] = {}
+        for i in range(len(links)):
+            for j in range(i + 1, len(links)):
+                key = frozenset((links[i], links[j]))
+                if len(key) < 2 or key in checked:
+                    continue
+                if _adjacent(model, self._joint[i], self._joint[j]):
+                    reasons[key] = "Adjacent"
+                elif key in self._srdf_disabled:
+                    reasons.setdefault(key, "User")
+                else:
+                    reasons.setdefault(key, "Always" if key in always else "Never")
+        order = {name: k for k, name in enumerate(dict.fromkeys(links))}
+        rows = sorted((sorted(k, key=order.__getitem__), r) for k, r in reasons.items())
+        return write_disabled(path, self.km.name, [(a, b, r) for (a, b), r in rows])
 
     # ----------------------------------------------------------------- queries
     def _pair_hits(self, q: np.ndarray) -> np.ndarray:
@@ -426,24 +463,6 @@ class _Checker:
 def _adjacent(model: Any, a: int, b: int) -> bool:
     """Bodies on the same joint, or joined by one joint (parent and child)."""
     return a == b or model.parents[a] == b or model.parents[b] == a
-
-
-def _srdf_disabled(path: str) -> set[frozenset[str]]:
-    """The link pairs of an SRDF's ``<disable_collisions link1= link2=>`` elements.
-
-    Raises:
-        ModelError: The file cannot be read or parsed.
-    """
-    import xml.etree.ElementTree as ET
-
-    try:
-        root = ET.parse(path).getroot()
-    except (OSError, ET.ParseError) as e:
-        raise ModelError(f"cannot read the SRDF {path!r}: {e}") from e
-    return {
-        frozenset((el.get("link1", ""), el.get("link2", "")))
-        for el in root.iter("disable_collisions")
-    }
 
 
 def _coal_shape(obj: SceneObject) -> Any:

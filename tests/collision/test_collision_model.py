@@ -21,6 +21,39 @@ def adjacent_links(robot):
     }
 
 
+def rigidly_adjacent_links(robot):
+    """Link pairs that move together or across one movable joint, from the URDF text.
+
+    MoveIt's "Adjacent": links joined by fixed joints form one rigid body; two links are
+    adjacent if they are on one rigid body or on two joined by one movable joint.
+    """
+    root = ET.fromstring(robot.urdf)
+    body = {link.get("name"): link.get("name") for link in root.iter("link")}
+
+    def find(x):
+        while body[x] != x:
+            x = body[x]
+        return x
+
+    movable = []
+    for j in root.iter("joint"):
+        if j.find("parent") is None:
+            continue
+        a, b = j.find("parent").get("link"), j.find("child").get("link")
+        if j.get("type") == "fixed":
+            body[find(b)] = find(a)
+        else:
+            movable.append((a, b))
+    joined = {frozenset((find(a), find(b))) for a, b in movable}
+    names = list(body)
+    return {
+        frozenset((x, y))
+        for x in names
+        for y in names
+        if x != y and (find(x) == find(y) or frozenset((find(x), find(y))) in joined)
+    }
+
+
 @pytest.mark.erd
 def test_panda_pairs_honour_the_srdf_and_skip_adjacent_links():
     robot = Robot.load("panda")
@@ -224,3 +257,28 @@ def test_locked_joints_on_a_bundled_robot_or_not_a_dict_raise():
         Robot.load("puma560", locked_joints={"q1": 0.0})
     with pytest.raises(InvalidInput, match="must be a dict"):
         Robot.from_urdf(Robot.load("planar2").urdf, locked_joints=[("q1", 0.0)])
+
+
+@pytest.mark.parametrize("name", ["puma560", "ur5_dh"])
+def test_write_srdf_round_trips_the_disabled_pairs_with_moveit_reasons(name, tmp_path):
+    """The written file is a MoveIt SRDF; a model built from it checks the same link pairs."""
+    robot = Robot.load(name)
+    cm = robot.collision  # DH robots: adjacent pairs, then sampling (always / never)
+    path = cm.write_srdf(tmp_path / f"{name}.srdf")
+    root = ET.parse(path).getroot()
+    assert root.tag == "robot" and root.get("name")
+    rows = [(e.get("link1"), e.get("link2"), e.get("reason")) for e in root]
+    rows = [r for r in rows if r[0] is not None]
+    assert rows and all(r[2] in {"Adjacent", "Always", "Never"} for r in rows)
+    links = set(cm.geometry_links)
+    assert all({a, b} <= links for a, b, _ in rows)
+    adjacent = {k for k in rigidly_adjacent_links(robot) if len(k) == 2 and k <= links}
+    assert {frozenset(r[:2]) for r in rows if r[2] == "Adjacent"} == adjacent
+    again = CollisionModel(robot.model, srdf=str(path))
+    assert {frozenset(p) for p in again.pairs} == {frozenset(p) for p in cm.pairs}
+    # a model built with the written file writes the same pairs, the sampled ones as "User"
+    back = again.write_srdf(tmp_path / "again.srdf")
+    rows2 = [(e.get("link1"), e.get("link2"), e.get("reason")) for e in ET.parse(back).getroot()]
+    rows2 = [r for r in rows2 if r[0] is not None]
+    assert [r[:2] for r in rows2] == [r[:2] for r in rows]
+    assert {r[2] for r in rows2} <= {"Adjacent", "User"}
