@@ -207,25 +207,23 @@ class CollisionModel:
         Raises:
             ModelError: The file cannot be written.
         """
-        model, links = self.km.model, self._link
+        links, joints = self._link, self._joint
         checked = {frozenset(p) for p in self.pairs}
-        sampled = self.sampled
-        always = {frozenset(p) for p in sampled.always} if sampled else set()
-        reasons: dict[frozenset[str], str] = {}
+        always = {frozenset(p) for p in self.sampled.always} if self.sampled else set()
+        rows: dict[frozenset[str], tuple[str, str, str]] = {}  # in geometry order
         for i in range(len(links)):
             for j in range(i + 1, len(links)):
                 key = frozenset((links[i], links[j]))
-                if len(key) < 2 or key in checked:
-                    continue
-                if _adjacent(model, self._joint[i], self._joint[j]):
-                    reasons[key] = "Adjacent"
+                if len(key) < 2 or key in checked or key in rows:
+                    continue  # a link's geometries share its joint: one reason per link pair
+                if _adjacent(self.km.model, joints[i], joints[j]):
+                    reason = "Adjacent"
                 elif key in self._srdf_disabled:
-                    reasons.setdefault(key, "User")
+                    reason = "User"
                 else:
-                    reasons.setdefault(key, "Always" if key in always else "Never")
-        order = {name: k for k, name in enumerate(dict.fromkeys(links))}
-        rows = sorted((sorted(k, key=order.__getitem__), r) for k, r in reasons.items())
-        return write_disabled(path, self.km.name, [(a, b, r) for (a, b), r in rows])
+                    reason = "Always" if key in always else "Never"
+                rows[key] = (links[i], links[j], reason)
+        return write_disabled(path, self.km.name, rows.values())
 
     # ----------------------------------------------------------------- queries
     def _pair_hits(self, q: np.ndarray) -> np.ndarray:
