@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 import time
 import uuid
 from collections.abc import Callable, Iterator, Sequence
@@ -241,7 +242,6 @@ def watch_parent() -> None:
     (``multiprocessing.parent_process``), which the system closes however the parent ends.
     """
     import multiprocessing as mp
-    import threading
 
     parent = mp.parent_process()
     if parent is None:

@@ -8,6 +8,7 @@ package boundary: FK and IK do not pay for it.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from pathlib import Path
 from types import MethodType
@@ -609,8 +610,6 @@ class Robot:
         free = cm.checks(scene).free_with_clearance(clearance)  # validates the scene first
         res = solve_ik(self._km, target, q0, frame=frame, feasible=free, **options)
         if res.reason == "in collision":
-            import dataclasses
-
             res = dataclasses.replace(res, collisions=tuple(cm.collisions(res.q, scene=scene)))
         return res
 
@@ -675,8 +674,6 @@ class Robot:
         bad = [k for k, r in enumerate(res.results) if r.reason == "in collision"]
         if not bad:
             return res
-        import dataclasses
-
         k = bad[0]
         pairs = tuple(cm.collisions(res.results[k].q, scene=scene))
         return dataclasses.replace(res, collision_index=k, collision_pairs=pairs)

@@ -11,6 +11,7 @@ The collision model turns a scene into coal geometry when it checks against it.
 from __future__ import annotations
 
 import itertools
+import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -290,8 +291,6 @@ class Scene:
                 nested deeper than Python's JSON reader goes.
             ModelError: The file cannot be read.
         """
-        import json
-
         text = _source_text(source, "from_json", "scene", "JSON")
         try:
             data = json.loads(text)

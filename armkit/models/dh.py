@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -348,8 +349,6 @@ def _num(x: float) -> str:
         return "0"
     k = x / (math.pi / 12)
     if abs(k - round(k)) < 1e-12 and round(k) != 0:
-        from fractions import Fraction
-
         f = Fraction(round(k), 12)
         sign = "-" if f < 0 else ""
         f = abs(f)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from pathlib import Path
 
 from ..errors import RobotNotFound
 from ..spatial import SE3
@@ -218,8 +219,6 @@ def urdf_path(name: str):
     Raises:
         RobotNotFound: ``name`` is not a bundled robot.
     """
-    from pathlib import Path
-
     if name not in BUNDLED:
         raise RobotNotFound(name, BUNDLED)
     here = Path(__file__).resolve().parents[1]  # the armkit package

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import threading
+import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -388,8 +389,6 @@ def _rename_clashing_joints(
     clash = [j for j in clash if j in prepared.joint_names]
     if not clash:
         return prepared.text, locked
-    import xml.etree.ElementTree as ET
-
     root = ET.fromstring(prepared.text)
     for el in root.iter("joint"):  # the joints, and references to them in <transmission>s
         if el.get("name") in clash:
