@@ -30,7 +30,7 @@ from armkit.planning import plan
 
 sys.path.insert(0, str(Path(__file__).parent))
 from planning import unsafe
-from published import DATA, OPEN, in_collision, scene_of
+from published import OPEN, Problem, problems, skip_reason
 
 _convex_shapes = spheres._convex_shapes
 
@@ -56,29 +56,13 @@ def robots():
     return [("GJK + coal", with_gjk), ("coal only", without)]
 
 
-def published_problems(limit):
-    import gzip
-    import json
-
-    data = json.loads(gzip.open(DATA).read())
-    for family, problems in data["problems"].items():
-        for p in problems[:limit]:
-            yield (
-                family,
-                p["index"],
-                p["valid"],
-                np.array(p["start"]),
-                np.array(p["goals"][0]),
-                scene_of(p),
-            )
-
-
 def generated_problems(robot, limit):
     import mbm
 
     for family in mbm.FAMILIES:
         for p in mbm.problems(robot, family, limit or 30):
-            yield family, p.index, True, p.q_start, p.q_goal, p.scene
+            skip = skip_reason(robot, p.scene, p.q_start, p.q_goal)
+            yield Problem(family, p.index, p.q_start, p.q_goal, p.scene, skip)
 
 
 def main() -> None:
@@ -86,15 +70,14 @@ def main() -> None:
     limit = int(sys.argv[2]) if len(sys.argv) > 2 else None
     pair = robots()
     ref = pair[0][1]
-    source = published_problems(limit) if which == "published" else generated_problems(ref, limit)
+    source = problems(ref, limit) if which == "published" else generated_problems(ref, limit)
     times = {name: [] for name, _ in pair}
     solved = {name: 0 for name, _ in pair}
     bad = {name: 0 for name, _ in pair}
     tried = skipped = 0
     families = []
-    for family, index, valid, qs, qg, scene in source:
-        if (not valid or not ref.within_limits(qs) or not ref.within_limits(qg)
-                or in_collision(ref, scene, qs) or in_collision(ref, scene, qg)):  # fmt: skip
+    for family, index, qs, qg, scene, skip in source:
+        if skip:
             skipped += 1
             continue
         tried += 1

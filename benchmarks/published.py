@@ -62,8 +62,9 @@ def in_collision(robot: Robot, scene: Scene, q: np.ndarray) -> bool:
     return bool(pin.computeCollisions(model, model.createData(), geom, gdata, q, True))
 
 
-def skip_reason(robot: Robot, scene: Scene, p: dict, qs: np.ndarray, qg: np.ndarray):
-    if not p["valid"]:
+def skip_reason(robot: Robot, scene: Scene, qs: np.ndarray, qg: np.ndarray, valid: bool = True):
+    """Why a problem is not tried, or None (see the top)."""
+    if not valid:
         return "not valid in the set"
     if not robot.within_limits(qs) or not robot.within_limits(qg):
         return "start or goal outside the joint limits"
@@ -79,6 +80,5 @@ def problems(robot: Robot, limit: int | None = None) -> Iterator[Problem]:
         for p in items[:limit]:
             qs, qg = np.array(p["start"]), np.array(p["goals"][0])
             scene = scene_of(p)
-            yield Problem(
-                family, int(p["index"]), qs, qg, scene, skip_reason(robot, scene, p, qs, qg)
-            )
+            skip = skip_reason(robot, scene, qs, qg, p["valid"])
+            yield Problem(family, int(p["index"]), qs, qg, scene, skip)
