@@ -9,7 +9,9 @@
  * spheres (exact signed distances to spheres, boxes and z-axis cylinders). A configuration is a
  * candidate at its first pair closer than the margin (0: touching). The pairs the spheres do
  * not clear go to GJK on the geometry itself (hulls, boxes, cylinders; see the GJK section),
- * which bounds their distance from both sides; only pairs it leaves undecided go to coal.
+ * which bounds their distance from both sides; only pairs it leaves undecided go to coal. In
+ * the bisection, a hull vertex (a vertex of the mesh) inside a primitive obstacle decides a
+ * collision without coal (vertex_inside).
  *
  *   Checker(joints, jint, spheres, sjoint, coarse, cjoint, gpairs, pair_start, spairs,
  *           geo_start, geo_spheres, shapes, verts, adj_start, adj, obstacles)
@@ -23,6 +25,9 @@
  *                                                  spheres and GJK decide it (see decide)
  *   .segment(a, b, moved, rungs, min_step, left, right, qbuf, pairs, mesh)
  *                                                  motion.segment's bisection (see below)
+ *   .rrtconnect(start, goals, lo, hi, weights, step, seed, seconds, rungs, min_step, qbuf,
+ *               pairs, mesh) -> (solved, path, checks, nodes)
+ *                                                  RRT-Connect (rrtconnect.h) on these checks
  *   .verdict(q, code, margin), .support(q, g, u)   GJK on one pair, one support point (tests)
  *
  *   Q (N, nq) float64; joints (nj, 15) float64: R (9, row-major), t (3), unit axis (3) of
@@ -51,6 +56,7 @@
 #include <vector>
 
 #include "chain.h"
+#include "rrtconnect.h"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -441,6 +447,34 @@ static int candidate(const Model *m, const double *q, double margin, double *R, 
     return uncleared(m, q, margin, margin, R, p, C, Gc, NULL, NULL, NULL);
 }
 
+/* A collision on the meshes that needs no mesh check: a vertex of robot geometry g's hull
+   inside obstacle o (a sphere, box or cylinder) by more than GJK_TOLERANCE. The hull's
+   vertices are vertices of the mesh (qhull keeps extreme input points), so a point of the
+   mesh's surface is inside the solid obstacle: the surface meets it, as coal finds. R, p: the
+   joint placements at the state (uncleared computed them). */
+static int vertex_inside(const Model *m, int g, const double *ob, const double *R, const double *p) {
+    const double *row = m->shapes + 11 * g;
+    if ((int)row[0] != SHAPE_POINTS || (int)ob[0] == 3) return 0;
+    const double *pts = m->verts + 3 * (Py_ssize_t)row[1];
+    int j = m->cjoint[g];
+    double x[3];
+    for (int i = 0; i < (int)row[2]; i++) {
+        place(R, p, pts + 3 * i, j, x);
+        if (signed_distance(ob, x) < -GJK_TOLERANCE) return 1;
+    }
+    return 0;
+}
+
+/* 1 if one of the n listed pairs (codes) is a robot geometry against an obstacle with a hull
+   vertex inside it (vertex_inside): the state is in collision. */
+static int listed_inside(const Model *m, const int *codes, int n, const double *R, const double *p) {
+    for (int i = 0; i < n; i++) {
+        Py_ssize_t c = codes[i] - m->P;
+        if (c >= 0 && vertex_inside(m, (int)(c % m->G), m->obstacles + 20 * (c / m->G), R, p)) return 1;
+    }
+    return 0;
+}
+
 /* The verdict at `margin` on the n listed pairs' bounds: 1 all apart, -1 one closer, 0 neither. */
 static int level(const double *lb, const double *ub, int n, double margin) {
     int all = 1;
@@ -513,6 +547,18 @@ static void check_margin(double margin) {
     if (!(margin >= 0.0 && margin < 1e3))
         throw nb::value_error(("margin must be in [0, 1000) m, got " + std::to_string(margin)).c_str());
 }
+
+/* The ladder one motion check climbs, and where the meshes come in: `mesh(margin, n) ->
+   (certified margin, checks)` reads the state from `q` and the codes of the n pairs left from
+   `codes` (motion._Tests.meshes). */
+struct Ladder {
+    const double *rungs;
+    size_t n_rungs;
+    double min_step;
+    double *q;
+    int *codes;
+    nb::callable *mesh;
+};
 
 /* One scene's checker: the sphere model's arrays (held, so they outlive it), the obstacles,
    and its scratch space. A Checker serves one thread at a time (armkit keeps one per thread). */
@@ -649,8 +695,17 @@ class Checker {
 
     nb::tuple segment(Vec a, Vec b, double moved, Vec rungs, double min_step, double left, double right,
                       Out<double, nb::ndim<1>> qbuf, Codes pairs, nb::callable mesh);
+    nb::tuple rrtconnect(Vec start, Rows goals, Vec lo, Vec hi, Vec weights, double step, uint64_t seed,
+                         double seconds, Vec rungs, double min_step, Out<double, nb::ndim<1>> qbuf, Codes pairs,
+                         nb::callable mesh);
 
   private:
+    double certify(const Ladder &L, double need, long long *count);
+    int bisect(const Ladder &L, const double *qa, const double *qb, double moved, double left0, double right0,
+               double *s, long long *count);
+    Ladder ladder_of(Vec &rungs, double min_step, Out<double, nb::ndim<1>> &qbuf, Codes &pairs,
+                            nb::callable &mesh);
+
     void check_shape(Py_ssize_t g) const { /* kind, first vertex, count, ... */
         const Model *m = &m_;
         const double *row = m->shapes + 11 * g;
@@ -726,45 +781,125 @@ struct Interval {
     double lo, hi, left, right;
 };
 
-/* motion.segment's bisection (breadth first), the spheres and GJK first at every state
-   (decide) and the meshes through `mesh(margin, n) -> (certified margin, checks)`, which
-   reads the state from `qbuf` and the codes of the n pairs left from `pairs`, only where
-   those do not decide. Returns (1, 0, count) when the segment is certified free, (0, s,
-   count) for a collision at s, (2, s, count) for a motion still grazing below min_step at s. */
-nb::tuple Checker::segment(Vec a, Vec b, double moved, Vec rungs_a, double min_step, double left0, double right0,
-                           Out<double, nb::ndim<1>> qbuf, Codes pairs, nb::callable mesh) {
-    const double *qa = one(a), *qb = one(b), *rungs = rungs_a.data();
-    size_t n_rungs = rungs_a.shape(0);
-    need_q(qbuf.shape(0), "qbuf must be one configuration (nq,)");
-    if (n_rungs < 1 || !(moved >= 0.0) || !(min_step > 0.0))
-        throw nb::value_error("segment: at least one rung, moved >= 0, min_step > 0");
-    int *codes_out = codes(pairs);
-    double *q = qbuf.data(), d[MAX_JOINTS];
+/* The margin state L.q is certified clear by, at the rung for `need` (motion._Tests.clearance):
+   the spheres and GJK, and coal on the pairs they leave. Adds the checks made to `count`. */
+double Checker::certify(const Ladder &L, double need, long long *count) {
+    double margin = ladder(L.rungs, L.n_rungs, need, L.min_step), certified;
+    long long checks;
+    int n_pairs;
+    bool decided = decide(&m_, L.q, margin, L.rungs[0], R_, p_, C_, Gc_, L.codes, lb_, ub_, &certified, &checks,
+                          &n_pairs);
+    if (!decided && listed_inside(&m_, L.codes, n_pairs, R_, p_)) { /* in collision: the mesh ladder's count */
+        certified = -1.0, checks = margin > L.rungs[0] ? 3 : 2;
+        decided = true;
+    }
+    if (!decided) {
+        nb::tuple res = nb::cast<nb::tuple>((*L.mesh)(margin, n_pairs));
+        certified = nb::cast<double>(res[0]);
+        checks = nb::cast<long long>(res[1]);
+    }
+    *count += checks;
+    return certified;
+}
+
+/* motion.segment's bisection (breadth first) from qa to qb, whose ends are certified clear by
+   left0 and right0; `moved` bounds the motion of any point over it [m]. Returns 1 when the
+   segment is certified free, 0 for a collision at *s, 2 for a motion still grazing below
+   min_step at *s. */
+int Checker::bisect(const Ladder &L, const double *qa, const double *qb, double moved, double left0, double right0,
+                    double *s, long long *count) {
+    double d[MAX_JOINTS];
     for (Py_ssize_t i = 0; i < m_.nq; i++) d[i] = qb[i] - qa[i];
     std::deque<Interval> queue{{0.0, 1.0, left0, right0}};
-    long long count = 0;
     while (!queue.empty()) {
         Interval iv = queue.front();
         queue.pop_front();
         double m = (iv.hi - iv.lo) * moved;
         if (iv.left + iv.right > m) continue;
         double mid = 0.5 * (iv.lo + iv.hi);
-        for (Py_ssize_t i = 0; i < m_.nq; i++) q[i] = qa[i] + mid * d[i];
-        double margin = ladder(rungs, n_rungs, 0.5 * m, min_step), certified;
-        long long checks;
-        int n_pairs;
-        if (!decide(&m_, q, margin, rungs[0], R_, p_, C_, Gc_, codes_out, lb_, ub_, &certified, &checks, &n_pairs)) {
-            nb::tuple res = nb::cast<nb::tuple>(mesh(margin, n_pairs));
-            certified = nb::cast<double>(res[0]);
-            checks = nb::cast<long long>(res[1]);
-        }
-        count += checks;
-        if (certified < 0.0) return nb::make_tuple(0, mid, count);
-        if (certified == 0.0 && m < min_step) return nb::make_tuple(2, mid, count);
+        for (Py_ssize_t i = 0; i < m_.nq; i++) L.q[i] = qa[i] + mid * d[i];
+        double certified = certify(L, 0.5 * m, count);
+        *s = mid;
+        if (certified < 0.0) return 0;
+        if (certified == 0.0 && m < L.min_step) return 2;
         queue.push_back({iv.lo, mid, iv.left, certified});
         queue.push_back({mid, iv.hi, certified, iv.right});
     }
-    return nb::make_tuple(1, 0.0, count);
+    return 1;
+}
+
+Ladder Checker::ladder_of(Vec &rungs, double min_step, Out<double, nb::ndim<1>> &qbuf, Codes &pairs,
+                          nb::callable &mesh) {
+    need_q(qbuf.shape(0), "qbuf must be one configuration (nq,)");
+    if (rungs.shape(0) < 1 || !(min_step > 0.0)) throw nb::value_error("at least one rung, and min_step > 0");
+    return Ladder{rungs.data(), rungs.shape(0), min_step, qbuf.data(), codes(pairs), &mesh};
+}
+
+/* motion.segment's bisection, the spheres and GJK first at every state and the meshes only
+   where those do not decide. Returns (1, 0, count) when the segment is certified free, (0, s,
+   count) for a collision at s, (2, s, count) for a motion still grazing below min_step at s. */
+nb::tuple Checker::segment(Vec a, Vec b, double moved, Vec rungs, double min_step, double left, double right,
+                           Out<double, nb::ndim<1>> qbuf, Codes pairs, nb::callable mesh) {
+    const double *qa = one(a), *qb = one(b);
+    if (!(moved >= 0.0)) throw nb::value_error("segment: moved must be >= 0");
+    Ladder L = ladder_of(rungs, min_step, qbuf, pairs, mesh);
+    double s = 0.0;
+    long long count = 0;
+    int status = bisect(L, qa, qb, moved, left, right, &s, &count);
+    return nb::make_tuple(status, status == 1 ? 0.0 : s, count);
+}
+
+/* RRT-Connect (rrtconnect.h) on this checker: the states and edges checked as motion.segment
+   checks them, with the same ladder. `weights` (nq,): the motion bound is weights · |Δq|;
+   `lo`, `hi`: the joint box sampled; `step`: the extension step [rad]. Start and goals must
+   be free (the caller checks them). Returns (solved, path (K, nq), checks, nodes). */
+nb::tuple Checker::rrtconnect(Vec start, Rows goals, Vec lo, Vec hi, Vec weights, double step, uint64_t seed,
+                              double seconds, Vec rungs, double min_step, Out<double, nb::ndim<1>> qbuf, Codes pairs,
+                              nb::callable mesh) {
+    const double *qs = one(start);
+    need_q(goals.shape(1), "goals must be (G, nq)");
+    need_q(lo.shape(0), "lo must be (nq,)");
+    need_q(hi.shape(0), "hi must be (nq,)");
+    need_q(weights.shape(0), "weights must be (nq,)");
+    if (goals.shape(0) < 1 || !(step > 0.0) || !(seconds >= 0.0))
+        throw nb::value_error("rrtconnect: at least one goal, step > 0 and seconds >= 0");
+    Ladder L = ladder_of(rungs, min_step, qbuf, pairs, mesh);
+    const int n = (int)m_.nq;
+    const double *w = weights.data();
+    long long count = 0;
+    auto bound = [&](const double *x, const double *y) {
+        double m = 0.0;
+        for (int k = 0; k < n; k++) m += w[k] * std::fabs(y[k] - x[k]);
+        return m;
+    };
+    auto clearance = [&](const double *x, double need) {
+        if (x != L.q) std::memcpy(L.q, x, sizeof(double) * n);
+        return certify(L, need, &count);
+    };
+    auto motion = [&](const double *x, double left, const double *y, double right) {
+        double s;
+        return bisect(L, x, y, bound(x, y), left, right, &s, &count) == 1;
+    };
+    /* the ends' certified margins, at the largest rung they clear */
+    double start_margin = clearance(qs, INFINITY);
+    size_t G = goals.shape(0);
+    std::vector<double> goal_margins(G);
+    for (size_t g = 0; g < G; g++) goal_margins[g] = clearance(goals.data() + n * g, INFINITY);
+    if (start_margin < 0.0) throw nb::value_error("rrtconnect: the start is in collision");
+    for (double gm : goal_margins)
+        if (gm < 0.0) throw nb::value_error("rrtconnect: a goal is in collision");
+    rrt::Search<decltype(clearance), decltype(motion), decltype(bound)> search(n, lo.data(), hi.data(), step,
+                                                                               clearance, motion, bound);
+    auto interrupted = [] { return PyErr_CheckSignals() != 0; };
+    rrt::Result r = search.run(qs, start_margin, goals.data(), goal_margins.data(), (int)G, seed, seconds,
+                               interrupted);
+    if (PyErr_Occurred()) throw nb::python_error();
+    size_t K = r.path.size() / n;
+    double *out = new double[K * n + 1];
+    std::copy(r.path.begin(), r.path.end(), out);
+    nb::capsule owner(out, [](void *p) noexcept { delete[] static_cast<double *>(p); });
+    nb::ndarray<nb::numpy, double, nb::ndim<2>> path(out, {K, (size_t)n}, owner);
+    return nb::make_tuple(r.solved, path, count, r.nodes);
 }
 
 }  // namespace
@@ -797,5 +932,10 @@ void bind_spheres(nb::module_ m) {
              "support(q, g, u) -> the point of robot geometry g farthest along u at q (None: not modelled)")
         .def("segment", &Checker::segment, "a"_a.noconvert(), "b"_a.noconvert(), "moved"_a, "rungs"_a.noconvert(),
              "min_step"_a, "left"_a, "right"_a, "qbuf"_a.noconvert(), "pairs"_a.noconvert(), "mesh"_a,
-             "segment(a, b, moved, rungs, min_step, left, right, qbuf, pairs, mesh) -> (status, s, checks)");
+             "segment(a, b, moved, rungs, min_step, left, right, qbuf, pairs, mesh) -> (status, s, checks)")
+        .def("rrtconnect", &Checker::rrtconnect, "start"_a.noconvert(), "goals"_a.noconvert(), "lo"_a.noconvert(),
+             "hi"_a.noconvert(), "weights"_a.noconvert(), "step"_a, "seed"_a, "seconds"_a, "rungs"_a.noconvert(),
+             "min_step"_a, "qbuf"_a.noconvert(), "pairs"_a.noconvert(), "mesh"_a,
+             "rrtconnect(start, goals, lo, hi, weights, step, seed, seconds, rungs, min_step, qbuf, pairs, mesh) "
+             "-> (solved, path (K, nq), checks, nodes)");
 }

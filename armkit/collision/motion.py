@@ -24,7 +24,8 @@ geometry), the pairs they do not clear go to compiled GJK, and only those it lea
 coal (:mod:`armkit.collision.narrow`): one pass per state decides the whole ladder below when
 it can (``Checker.state``). The kernel also runs the bisection below (``native/spheres.cpp``'s
 ``Checker.segment``, calling back the mesh checks), state for state as this module's Python
-loop does: the same verdicts, states and counts.
+loop does: the same verdicts, states and counts. Where a hull vertex is inside an obstacle
+the collision is decided there, without the call back (:mod:`.narrow`).
 
 **Bisection.** The segment's ends are checked exactly; then intervals are bisected breadth
 first (the middle, the quarters, ...: a collision in the middle is found first). The midpoint
@@ -225,6 +226,7 @@ class _Tests:
         self.by_margin = {} if found else {m: checks.hit_test(m) for m in self.rungs}
         self.state = self.pairs = None
         self.native = None  # segment's compiled bisection, when the sphere kernel is there
+        self.ladder = None
         if found is not None and self.exact is not None:
             checker, self.pairs = found
             self.state = checker.state  # the ladder on the spheres and GJK, where they decide
@@ -238,6 +240,10 @@ class _Tests:
                 return checker.segment(a, b, moved, rungs, MIN_STEP, left, right, q, codes, mesh)
 
             self.native = native
+            #: The sphere ``Checker`` and the arguments of its ladder (rungs, min_step, the
+            #: state buffer, the pair codes, the mesh check), for compiled loops built on it
+            #: (:mod:`armkit.planning.compiled`).
+            self.ladder = (checker, (rungs, MIN_STEP, q, codes, mesh))
 
     def test(self, margin: float) -> Any:
         fn = self.by_margin.get(margin)

@@ -19,7 +19,10 @@ The answer is the broad phase's: every pair it could find colliding (or closer t
 margin) is either listed or certified apart by its spheres or by GJK. GJK runs on the convex
 hulls of nearly convex meshes (:mod:`armkit.collision.hulls`), which contain them, so its
 "apart" holds for the meshes; coal, here, always runs on the meshes themselves (GJK never
-decides a collision: touching pairs always come here). Not on the hulls: coal's own GJK on a
+decides a collision: touching pairs come here, but for one certificate of the compiled
+bisection: a hull's vertex, which is a vertex of its mesh, inside a sphere, box or cylinder
+of the scene is a point of the mesh's surface inside the solid obstacle, a collision coal
+finds too). Not on the hulls: coal's own GJK on a
 hull can miss a box or cylinder through one of its faces (see :mod:`armkit.collision.model`).
 """
 

@@ -11,8 +11,11 @@ keep references to Python objects; nothing of OMPL outlives the call):
   ``checkMotion`` is provided: the bindings never fill the ``lastValid`` of the other one.
 
 The straight segment to a goal is tried first (one motion check); only when it is blocked does
-the planner (by name: RRT-Connect, RRT, RRT*, PRM, BIT*, ...) search, seeded through OMPL's
-seed generator before any of its objects exist, so equal seeds give equal plans. Every edge
+the planner (by name: RRT-Connect, RRT, RRT*, PRM, BIT*, ...) search. RRT-Connect runs
+compiled where the sphere kernel applies (:mod:`armkit.planning.compiled`: the same algorithm
+and checks, no Python in its loop); the others, and RRT-Connect elsewhere, run in OMPL,
+seeded through OMPL's seed generator before any of its objects exist. Equal seeds give equal
+plans either way. Every edge
 of its path was certified by the motion validator. The waypoints are then shortcut
 (:mod:`armkit.planning.shortcut`: greedy string pulling, then seeded random shortcuts, every
 new edge certified the same way) and timed by Ruckig through them
@@ -43,6 +46,7 @@ from ..collision.motion import polyline, prepare, segment
 from ..errors import InvalidInput
 from ..robot import Robot
 from ..spatial import SE3
+from . import compiled
 from .shortcut import greedy, random_shortcuts
 
 #: Random shortcut attempts after the greedy pass (:mod:`armkit.planning.shortcut`): more
@@ -278,8 +282,22 @@ def _search(robot, checker, qs, goals, name, deadline, gen, resolution):
     left = deadline - time.perf_counter()
     if left <= 0.0:
         return np.zeros((0, robot.nq)), checks, False
-    path, more, solved = _solve(robot, checker, qs, goals, name, left, seed, resolution)
+    found = None
+    if name == "rrtconnect":  # compiled, where the sphere kernel applies
+        box = _box(robot)
+        step = RANGE_FRACTION * float(np.linalg.norm(box[1] - box[0]))
+        found = compiled.rrtconnect(checker, qs, goals, box, step, seed, left, resolution)
+    if found is None:
+        found = _solve(robot, checker, qs, goals, name, left, seed, resolution)
+    path, more, solved = found
     return path, checks + more, solved
+
+
+def _box(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
+    """The joint box searched: the limits, continuous joints on [-π, π]."""
+    lo = np.where(robot.continuous, -np.pi, robot.qlim[0])
+    hi = np.where(robot.continuous, np.pi, robot.qlim[1])
+    return lo, hi
 
 
 def _shortcut(checker: Checks, path, resolution, gen, deadline):
@@ -317,9 +335,7 @@ def _solve_seeded(robot, checker, qs, goals, name, budget, resolution):
 
     n = robot.nq
     space = ob.RealVectorStateSpace(n)
-    lo = np.where(robot.continuous, -np.pi, robot.qlim[0])
-    hi = np.where(robot.continuous, np.pi, robot.qlim[1])
-    space.setBounds(box_bounds(lo, hi))
+    space.setBounds(box_bounds(*_box(robot)))
     count = [0]
 
     def as_q(s: Any) -> np.ndarray:

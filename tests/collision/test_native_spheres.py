@@ -216,9 +216,13 @@ def test_uncleared_lists_every_pair_the_meshes_find_within_the_margin():
         checker.uncleared(q, 0.0, np.zeros(1, dtype=np.int32))
 
 
-@pytest.mark.parametrize("name", ["kr5", "puma560"])
+@pytest.mark.parametrize("name", ["kr5", "puma560", pytest.param("panda", marks=pytest.mark.erd)])
 def test_motion_checks_on_the_uncleared_pairs_equal_the_broad_phase(name, monkeypatch):
-    """coal on the pairs the spheres leave (C bisection) = the broad phase on all (Python)."""
+    """coal on the pairs the spheres leave (C bisection) = the broad phase on all (Python).
+
+    On the Panda's meshes the C bisection also decides collisions without coal where a hull
+    vertex (a vertex of the mesh) is inside an obstacle (``vertex_inside``).
+    """
     from armkit.collision.motion import _tests, segment
 
     robot, plain = Robot.load(name), Robot.load(name)
@@ -227,10 +231,22 @@ def test_motion_checks_on_the_uncleared_pairs_equal_the_broad_phase(name, monkey
     monkeypatch.setattr(plain.collision.checks(s), "pair_tests", None)  # no kernel there
     assert _tests(cm.checks(s), 0.01).native is not None
     assert _tests(plain.collision.checks(s), 0.01).native is None
+    t = _tests(cm.checks(s), 0.01)
+    by_coal = []  # the collisions coal found for the C bisection
+    meshes = t.meshes
+
+    def counted(q, margin, n=None):
+        found = meshes(q, margin, n)
+        by_coal.append(found[0] < 0.0)
+        return found
+
+    monkeypatch.setattr(t, "meshes", counted)
     rng = np.random.default_rng(27)
+    inside = 0  # collisions the C bisection found without coal
     for _ in range(40):
         a = robot.random_q(rng)
         b = a + rng.uniform(0.05, 0.6) * (robot.random_q(rng) - a)
+        by_coal.clear()
         fast = segment(cm.checks(s), a, b, 0.01)
         slow = segment(plain.collision.checks(s), a, b, 0.01)
         assert (fast.free, fast.s, fast.states, fast.pairs) == (
@@ -239,6 +255,8 @@ def test_motion_checks_on_the_uncleared_pairs_equal_the_broad_phase(name, monkey
             slow.states,
             slow.pairs,
         )
+        inside += fast.s is not None and fast.s not in (0.0, 1.0) and not any(by_coal)
+    assert (inside > 0) == (name == "panda")  # the DH robots have no meshes
 
 
 def checking_geometry(cm, s):

@@ -1,0 +1,54 @@
+r"""RRT-Connect in the compiled core, on the sphere checker: no Python in the search loop.
+
+OMPL's Python bindings call back into Python for every state and every edge, and those calls
+cost more than the checks themselves (benchmarks/RESULTS.md). ``native/rrtconnect.h`` runs
+the same algorithm as OMPL's ``RRTConnect`` (Kuffner and LaValle, 2000) in C++, and the
+sphere kernel's ``Checker.rrtconnect`` binds it to the checks :mod:`armkit.collision.motion`
+makes: every new state climbs the same margin ladder, every edge is certified by the same
+bisection, and only the states the spheres and GJK leave undecided call back into Python, for
+coal on the meshes. Each tree node keeps the margin it was certified by, so an edge from it
+starts from that certificate.
+
+The extension step and the joint box are those given to OMPL
+(:data:`armkit.planning.planner.RANGE_FRACTION`); its random numbers are its own (xoshiro256**,
+seeded from the plan's generator), so the plans differ from OMPL's but are equal for equal
+seeds, on every platform.
+
+Only where the sphere kernel applies: compiled, and no held parts in the scene (the spheres do
+not model them); elsewhere :func:`rrtconnect` returns None and the planner runs OMPL.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..collision.checks import Checks
+from ..collision.motion import _tests
+
+
+def rrtconnect(
+    checks: Checks,
+    qs: np.ndarray,
+    goals: list[np.ndarray],
+    box: tuple[np.ndarray, np.ndarray],
+    step: float,
+    seed: int,
+    seconds: float,
+    resolution: float,
+) -> tuple[np.ndarray, int, bool] | None:
+    """(path (K, nq), checks, solved) of a compiled RRT-Connect search, or None (no kernel).
+
+    ``qs`` and ``goals`` are free and inside ``box`` (lo, hi), the joint box sampled; ``step``
+    [rad] is the extension step; the search stops after ``seconds``.
+    """
+    t = _tests(checks, resolution)
+    if t.ladder is None:
+        return None
+    checker, ladder = t.ladder
+    lo, hi = (np.ascontiguousarray(b, dtype=float) for b in box)
+    weights = np.ascontiguousarray(t.weights, dtype=float)
+    G = np.ascontiguousarray(np.array(goals, dtype=float))
+    solved, path, count, _nodes = checker.rrtconnect(
+        np.ascontiguousarray(qs, dtype=float), G, lo, hi, weights, step, seed, seconds, *ladder
+    )
+    return np.array(path), int(count), bool(solved)
