@@ -25,6 +25,8 @@
  *                                                  spheres and GJK decide it (see decide)
  *   .segment(a, b, moved, rungs, min_step, left, right, qbuf, pairs, mesh)
  *                                                  motion.segment's bisection (see below)
+ *   .polyline(Q, weights, rungs, min_step, qbuf, pairs, mesh)
+ *                                                  motion.polyline (see there)
  *   .rrtconnect(start, goals, lo, hi, weights, step, seed, seconds, rungs, min_step, qbuf,
  *               pairs, mesh) -> (solved, path, checks, nodes)
  *                                                  RRT-Connect (rrtconnect.h) on these checks
@@ -372,14 +374,34 @@ static int obstacle_shape(const double *ob, double *frame, Shape *s) {
     return 1;
 }
 
+/* A collision on the meshes that needs no mesh check: a vertex of robot geometry g's hull
+   inside obstacle o (a sphere, box or cylinder) by more than GJK_TOLERANCE. The hull's
+   vertices are vertices of the mesh (qhull keeps extreme input points), so a point of the
+   mesh's surface is inside the solid obstacle: the surface meets it, as coal finds. R, p: the
+   joint placements at the state (uncleared computed them). */
+static int vertex_inside(const Model *m, int g, const double *ob, const double *R, const double *p) {
+    const double *row = m->shapes + 11 * g;
+    if ((int)row[0] != SHAPE_POINTS || (int)ob[0] == 3) return 0;
+    const double *pts = m->verts + 3 * (Py_ssize_t)row[1];
+    int j = m->cjoint[g];
+    double x[3];
+    for (int i = 0; i < (int)row[2]; i++) {
+        place(R, p, pts + 3 * i, j, x);
+        if (signed_distance(ob, x) < -GJK_TOLERANCE) return 1;
+    }
+    return 0;
+}
+
 /* The checked pairs whose spheres at q come closer than `margin` (0: touching). With `out`,
    their codes are written there and counted: k for the k-th geometry pair, P + o G + g for
    geometry g against obstacle o (the scene checker's pair order, model._with_scene). With
    out NULL, 1 at the first such pair, else 0. With `lb` and `ub` as well, GJK bounds the
    distance of these pairs (gjk_bounds): those at least margin apart are left out, the others
-   listed with their bounds (-inf, inf for shapes GJK does not model). */
+   listed with their bounds (-inf, inf for shapes GJK does not model). With `stop` too, -1 as
+   soon as a robot geometry's hull touches an obstacle with a vertex inside it (vertex_inside):
+   q is in collision. */
 static int uncleared(const Model *m, const double *q, double margin, double base, double *R, double *p, double *C,
-                     double *Gc, int *out, double *lb, double *ub) {
+                     double *Gc, int *out, double *lb, double *ub, int stop = 0) {
     char placed[MAX_GEOMETRIES];
     int found = 0;
     Shape sa, sb;
@@ -430,6 +452,7 @@ static int uncleared(const Model *m, const double *q, double margin, double base
                         gjk_bounds(&sa, &sb, margin, base, u, &low, &high);
                         m->warm[slot] = sa.warm;
                         if (verdict_at(low, high, margin) == 1) break;
+                        if (stop && high <= GJK_TOLERANCE && vertex_inside(m, (int)g, ob, R, p)) return -1;
                     }
                     if (lb) lb[found] = low, ub[found] = high;
                     out[found++] = (int)(m->P + o * m->G + g);
@@ -447,34 +470,6 @@ static int candidate(const Model *m, const double *q, double margin, double *R, 
     return uncleared(m, q, margin, margin, R, p, C, Gc, NULL, NULL, NULL);
 }
 
-/* A collision on the meshes that needs no mesh check: a vertex of robot geometry g's hull
-   inside obstacle o (a sphere, box or cylinder) by more than GJK_TOLERANCE. The hull's
-   vertices are vertices of the mesh (qhull keeps extreme input points), so a point of the
-   mesh's surface is inside the solid obstacle: the surface meets it, as coal finds. R, p: the
-   joint placements at the state (uncleared computed them). */
-static int vertex_inside(const Model *m, int g, const double *ob, const double *R, const double *p) {
-    const double *row = m->shapes + 11 * g;
-    if ((int)row[0] != SHAPE_POINTS || (int)ob[0] == 3) return 0;
-    const double *pts = m->verts + 3 * (Py_ssize_t)row[1];
-    int j = m->cjoint[g];
-    double x[3];
-    for (int i = 0; i < (int)row[2]; i++) {
-        place(R, p, pts + 3 * i, j, x);
-        if (signed_distance(ob, x) < -GJK_TOLERANCE) return 1;
-    }
-    return 0;
-}
-
-/* 1 if one of the n listed pairs (codes) is a robot geometry against an obstacle with a hull
-   vertex inside it (vertex_inside): the state is in collision. */
-static int listed_inside(const Model *m, const int *codes, int n, const double *R, const double *p) {
-    for (int i = 0; i < n; i++) {
-        Py_ssize_t c = codes[i] - m->P;
-        if (c >= 0 && vertex_inside(m, (int)(c % m->G), m->obstacles + 20 * (c / m->G), R, p)) return 1;
-    }
-    return 0;
-}
-
 /* The verdict at `margin` on the n listed pairs' bounds: 1 all apart, -1 one closer, 0 neither. */
 static int level(const double *lb, const double *ub, int n, double margin) {
     int all = 1;
@@ -487,13 +482,18 @@ static int level(const double *lb, const double *ub, int n, double margin) {
 }
 
 /* motion._Tests.clearance's ladder at state q where the spheres and GJK decide it: returns 1
-   with the margin q is certified clear by (margin, else base, else 0) and the checks that
-   took (as coal's ladder counts them); 0 when coal must decide, with the codes of the n pairs
+   with the margin q is certified clear by (margin, else base, else 0; -1 for a hull vertex
+   inside an obstacle, a collision) and the checks that took (as coal's ladder counts them);
+   0 when coal must decide, with the codes of the n pairs
    left at `margin` in out. One pass of the spheres and GJK, at `margin`: its pairs' bounds
    decide the smaller margins too (a pair not listed is clear at `margin`, so at them). */
 static int decide(const Model *m, const double *q, double margin, double base, double *R, double *p, double *C,
                   double *Gc, int *out, double *lb, double *ub, double *certified, long long *checks, int *n) {
-    *n = uncleared(m, q, margin, base, R, p, C, Gc, out, lb, ub);
+    *n = uncleared(m, q, margin, base, R, p, C, Gc, out, lb, ub, 1);
+    if (*n < 0) { /* in collision on the meshes: what coal's ladder would have found, and its count */
+        *n = 0, *certified = -1.0, *checks = margin > base ? 3 : 2;
+        return 1;
+    }
     int v = level(lb, ub, *n, margin);
     long long count = 1;
     if (v == 1) {
@@ -695,6 +695,8 @@ class Checker {
 
     nb::tuple segment(Vec a, Vec b, double moved, Vec rungs, double min_step, double left, double right,
                       Out<double, nb::ndim<1>> qbuf, Codes pairs, nb::callable mesh);
+    nb::tuple polyline(Rows Q, Vec weights, Vec rungs, double min_step, Out<double, nb::ndim<1>> qbuf, Codes pairs,
+                       nb::callable mesh);
     nb::tuple rrtconnect(Vec start, Rows goals, Vec lo, Vec hi, Vec weights, double step, uint64_t seed,
                          double seconds, Vec rungs, double min_step, Out<double, nb::ndim<1>> qbuf, Codes pairs,
                          nb::callable mesh);
@@ -787,13 +789,7 @@ double Checker::certify(const Ladder &L, double need, long long *count) {
     double margin = ladder(L.rungs, L.n_rungs, need, L.min_step), certified;
     long long checks;
     int n_pairs;
-    bool decided = decide(&m_, L.q, margin, L.rungs[0], R_, p_, C_, Gc_, L.codes, lb_, ub_, &certified, &checks,
-                          &n_pairs);
-    if (!decided && listed_inside(&m_, L.codes, n_pairs, R_, p_)) { /* in collision: the mesh ladder's count */
-        certified = -1.0, checks = margin > L.rungs[0] ? 3 : 2;
-        decided = true;
-    }
-    if (!decided) {
+    if (!decide(&m_, L.q, margin, L.rungs[0], R_, p_, C_, Gc_, L.codes, lb_, ub_, &certified, &checks, &n_pairs)) {
         nb::tuple res = nb::cast<nb::tuple>((*L.mesh)(margin, n_pairs));
         certified = nb::cast<double>(res[0]);
         checks = nb::cast<long long>(res[1]);
@@ -847,6 +843,34 @@ nb::tuple Checker::segment(Vec a, Vec b, double moved, Vec rungs, double min_ste
     long long count = 0;
     int status = bisect(L, qa, qb, moved, left, right, &s, &count);
     return nb::make_tuple(status, status == 1 ? 0.0 : s, count);
+}
+
+/* motion.polyline: is the polyline through the states Q (K, nq) free? Each state is checked
+   at the ladder's top rung (clearance for any need), and only the segments whose end margins
+   do not certify them are bisected. Returns (free, checks). */
+nb::tuple Checker::polyline(Rows Q, Vec weights, Vec rungs, double min_step, Out<double, nb::ndim<1>> qbuf,
+                            Codes pairs, nb::callable mesh) {
+    need_q(Q.shape(1), "Q must be (K, nq)");
+    need_q(weights.shape(0), "weights must be (nq,)");
+    Ladder L = ladder_of(rungs, min_step, qbuf, pairs, mesh);
+    const int n = (int)m_.nq;
+    const double *w = weights.data(), *X = Q.data();
+    size_t K = Q.shape(0);
+    long long count = 0;
+    std::vector<double> cleared(K);
+    for (size_t k = 0; k < K; k++) {
+        std::memcpy(L.q, X + n * k, sizeof(double) * n);
+        cleared[k] = certify(L, INFINITY, &count);
+        if (cleared[k] < 0.0) return nb::make_tuple(false, count);
+    }
+    for (size_t k = 0; k + 1 < K; k++) {
+        const double *a = X + n * k, *b = X + n * (k + 1);
+        double moved = 0.0, s;
+        for (int i = 0; i < n; i++) moved += w[i] * std::fabs(b[i] - a[i]);
+        if (cleared[k] + cleared[k + 1] > moved) continue;
+        if (bisect(L, a, b, moved, cleared[k], cleared[k + 1], &s, &count) != 1) return nb::make_tuple(false, count);
+    }
+    return nb::make_tuple(true, count);
 }
 
 /* RRT-Connect (rrtconnect.h) on this checker: the states and edges checked as motion.segment
@@ -933,6 +957,9 @@ void bind_spheres(nb::module_ m) {
         .def("segment", &Checker::segment, "a"_a.noconvert(), "b"_a.noconvert(), "moved"_a, "rungs"_a.noconvert(),
              "min_step"_a, "left"_a, "right"_a, "qbuf"_a.noconvert(), "pairs"_a.noconvert(), "mesh"_a,
              "segment(a, b, moved, rungs, min_step, left, right, qbuf, pairs, mesh) -> (status, s, checks)")
+        .def("polyline", &Checker::polyline, "Q"_a.noconvert(), "weights"_a.noconvert(), "rungs"_a.noconvert(),
+             "min_step"_a, "qbuf"_a.noconvert(), "pairs"_a.noconvert(), "mesh"_a,
+             "polyline(Q, weights, rungs, min_step, qbuf, pairs, mesh) -> (free, checks)")
         .def("rrtconnect", &Checker::rrtconnect, "start"_a.noconvert(), "goals"_a.noconvert(), "lo"_a.noconvert(),
              "hi"_a.noconvert(), "weights"_a.noconvert(), "step"_a, "seed"_a, "seconds"_a, "rungs"_a.noconvert(),
              "min_step"_a, "qbuf"_a.noconvert(), "pairs"_a.noconvert(), "mesh"_a,

@@ -239,8 +239,13 @@ class Checks:
     def reach(self) -> np.ndarray:
         """Per joint, a bound [m] on the distance from its axis to any geometry it moves."""
         c = self._entry
-        if c.reach is None:
-            c.reach = joint_reach(self.cm.km.model, c.blocks[0].geom)  # the robot is in each
+        if c.reach is None and self.spheres_apply:  # no held parts: the robot's own reach
+            cache = self.cm.cache
+            if "motion.reach" not in cache:
+                cache["motion.reach"] = joint_reach(self.cm.km.model, self.cm.geometry)
+            c.reach = cache["motion.reach"]
+        if c.reach is None:  # with the held parts (the robot is in each block)
+            c.reach = joint_reach(self.cm.km.model, c.blocks[0].geom)
         return c.reach
 
     @property

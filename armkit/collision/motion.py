@@ -191,6 +191,10 @@ def polyline(checks: Checks, Q: np.ndarray, res: float) -> bool:
     t = _tests(checks, res)
     if t.exact is None:
         return True
+    if t.ladder is not None:  # the same loop, compiled
+        checker, ladder = t.ladder
+        free, _ = checker.polyline(np.ascontiguousarray(Q, dtype=float), t.weights, *ladder)
+        return bool(free)
     cleared = []
     for q in Q:
         margin, _ = t.clearance(q, math.inf)

@@ -330,3 +330,28 @@ def test_hill_climbing_supports_are_the_farthest_hull_vertices():
                 assert x @ u >= (world @ u).max() - 1e-12
                 climbed += row[2] > 16
     assert climbed > 1000
+
+
+@pytest.mark.parametrize("name", ["kr5", "puma560", pytest.param("panda", marks=pytest.mark.erd)])
+def test_the_c_polyline_check_gives_the_python_verdict(name, monkeypatch):
+    """motion.polyline compiled (Checker.polyline) and in Python: the same verdict."""
+    from armkit.collision.motion import _tests, polyline
+
+    robot = Robot.load(name)
+    cm, s = robot.collision, scene()
+    t = _tests(cm.checks(s), 0.01)
+    assert t.ladder is not None
+    rng = np.random.default_rng(28)
+    verdicts = []
+    for _ in range(30):
+        a, b = robot.random_q(rng), robot.random_q(rng)
+        Q = a + np.linspace(0.0, 1.0, int(rng.integers(2, 40)))[:, None] * (b - a)
+        Q += rng.normal(0.0, 0.02, Q.shape)  # a bent line: its segments are not colinear
+        Q = np.clip(Q, *robot.qlim)
+        fast = polyline(cm.checks(s), Q, 0.01)
+        with monkeypatch.context() as m:
+            m.setattr(t, "ladder", None)
+            slow = polyline(cm.checks(s), Q, 0.01)
+        assert fast == slow
+        verdicts.append(fast)
+    assert set(verdicts) == {True, False}
