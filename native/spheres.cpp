@@ -27,6 +27,8 @@
  *                                                  motion.segment's bisection (see below)
  *   .polyline(Q, weights, rungs, min_step, qbuf, pairs, mesh)
  *                                                  motion.polyline (see there)
+ *   .shortcut(path, weights, seed, attempts, seconds, rungs, min_step, qbuf, pairs, mesh)
+ *                                                  planning.shortcut's two passes (shortcut.h)
  *   .rrtconnect(start, goals, lo, hi, weights, step, seed, seconds, rungs, min_step, qbuf,
  *               pairs, mesh) -> (solved, path, checks, nodes)
  *                                                  RRT-Connect (rrtconnect.h) on these checks
@@ -59,6 +61,7 @@
 
 #include "chain.h"
 #include "rrtconnect.h"
+#include "shortcut.h"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -697,6 +700,8 @@ class Checker {
                       Out<double, nb::ndim<1>> qbuf, Codes pairs, nb::callable mesh);
     nb::tuple polyline(Rows Q, Vec weights, Vec rungs, double min_step, Out<double, nb::ndim<1>> qbuf, Codes pairs,
                        nb::callable mesh);
+    nb::tuple shortcut(Rows path, Vec weights, uint64_t seed, int attempts, double seconds, Vec rungs, double min_step,
+                       Out<double, nb::ndim<1>> qbuf, Codes pairs, nb::callable mesh);
     nb::tuple rrtconnect(Vec start, Rows goals, Vec lo, Vec hi, Vec weights, double step, uint64_t seed,
                          double seconds, Vec rungs, double min_step, Out<double, nb::ndim<1>> qbuf, Codes pairs,
                          nb::callable mesh);
@@ -873,6 +878,38 @@ nb::tuple Checker::polyline(Rows Q, Vec weights, Vec rungs, double min_step, Out
     return nb::make_tuple(true, count);
 }
 
+/* planning.shortcut on this checker (shortcut.h): greedy string pulling, then `attempts`
+   random shortcuts drawn from `seed`, every new edge certified by the bisection from
+   uncertified ends, as motion.segment(ends=False) does. No new edge is tried after `seconds`
+   (each counts as blocked). Returns (path (K', nq), checks). */
+nb::tuple Checker::shortcut(Rows path, Vec weights, uint64_t seed, int attempts, double seconds, Vec rungs,
+                            double min_step, Out<double, nb::ndim<1>> qbuf, Codes pairs, nb::callable mesh) {
+    need_q(path.shape(1), "path must be (K, nq)");
+    need_q(weights.shape(0), "weights must be (nq,)");
+    if (path.shape(0) < 1 || attempts < 0) throw nb::value_error("shortcut: at least one waypoint, attempts >= 0");
+    Ladder L = ladder_of(rungs, min_step, qbuf, pairs, mesh);
+    const int n = (int)m_.nq;
+    const double *w = weights.data();
+    using clock = std::chrono::steady_clock;
+    const auto stop = clock::now() + std::chrono::duration<double>(seconds);
+    long long count = 0;
+    auto free = [&](const double *a, const double *b) {
+        if (clock::now() > stop) return false;
+        double moved = 0.0, s;
+        for (int k = 0; k < n; k++) moved += w[k] * std::fabs(b[k] - a[k]);
+        return bisect(L, a, b, moved, 0.0, 0.0, &s, &count) == 1;
+    };
+    std::vector<double> way(path.data(), path.data() + path.shape(0) * n);
+    way = shortcut::greedy(way, n, free);
+    rrt::Random random(seed);
+    shortcut::shortcuts(way, n, free, random, attempts, [&] { return clock::now() > stop; });
+    size_t K = way.size() / n;
+    double *out = new double[K * n + 1];
+    std::copy(way.begin(), way.end(), out);
+    nb::capsule owner(out, [](void *p) noexcept { delete[] static_cast<double *>(p); });
+    return nb::make_tuple(nb::ndarray<nb::numpy, double, nb::ndim<2>>(out, {K, (size_t)n}, owner), count);
+}
+
 /* RRT-Connect (rrtconnect.h) on this checker: the states and edges checked as motion.segment
    checks them, with the same ladder. `weights` (nq,): the motion bound is weights · |Δq|;
    `lo`, `hi`: the joint box sampled; `step`: the extension step [rad]. Start and goals must
@@ -960,6 +997,9 @@ void bind_spheres(nb::module_ m) {
         .def("polyline", &Checker::polyline, "Q"_a.noconvert(), "weights"_a.noconvert(), "rungs"_a.noconvert(),
              "min_step"_a, "qbuf"_a.noconvert(), "pairs"_a.noconvert(), "mesh"_a,
              "polyline(Q, weights, rungs, min_step, qbuf, pairs, mesh) -> (free, checks)")
+        .def("shortcut", &Checker::shortcut, "path"_a.noconvert(), "weights"_a.noconvert(), "seed"_a, "attempts"_a,
+             "seconds"_a, "rungs"_a.noconvert(), "min_step"_a, "qbuf"_a.noconvert(), "pairs"_a.noconvert(), "mesh"_a,
+             "shortcut(path, weights, seed, attempts, seconds, rungs, min_step, qbuf, pairs, mesh) -> (path, checks)")
         .def("rrtconnect", &Checker::rrtconnect, "start"_a.noconvert(), "goals"_a.noconvert(), "lo"_a.noconvert(),
              "hi"_a.noconvert(), "weights"_a.noconvert(), "step"_a, "seed"_a, "seconds"_a, "rungs"_a.noconvert(),
              "min_step"_a, "qbuf"_a.noconvert(), "pairs"_a.noconvert(), "mesh"_a,

@@ -1,4 +1,4 @@
-r"""RRT-Connect in the compiled core, on the sphere checker: no Python in the search loop.
+r"""RRT-Connect and the shortcuts compiled, on the sphere checker: no Python in their loops.
 
 OMPL's Python bindings call back into Python for every state and every edge, and those calls
 cost more than the checks themselves (benchmarks/RESULTS.md). ``native/rrtconnect.h`` runs
@@ -14,8 +14,11 @@ The extension step and the joint box are those given to OMPL
 seeded from the plan's generator), so the plans differ from OMPL's but are equal for equal
 seeds, on every platform.
 
+The shortcuts are :mod:`armkit.planning.shortcut`'s two passes (``native/shortcut.h``),
+their random draws from the same xoshiro256** (another seed from the plan's generator).
+
 Only where the sphere kernel applies: compiled, and no held parts in the scene (the spheres do
-not model them); elsewhere :func:`rrtconnect` returns None and the planner runs OMPL.
+not model them); elsewhere both return None and the planner runs OMPL and the Python passes.
 """
 
 from __future__ import annotations
@@ -52,3 +55,22 @@ def rrtconnect(
         np.ascontiguousarray(qs, dtype=float), G, lo, hi, weights, step, seed, seconds, *ladder
     )
     return np.array(path), int(count), bool(solved)
+
+
+def shortcut(
+    checks: Checks, path: np.ndarray, seed: int, attempts: int, seconds: float, resolution: float
+) -> tuple[np.ndarray, int] | None:
+    """(path, checks) of the compiled shortcut passes, or None (no kernel).
+
+    Greedy string pulling, then ``attempts`` random shortcuts drawn from ``seed``; no new edge
+    is tried after ``seconds`` (each counts as blocked, the path keeps the edges it has).
+    """
+    t = _tests(checks, resolution)
+    if t.ladder is None:
+        return None
+    checker, ladder = t.ladder
+    weights = np.ascontiguousarray(t.weights, dtype=float)
+    out, count = checker.shortcut(
+        np.ascontiguousarray(path, dtype=float), weights, seed, attempts, seconds, *ladder
+    )
+    return np.array(out), int(count)

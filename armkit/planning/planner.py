@@ -306,6 +306,11 @@ def _shortcut(checker: Checks, path, resolution, gen, deadline):
     Past ``deadline`` no new edge is tried (each counts as blocked): the path keeps the
     certified edges it has.
     """
+    seconds = max(deadline - time.perf_counter(), 0.0)
+    seed = int(gen.integers(1, 2**31 - 1))
+    found = compiled.shortcut(checker, path, seed, SHORTCUT_ATTEMPTS, seconds, resolution)
+    if found is not None:
+        return found
     count = [0]
 
     def free(a: np.ndarray, b: np.ndarray) -> bool:

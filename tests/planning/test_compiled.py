@@ -1,4 +1,4 @@
-"""The compiled RRT-Connect (native/rrtconnect.h, armkit.planning.compiled).
+"""The compiled RRT-Connect and shortcuts (native/rrtconnect.h, native/shortcut.h).
 
 Its paths are re-checked independently: every edge sampled at 0.002 rad steps with plain
 Pinocchio on the meshes (pinocchio.computeCollisions, the pair loop), none of armkit's checks.
@@ -12,7 +12,8 @@ import pytest
 
 from armkit import SE3, Robot, Scene
 from armkit._native import kernel
-from armkit.planning import compiled, plan, planner
+from armkit.collision.motion import segment
+from armkit.planning import compiled, plan, planner, shortcut
 
 pytestmark = pytest.mark.skipif(
     kernel("spheres") is None,
@@ -136,3 +137,51 @@ def test_plan_searches_with_it_and_falls_back_to_ompl_for_held_parts(monkeypatch
     held.attach("part", "tool", SE3.Trans(0.0, 0.0, 0.05))
     checks = robot.collision.checks(held)
     assert compiled.rrtconnect(checks, a, [b], planner._box(robot), 0.5, 1, 1.0, 0.01) is None
+    assert compiled.shortcut(checks, np.array([a, b]), 1, 4, 1.0, 0.01) is None
+
+
+def planned_path(robot, scene, seed):
+    a, b = free_pair(robot, scene, np.random.default_rng(seed))
+    (path, _, solved), _ = search(robot, scene, a, [b], seed=seed)
+    assert solved and len(path) > 3
+    return path
+
+
+def length(path):
+    return float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_compiled_string_pulling_keeps_the_waypoints_the_python_one_keeps(seed):
+    robot, scene = Robot.load("kr5"), walls()
+    checks = robot.collision.checks(scene)
+    path = planned_path(robot, scene, seed)
+
+    def free(a, b):
+        return segment(checks, a, b, 0.01, ends=False, pairs=False).free
+
+    fast, count = compiled.shortcut(checks, path, 7, 0, 10.0, 0.01)
+    np.testing.assert_array_equal(fast, shortcut.greedy(path, free))
+    assert count > 0
+
+
+def test_compiled_shortcuts_shorten_by_free_edges_and_repeat_for_a_seed():
+    robot, scene = Robot.load("puma560"), walls()
+    checks = robot.collision.checks(scene)
+    for seed in (4, 5):
+        path = planned_path(robot, scene, seed)
+        pulled, _ = compiled.shortcut(checks, path, 1, 0, 10.0, 0.01)
+        out, _ = compiled.shortcut(checks, path, 9, 40, 10.0, 0.01)
+        again, _ = compiled.shortcut(checks, path, 9, 40, 10.0, 0.01)
+        np.testing.assert_array_equal(out, again)
+        np.testing.assert_array_equal(out[[0, -1]], path[[0, -1]])
+        assert length(out) <= length(pulled) + 1e-12 <= length(path) + 2e-12
+        assert not touches(robot, scene, out)
+
+
+def test_compiled_shortcuts_past_their_time_keep_the_path():
+    robot, scene = Robot.load("kr5"), walls()
+    path = planned_path(robot, scene, 6)
+    out, count = compiled.shortcut(robot.collision.checks(scene), path, 1, 10, 0.0, 0.01)
+    np.testing.assert_array_equal(out, path)
+    assert count == 0
