@@ -436,11 +436,13 @@ class Robot:
         """The self-collision model on the URDF's collision geometry (built on first use).
 
         Pairs an SRDF disables are not checked (example-robot-data's, found by
-        :meth:`load`). A DH robot's generated geometry has joint housings that overlap by
-        construction (a spherical wrist's three hubs share a point): for those robots the pairs
-        that always or never collide in 500 seeded random configurations are disabled when
-        the model is built (:meth:`~armkit.collision.CollisionModel.disable_pairs_by_sampling`
-        does the same for any robot on request).
+        :meth:`load`). A robot without an SRDF (a DH robot, a URDF on its own) has the pairs
+        that collide in every one of 1000 seeded random configurations (joint housings that
+        overlap by construction: a spherical wrist's three hubs share a point) and those
+        proven apart over the whole joint box disabled when the model is built
+        (:meth:`~armkit.collision.CollisionModel.disable_unneeded_pairs`, computed once per
+        URDF and kept in the user's cache directory); ``robot.collision.write_srdf(path)``
+        saves the result as an SRDF.
 
         Raises:
             ModelError: The URDF has no collision geometry, or its meshes cannot be read.
@@ -450,8 +452,8 @@ class Robot:
             from .collision import CollisionModel
 
             cm = CollisionModel(self._km, srdf=self.srdf_path)
-            if self.dh is not None:
-                cm.disable_pairs_by_sampling(500, rng=0)  # kept as cm.sampled
+            if self.srdf_path is None:
+                cm.disable_unneeded_pairs()  # kept as cm.sampled
             self._collision = cm
         return cm
 

@@ -1,3 +1,6 @@
+import os
+import tempfile
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
@@ -15,3 +18,8 @@ settings.load_profile("armkit")
 @pytest.fixture
 def rng():
     return np.random.default_rng(0)
+
+
+def pytest_configure(config):
+    """armkit's cache (the allowed collision pairs) in a directory of this run, not the user's."""
+    os.environ.setdefault("ARMKIT_CACHE_DIR", tempfile.mkdtemp(prefix="armkit-cache-"))

@@ -8,8 +8,11 @@ collision when a checked pair of these geometries intersects (coal's narrow phas
 
 Pairs to check (as MoveIt's setup assistant does): every pair of geometries on different
 bodies, minus bodies joined by one joint (adjacent links always touch at the joint), minus the
-pairs an SRDF disables (example-robot-data ships one for the Panda, UR and other arms), minus
-the pairs :meth:`CollisionModel.disable_pairs_by_sampling` finds always or never colliding.
+pairs an SRDF disables (example-robot-data ships one for the Panda, UR and other arms). A robot
+without an SRDF instead has the pairs that always collide, and those proven apart over the
+joint box, disabled (:meth:`CollisionModel.disable_unneeded_pairs`, cached per URDF);
+:meth:`CollisionModel.disable_pairs_by_sampling` disables MoveIt's "never in the samples"
+pairs on request.
 
 Checks run, when the kernels are compiled, on the sphere model and GJK first (their "apart"
 is certified: :mod:`armkit.collision.narrow`), and coal's narrow phase on the meshes decides
@@ -48,22 +51,31 @@ from .srdf import disabled_pairs, write_disabled
 
 @dataclass(frozen=True)
 class PairsRemoved:
-    """What :meth:`CollisionModel.disable_pairs_by_sampling` removed.
+    """What a collision model's ``disable_unneeded_pairs`` or ``disable_pairs_by_sampling`` removed.
 
     Attributes:
         always: Pairs in collision in (almost) every sampled configuration (e.g. overlapping
-            joint housings of a spherical wrist).
-        never: Pairs in collision in none of them.
+            joint housings of a spherical wrist); in every one for ``proven``.
+        never: Pairs in collision in none of them; for ``proven``, pairs proven apart over the
+            whole joint box.
         samples: Configurations sampled.
         remaining: Pairs still checked.
+        proven: Removed by :meth:`CollisionModel.disable_unneeded_pairs`.
     """
 
     always: tuple[tuple[str, str], ...]
     never: tuple[tuple[str, str], ...]
     samples: int
     remaining: int
+    proven: bool = False
 
     def __str__(self) -> str:
+        if self.proven:
+            return (
+                f"{len(self.always)} pairs in collision in all {self.samples} random "
+                f"configurations and {len(self.never)} provably apart over the joint box were "
+                f"disabled; {self.remaining} remain"
+            )
         return (
             f"{len(self.always)} pairs (almost) always and {len(self.never)} never in collision in "
             f"{self.samples} random configurations were disabled; {self.remaining} remain"
@@ -83,6 +95,8 @@ class CollisionModel:
         srdf: The SRDF's path, or None.
         cache: Constants derived from the geometry (not the pairs), keyed ``"module.name"``
             (the convex hulls of :mod:`armkit.collision.hulls`).
+        candidate_pairs: Every pair of geometries on bodies not joined by one joint, as
+            indices into ``geometry.geometryObjects``: the pairs that could be checked.
         sampled: What the last :meth:`disable_pairs_by_sampling` removed, or None.
 
     Raises:
@@ -108,6 +122,7 @@ class CollisionModel:
             for j in range(i + 1, len(self._link))
             if not _adjacent(model, self._joint[i], self._joint[j])
         ]
+        self.candidate_pairs = pairs  # every pair that could be checked
         self.srdf = srdf
         self.cache: dict[str, Any] = {}
         self.sampled: PairsRemoved | None = None
@@ -193,13 +208,37 @@ class CollisionModel:
         self.sampled = PairsRemoved(names(always_), names(never), int(n), len(keep))
         return self.sampled
 
+    def disable_unneeded_pairs(self) -> PairsRemoved:
+        """Stop checking the pairs that collide always, and those proven never to meet.
+
+        What a robot without an SRDF gets when its collision model is built
+        (:attr:`armkit.Robot.collision`): the pairs in collision in every one of 1000 seeded
+        random configurations, and the pairs whose bounding spheres are proven apart over the
+        whole joint box (:mod:`armkit.collision.allowed`). Unlike
+        :meth:`disable_pairs_by_sampling`, no pair that some sampled configuration shows in
+        collision is disabled. Computed once per URDF and kept in the user's cache directory.
+        """
+        from .allowed import SAMPLES, unneeded
+
+        always, apart = unneeded(self)
+        drop = set(always) | set(apart)
+        keep = [p for p in self._pairs if p not in drop]
+        self._set_pairs(keep)
+
+        def names(ps: list[tuple[int, int]]) -> tuple[tuple[str, str], ...]:
+            return tuple((self._link[i], self._link[j]) for i, j in ps)
+
+        self.sampled = PairsRemoved(names(always), names(apart), SAMPLES, len(keep), True)
+        return self.sampled
+
     def write_srdf(self, path: str | Path) -> Path:
         """Write the link pairs this model does not check as an SRDF that MoveIt reads.
 
         One ``<disable_collisions link1= link2= reason=>`` element per pair of links with
         collision geometry none of whose geometry pairs is checked, with MoveIt's reason:
         "Adjacent" (joined by one joint), "User" (disabled by the SRDF the model was built
-        with), "Always" or "Never" (removed by :meth:`disable_pairs_by_sampling`). A link pair
+        with), "Always" or "Never" (removed by :meth:`disable_pairs_by_sampling` or
+        :meth:`disable_unneeded_pairs`). A link pair
         only some of whose geometry pairs are checked stays checked (an SRDF names links). A
         model built with the written file (``CollisionModel(km, srdf=path)``) checks the same
         link pairs. Returns the path.

@@ -156,7 +156,7 @@ def test_bundled_dh_robots_have_collision_geometry_and_a_free_neutral(name):
     robot = Robot.load(name)
     assert ET.fromstring(robot.urdf).find(".//collision") is not None
     cm = robot.collision
-    assert cm.sampled.samples == 500
+    assert cm.sampled.proven and cm.sampled.samples == 1000  # allowed.SAMPLES, no SRDF
     if name != "panda_mdh":  # its mid-range q4 folds the stick model's links 4 and 7
         assert not robot.in_collision(robot.neutral())
 
