@@ -25,8 +25,10 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import NotSupported
+from .held import packed
 from .motion import joint_reach
 from .narrow import PairTests
+from .spheres import kernel_checker
 
 if TYPE_CHECKING:
     from .model import CollisionModel, _Checker
@@ -212,18 +214,31 @@ class Checks:
         Its ``clear(q, margin)`` is True where the spheres certify every checked pair
         ``margin`` [m] apart (then so is the geometry, which the spheres contain; False says
         nothing), ``uncleared`` lists the pairs neither they nor GJK certify (:mod:`.narrow`).
-        None when the kernel is not compiled, or the scene holds parts the spheres do not
-        model.
+        Held parts are geometry of their links in it (:mod:`.held`). None when the kernel is
+        not compiled.
         """
-        if not self.spheres_apply:
-            return None
-        return self.cm.spheres.checker(self._entry, self.obstacles)
+        if self.spheres_apply:
+            return self.cm.spheres.checker(self._entry, self.obstacles)
+        held = self._held_kernel
+        return None if held is None else held[0]
+
+    @property
+    def _held_kernel(self) -> tuple[Any, np.ndarray] | None:
+        """(the kernel's Checker with the held parts, its code map), built once per entry."""
+        c = self._entry
+        if c.kernel is None:
+            base = self.cm.spheres.kernel_arrays()
+            if base is None:  # not compiled, or joints it does not model
+                return None
+            arrays, code_map = packed(base, c.held, c.n_free)
+            c.kernel = (kernel_checker(arrays, self.obstacles), code_map)
+        return c.kernel
 
     @cached_property
     def pair_tests(self) -> tuple[Any, PairTests] | None:
         """(the sphere ``Checker``, coal's narrow phase on its uncleared pairs), or None.
 
-        None where the spheres do not apply (see :attr:`sphere_checker`) or nothing is
+        None where the kernel is not there (see :attr:`sphere_checker`) or nothing is
         checked; both built once per scene state.
         """
         checker = self.sphere_checker
@@ -231,7 +246,9 @@ class Checks:
         if checker is None or not c.names:
             return None
         if c.pair_tests is None:
-            c.pair_tests = PairTests(self.cm.km.model, c.blocks, c.where, len(c.names))
+            held = None if self.spheres_apply else self._held_kernel
+            where = c.where if held is None else [c.where[k] for k in held[1]]  # by kernel code
+            c.pair_tests = PairTests(self.cm.km.model, c.blocks, where, len(c.names))
         return checker, c.pair_tests
 
     # ------------------------------------------------------------ for motion checks

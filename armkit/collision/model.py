@@ -468,9 +468,14 @@ class _Checker:
     hits: dict = field(default_factory=dict)  # margin -> broad-phase test
     reach: np.ndarray | None = None
     pair_tests: Any = None  # coal on the pairs the spheres do not clear (narrow.py)
+    kernel: Any = None  # with held parts: the kernel's Checker and its code map (checks.py)
     tests: dict = field(default_factory=dict)  # resolution -> motion.py's _Tests
     view: Checks | None = None  # the Checks of this entry (checks.py)
     _obstacles: list | None = None
+    #: Each held part's GeometryObject and the robot geometries it is checked against, and
+    #: the number of free objects (held.py builds the kernel's model from them).
+    held: list = field(default_factory=list)
+    n_free: int = 0
 
     @classmethod
     def single(cls, geom: Any, names: list[tuple[str, str]]) -> _Checker:
@@ -562,12 +567,14 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
         b = block_of[obj.name]
         pairs += [(b, i, index[b][obj.name]) for i in range(n_robot)]
         names += [(cm._link[i], obj.name) for i in range(n_robot)]
-    for obj in held:
+    held_pairs = []
+    for obj, (_, go) in zip(held, held_objects, strict=True):
         frame = model.frames[cm.km.frame_id(obj.attached_to)]
         # it may touch its link, the links rigid with it (a gripper's), and touch_links
         rigid = {cm._link[i] for i in range(n_robot) if cm._joint[i] == frame.parentJoint}
         allowed = {obj.attached_to, *obj.touch_links, *rigid}
         robot = [i for i in range(n_robot) if cm._link[i] not in allowed]
+        held_pairs.append((go, robot))
         pairs += [(0, i, index[0][obj.name]) for i in robot]
         names += [(cm._link[i], obj.name) for i in robot]
         for f in free:
@@ -582,7 +589,7 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
         where.append((b, len(local[b])))
         local[b].append(k)
     blocks = [_Block(g, g.createData(), ks) for g, ks in zip(geoms, local, strict=True)]
-    return _Checker(blocks, names, where)
+    return _Checker(blocks, names, where, held=held_pairs, n_free=len(free))
 
 
 def _free_object(obj: SceneObject) -> Any:

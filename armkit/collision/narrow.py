@@ -44,7 +44,7 @@ class PairTests:
     Args:
         model: The Pinocchio model.
         blocks: The checker's blocks (the collision geometry, the truth, and its data).
-        where: For each pair code, its (block, index in the block).
+        where: For each of the kernel's pair codes, its (block, index in the block).
         codes: How many pair codes the sphere ``Checker`` may write.
     """
 
@@ -101,7 +101,9 @@ class PairTests:
         requests, at margin 0, are left as they are).
         """
         check, codes = pin.computeCollision, self.codes[:n].tolist()
-        if len(self.blocks) == 1:  # the common case: the code is the pair's index
+        if len(self.blocks) == 1:  # the common case: one block, the pair's index in it
+            local = self._local
+            codes = [local[k] for k in codes]
             meshes, data = self.blocks[0]
             if not margin:
                 return any(check(meshes, data, k) for k in codes)

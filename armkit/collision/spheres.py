@@ -169,10 +169,7 @@ class SphereModel:
         self.padding = float(padding)
         centres, radii, joint, owner = [], [], [], []
         for g, o in enumerate(cm.geometry.geometryObjects):
-            P = surface_points(o.geometry)  # coal's geometry is scaled already (meshScale)
-            M = o.placement
-            P = P @ np.asarray(M.rotation).T + np.asarray(M.translation)  # in the joint frame
-            c, r = fit_spheres(P, SAMPLE_SPACING, self.padding)
+            c, r = fit_geometry(o, self.padding)
             centres.append(c)
             radii.append(r)
             joint += [o.parentJoint] * len(r)
@@ -286,7 +283,7 @@ class SphereModel:
         alive here, so that its ``id`` is not reused while the checker is cached). None when
         the kernel is not compiled or does not model these joints.
         """
-        packed = self._c_model() if _C is not None else None
+        packed = self.kernel_arrays()
         if packed is None:
             return None
         cache = self.__dict__.setdefault("_c_checkers", {})
@@ -294,7 +291,7 @@ class SphereModel:
         if hit is None or hit[0] is not key:
             if len(cache) > 16:
                 cache.clear()
-            hit = cache[id(key)] = (key, _C.Checker(*packed, _packed_obstacles(obstacles)))
+            hit = cache[id(key)] = (key, kernel_checker(packed, obstacles))
         return hit[1]
 
     def candidates(
@@ -319,6 +316,13 @@ class SphereModel:
             R, p = joint_placements(self.cm.km, Q[k : k + CHUNK], dtype=np.float32)
             out[k : k + CHUNK] = self._chunk(R, p, obstacles)
         return out
+
+    def kernel_arrays(self) -> tuple[np.ndarray, ...] | None:
+        """The model as ``native/spheres.cpp`` reads it, or None.
+
+        None when the kernel is not compiled or does not model these joints.
+        """
+        return self._c_model() if _C is not None else None
 
     def _c_model(self) -> tuple[np.ndarray, ...] | None:
         """The model's arrays for ``native/spheres.cpp``'s Checker (see its header), or None."""
@@ -349,6 +353,11 @@ class SphereModel:
             d = _signed3(shape, size, T, P).reshape(spheres.shape)
             hit[rows[(d < f["radii"][spheres]).any(axis=1)]] = True
         return hit
+
+
+def kernel_checker(packed: tuple[np.ndarray, ...], obstacles: list) -> Any:
+    """``native/spheres.cpp``'s Checker of a packed sphere model with the free ``obstacles``."""
+    return _C.Checker(*packed, _packed_obstacles(obstacles))
 
 
 def _pack_for_c(sm: SphereModel) -> tuple[np.ndarray, ...] | None:
@@ -389,47 +398,68 @@ def _convex_shapes(cm: Any) -> tuple[np.ndarray, ...]:
     kind 0, left to coal. A row: kind (0 none, 1 vertices, 2 sphere, 3 cylinder), first vertex,
     count, radius, half length, centre (3), axis (3).
     """
-    from scipy.spatial import ConvexHull
-
     shapes, verts, adj = [], [], []
     start = 0
     for o, hull in zip(cm.geometry.geometryObjects, robot_hulls(cm), strict=True):
-        R, t = np.asarray(o.placement.rotation), np.asarray(o.placement.translation)
-        g, kind = o.geometry, type(o.geometry).__name__
-        row = np.zeros(11)
-        row[5:8], row[8:11] = t, R[:, 2]
-        if hull is not None:
-            points = np.asarray(hull.points(), dtype=float)
-            qh = ConvexHull(points)
-            local = points[qh.vertices]  # the extreme points only, each on the hull's edges
-            index = {int(v): k for k, v in enumerate(qh.vertices)}
-            nbrs: list[set[int]] = [set() for _ in local]
-            for tri in qh.simplices:
-                a, b, c = (index[int(v)] for v in tri)
-                nbrs[a] |= {b, c}
-                nbrs[b] |= {a, c}
-                nbrs[c] |= {a, b}
-            adj += [sorted(n) for n in nbrs]
-        elif kind == "Box":
-            corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
-            local = corners * np.asarray(g.halfSide)
-            adj += [[] for _ in local]  # few enough to look at all
-        else:
-            local = None
-            if kind == "Sphere":
-                row[0], row[3] = 2, float(g.radius)
-            elif kind == "Cylinder":
-                row[0], row[3], row[4] = 3, float(g.radius), float(g.halfLength)
+        row, local, nbrs = convex_shape(o, hull)
         if local is not None:
-            verts.append(local @ R.T + t)
-            row[:3] = (1, start, len(local))
+            verts.append(local)
+            row[1:3] = (start, len(local))
             start += len(local)
+            adj += nbrs
         shapes.append(row)
     degree = [len(n) for n in adj]
     adj_start = np.concatenate([[0], np.cumsum(degree)]).astype(np.int32)
     flat = np.array([k for n in adj for k in n], dtype=np.int32)
     V = np.vstack(verts) if verts else np.zeros((0, 3))
     return np.array(shapes).reshape(-1, 11), np.ascontiguousarray(V), adj_start, flat
+
+
+def convex_shape(o: Any, hull: Any) -> tuple[np.ndarray, np.ndarray | None, list[list[int]]]:
+    """One geometry object for GJK (see :func:`_convex_shapes`): (row, vertices, neighbours).
+
+    The vertices (in the joint's frame) and each one's hull neighbours (local indices) for a
+    hull or a box, else None and []; the row's first vertex and count are left for the caller.
+    """
+    from scipy.spatial import ConvexHull
+
+    R, t = np.asarray(o.placement.rotation), np.asarray(o.placement.translation)
+    g, kind = o.geometry, type(o.geometry).__name__
+    row = np.zeros(11)
+    row[5:8], row[8:11] = t, R[:, 2]
+    local, nbrs = None, []
+    if hull is not None:
+        points = np.asarray(hull.points(), dtype=float)
+        qh = ConvexHull(points)
+        local = points[qh.vertices]  # the extreme points only, each on the hull's edges
+        index = {int(v): k for k, v in enumerate(qh.vertices)}
+        sets: list[set[int]] = [set() for _ in local]
+        for tri in qh.simplices:
+            a, b, c = (index[int(v)] for v in tri)
+            sets[a] |= {b, c}
+            sets[b] |= {a, c}
+            sets[c] |= {a, b}
+        nbrs = [sorted(n) for n in sets]
+    elif kind == "Box":
+        corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
+        local = corners * np.asarray(g.halfSide)
+        nbrs = [[] for _ in local]  # few enough to look at all
+    elif kind == "Sphere":
+        row[0], row[3] = 2, float(g.radius)
+    elif kind == "Cylinder":
+        row[0], row[3], row[4] = 3, float(g.radius), float(g.halfLength)
+    if local is not None:
+        row[0] = 1
+        local = local @ R.T + t
+    return row, local, nbrs
+
+
+def fit_geometry(o: Any, padding: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """(centres (S, 3) in its joint's frame, radii (S,)) of one geometry object's spheres."""
+    P = surface_points(o.geometry)  # coal's geometry is scaled already (meshScale)
+    M = o.placement
+    P = P @ np.asarray(M.rotation).T + np.asarray(M.translation)  # in the joint frame
+    return fit_spheres(P, SAMPLE_SPACING, padding)
 
 
 #: ``native/spheres.cpp``'s obstacle codes; a mesh is its bounding box for the spheres (and left to

@@ -121,23 +121,23 @@ def test_the_kernel_refuses_ends_in_collision_and_goals_that_do_not_fit():
         search(robot, scene, a, [b[:-1]], seed=1)
 
 
-def test_plan_searches_with_it_and_falls_back_to_ompl_for_held_parts(monkeypatch):
-    robot, scene = Robot.load("kr5"), walls()
-    a, b = free_pair(robot, scene, np.random.default_rng(6))
+def test_plan_searches_with_it_holding_parts_too(monkeypatch):
+    robot = Robot.load("puma560")
+    held = walls()
+    held.add_box("part", (0.04, 0.04, 0.1), SE3.Trans(0.0, 0.0, 0.0))
+    held.attach("part", "tool", SE3.Trans(0.0, 0.0, 0.3))  # clear of the wrist's hub
+    rng = np.random.default_rng(6)
 
     def no_ompl(*args, **kwargs):
         raise AssertionError("OMPL was called")
 
-    with monkeypatch.context() as m:
-        m.setattr(planner, "_solve", no_ompl)
-        res = plan(robot, a, b, scene=scene, rng=3, timeout=5.0)
-    assert res.success and not touches(robot, scene, res.path)
-    held = walls()
-    held.add_box("part", (0.03, 0.03, 0.03), SE3.Trans(0.0, 0.0, 0.05))
-    held.attach("part", "tool", SE3.Trans(0.0, 0.0, 0.05))
-    checks = robot.collision.checks(held)
-    assert compiled.rrtconnect(checks, a, [b], planner._box(robot), 0.5, 1, 1.0, 0.01) is None
-    assert compiled.shortcut(checks, np.array([a, b]), 1, 4, 1.0, 0.01) is None
+    for scene in (walls(), held):
+        a, b = free_pair(robot, scene, rng)
+        with monkeypatch.context() as m:
+            m.setattr(planner, "_solve", no_ompl)
+            res = plan(robot, a, b, scene=scene, rng=3, timeout=5.0)
+        assert res.success and not touches(robot, scene, res.path)
+        assert not touches(robot, scene, res.trajectory.q)
 
 
 def planned_path(robot, scene, seed):
