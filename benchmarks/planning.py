@@ -10,6 +10,11 @@ Protocol (printed with the results):
     it. "whole": the wall time of the call (plan_result.planning_time is the same: validation,
     the start and goal checks, the scene's collision structures, search, shortcuts, timing);
     "search": the search and the shortcuts alone (phases "search" + "shortcut").
+  * armkit, no SRDF: the same, on the same Panda URDF loaded without its SRDF (armkit's own
+    allowed pairs: adjacent, always colliding, proven apart; armkit.collision.allowed).
+  * armkit, holding a part: the same, with a 2 cm cube attached to the hand between the open
+    fingers (scene.attach); problems where it collides at the start or goal are left out and
+    counted. The ratios to armkit are over the problems both tried.
   * plain OMPL, problem by problem after armkit: as a user writes it from OMPL's Python
     tutorial: SimpleSetup on a RealVectorStateSpace, a validity checker calling
     pinocchio.computeCollisions on the same GeometryModel and scene (the pair loop), OMPL's
@@ -43,12 +48,15 @@ import numpy as np
 import pinocchio as pin
 
 sys.path.insert(0, str(Path(__file__).parent))
-from published import panda, problems
+from published import in_collision, panda, problems
 from roboplan_peer import RoboPlan, available
 
-from armkit import Robot, Scene
+from armkit import SE3, Robot, Scene
 from armkit._native import compiled
 from armkit.planning import plan
+
+#: Where the held part sits in the hand (between the open fingers, near the palm).
+PART_IN_HAND = SE3.Trans(0.0, 0.0, 0.07)
 
 
 def unsafe(robot: Robot, scene: Scene, Q: np.ndarray, step: float = 0.002) -> bool:
@@ -121,6 +129,23 @@ def run_armkit(robot: Robot, p, kwargs: dict) -> tuple:
     return res.success, whole, search, through
 
 
+def holding(robot: Robot, p) -> Scene | None:
+    """p's scene with a 2 cm cube held between the open fingers (``scene.attach``), or None
+    when it collides at the start or the goal."""
+    s = Scene.from_dict(p.scene.to_dict())
+    s.add_box("part", (0.02, 0.02, 0.02), SE3.identity())
+    s.attach("part", "panda_hand", PART_IN_HAND)
+    if in_collision(robot, s, p.start) or in_collision(robot, s, p.goal):
+        return None
+    return s
+
+
+def run_holding(robot: Robot, p, kwargs: dict) -> tuple | None:
+    """run_armkit on p holding the part, or None (the part collides at its start or goal)."""
+    s = holding(robot, p)
+    return None if s is None else run_armkit(robot, p._replace(scene=s), kwargs)
+
+
 def run_ompl(robot: Robot, p, timeout: float) -> tuple:
     ok, elapsed, _, path = ompl_baseline(robot, p.scene, p.start, p.goal, p.index, timeout)
     return ok, elapsed, elapsed, ok and unsafe(robot, p.scene, path, 0.01)
@@ -136,8 +161,8 @@ def stats(t: list[float]) -> str:
     return f"{np.median(a):8.1f} {a.mean():8.1f} {np.percentile(a, 95):8.1f}"
 
 
-def line(name: str, rows: list[tuple]) -> str:
-    ok, whole, search, through = zip(*rows, strict=True)
+def line(name: str, rows: list[tuple | None]) -> str:
+    ok, whole, search, through = zip(*[r for r in rows if r is not None], strict=True)
     solved = f"{sum(ok)}/{len(ok)}"
     return f"{name:34s} {solved:>9s} {stats(whole)} {stats(search)} {sum(through):8d}"
 
@@ -148,10 +173,15 @@ def main() -> None:
     limit = int(args[1]) if len(args) > 1 else None
     timeout = kwargs.get("timeout", 1.0)
     print(__doc__.split("Protocol")[1].split("Targets")[0].rstrip())
-    robot = panda()
+    robot, no_srdf = panda(), panda()
+    no_srdf.srdf_path = None  # the same URDF without its SRDF: armkit's own allowed pairs
     print(f"compiled kernels: {compiled()}; timeout {timeout:g} s")
+    print(f"pairs checked: {len(robot.collision.pairs)} with the SRDF, "
+          f"{len(no_srdf.collision.pairs)} without it ({no_srdf.collision.sampled})")  # fmt: skip
     runners = {
         "armkit": lambda p: run_armkit(robot, p, kwargs),
+        "armkit, no SRDF": lambda p: run_armkit(no_srdf, p, kwargs),
+        "armkit, holding a part": lambda p: run_holding(robot, p, kwargs),
         "plain OMPL": lambda p: run_ompl(robot, p, timeout),
     }
     if available():
@@ -176,6 +206,21 @@ def main() -> None:
     print()
     for name in runners:
         print(line(f"all {name}", [r for f in rows[name].values() for r in f]))
+    print("\nratios to armkit (whole call), on the problems both tried:")
+    for name in ("armkit, no SRDF", "armkit, holding a part"):
+        pairs = [
+            (a[1], b[1])
+            for f in rows[name]
+            for a, b in zip(rows["armkit"][f], rows[name][f], strict=True)
+            if b is not None
+        ]
+        base, other = (np.array(x) for x in zip(*pairs, strict=True))
+        print(f"  {name}: {len(pairs)} problems, median {np.median(other) / np.median(base):.2f}x, "
+              f"mean {other.mean() / base.mean():.2f}x")  # fmt: skip
+    held_skips = sum(r is None for f in rows["armkit, holding a part"].values() for r in f)
+    print(
+        f"  holding a part: {held_skips} problems left out (the part collides at the start or goal)"
+    )
     print(
         "\nskipped: "
         + ("; ".join(f"{f} {n} ({why})" for (f, why), n in sorted(skipped.items())) or "none")

@@ -9,18 +9,18 @@ an SRDF armkit disables only what it knows:
   is decided by round-off) in every one of ``SAMPLES`` seeded random configurations inside the
   limits (housings that overlap or touch by construction, such as the hubs of a spherical
   wrist).
-* **Proven apart**: pairs whose bounding spheres stay apart over the whole joint box. The
-  centres' distance :math:`d(q)` changes by at most :math:`\sum_k \rho_k |\Delta q_k|` over
-  the joints k between the two bodies, where :math:`\rho_k` bounds the distance from joint k to
-  the centre it moves (the joint placements' lengths down to that body, plus the centre's
-  offset in it; 1 for a prismatic joint, plus the stroke of the prismatic joints below it).
-  So on a box of half widths :math:`h` about :math:`q_c`,
-  :math:`d \ge d(q_c) - \sum_k \rho_k h_k`; where that exceeds the radii's sum the pair cannot
-  meet there. Branch and bound splits the box along its largest :math:`\rho_k h_k` until every
-  cell is proven (the pair is disabled), a cell's centre has the spheres touching (it stays
-  checked), or ``MAX_CELLS`` cells were tried (it stays checked). The spheres are the sphere
-  model's bounding spheres, which contain the geometry
-  (:mod:`armkit.collision.spheres`).
+* **Proven apart**: pairs whose spheres (the sphere model's, which contain the geometry:
+  :mod:`armkit.collision.spheres`) stay apart over the whole joint box. The distance
+  :math:`d(q)` between a sphere of each changes by at most :math:`\sum_k \rho_k |\Delta q_k|`
+  over the joints k between the two bodies, where :math:`\rho_k` bounds the distance from
+  joint k to the centres it moves (the joint placements' lengths down to that body, plus the
+  farthest centre's offset in it; 1 for a prismatic joint, plus the stroke of the prismatic
+  joints below it). So on a box of half widths :math:`h` about :math:`q_c`,
+  :math:`d \ge d(q_c) - \sum_k \rho_k h_k`; where that exceeds the two radii for every pair of
+  spheres, the geometries cannot meet there. Branch and bound splits the box along its
+  largest :math:`\rho_k h_k` until every cell is proven (the pair is disabled), two spheres
+  touch at a cell's centre (it stays checked), or ``MAX_CELLS`` cells were tried (it stays
+  checked).
 
 The result depends only on the robot's kinematics and geometry: it is kept in the user's cache
 (:mod:`armkit._cache`) under a digest of the URDF text, the locked joints, the joint limits and
@@ -46,7 +46,7 @@ TOUCHING = 1e-4
 #: The most cells the proof of one pair may take before the pair stays checked.
 MAX_CELLS = 20_000
 #: Changes when the method does: older cache entries are then ignored.
-VERSION = 2
+VERSION = 3
 
 
 def digest(cm: Any) -> str:
@@ -146,7 +146,7 @@ def _rho(km: Any, chain: list[int], local: np.ndarray, lo, hi) -> dict[int, floa
 
 
 def proven_apart(cm: Any, ga: int, gb: int) -> bool:
-    """True if geometries ga and gb's bounding spheres are apart over the whole joint box."""
+    """True if geometries ga and gb's spheres are apart over the whole joint box."""
     sm, km = cm.spheres, cm.km
     model = km.model
     parents = [int(p) for p in model.parents]
@@ -156,11 +156,13 @@ def proven_apart(cm: Any, ga: int, gb: int) -> bool:
     chain_a, chain_b = up_a[: up_a.index(common)], up_b[: up_b.index(common)]
     lo = np.where(np.isfinite(km.lower), km.lower, -np.pi)
     hi = np.where(np.isfinite(km.upper), km.upper, np.pi)
-    ca, cb = sm.coarse_centre[ga], sm.coarse_centre[gb]
-    radii = float(sm.coarse_radius[ga] + sm.coarse_radius[gb])
+    ia, ib = np.flatnonzero(sm.owner == ga), np.flatnonzero(sm.owner == gb)
+    ca, cb = sm.centres[ia], sm.centres[ib]  # each geometry's spheres, in its joint's frame
+    radii = sm.radii[ia][:, None] + sm.radii[ib][None, :]
     rho = np.zeros(km.nq)
     for chain, local in ((chain_a, ca), (chain_b, cb)):
-        for iq, r in _rho(km, chain, local, lo, hi).items():
+        far = local[np.argmax(np.linalg.norm(local, axis=1))]  # the farthest centre
+        for iq, r in _rho(km, chain, far, lo, hi).items():
             rho[iq] = r
     moving = rho > 0.0
     centre = np.where(moving, 0.5 * (lo + hi), 0.0)[None]  # the other joints move both alike
@@ -171,12 +173,13 @@ def proven_apart(cm: Any, ga: int, gb: int) -> bool:
         if tried > MAX_CELLS:
             return False
         R, p = joint_placements(km, centre)
-        xa = np.einsum("nij,j->ni", R[:, ja], ca) + p[:, ja]
-        xb = np.einsum("nij,j->ni", R[:, jb], cb) + p[:, jb]
-        d = np.linalg.norm(xa - xb, axis=1)
-        if np.any(d <= radii):
-            return False  # they touch at a cell's centre: no proof
-        open_ = d - (half * rho).sum(axis=1) <= radii
+        xa = np.einsum("nij,sj->nsi", R[:, ja], ca) + p[:, ja, None]
+        xb = np.einsum("nij,sj->nsi", R[:, jb], cb) + p[:, jb, None]
+        d = np.linalg.norm(xa[:, :, None] - xb[:, None], axis=3) - radii  # (n, Sa, Sb) gaps
+        gap = d.min(axis=(1, 2))
+        if np.any(gap <= 0.0):
+            return False  # two spheres touch at a cell's centre: no proof
+        open_ = gap <= (half * rho).sum(axis=1)
         centre, half = centre[open_], half[open_]
         if not len(centre):
             return True

@@ -75,23 +75,23 @@ def test_no_pair_seen_colliding_is_disabled_unless_it_always_collides(name):
 
 
 @pytest.mark.parametrize("name", DH)
-def test_pairs_proven_apart_keep_their_bounding_spheres_apart(name):
-    """Pinocchio's FK places the bounding spheres of each proven pair apart everywhere sampled."""
+def test_pairs_proven_apart_keep_their_spheres_apart(name):
+    """Pinocchio's FK places every sphere of each proven pair apart everywhere sampled."""
     robot = Robot.load(name)
     cm = robot.collision
     sm, model = cm.spheres, robot.model.model
-    index = {tuple(p) for p in every_pair(cm)}
-    apart = [
-        next(p for p in index if {cm.geometry_links[p[0]], cm.geometry_links[p[1]]} == {a, b})
-        for a, b in cm.sampled.never
-    ]
+    apart = allowed.unneeded(cm)[1]  # as geometry indices (from the cache)
+    assert len(apart) == len(cm.sampled.never) > 0
     data = model.createData()
     for q in box_samples(robot, 2000, seed=98):
         pin.forwardKinematics(model, data, q)
+        world = np.array(
+            [data.oMi[int(j)].act(c) for j, c in zip(sm.joint, sm.centres, strict=True)]
+        )
         for ga, gb in apart:
-            xa = data.oMi[int(sm.coarse_joint[ga])].act(sm.coarse_centre[ga])
-            xb = data.oMi[int(sm.coarse_joint[gb])].act(sm.coarse_centre[gb])
-            assert np.linalg.norm(xa - xb) > sm.coarse_radius[ga] + sm.coarse_radius[gb]
+            ia, ib = np.flatnonzero(sm.owner == ga), np.flatnonzero(sm.owner == gb)
+            gaps = np.linalg.norm(world[ia][:, None] - world[ib][None], axis=2)
+            assert (gaps > sm.radii[ia][:, None] + sm.radii[ib][None]).all()
 
 
 def test_always_pairs_collide_in_new_samples_and_proofs_fail_for_pairs_that_meet():
