@@ -9,8 +9,8 @@ bisection, and only the states the spheres and GJK leave undecided call back int
 coal on the meshes. Each tree node keeps the margin it was certified by, so an edge from it
 starts from that certificate.
 
-The extension step and the joint box are those given to OMPL
-(:data:`armkit.planning.planner.RANGE_FRACTION`); its random numbers are its own (xoshiro256**,
+The joint box is the one given to OMPL, the extension step its own
+(:data:`armkit.planning.planner.STEP_FRACTION`); its random numbers are its own (xoshiro256**,
 seeded from the plan's generator), so the plans differ from OMPL's but are equal for equal
 seeds, on every platform.
 

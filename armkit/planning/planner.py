@@ -60,6 +60,12 @@ SHORTCUT_ATTEMPTS = 4
 #: is in benchmarks/RESULTS.md).
 RANGE_FRACTION = 0.1
 
+#: The compiled RRT-Connect's extension step (:mod:`armkit.planning.compiled`), as a fraction
+#: of the joint box's diagonal: half of OMPL's planners' step, which needs a quarter of the
+#: mean search time on the published MotionBenchMaker problems for a slightly longer median
+#: (benchmarks/step_sweep.py; the sweep is in benchmarks/RESULTS.md).
+STEP_FRACTION = 0.05
+
 #: The most one goal IK solve may take [s] (robot.ik's default budget), within the plan's.
 _IK_TIMEOUT = 0.05
 
@@ -168,7 +174,8 @@ def plan(
             deprecated (a ``DeprecationWarning``; removed in 0.3).
         scene: Obstacles (:class:`~armkit.Scene`), or None for self-collision only.
         planner: One of ``PLANNERS`` (those that take an extension step, RRT-Connect, RRT,
-            RRT* and KPIECE, extend by ``RANGE_FRACTION`` of the joint box's diagonal).
+            RRT* and KPIECE, extend by ``RANGE_FRACTION`` of the joint box's diagonal in OMPL,
+            the compiled RRT-Connect by ``STEP_FRACTION``).
         timeout: Time budget of the whole call [s]: the goal's IK solves, the search, the
             shortcuts and the timing. The search and the IK solves stop at it; the shortcuts
             are skipped past it (the path stays certified); the timing of a path found
@@ -285,7 +292,7 @@ def _search(robot, checker, qs, goals, name, deadline, gen, resolution):
     found = None
     if name == "rrtconnect":  # compiled, where the sphere kernel applies
         box = _box(robot)
-        step = RANGE_FRACTION * float(np.linalg.norm(box[1] - box[0]))
+        step = STEP_FRACTION * float(np.linalg.norm(box[1] - box[0]))
         found = compiled.rrtconnect(checker, qs, goals, box, step, seed, left, resolution)
     if found is None:
         found = _solve(robot, checker, qs, goals, name, left, seed, resolution)

@@ -52,7 +52,7 @@ def free_pair(robot: Robot, scene: Scene, rng: np.random.Generator) -> tuple:
 
 def search(robot, scene, a, goals, seed, seconds=2.0):
     box = planner._box(robot)
-    step = planner.RANGE_FRACTION * float(np.linalg.norm(box[1] - box[0]))
+    step = planner.STEP_FRACTION * float(np.linalg.norm(box[1] - box[0]))
     checks = robot.collision.checks(scene)
     return compiled.rrtconnect(checks, a, goals, box, step, seed, seconds, 0.01), step
 
