@@ -46,6 +46,7 @@ from ..collision.motion import polyline, prepare, segment
 from ..errors import InvalidInput
 from ..robot import Robot
 from ..spatial import SE3
+from ..trajectory.joint_space import quintic_piece
 from . import compiled
 from .shortcut import greedy, random_shortcuts
 
@@ -428,7 +429,7 @@ def _straight(robot, path, vmax, amax, jmax):
     v = np.broadcast_to(np.asarray(vmax, dtype=float), (n,))  # resolved by _timed
     a = np.broadcast_to(np.asarray(amax, dtype=float), (n,))
     j = np.broadcast_to(np.asarray(jmax, dtype=float), (n,))
-    pieces = []
+    pieces, start = [], 0.0
     for q0, q1 in itertools.pairwise(path):
         D = np.abs(q1 - q0)
         T = max(
@@ -437,5 +438,6 @@ def _straight(robot, path, vmax, amax, jmax):
             float(np.max(np.cbrt(60.0 * D / j))),
             1e-3,
         )
-        pieces.append(tj.quintic(q0, q1, T, dt=0.01))
-    return tj.concatenate(pieces)
+        pieces.append(quintic_piece(q0, q1, T, start))
+        start += T
+    return tj.Trajectory(pieces, 0.01)

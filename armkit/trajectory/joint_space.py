@@ -234,6 +234,26 @@ def quintic(
     p0, p1, n, T = _ends(q_start, q_goal, duration)
     v0, v1 = _state(v_start, n, "v_start"), _state(v_goal, n, "v_goal")
     a0, a1 = _state(a_start, n, "a_start"), _state(a_goal, n, "a_goal")
+    C, ev = _quintic(p0, v0, a0, p1, v1, a1, T)
+    return Trajectory([Piece(0.0, T, ev)], check_dt(dt), info={"coefficients": C})
+
+
+def quintic_piece(q_start: ArrayLike, q_goal: ArrayLike, duration: float, start: float) -> Piece:
+    """The rest-to-rest :func:`quintic` as one piece of a longer trajectory.
+
+    From ``q_start`` to ``q_goal`` on ``[start, start + duration]``: ``Trajectory(pieces, dt)``
+    samples the whole once, where ``concatenate`` of quintics samples each twice.
+
+    Raises:
+        InvalidInput: Non-positive duration or bad shapes.
+    """
+    p0, p1, n, T = _ends(q_start, q_goal, duration)
+    zero = np.zeros(n)
+    return Piece(float(start), T, _quintic(p0, zero, zero, p1, zero, zero, T)[1])
+
+
+def _quintic(p0, v0, a0, p1, v1, a1, T: float) -> tuple[np.ndarray, Any]:
+    """(coefficients (6, n), evaluator) of the quintic matching both ends' p, v, a."""
     M = np.array(
         [
             [1, 0, 0, 0, 0, 0],
@@ -256,7 +276,7 @@ def quintic(
         )
         return P @ C, V @ C, A @ C, J @ C
 
-    return Trajectory([Piece(0.0, T, ev)], check_dt(dt), info={"coefficients": C})
+    return C, ev
 
 
 def trapezoidal(

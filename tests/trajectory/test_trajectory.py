@@ -302,3 +302,29 @@ def test_cartesian_infeasible_raises():
         tj.cartesian(PANDA, q0, PANDA.fk(q0), **{**CART, "max_linear_velocity": 0})
     with pytest.raises(InvalidInput, match="nothing to move"):
         tj.cartesian(PANDA, q0, PANDA.fk(q0), **CART)
+
+
+def test_quintic_pieces_make_the_concatenated_quintics_sampled_once():
+    """quintic_piece: the rest-to-rest quintic as a piece; pieces in one Trajectory = the
+    concatenation of the quintics, at rest at every junction."""
+    from armkit.trajectory.core import Trajectory
+    from armkit.trajectory.joint_space import quintic_piece
+
+    rng = np.random.default_rng(12)
+    path, T = rng.uniform(-2.0, 2.0, (4, 3)), [0.7, 1.3, 0.4]
+    starts = np.concatenate([[0.0], np.cumsum(T)[:-1]])
+    pieces = [
+        quintic_piece(a, b, d, s) for a, b, d, s in zip(path[:-1], path[1:], T, starts, strict=True)
+    ]
+    whole = Trajectory(pieces, 0.01)
+    ref = tj.concatenate(
+        [tj.quintic(a, b, d, dt=0.01) for a, b, d in zip(path[:-1], path[1:], T, strict=True)]
+    )
+    np.testing.assert_allclose(whole.t, ref.t)
+    for x, y in ((whole.q, ref.q), (whole.qd, ref.qd), (whole.qdd, ref.qdd)):
+        np.testing.assert_allclose(x, y, atol=1e-12)
+    for s, q in zip([*starts, sum(T)], path, strict=True):
+        q_at, v_at, a_at = whole.sample(s)
+        np.testing.assert_allclose(q_at, q, atol=1e-12)
+        np.testing.assert_allclose(v_at, 0.0, atol=1e-12)
+        np.testing.assert_allclose(a_at, 0.0, atol=1e-9)
