@@ -164,7 +164,7 @@ def stats(t: list[float]) -> str:
 def line(name: str, rows: list[tuple | None]) -> str:
     ok, whole, search, through = zip(*[r for r in rows if r is not None], strict=True)
     solved = f"{sum(ok)}/{len(ok)}"
-    return f"{name:34s} {solved:>9s} {stats(whole)} {stats(search)} {sum(through):8d}"
+    return f"{name:40s} {solved:>9s} {stats(whole)} {stats(search)} {sum(through):8d}"
 
 
 def main() -> None:
@@ -190,7 +190,7 @@ def main() -> None:
             runners[name] = lambda p, peer=peer: run_peer(peer, robot, p, timeout)
     else:
         print('RoboPlan not installed (pip install -e ".[bench]"): its rows are left out')
-    print(f"\n{'family / planner':34s} {'solved':>9s} {'whole: median':>14s} {'mean':>8s} "
+    print(f"\n{'family / planner':40s} {'solved':>9s} {'whole: median':>14s} {'mean':>8s} "
           f"{'p95':>8s} {'search: median':>15s} {'mean':>8s} {'p95':>8s} {'through':>8s}")  # fmt: skip
     rows: dict = defaultdict(lambda: defaultdict(list))  # planner -> family -> rows
     skipped: Counter = Counter()

@@ -214,7 +214,7 @@ def plan(
     checker = cm.checks(scene)  # validates the scene
     qs = robot.model.check_q(q_start, "q_start")
     empty = np.zeros((0, robot.nq))
-    hit = cm.collisions(qs, scene=scene)
+    hit = [] if checker.free(qs) else cm.collisions(qs, scene=scene)  # the pairs if any
 
     laps = _Laps(t_call)
 

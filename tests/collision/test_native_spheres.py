@@ -353,5 +353,10 @@ def test_the_c_polyline_check_gives_the_python_verdict(name, monkeypatch):
             m.setattr(t, "ladder", None)
             slow = polyline(cm.checks(s), Q, 0.01)
         assert fast == slow
+        if fast:  # and free on the meshes, sampled every 0.002 rad
+            hit = cm.checks(s).hit_test()
+            for a, b in zip(Q[:-1], Q[1:], strict=True):
+                n = max(1, int(np.ceil(np.max(np.abs(b - a)) / 0.002)))
+                assert not any(hit(a + u * (b - a)) for u in np.linspace(0.0, 1.0, n + 1))
         verdicts.append(fast)
     assert set(verdicts) == {True, False}
