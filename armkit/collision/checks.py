@@ -119,15 +119,19 @@ class Checks:
             pin.BroadPhaseManager_NaiveCollisionManager(model, b.geom, data)
             for b, data in zip(c.blocks, datas, strict=True)
         ]
+        fresh = [pristine(data) for data in datas]
         if len(managers) == 1:
-            (manager,) = managers
+            (manager,), (data,), (requests,) = managers, datas, fresh
 
             def hit(q: np.ndarray, _keep: tuple = (c, datas)) -> bool:  # _keep: the geometry
-                return bool(cc(model, mdata, manager, q, True))  # the manager points into
+                data.collisionRequests = requests  # the manager points into
+                return bool(cc(model, mdata, manager, q, True))
 
             return hit
 
         def hit_any(q: np.ndarray, _keep: tuple = (c, datas)) -> bool:
+            for data, requests in zip(datas, fresh, strict=True):
+                data.collisionRequests = requests
             return any(cc(model, mdata, m, q, True) for m in managers)
 
         return hit_any
@@ -167,6 +171,8 @@ class Checks:
         found = []
         for b in c.blocks:
             data = data_with_margin(b.geom, margin) if margin else b.data
+            if not margin:  # (a new one's are as new)
+                data.collisionRequests = b.requests  # see pristine()
             pin.computeCollisions(km.model, mdata, b.geom, data, q, False)
             found += [b.pairs[j] for j, r in enumerate(data.collisionResults) if r.isCollision()]
         return list(dict.fromkeys(c.names[k] for k in sorted(found)))  # a link may have several
@@ -291,6 +297,24 @@ class Checks:
     def __repr__(self) -> str:
         where = "alone" if self.scene is None else f"with {len(self.scene)} scene objects"
         return f"Checks({self.cm.km.name!r} {where}, {len(self.names)} pairs)"
+
+
+def pristine(data: Any) -> Any:
+    """A copy of a GeometryData's collision requests as they are now.
+
+    coal 3.0.3 overwrites a request's GJK starting direction after each query, and its GJK
+    started from a direction an earlier query left can miss a shallow contact (two cylinders
+    of the Panda stick model 9.6 µm deep were free or in collision depending on a thread's
+    history; tests/test_threads.py found it). Assigning this copy back
+    (``data.collisionRequests = copy``, a C++ copy of a few microseconds for hundreds of
+    pairs) before each query makes the answer independent of earlier ones.
+    """
+    import coal
+
+    copy = coal.StdVec_CollisionRequest()
+    for request in data.collisionRequests:
+        copy.append(request)
+    return copy
 
 
 def data_with_margin(geom: Any, margin: float) -> Any:

@@ -28,6 +28,7 @@ from __future__ import annotations
 import math
 import threading
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -41,7 +42,7 @@ from .._typing import RNGLike
 from .._validation import as_rng, as_scalar
 from ..errors import InvalidInput, ModelError
 from ..models.model import KinematicModel, as_model
-from .checks import Checks
+from .checks import Checks, pristine
 from .motion import MotionCheck, check_motion
 from .results import Distance
 from .scene import Scene, SceneObject
@@ -451,6 +452,14 @@ class _Block:
     geom: Any
     data: Any
     pairs: list[int]
+
+    @cached_property
+    def requests(self) -> Any:
+        """``data``'s collision requests as made, assigned back before a query.
+
+        See :func:`armkit.collision.checks.pristine`.
+        """
+        return pristine(self.data)
 
 
 @dataclass

@@ -95,27 +95,23 @@ class PairTests:
     def hit(self, n: int, margin: float) -> bool:
         """Is any of the first ``n`` listed pairs closer than ``margin`` (0: colliding)?
 
-        At the configuration of the last :meth:`place`. With a margin, through a request of
-        this object's whose GJK starting direction coal overwrites after each query: it is
-        reset first, so that the answer does not depend on earlier queries (the pairs' own
-        requests, at margin 0, are left as they are).
+        At the configuration of the last :meth:`place`, through a request of this object's
+        whose GJK starting direction coal overwrites after each query: it is reset before
+        each one, so that the answer does not depend on earlier queries. (coal 3.0.3's GJK
+        started from a direction a previous query left can miss a shallow contact: two
+        cylinders of the Panda stick model 9.6 µm deep were free or in collision depending on
+        the thread's history of queries; tests/test_threads.py found it.)
         """
         check, codes = pin.computeCollision, self.codes[:n].tolist()
+        request, guess = self.request(margin), self._guess
         if len(self.blocks) == 1:  # the common case: one block, the pair's index in it
             local = self._local
-            codes = [local[k] for k in codes]
             meshes, data = self.blocks[0]
-            if not margin:
-                return any(check(meshes, data, k) for k in codes)
-            request, guess = self.request(margin), self._guess
             for k in codes:
                 request.cached_gjk_guess = guess
-                if check(meshes, data, k, request):
+                if check(meshes, data, local[k], request):
                     return True
             return False
-        if not margin:
-            return any(check(*self._pair(k)) for k in codes)
-        request, guess = self.request(margin), self._guess
         for k in codes:
             request.cached_gjk_guess = guess
             if check(*self._pair(k), request):
