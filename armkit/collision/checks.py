@@ -7,8 +7,9 @@ scene state and thread). Everything here takes configurations that are already v
 
 The tests, fastest first (:mod:`armkit.collision.model` has the method):
 
-- the sphere model and GJK (:mod:`.narrow`), when the kernels are compiled and the scene holds
-  no parts: most configurations are certified free in a microsecond or two;
+- the sphere model and GJK (:mod:`.narrow`), when the kernels are compiled (with held parts
+  as geometry of their links, :mod:`.held`): most configurations are certified free in a
+  microsecond or two;
 - coal's narrow phase on the meshes for the pairs they leave;
 - without the kernels, coal's broad phase on the meshes (:meth:`Checks.hit_test`).
 
@@ -204,7 +205,10 @@ class Checks:
 
     @cached_property
     def spheres_apply(self) -> bool:
-        """False for a scene that holds parts: they are not in the sphere model."""
+        """False for a scene that holds parts: they are not in the robot's sphere model.
+
+        The compiled kernel adds them (:attr:`sphere_checker`); the NumPy one does not.
+        """
         return self.scene is None or all(o.attached_to is None for o in self.scene)
 
     def sphere_candidates(self, Q: np.ndarray) -> np.ndarray | None:

@@ -16,11 +16,12 @@ pairs on request.
 
 Checks run, when the kernels are compiled, on the sphere model and GJK first (their "apart"
 is certified: :mod:`armkit.collision.narrow`), and coal's narrow phase on the meshes decides
-the pairs they leave; without the kernels (or with held parts), through coal's broad phase on
-the meshes. Every answer is the meshes'. coal never decides on the convex hulls of the
-meshes: its GJK (coal 3.0.3) can call a hull clear of a box or cylinder that passes through
-one of its faces, depending on the initial search direction left by the previous query
-(tests/collision/test_coal_hull_gjk.py keeps such a case).
+the pairs they leave (held parts are geometry of their links there: :mod:`.held`); without
+the kernels, through coal's broad phase on the meshes. Every answer is the meshes'. coal never
+decides on the convex hulls of the meshes: its GJK (coal 3.0.3) can call a hull clear of a
+box or cylinder that passes through one of its faces, depending on the initial search
+direction left by the previous query (tests/collision/test_coal_hull_gjk.py keeps such a
+case; every query now starts from the same direction, :func:`.checks.pristine`).
 """
 
 from __future__ import annotations

@@ -17,8 +17,8 @@ seeds, on every platform.
 The shortcuts are :mod:`armkit.planning.shortcut`'s two passes (``native/shortcut.h``),
 their random draws from the same xoshiro256** (another seed from the plan's generator).
 
-Only where the sphere kernel applies: compiled, and no held parts in the scene (the spheres do
-not model them); elsewhere both return None and the planner runs OMPL and the Python passes.
+Only where the sphere kernel is compiled (held parts are in it: :mod:`armkit.collision.held`);
+elsewhere both return None and the planner runs OMPL and the Python passes.
 """
 
 from __future__ import annotations

@@ -15,10 +15,9 @@ the planner (by name: RRT-Connect, RRT, RRT*, PRM, BIT*, ...) search. RRT-Connec
 compiled where the sphere kernel applies (:mod:`armkit.planning.compiled`: the same algorithm
 and checks, no Python in its loop); the others, and RRT-Connect elsewhere, run in OMPL,
 seeded through OMPL's seed generator before any of its objects exist. Equal seeds give equal
-plans either way. Every edge
-of its path was certified by the motion validator. The waypoints are then shortcut
-(:mod:`armkit.planning.shortcut`: greedy string pulling, then seeded random shortcuts, every
-new edge certified the same way) and timed by Ruckig through them
+plans either way. Every edge of its path was certified by the motion check. The waypoints
+are then shortcut (:mod:`armkit.planning.shortcut`: greedy string pulling, then seeded random
+shortcuts, every new edge certified the same way) and timed by Ruckig through them
 (:func:`armkit.trajectory.joint`). The timed trajectory is checked densely as well: a
 jerk-limited blend through a waypoint leaves the straight segments, so where it would
 collide the motion is re-timed to stop at every waypoint, following the certified segments
@@ -62,9 +61,10 @@ SHORTCUT_ATTEMPTS = 4
 RANGE_FRACTION = 0.1
 
 #: The compiled RRT-Connect's extension step (:mod:`armkit.planning.compiled`), as a fraction
-#: of the joint box's diagonal: half of OMPL's planners' step, which needs a quarter of the
-#: mean search time on the published MotionBenchMaker problems for a slightly longer median
-#: (benchmarks/step_sweep.py; the sweep is in benchmarks/RESULTS.md).
+#: of the joint box's diagonal: half of OMPL's planners' step, which on the published
+#: MotionBenchMaker problems roughly halves the mean search time and the p95 of the whole
+#: call, for a median a few milliseconds longer (benchmarks/step_sweep.py; the sweep is in
+#: benchmarks/RESULTS.md).
 STEP_FRACTION = 0.05
 
 #: The most one goal IK solve may take [s] (robot.ik's default budget), within the plan's.
