@@ -93,34 +93,23 @@ def evaluator(traj: ruckig.Trajectory) -> Evaluator:
     section = traj.profiles[-1] if len(traj.profiles) == 1 else None
     if section is None:  # pragma: no cover - armkit never asks for multi-section trajectories
         raise SolverError("unexpected multi-section Ruckig trajectory", solver="ruckig")
-    dofs = []
+    rows = []  # per dof: (start, p, v, a, j) of each phase
     for prof in section:
-        starts, p, v, a, j = [], [], [], [], []
-        t0 = 0.0
-        br = prof.brake
+        br, t0, phases = prof.brake, 0.0, []
         if br.duration > 0:
+            bt, bp, bv, ba, bj = br.t, br.p, br.v, br.a, br.j  # each read copies the list
             for k in range(2):
-                if br.t[k] > 0:
-                    starts.append(t0)
-                    p.append(br.p[k])
-                    v.append(br.v[k])
-                    a.append(br.a[k])
-                    j.append(br.j[k])
-                    t0 += br.t[k]
+                if bt[k] > 0:
+                    phases.append((t0, bp[k], bv[k], ba[k], bj[k]))
+                    t0 += bt[k]
+        pt, pp, pv, pa, pj = prof.t, prof.p, prof.v, prof.a, prof.j
         for k in range(7):
-            starts.append(t0)
-            p.append(prof.p[k])
-            v.append(prof.v[k])
-            a.append(prof.a[k])
-            j.append(prof.j[k])
-            t0 += prof.t[k]
+            phases.append((t0, pp[k], pv[k], pa[k], pj[k]))
+            t0 += pt[k]
         # after the last phase: hold the final state (constant velocity, no jerk)
-        starts.append(t0)
-        p.append(prof.p[7])
-        v.append(prof.v[7])
-        a.append(prof.a[7])
-        j.append(0.0)
-        dofs.append(tuple(np.array(x) for x in (starts, p, v, a, j)))
+        phases.append((t0, pp[7], pv[7], pa[7], 0.0))
+        rows.append(phases)
+    dofs = [tuple(np.array(x) for x in zip(*phases, strict=True)) for phases in rows]
 
     def ev(tau: np.ndarray):
         m = len(tau)
