@@ -850,6 +850,22 @@ nb::tuple Checker::segment(Vec a, Vec b, double moved, Vec rungs, double min_ste
     return nb::make_tuple(status, status == 1 ? 0.0 : s, count);
 }
 
+/* How far any point moves from a to b [m]: weights · |b - a| (motion.py's bound). */
+static double motion_bound(const double *w, const double *a, const double *b, int n) {
+    double m = 0.0;
+    for (int k = 0; k < n; k++) m += w[k] * std::fabs(b[k] - a[k]);
+    return m;
+}
+
+/* A (K, n) NumPy array owning a copy of the K n values of `rows`. */
+static nb::ndarray<nb::numpy, double, nb::ndim<2>> owned_rows(const std::vector<double> &rows, int n) {
+    size_t K = rows.size() / n;
+    double *out = new double[K * n + 1];
+    std::copy(rows.begin(), rows.end(), out);
+    nb::capsule owner(out, [](void *p) noexcept { delete[] static_cast<double *>(p); });
+    return nb::ndarray<nb::numpy, double, nb::ndim<2>>(out, {K, (size_t)n}, owner);
+}
+
 /* motion.polyline: is the polyline through the states Q (K, nq) free? Each state is checked
    at the ladder's top rung (clearance for any need), and only the segments whose end margins
    do not certify them are bisected. Returns (free, checks). */
@@ -870,8 +886,7 @@ nb::tuple Checker::polyline(Rows Q, Vec weights, Vec rungs, double min_step, Out
     }
     for (size_t k = 0; k + 1 < K; k++) {
         const double *a = X + n * k, *b = X + n * (k + 1);
-        double moved = 0.0, s;
-        for (int i = 0; i < n; i++) moved += w[i] * std::fabs(b[i] - a[i]);
+        double moved = motion_bound(w, a, b, n), s;
         if (cleared[k] + cleared[k + 1] > moved) continue;
         if (bisect(L, a, b, moved, cleared[k], cleared[k + 1], &s, &count) != 1) return nb::make_tuple(false, count);
     }
@@ -895,19 +910,14 @@ nb::tuple Checker::shortcut(Rows path, Vec weights, uint64_t seed, int attempts,
     long long count = 0;
     auto free = [&](const double *a, const double *b) {
         if (clock::now() > stop) return false;
-        double moved = 0.0, s;
-        for (int k = 0; k < n; k++) moved += w[k] * std::fabs(b[k] - a[k]);
-        return bisect(L, a, b, moved, 0.0, 0.0, &s, &count) == 1;
+        double s;
+        return bisect(L, a, b, motion_bound(w, a, b, n), 0.0, 0.0, &s, &count) == 1;
     };
     std::vector<double> way(path.data(), path.data() + path.shape(0) * n);
     way = shortcut::greedy(way, n, free);
     rrt::Random random(seed);
     shortcut::shortcuts(way, n, free, random, attempts, [&] { return clock::now() > stop; });
-    size_t K = way.size() / n;
-    double *out = new double[K * n + 1];
-    std::copy(way.begin(), way.end(), out);
-    nb::capsule owner(out, [](void *p) noexcept { delete[] static_cast<double *>(p); });
-    return nb::make_tuple(nb::ndarray<nb::numpy, double, nb::ndim<2>>(out, {K, (size_t)n}, owner), count);
+    return nb::make_tuple(owned_rows(way, n), count);
 }
 
 /* RRT-Connect (rrtconnect.h) on this checker: the states and edges checked as motion.segment
@@ -928,11 +938,7 @@ nb::tuple Checker::rrtconnect(Vec start, Rows goals, Vec lo, Vec hi, Vec weights
     const int n = (int)m_.nq;
     const double *w = weights.data();
     long long count = 0;
-    auto bound = [&](const double *x, const double *y) {
-        double m = 0.0;
-        for (int k = 0; k < n; k++) m += w[k] * std::fabs(y[k] - x[k]);
-        return m;
-    };
+    auto bound = [&](const double *x, const double *y) { return motion_bound(w, x, y, n); };
     auto clearance = [&](const double *x, double need) {
         if (x != L.q) std::memcpy(L.q, x, sizeof(double) * n);
         return certify(L, need, &count);
@@ -955,12 +961,7 @@ nb::tuple Checker::rrtconnect(Vec start, Rows goals, Vec lo, Vec hi, Vec weights
     rrt::Result r = search.run(qs, start_margin, goals.data(), goal_margins.data(), (int)G, seed, seconds,
                                interrupted);
     if (PyErr_Occurred()) throw nb::python_error();
-    size_t K = r.path.size() / n;
-    double *out = new double[K * n + 1];
-    std::copy(r.path.begin(), r.path.end(), out);
-    nb::capsule owner(out, [](void *p) noexcept { delete[] static_cast<double *>(p); });
-    nb::ndarray<nb::numpy, double, nb::ndim<2>> path(out, {K, (size_t)n}, owner);
-    return nb::make_tuple(r.solved, path, count, r.nodes);
+    return nb::make_tuple(r.solved, owned_rows(r.path, n), count, r.nodes);
 }
 
 }  // namespace

@@ -23,6 +23,8 @@ elsewhere both return None and the planner runs OMPL and the Python passes.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..collision.checks import Checks
@@ -44,12 +46,11 @@ def rrtconnect(
     ``qs`` and ``goals`` are free and inside ``box`` (lo, hi), the joint box sampled; ``step``
     [rad] is the extension step; the search stops after ``seconds``.
     """
-    t = _tests(checks, resolution)
-    if t.ladder is None:
+    found = _kernel(checks, resolution)
+    if found is None:
         return None
-    checker, ladder = t.ladder
+    checker, weights, ladder = found
     lo, hi = (np.ascontiguousarray(b, dtype=float) for b in box)
-    weights = np.ascontiguousarray(t.weights, dtype=float)
     G = np.ascontiguousarray(np.array(goals, dtype=float))
     solved, path, count, _nodes = checker.rrtconnect(
         np.ascontiguousarray(qs, dtype=float), G, lo, hi, weights, step, seed, seconds, *ladder
@@ -65,12 +66,20 @@ def shortcut(
     Greedy string pulling, then ``attempts`` random shortcuts drawn from ``seed``; no new edge
     is tried after ``seconds`` (each counts as blocked, the path keeps the edges it has).
     """
-    t = _tests(checks, resolution)
-    if t.ladder is None:
+    found = _kernel(checks, resolution)
+    if found is None:
         return None
-    checker, ladder = t.ladder
-    weights = np.ascontiguousarray(t.weights, dtype=float)
+    checker, weights, ladder = found
     out, count = checker.shortcut(
         np.ascontiguousarray(path, dtype=float), weights, seed, attempts, seconds, *ladder
     )
     return np.array(out), int(count)
+
+
+def _kernel(checks: Checks, resolution: float) -> tuple[Any, np.ndarray, tuple] | None:
+    """(the sphere Checker, the motion bound's weights, its ladder's arguments), or None."""
+    t = _tests(checks, resolution)
+    if t.ladder is None:
+        return None
+    checker, ladder = t.ladder
+    return checker, np.ascontiguousarray(t.weights, dtype=float), ladder
