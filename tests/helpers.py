@@ -154,3 +154,25 @@ def random_q_ref(dh, rng):
     lo = np.where(np.isfinite(lo), lo, -np.pi)
     hi = np.where(np.isfinite(hi), hi, np.pi)
     return rng.uniform(lo, hi)
+
+
+def collides_along(robot, scene, Q, step):
+    """Any state in collision along the polyline through Q, sampled at joint steps of at most
+    ``step`` rad, by plain Pinocchio on the meshes (pinocchio.computeCollisions, not armkit's
+    checks)."""
+    import pinocchio as pin
+
+    geom, gdata, _ = robot.collision.checks(scene).geometry
+    model = robot.model.model
+    data = model.createData()
+    for a, b in zip(Q[:-1], Q[1:], strict=True):
+        n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
+        for s in np.linspace(0.0, 1.0, n + 1):
+            if pin.computeCollisions(model, data, geom, gdata, a + s * (b - a), True):
+                return True
+    return False
+
+
+def motion_fields(m):
+    """What two motion checks of the same segment are compared on."""
+    return (m.free, m.s, m.states, m.pairs)

@@ -10,6 +10,7 @@ import pytest
 from armkit import SE3, Robot, Scene
 from armkit._native import kernel
 from armkit.collision.motion import _tests, segment
+from tests.helpers import motion_fields
 
 pytestmark = pytest.mark.skipif(
     kernel("spheres") is None,
@@ -86,11 +87,6 @@ def test_motion_checks_with_parts_equal_the_broad_phase_ones(name, tool, monkeyp
         b = a + rng.uniform(0.05, 0.6) * (robot.random_q(rng) - a)
         fast = segment(checks, a, b, 0.01)
         slow = segment(plain.collision.checks(s), a, b, 0.01)
-        assert (fast.free, fast.s, fast.states, fast.pairs) == (
-            slow.free,
-            slow.s,
-            slow.states,
-            slow.pairs,
-        )
+        assert motion_fields(fast) == motion_fields(slow)
         verdicts.add(fast.free)
     assert verdicts == {True, False}

@@ -6,6 +6,7 @@ import pinocchio as pin
 import pytest
 
 from armkit import SE3, InvalidInput, Robot, Scene
+from tests.helpers import collides_along
 
 
 def geometry_points(robot, q):
@@ -78,14 +79,7 @@ def test_bad_motion_requests_raise():
 
 def _fine_collision(robot, scene, a, b, step=5e-4):
     """Plain Pinocchio checks (not armkit's) at joint steps of at most ``step`` rad."""
-    geom, gdata, _ = robot.collision.checks(scene).geometry
-    model = robot.model.model
-    data = model.createData()
-    n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
-    return any(
-        pin.computeCollisions(model, data, geom, gdata, a + s * (b - a), True)
-        for s in np.linspace(0.0, 1.0, n + 1)
-    )
+    return collides_along(robot, scene, np.array([a, b]), step)
 
 
 def _ball(p):

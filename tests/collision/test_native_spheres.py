@@ -14,6 +14,7 @@ import pytest
 import armkit.collision.spheres as spheres_module
 from armkit import SE3, Robot, Scene
 from armkit._native import kernel
+from tests.helpers import collides_along, motion_fields
 
 C = kernel("spheres")
 pytestmark = pytest.mark.skipif(
@@ -178,12 +179,7 @@ def test_the_c_bisection_checks_motions_exactly_as_the_python_one(name):
             finally:
                 t.native = native
             assert native is not None
-            assert (fast.free, fast.s, fast.states, fast.pairs) == (
-                slow.free,
-                slow.s,
-                slow.states,
-                slow.pairs,
-            )
+            assert motion_fields(fast) == motion_fields(slow)
             if fast.q is not None:
                 np.testing.assert_array_equal(fast.q, slow.q)
             verdicts.add(fast.free)
@@ -249,12 +245,7 @@ def test_motion_checks_on_the_uncleared_pairs_equal_the_broad_phase(name, monkey
         by_coal.clear()
         fast = segment(cm.checks(s), a, b, 0.01)
         slow = segment(plain.collision.checks(s), a, b, 0.01)
-        assert (fast.free, fast.s, fast.states, fast.pairs) == (
-            slow.free,
-            slow.s,
-            slow.states,
-            slow.pairs,
-        )
+        assert motion_fields(fast) == motion_fields(slow)
         inside += fast.s is not None and fast.s not in (0.0, 1.0) and not any(by_coal)
     assert (inside > 0) == (name == "panda")  # the DH robots have no meshes
 
@@ -354,9 +345,6 @@ def test_the_c_polyline_check_gives_the_python_verdict(name, monkeypatch):
             slow = polyline(cm.checks(s), Q, 0.01)
         assert fast == slow
         if fast:  # and free on the meshes, sampled every 0.002 rad
-            hit = cm.checks(s).hit_test()
-            for a, b in zip(Q[:-1], Q[1:], strict=True):
-                n = max(1, int(np.ceil(np.max(np.abs(b - a)) / 0.002)))
-                assert not any(hit(a + u * (b - a)) for u in np.linspace(0.0, 1.0, n + 1))
+            assert not collides_along(robot, s, Q, 0.002)
         verdicts.append(fast)
     assert set(verdicts) == {True, False}

@@ -4,16 +4,14 @@ Its paths are re-checked independently: every edge sampled at 0.002 rad steps wi
 Pinocchio on the meshes (pinocchio.computeCollisions, the pair loop), none of armkit's checks.
 """
 
-import itertools
-
 import numpy as np
-import pinocchio as pin
 import pytest
 
 from armkit import SE3, Robot, Scene
 from armkit._native import kernel
 from armkit.collision.motion import segment
 from armkit.planning import compiled, plan, planner, shortcut
+from tests.helpers import collides_along
 
 pytestmark = pytest.mark.skipif(
     kernel("spheres") is None,
@@ -30,15 +28,7 @@ def walls() -> Scene:
 
 def touches(robot: Robot, scene: Scene, Q: np.ndarray, step: float = 0.002) -> bool:
     """Any state in collision along the polyline Q, on the meshes with plain Pinocchio."""
-    geom, gdata, _ = robot.collision.checks(scene).geometry
-    model = robot.model.model
-    mdata = model.createData()
-    for a, b in itertools.pairwise(Q):
-        n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
-        for s in np.linspace(0.0, 1.0, n + 1):
-            if pin.computeCollisions(model, mdata, geom, gdata, a + s * (b - a), True):
-                return True
-    return False
+    return collides_along(robot, scene, Q, step)
 
 
 def free_pair(robot: Robot, scene: Scene, rng: np.random.Generator) -> tuple:
