@@ -1,11 +1,11 @@
 """The sphere model: conservative for every surface point, never clearing a mesh collision."""
 
 import numpy as np
-import pinocchio as pin
 import pytest
 
 from armkit import SE3, Robot, Scene
 from armkit.collision.spheres import SphereModel, surface_points
+from tests.helpers import collides_along
 
 
 def random_surface_points(geometry, rng, n=400):
@@ -69,20 +69,13 @@ def test_spheres_never_clear_a_mesh_collision():
 
 def test_a_free_motion_check_is_free_on_a_fine_plain_mesh_check():
     robot = Robot.load("ur5_dh")
-    cm = robot.collision
     scene = Scene()
     scene.add_box("wall", (0.05, 1.0, 1.0), SE3.Trans(0.45, 0.0, 0.4))
     rng = np.random.default_rng(17)
-    model, data = robot.model.model, robot.model.model.createData()
-    geom, gdata, _ = cm.checks(scene).geometry
     for _ in range(20):
         a, b = robot.random_q(rng), robot.random_q(rng)
         check = robot.check_motion(a, b, scene=scene, resolution=0.02)
         if not check.free:
             assert robot.in_collision(check.q, scene=scene)
             continue
-        n = int(np.ceil(np.max(np.abs(b - a)) / 2e-3))
-        assert not any(
-            pin.computeCollisions(model, data, geom, gdata, a + s * (b - a), True)
-            for s in np.linspace(0.0, 1.0, n + 1)
-        )
+        assert not collides_along(robot, scene, np.array([a, b]), 2e-3)
