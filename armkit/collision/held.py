@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from .hulls import hull_of
-from .spheres import convex_shape, fit_geometry
+from .spheres import bounding_sphere, convex_shape, fit_geometry
 
 
 def packed(base: tuple, held: list[tuple[Any, list[int]]], n_free: int) -> tuple[tuple, np.ndarray]:
@@ -40,8 +40,8 @@ def packed(base: tuple, held: list[tuple[Any, list[int]]], n_free: int) -> tuple
         centres, radii = fit_geometry(go)
         new_spheres.append(np.c_[centres, radii])
         new_sjoint += [go.parentJoint] * len(radii)
-        c = 0.5 * (centres.min(axis=0) + centres.max(axis=0))
-        new_coarse.append([*c, float(np.max(np.linalg.norm(centres - c, axis=1) + radii))])
+        c, r = bounding_sphere(centres, radii)
+        new_coarse.append([*c, r])
         new_cjoint.append(go.parentJoint)
         row, local, nbrs = convex_shape(go, hull_of(go.geometry))
         if local is not None:

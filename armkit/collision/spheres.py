@@ -198,10 +198,8 @@ class SphereModel:
         self.coarse_radius = np.zeros(n_geom)
         self.coarse_joint = np.zeros(n_geom, dtype=int)
         for g, idx in by_geom.items():
-            c = 0.5 * (self.centres[idx].min(axis=0) + self.centres[idx].max(axis=0))
-            self.coarse_centre[g] = c
-            self.coarse_radius[g] = np.max(
-                np.linalg.norm(self.centres[idx] - c, axis=1) + self.radii[idx]
+            self.coarse_centre[g], self.coarse_radius[g] = bounding_sphere(
+                self.centres[idx], self.radii[idx]
             )
             self.coarse_joint[g] = self.joint[idx[0]]
         pairs = np.array(cm.pair_indices, dtype=int).reshape(-1, 2)
@@ -452,6 +450,12 @@ def convex_shape(o: Any, hull: Any) -> tuple[np.ndarray, np.ndarray | None, list
         row[0] = 1
         local = local @ R.T + t
     return row, local, nbrs
+
+
+def bounding_sphere(centres: np.ndarray, radii: np.ndarray) -> tuple[np.ndarray, float]:
+    """(centre, radius) of a sphere holding the given spheres, centred on their centres' box."""
+    c = 0.5 * (centres.min(axis=0) + centres.max(axis=0))
+    return c, float(np.max(np.linalg.norm(centres - c, axis=1) + radii))
 
 
 def fit_geometry(o: Any, padding: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
