@@ -215,8 +215,8 @@ class CollisionModel:
 
         What a robot without an SRDF gets when its collision model is built
         (:attr:`armkit.Robot.collision`): the pairs in collision in every one of 1000 seeded
-        random configurations, and the pairs whose bounding spheres are proven apart over the
-        whole joint box (:mod:`armkit.collision.allowed`). Unlike
+        random configurations, and the pairs whose spheres (the sphere model's) are proven
+        apart over the whole joint box (:mod:`armkit.collision.allowed`). Unlike
         :meth:`disable_pairs_by_sampling`, no pair that some sampled configuration shows in
         collision is disabled. Computed once per URDF and kept in the user's cache directory.
         """
