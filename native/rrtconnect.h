@@ -61,6 +61,13 @@ class Random {
     uint64_t s_[4];
 };
 
+/* The squared Euclidean distance of two configurations of n coordinates. */
+inline double squared_distance(const double *a, const double *b, int n) {
+    double d = 0.0;
+    for (int k = 0; k < n; k++) d += (a[k] - b[k]) * (a[k] - b[k]);
+    return d;
+}
+
 /* One tree: its nodes' configurations (flat, n each), parents (-1: a root) and margins. */
 struct Tree {
     int n;
@@ -80,9 +87,7 @@ struct Tree {
         int best = 0;
         double top = INFINITY;
         for (int i = 0; i < size(); i++) {
-            const double *y = at(i);
-            double d = 0.0;
-            for (int k = 0; k < n; k++) d += (x[k] - y[k]) * (x[k] - y[k]);
+            double d = squared_distance(x, at(i), n);
             if (d < top) top = d, best = i;
         }
         return best;
@@ -149,9 +154,7 @@ class Search {
         int near = t.nearest(x);
         *node = near;
         const double *y = t.at(near);
-        double d = 0.0;
-        for (int k = 0; k < n_; k++) d += (x[k] - y[k]) * (x[k] - y[k]);
-        d = std::sqrt(d);
+        double d = std::sqrt(squared_distance(x, y, n_));
         if (d == 0.0) return REACHED; /* x is in the tree already */
         bool reach = d <= range_;
         std::vector<double> step(x, x + n_);

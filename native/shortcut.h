@@ -19,11 +19,7 @@
 
 namespace shortcut {
 
-inline double distance(const double *a, const double *b, int n) {
-    double d = 0.0;
-    for (int k = 0; k < n; k++) d += (a[k] - b[k]) * (a[k] - b[k]);
-    return std::sqrt(d);
-}
+inline double distance(const double *a, const double *b, int n) { return std::sqrt(rrt::squared_distance(a, b, n)); }
 
 /* The waypoints string pulling keeps (the first and last always). */
 template <class Free>
