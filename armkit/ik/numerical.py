@@ -53,7 +53,7 @@ from .analytic import RowsSolver, closed_form_rows, closed_form_solver, rows_for
 from .copies import nearest_copies, nearest_row
 from .qp import SOLVERS, bounded_step, check_solver, clip, solve_box_qp
 from .result import AnalyticSolution, IKResult
-from .seeds import BANK_RESTARTS, SEED_BANK_SIZE
+from .seeds import BANK_RESTARTS, SEED_BANK_SIZE, RandomStarts
 from .solver import FULL, Problem, is_far, window_after
 
 __all__ = [
@@ -314,7 +314,8 @@ def solve_ik(
         rotation_tolerance: Success threshold on the rotation error [rad].
         max_iterations: Iteration cap of each attempt.
         max_restarts: Attempts after the first one (see the module docstring for the seeds).
-        timeout: Time budget for the whole request [s]; None for no budget.
+        timeout: Time budget for the whole request [s]; None for no budget. The first
+            request on a model's frame builds its restart bank (a few milliseconds) within it.
         damping: Minimum Levenberg-Marquardt damping ``w̄`` (the damping is
             ``w̄ + c|e|²``, c = 0.01, times the Levenberg-Marquardt factor).
         max_step: Bound on each joint's change per iteration [rad or m]; None for no bound.
@@ -523,7 +524,7 @@ class _Starts:
         self.km, self.prob, self.source, self.rng = km, prob, seeds, rng
         self.extra: list[np.ndarray] | None = None
         self.order: np.ndarray | list[int] | None = None
-        self.gen: np.random.Generator | None = None
+        self.gen: RandomStarts | None = None
         self.skipped = 0  # restart seeds taken as the first start instead (see _attempts)
 
     def instead_of_far(self, q: np.ndarray) -> np.ndarray:
@@ -559,8 +560,8 @@ class _Starts:
         if k < len(self.order):
             return prob.wrap(np.array(prob.bank.Q[self.order[k]]))
         if self.gen is None:
-            self.gen = as_rng(self.rng)
-        return prob.wrap(km.random_q(self.gen))
+            self.gen = RandomStarts(km, self.rng)
+        return prob.wrap(self.gen())
 
 
 class _Tally(NamedTuple):
@@ -582,8 +583,8 @@ def _iterate(
     t_start: float,
 ) -> IKResult:
     """Attempts from q, then from restarts, until one converges or the budget ends."""
+    deadline = None if st.timeout is None else t_start + st.timeout  # the whole request's
     _ = prob.bank  # one-time set-up of this model's frame (restart bank, scaled model)
-    deadline = None if st.timeout is None else time.perf_counter() + st.timeout
     return _result(
         km, prob, st, _attempts(prob, st, q, _Starts(km, prob, seeds, rng), deadline), t_start
     )

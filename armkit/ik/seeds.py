@@ -8,11 +8,13 @@ that weight (see :class:`SeedBank`).
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 import pinocchio as pin
 
 from .._native import c_float64, kernel
+from ..errors import InvalidInput
 from ..kinematics.batch import chain_arrays, chain_placements
 from ..models.model import KinematicModel, PerThreadData
 from .qp import BIG
@@ -106,6 +108,41 @@ class SeedBank:
         full = d[idx] + _ROT_WEIGHT * (3.0 - self.R.take(idx, axis=0) @ Rt)
         order = np.argsort(full, kind="stable")[:k]
         return idx[order]
+
+
+class RandomStarts:
+    """IK's restarts past the bank: configurations uniform in the joint box, from ``rng``.
+
+    A Generator is drawn from as given; a seed (an int, or None: 0) draws from SplitMix64
+    (:func:`_uniform`), in blocks of ``_BLOCK`` configurations, one stream per seed. Not
+    ``numpy.random``: its first import takes about 15 ms, which a restart would otherwise
+    wait for inside the request's time budget.
+    """
+
+    _BLOCK = 64
+
+    def __init__(self, km: KinematicModel, rng: object):
+        self.lo = np.where(km.continuous, -math.pi, km.lower)
+        self.hi = np.where(km.continuous, math.pi, km.upper)
+        # (a Generator exists only once numpy.random is imported: no import to ask)
+        random = sys.modules.get("numpy.random")
+        self.gen = rng if random is not None and isinstance(rng, random.Generator) else None
+        self.seed = 0 if self.gen is not None or rng is None else int(rng)  # type: ignore[call-overload]
+        if self.seed < 0:
+            raise InvalidInput(f"rng seed must be an integer >= 0, got {self.seed}")
+        self.drawn = 0  # configurations drawn from the stream so far
+        self.block = np.empty((0, len(self.lo)))
+
+    def __call__(self) -> np.ndarray:
+        """The next configuration."""
+        if self.gen is not None:
+            return self.gen.uniform(self.lo, self.hi)
+        k = self.drawn % self._BLOCK
+        if k == 0:  # the stream's next block: SplitMix64 from its counter so far
+            skip = np.uint64(self.drawn * len(self.lo)) * np.uint64(0x9E3779B97F4A7C15)
+            self.block = _uniform(int(np.uint64(self.seed) + skip), self.lo, self.hi, self._BLOCK)
+        self.drawn += 1
+        return self.block[k].copy()
 
 
 def _uniform(seed: int, lo: np.ndarray, hi: np.ndarray, n: int) -> np.ndarray:

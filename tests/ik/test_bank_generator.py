@@ -12,7 +12,7 @@ import textwrap
 import numpy as np
 
 from armkit import Robot
-from armkit.ik.seeds import SEED_BANK_SIZE, _splitmix64, _uniform, seed_bank
+from armkit.ik.seeds import SEED_BANK_SIZE, RandomStarts, _splitmix64, _uniform, seed_bank
 
 ROSETTA_1234567 = [
     6457827717110365317,
@@ -78,3 +78,32 @@ def test_a_first_ik_does_not_import_numpy_random():
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["True", "False"]
+
+
+def test_restarts_past_the_bank_are_one_splitmix64_stream_per_seed():
+    """Block after block, the draws are the stream's successive configurations."""
+    km = Robot.load("ur5_dh").model
+    lo = np.where(km.continuous, -np.pi, km.lower)
+    hi = np.where(km.continuous, np.pi, km.upper)
+    starts = RandomStarts(km, 7)
+    drawn = np.array([starts() for _ in range(3 * RandomStarts._BLOCK + 5)])
+    np.testing.assert_array_equal(drawn, _uniform(7, lo, hi, len(drawn)))
+    np.testing.assert_array_equal(RandomStarts(km, None)(), _uniform(0, lo, hi, 1)[0])
+    gen = np.random.default_rng(3)  # a Generator is drawn from as given
+    np.testing.assert_array_equal(RandomStarts(km, gen)(), np.random.default_rng(3).uniform(lo, hi))
+
+
+def test_restarts_past_the_bank_do_not_import_numpy_random():
+    # the first import inside a request would take its time budget (about 15 ms)
+    script = textwrap.dedent(
+        """
+        import sys
+        from armkit import SE3, Robot
+        r = Robot.load("panda_mdh")
+        res = r.ik(SE3.Trans(3.0, 0, 0), r.neutral(), max_restarts=60, timeout=None)
+        print(res.restarts, "numpy.random" in sys.modules)
+        """
+    )
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["60", "False"]
