@@ -54,6 +54,7 @@
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/array.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <deque>
@@ -867,8 +868,9 @@ static nb::ndarray<nb::numpy, double, nb::ndim<2>> owned_rows(const std::vector<
 }
 
 /* motion.polyline: is the polyline through the states Q (K, nq) free? Each state is checked
-   at the ladder's top rung (clearance for any need), and only the segments whose end margins
-   do not certify them are bisected. Returns (free, checks). */
+   at the ladder's rung for half the motion bound of its longer neighbouring segment (what
+   certifies both), and only the segments whose end margins do not certify them are bisected.
+   Returns (free, checks). */
 nb::tuple Checker::polyline(Rows Q, Vec weights, Vec rungs, double min_step, Out<double, nb::ndim<1>> qbuf,
                             Codes pairs, nb::callable mesh) {
     need_q(Q.shape(1), "Q must be (K, nq)");
@@ -878,17 +880,20 @@ nb::tuple Checker::polyline(Rows Q, Vec weights, Vec rungs, double min_step, Out
     const double *w = weights.data(), *X = Q.data();
     size_t K = Q.shape(0);
     long long count = 0;
-    std::vector<double> cleared(K);
+    std::vector<double> cleared(K), moved(K ? K - 1 : 0);
+    for (size_t k = 0; k + 1 < K; k++) moved[k] = motion_bound(w, X + n * k, X + n * (k + 1), n);
     for (size_t k = 0; k < K; k++) {
+        double need = 0.5 * std::max(k ? moved[k - 1] : 0.0, k + 1 < K ? moved[k] : 0.0);
         std::memcpy(L.q, X + n * k, sizeof(double) * n);
-        cleared[k] = certify(L, INFINITY, &count);
+        cleared[k] = certify(L, need, &count);
         if (cleared[k] < 0.0) return nb::make_tuple(false, count);
     }
     for (size_t k = 0; k + 1 < K; k++) {
         const double *a = X + n * k, *b = X + n * (k + 1);
-        double moved = motion_bound(w, a, b, n), s;
-        if (cleared[k] + cleared[k + 1] > moved) continue;
-        if (bisect(L, a, b, moved, cleared[k], cleared[k + 1], &s, &count) != 1) return nb::make_tuple(false, count);
+        double s;
+        if (cleared[k] + cleared[k + 1] > moved[k]) continue;
+        if (bisect(L, a, b, moved[k], cleared[k], cleared[k + 1], &s, &count) != 1)
+            return nb::make_tuple(false, count);
     }
     return nb::make_tuple(true, count);
 }

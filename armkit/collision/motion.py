@@ -185,8 +185,9 @@ def segment(
 def polyline(checks: Checks, Q: np.ndarray, res: float) -> bool:
     """Is the polyline through the validated states ``Q`` (K, nq) free (see ``segment``)?
 
-    Each state is checked once, with the largest margin it clears; only the segments whose
-    end margins do not already certify them are bisected.
+    Each state is checked once, at the ladder's rung for half the motion bound of its longer
+    neighbouring segment (what certifies both); only the segments whose end margins do not
+    certify them are bisected.
     """
     t = _tests(checks, res)
     if t.exact is None:
@@ -195,13 +196,14 @@ def polyline(checks: Checks, Q: np.ndarray, res: float) -> bool:
         checker, ladder = t.ladder
         free, _ = checker.polyline(np.ascontiguousarray(Q, dtype=float), t.weights, *ladder)
         return bool(free)
+    moved = np.abs(np.diff(Q, axis=0)) @ t.weights
+    around = np.maximum(np.append(moved, 0.0), np.insert(moved, 0, 0.0))  # per state
     cleared = []
-    for q in Q:
-        margin, _ = t.clearance(q, math.inf)
+    for q, m in zip(Q, around, strict=True):
+        margin, _ = t.clearance(q, 0.5 * float(m))
         if margin < 0.0:
             return False
         cleared.append(margin)
-    moved = np.abs(np.diff(Q, axis=0)) @ t.weights
     for k in np.flatnonzero(np.add(cleared[:-1], cleared[1:]) <= moved):
         margins = (cleared[k], cleared[k + 1])
         if not segment(checks, Q[k], Q[k + 1], res, False, margins, False).free:
