@@ -266,15 +266,15 @@ def _quintic(p0, v0, a0, p1, v1, a1, T: float) -> tuple[np.ndarray, Any]:
     )
     C = np.linalg.solve(M, np.vstack([p0, v0, a0, p1, v1, a1]))  # (6, n)
 
+    # the derivatives' coefficients: d/dt of sum_k c_k t^k is sum_k k c_k t^(k-1)
+    k = np.arange(6.0)[:, None]
+    dC = (k * C)[1:]  # (5, n)
+    ddC = ((k[1:] - 1.0) * dC)[1:]  # (4, n)
+    dddC = ((k[2:] - 2.0) * ddC)[1:]  # (3, n)
+
     def ev(tau: np.ndarray):
-        t = tau[:, None]
-        P = np.hstack([t**k for k in range(6)])
-        V = np.hstack([np.zeros_like(t)] + [k * t ** (k - 1) for k in range(1, 6)])
-        A = np.hstack([np.zeros_like(t)] * 2 + [k * (k - 1) * t ** (k - 2) for k in range(2, 6)])
-        J = np.hstack(
-            [np.zeros_like(t)] * 3 + [k * (k - 1) * (k - 2) * t ** (k - 3) for k in range(3, 6)]
-        )
-        return P @ C, V @ C, A @ C, J @ C
+        powers = tau[:, None] ** np.arange(6.0)  # (m, 6): 1, t, ..., t^5
+        return powers @ C, powers[:, :5] @ dC, powers[:, :4] @ ddC, powers[:, :3] @ dddC
 
     return C, ev
 

@@ -109,20 +109,21 @@ def evaluator(traj: ruckig.Trajectory) -> Evaluator:
         # after the last phase: hold the final state (constant velocity, no jerk)
         phases.append((t0, pp[7], pv[7], pa[7], 0.0))
         rows.append(phases)
-    dofs = [tuple(np.array(x) for x in zip(*phases, strict=True)) for phases in rows]
+    # Every dof gets as many phases, its hold repeated (same start, same values: the search
+    # below picks the last of equal starts), so that one (n, width) array holds each field.
+    width = max(len(r) for r in rows)
+    table = np.array([r + [r[-1]] * (width - len(r)) for r in rows])  # (n, width, 5)
+    st, p, v, a, j = np.moveaxis(table, 2, 0)
+    cols = np.arange(len(rows))
 
     def ev(tau: np.ndarray):
-        m = len(tau)
-        out = [np.empty((m, len(dofs))) for _ in range(4)]
-        for d, (st, p, v, a, j) in enumerate(dofs):
-            k = np.clip(np.searchsorted(st, tau, side="right") - 1, 0, len(st) - 1)
-            h = tau - st[k]
-            jk, ak, vk = j[k], a[k], v[k]
-            out[0][:, d] = p[k] + h * (vk + h * (ak / 2.0 + h * jk / 6.0))
-            out[1][:, d] = vk + h * (ak + h * jk / 2.0)
-            out[2][:, d] = ak + h * jk
-            out[3][:, d] = jk
-        return tuple(out)
+        # each dof's phase at each time: the last starting at or before it
+        k = np.column_stack([np.searchsorted(s, tau, side="right") for s in st]) - 1
+        np.clip(k, 0, width - 1, out=k)
+        h = tau[:, None] - st[cols, k]
+        jk, ak, vk = j[cols, k], a[cols, k], v[cols, k]
+        q = p[cols, k] + h * (vk + h * (ak / 2.0 + h * jk / 6.0))
+        return q, vk + h * (ak + h * jk / 2.0), ak + h * jk, jk
 
     return ev
 
