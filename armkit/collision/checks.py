@@ -104,8 +104,19 @@ class Checks:
         if fn is None:
             if len(c.hits) > 64:
                 c.hits.clear()
-            fn = c.hits[margin] = self._broad_phase(margin)
+            fn = c.hits[margin] = self._lazy_broad_phase(margin)
         return fn
+
+    def _lazy_broad_phase(self, margin: float) -> QTest:
+        """:meth:`_broad_phase`, built at its first call (coal's structures are built then)."""
+        built: list[QTest] = []
+
+        def hit(q: np.ndarray) -> bool:
+            if not built:
+                built.append(self._broad_phase(margin))
+            return built[0](q)
+
+        return hit
 
     def _broad_phase(self, margin: float) -> QTest:
         """The broad-phase test of one margin, one manager per block of the checker.
@@ -257,8 +268,9 @@ class Checks:
             return None
         if c.pair_tests is None:
             held = None if self.spheres_apply else self._held_kernel
-            where = c.where if held is None else [c.where[k] for k in held[1]]  # by kernel code
-            c.pair_tests = PairTests(self.cm.km.model, c.blocks, where, len(c.names))
+            sides = c.sides if held is None else [c.sides[k] for k in held[1]]  # by kernel code
+            model = self.cm.km.model
+            c.pair_tests = PairTests(model, c.objects, sides, self.cm.request, len(c.names))
         return checker, c.pair_tests
 
     # ------------------------------------------------------------ for motion checks

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 import threading
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -154,6 +155,22 @@ class CollisionModel:
     def model_data(self) -> Any:
         """The calling thread's ``pinocchio.Data`` for the checks (placed by each of them)."""
         return self._ws.model_data
+
+    @cached_property
+    def request(self) -> str:
+        """The collision request a GeometryData makes for each pair, serialised.
+
+        What ``pinocchio.computeCollision`` tests a pair with: the pair tests that run coal
+        on one pair (:class:`armkit.collision.narrow.PairTests`) start from it.
+        """
+        import coal
+
+        geom = pin.GeometryModel()
+        for k in range(2):
+            ball = pin.GeometryObject(f"s{k}", 0, 0, pin.SE3.Identity(), coal.Sphere(1.0))
+            geom.addGeometryObject(ball)
+        geom.addCollisionPair(pin.CollisionPair(0, 1))
+        return geom.createData().collisionRequests[0].saveToString()
 
     @property
     def pairs(self) -> list[tuple[str, str]]:
@@ -472,9 +489,12 @@ class _Checker:
     derived on first use.
     """
 
-    blocks: list[_Block]
+    make_blocks: Callable[[], list[_Block]]  # coal's structures, built on first use
     names: list[tuple[str, str]]
     where: list[tuple[int, int]]
+    #: Each pair's (first, second) object, as indices for ``objects`` (narrow.PairTests).
+    sides: list[tuple[int, int]]
+    objects: Callable[[int], Any]
     hits: dict = field(default_factory=dict)  # margin -> broad-phase test
     reach: np.ndarray | None = None
     pair_tests: Any = None  # coal on the pairs the spheres do not clear (narrow.py)
@@ -486,14 +506,31 @@ class _Checker:
     #: the number of free objects (held.py builds the kernel's model from them).
     held: list = field(default_factory=list)
     n_free: int = 0
+    _blocks: list[_Block] | None = None
+
+    @property
+    def blocks(self) -> list[_Block]:
+        """The pairs' blocks: coal's structures, built when coal is first asked.
+
+        A new scene's GeometryModel and GeometryData take a few milliseconds (Pinocchio
+        copies the robot's geometry and builds a request per pair); a plan whose every
+        state the spheres and GJK decide never needs them.
+        """
+        if self._blocks is None:
+            self._blocks = self.make_blocks()
+        return self._blocks
 
     @classmethod
     def single(cls, geom: Any, names: list[tuple[str, str]]) -> _Checker:
         """The checker of one GeometryModel whose collision pairs are ``names``."""
         n = len(names)
-        return cls(
-            [_Block(geom, geom.createData(), list(range(n)))], names, [(0, k) for k in range(n)]
-        )
+
+        def make_blocks() -> list[_Block]:
+            return [_Block(geom, geom.createData(), list(range(n)))]
+
+        sides = [(p.first, p.second) for p in geom.collisionPairs]
+        objects = geom.geometryObjects.__getitem__
+        return cls(make_blocks, names, [(0, k) for k in range(n)], sides, objects)
 
     @property
     def geom(self) -> Any:
@@ -552,7 +589,8 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
     objects are therefore cut into blocks of at most ``BLOCK``, each a GeometryModel of its
     own with the robot and the attached objects: the cost grows linearly with the scene.
     Block 0 holds the robot's own pairs and the attached objects' pairs with the robot; each
-    block, its free objects' pairs.
+    block, its free objects' pairs. They are built when first asked for (coal's broad phase,
+    ``pairs_at``, distances): the spheres, GJK and the pair tests of :mod:`.narrow` need none.
     """
     model = cm.km.model
     n_robot = len(cm._link)
@@ -561,15 +599,8 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
     order = {o.name: k for k, o in enumerate(scene)}  # scene order names a pair's two sides
     groups = [free[k : k + BLOCK] for k in range(0, len(free), BLOCK)] or [[]]
     held_objects = [(obj.name, _held_object(cm, obj)) for obj in held]  # once: in every block
-    geoms, index = [], []  # per block: the model, and each scene object's geometry index
-    for group in groups:
-        geom = pin.GeometryModel()
-        for o in cm.geometry.geometryObjects:
-            geom.addGeometryObject(o)
-        ids = {obj.name: geom.addGeometryObject(_free_object(obj)) for obj in group}
-        ids |= {name: geom.addGeometryObject(go) for name, go in held_objects}
-        geoms.append(geom)
-        index.append(ids)
+    # each scene object's geometry index in its block: after the robot's, in the order added
+    index = [{obj.name: n_robot + k for k, obj in enumerate([*group, *held])} for group in groups]
     block_of = {obj.name: b for b, group in enumerate(groups) for obj in group}
     pairs: list[tuple[int, int, int]] = [(0, i, j) for i, j in cm._pairs]  # (block, i, j)
     names = [(cm._link[i], cm._link[j]) for i, j in cm._pairs]
@@ -592,14 +623,51 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
             pairs.append((b, index[b][obj.name], index[b][f.name]))
             first = order[obj.name] < order[f.name]
             names.append((obj.name, f.name) if first else (f.name, obj.name))
-    local: list[list[int]] = [[] for _ in geoms]
+    local: list[list[int]] = [[] for _ in groups]
     where = []
-    for k, (b, i, j) in enumerate(pairs):
-        geoms[b].addCollisionPair(pin.CollisionPair(min(i, j), max(i, j)))
+    for k, (b, _, _) in enumerate(pairs):
         where.append((b, len(local[b])))
         local[b].append(k)
-    blocks = [_Block(g, g.createData(), ks) for g, ks in zip(geoms, local, strict=True)]
-    return _Checker(blocks, names, where, held=held_pairs, n_free=len(free))
+    # Each pair's two sides as indices into one list of every object (the robot's geometry,
+    # then the free objects, then the held parts): within a block the same order as its own
+    # indices, so each pair's first and second are Pinocchio's (min, max) of the block.
+    overall = {obj.name: n_robot + k for k, obj in enumerate([*free, *held])}
+    side = {b: {i: overall[name] for name, i in ids.items()} for b, ids in enumerate(index)}
+    sides = []
+    for b, i, j in pairs:
+        i, j = (side[b].get(x, x) for x in (min(i, j), max(i, j)))
+        sides.append((i, j))
+    robot_objects = cm.geometry.geometryObjects
+    made: dict[int, Any] = {}
+
+    def objects(i: int) -> Any:
+        """The GeometryObject of overall index i (a free object's made on first use)."""
+        if i < n_robot:
+            return robot_objects[i]
+        if i >= n_robot + len(free):
+            return held_objects[i - n_robot - len(free)][1]
+        if i not in made:
+            made[i] = _free_object(free[i - n_robot])
+        return made[i]
+
+    def make_blocks() -> list[_Block]:
+        """The blocks' GeometryModels and GeometryData (coal's structures)."""
+        blocks = []
+        for b, group in enumerate(groups):
+            geom = pin.GeometryModel()
+            for o in cm.geometry.geometryObjects:
+                geom.addGeometryObject(o)
+            for obj in group:
+                geom.addGeometryObject(_free_object(obj))
+            for _, go in held_objects:
+                geom.addGeometryObject(go)
+            for k in local[b]:
+                _, i, j = pairs[k]
+                geom.addCollisionPair(pin.CollisionPair(min(i, j), max(i, j)))
+            blocks.append(_Block(geom, geom.createData(), local[b]))
+        return blocks
+
+    return _Checker(make_blocks, names, where, sides, objects, held=held_pairs, n_free=len(free))
 
 
 def _free_object(obj: SceneObject) -> Any:

@@ -11,9 +11,10 @@ where the bounds allow (``native/spheres.cpp``'s GJK section). What it leaves --
 distance within round-off of the margin, shapes it does not model (concave meshes,
 capsules, mesh obstacles) -- comes here: ``Checker.uncleared`` lists those pairs by their
 index in the scene checker's pairs (see :func:`armkit.collision.model._with_scene`), and
-this module places the geometry once and runs coal's narrow phase on just them
-(``pinocchio.computeCollision`` on one pair, with the margin's collision request) instead of
-the broad phase over every geometry.
+this module places their geometry and runs coal's narrow phase on just them (coal's
+``ComputeCollision`` on the two geometries, what ``pinocchio.computeCollision`` runs for one
+pair, with the margin's collision request) instead of the broad phase over every geometry. It
+needs no GeometryModel of the scene: a scene's first plan does not pay for building one.
 
 The answer is the broad phase's: every pair it could find colliding (or closer than the
 margin) is either listed or certified apart by its spheres or by GJK. GJK runs on the convex
@@ -28,6 +29,7 @@ hull can miss a box or cylinder through one of its faces (see :mod:`armkit.colli
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -37,28 +39,41 @@ import pinocchio as pin
 class PairTests:
     """coal's narrow phase on the listed pairs of one cached checker, on its meshes.
 
-    A cached checker is the robot alone or with one scene; its pairs may be spread over
-    several blocks (:func:`armkit.collision.model._with_scene`), each placed only when one of
-    its pairs is tested.
+    A cached checker is the robot alone or with one scene. Each pair is tested on its own
+    (coal's ``ComputeCollision`` on the two geometries at their placements, what
+    ``pinocchio.computeCollision`` does for one pair of a GeometryModel), so no GeometryModel
+    of the scene is built: a new scene costs nothing here until a pair is tested, and then
+    only that pair's geometry.
 
     Args:
         model: The Pinocchio model.
-        blocks: The checker's blocks (the collision geometry, the truth, and its data).
-        where: For each of the kernel's pair codes, its (block, index in the block).
+        objects: The GeometryObject of each index the pairs name (robot geometry, free
+            scene objects, held parts; built on first use).
+        sides: For each of the kernel's pair codes, its (first, second) object index, in
+            the order Pinocchio's collision pair has them.
+        template: The collision request the pairs are tested with, serialised (its security
+            margin is set per test).
         codes: How many pair codes the sphere ``Checker`` may write.
     """
 
-    def __init__(self, model: Any, blocks: list, where: list, codes: int):
+    def __init__(
+        self,
+        model: Any,
+        objects: Callable[[int], Any],
+        sides: list[tuple[int, int]],
+        template: str,
+        codes: int,
+    ):
         self.model, self.mdata = model, model.createData()
-        self.blocks = [(b.geom, b.data) for b in blocks]
-        self._block = [b for b, _ in where]
-        self._local = [j for _, j in where]
+        self._objects = objects
+        self._sides = sides
+        self._template = template
         self.codes = np.zeros(max(codes, 1), dtype=np.int32)  # the Checker writes codes here
-        self._template = blocks[0].data.collisionRequests[0].saveToString() if codes else ""
         self._requests: dict[float, Any] = {}
+        self._functors: dict[int, Any] = {}
         self._guess = np.array([1.0, 0.0, 0.0])
         self._q: np.ndarray | None = None
-        self._placed: set[int] = set()
+        self._placed: dict[int, Any] = {}  # object index -> its coal placement at _q
 
     def request(self, margin: float) -> Any:
         """The collision request of the geometry's pairs, with security margin ``margin``."""
@@ -75,45 +90,52 @@ class PairTests:
         return r
 
     def place(self, q: np.ndarray) -> None:
-        """Place the geometry at the validated configuration ``q`` (a block when it is used)."""
-        if len(self.blocks) == 1:
-            meshes, data = self.blocks[0]
-            pin.updateGeometryPlacements(self.model, self.mdata, meshes, data, q)
-            self._placed = {0}
-        else:
-            self._q, self._placed = q, set()
+        """Place the geometry at the validated configuration ``q``.
 
-    def _pair(self, k: int) -> tuple[Any, Any, int]:
-        """(GeometryModel, GeometryData, index) of pair code ``k``, its block placed."""
-        b = self._block[k]
-        meshes, data = self.blocks[b]
-        if b not in self._placed:
-            pin.updateGeometryPlacements(self.model, self.mdata, meshes, data, self._q)
-            self._placed.add(b)
-        return meshes, data, self._local[k]
+        The joints now; each object when a pair of it is first tested.
+        """
+        pin.forwardKinematics(self.model, self.mdata, q)
+        self._q, self._placed = q, {}
+
+    def _placement(self, i: int) -> Any:
+        """Object i's placement at the last :meth:`place`, as coal's transform."""
+        tf = self._placed.get(i)
+        if tf is None:
+            import coal
+
+            o = self._objects(i)
+            tf = self._placed[i] = coal.Transform3s(self.mdata.oMi[o.parentJoint] * o.placement)
+        return tf
+
+    def _functor(self, k: int) -> Any:
+        """Coal's collision functor of pair code k (its solver kept between tests)."""
+        f = self._functors.get(k)
+        if f is None:
+            import coal
+
+            a, b = self._sides[k]
+            f = self._functors[k] = coal.ComputeCollision(
+                self._objects(a).geometry, self._objects(b).geometry
+            )
+        return f
 
     def hit(self, n: int, margin: float) -> bool:
         """Is any of the first ``n`` listed pairs closer than ``margin`` (0: colliding)?
 
         At the configuration of the last :meth:`place`, through a request of this object's
-        whose GJK starting direction coal overwrites after each query: it is reset before
-        each one, so that the answer does not depend on earlier queries. (coal 3.0.3's GJK
-        started from a direction a previous query left can miss a shallow contact: two
-        cylinders of the Panda stick model 9.6 µm deep were free or in collision depending on
-        the thread's history of queries; tests/test_threads.py found it.)
+        whose GJK starting direction is reset before each query, so that the answer does not
+        depend on earlier queries. (coal 3.0.3's GJK started from a direction a previous
+        query left can miss a shallow contact: two cylinders of the Panda stick model 9.6 µm
+        deep were free or in collision depending on the thread's history of queries;
+        tests/test_threads.py found it.)
         """
-        check, codes = pin.computeCollision, self.codes[:n].tolist()
-        request, guess = self.request(margin), self._guess
-        if len(self.blocks) == 1:  # the common case: one block, the pair's index in it
-            local = self._local
-            meshes, data = self.blocks[0]
-            for k in codes:
-                request.cached_gjk_guess = guess
-                if check(meshes, data, local[k], request):
-                    return True
-            return False
-        for k in codes:
+        import coal
+
+        request, guess, sides = self.request(margin), self._guess, self._sides
+        for k in self.codes[:n].tolist():
+            a, b = sides[k]
             request.cached_gjk_guess = guess
-            if check(*self._pair(k), request):
+            result = coal.CollisionResult()
+            if self._functor(k)(self._placement(a), self._placement(b), request, result):
                 return True
         return False
