@@ -7,8 +7,10 @@ Protocol (printed with the results):
   * Problems: benchmarks/published.py (problems 51-100 of the seven families, the hand-open
     Panda with its SRDF; the problems skipped are counted by reason).
   * armkit: plan(robot, start, goal, scene=scene, rng=index, timeout=TIMEOUT) as a user calls
-    it. "whole": the wall time of the call (plan_result.planning_time is the same: validation,
-    the start and goal checks, the scene's collision structures, search, shortcuts, timing);
+    it, on a copy of the problem's scene that armkit has not seen (the skip checks built the
+    original's structures). "whole": the wall time of the call (plan_result.planning_time is
+    the same: validation, the start and goal checks, the scene's collision structures, search,
+    shortcuts, timing);
     "search": the search and the shortcuts alone (phases "search" + "shortcut").
   * armkit, no SRDF: the same, on the same Panda URDF loaded without its SRDF (armkit's own
     allowed pairs: adjacent, always colliding, proven apart; armkit.collision.allowed).
@@ -119,8 +121,9 @@ def ompl_baseline(robot: Robot, scene: Scene, qa, qb, seed: int, timeout: float)
 
 
 def run_armkit(robot: Robot, p, kwargs: dict) -> tuple:
+    scene = Scene.from_dict(p.scene.to_dict())  # new to armkit, as a user's scene is
     t0 = time.perf_counter()
-    res = plan(robot, p.start, p.goal, scene=p.scene, rng=p.index, **kwargs)
+    res = plan(robot, p.start, p.goal, scene=scene, rng=p.index, **kwargs)
     whole = time.perf_counter() - t0
     search = res.phases.get("search", 0.0) + res.phases.get("shortcut", 0.0)
     through = res.success and (
