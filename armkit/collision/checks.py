@@ -277,14 +277,14 @@ class Checks:
     @property
     def reach(self) -> np.ndarray:
         """Per joint, a bound [m] on the distance from its axis to any geometry it moves."""
-        c = self._entry
+        c, robot = self._entry, self.cm.geometry.geometryObjects
         if c.reach is None and self.spheres_apply:  # no held parts: the robot's own reach
             cache = self.cm.cache
             if "motion.reach" not in cache:
-                cache["motion.reach"] = joint_reach(self.cm.km.model, self.cm.geometry)
+                cache["motion.reach"] = joint_reach(self.cm.km.model, robot)
             c.reach = cache["motion.reach"]
-        if c.reach is None:  # with the held parts (the robot is in each block)
-            c.reach = joint_reach(self.cm.km.model, c.blocks[0].geom)
+        if c.reach is None:  # with the held parts, which move with their links
+            c.reach = joint_reach(self.cm.km.model, [*robot, *(go for go, _ in c.held)])
         return c.reach
 
     @property

@@ -44,6 +44,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -87,10 +88,13 @@ class MotionCheck:
     pairs: tuple[tuple[str, str], ...] = ()
 
 
-def joint_reach(model: Any, geom: Any) -> np.ndarray:
-    """(nv,) bound r_j [m] on the distance from joint j's origin to any geometry beyond it."""
+def joint_reach(model: Any, objects: Iterable[Any]) -> np.ndarray:
+    """(nv,) bound r_j [m] on the distance from joint j's origin to any geometry beyond it.
+
+    ``objects``: the GeometryObjects that move (the robot's, and any parts it holds).
+    """
     rho = np.zeros(model.njoints)  # bounding radius of each body's geometry about its joint
-    for o in geom.geometryObjects:
+    for o in objects:
         g = o.geometry
         g.computeLocalAABB()
         corners = np.abs(np.array([g.aabb_local.min_, g.aabb_local.max_])).max(axis=0)

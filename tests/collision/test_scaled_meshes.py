@@ -67,7 +67,7 @@ def test_the_spheres_contain_a_scaled_mesh_and_the_reach_bounds_it(tmp_path, sca
     mine = sm.owner == g
     d = np.linalg.norm(P[:, None] - sm.centres[mine][None], axis=2) - sm.radii[mine][None]
     assert np.all(d.min(axis=1) <= 1e-12)
-    reach = joint_reach(robot.model.model, cm.geometry)
+    reach = joint_reach(robot.model.model, cm.geometry.geometryObjects)
     assert reach[0] >= np.max(np.linalg.norm(corners, axis=1)) - 1e-12
     # and coal's mesh is the scaled cube (the premise: its vertices carry the scale)
     V = np.asarray(o.geometry.vertices())
