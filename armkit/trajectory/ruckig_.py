@@ -113,16 +113,18 @@ def evaluator(traj: ruckig.Trajectory) -> Evaluator:
     # below picks the last of equal starts), so that one (n, width) array holds each field.
     width = max(len(r) for r in rows)
     table = np.array([r + [r[-1]] * (width - len(r)) for r in rows])  # (n, width, 5)
-    st, p, v, a, j = np.moveaxis(table, 2, 0)
-    cols = np.arange(len(rows))
+    starts = table[:, :, 0]
+    st, p, v, a, j = (np.ascontiguousarray(table[:, :, f]).ravel() for f in range(5))
+    first = np.arange(len(rows)) * width  # dof d's phases are st[first[d]:first[d] + width]
 
     def ev(tau: np.ndarray):
-        # each dof's phase at each time: the last starting at or before it
-        k = np.column_stack([np.searchsorted(s, tau, side="right") for s in st]) - 1
+        # each dof's phase at each time: the last starting at or before it (flat indices)
+        k = np.column_stack([np.searchsorted(s, tau, side="right") for s in starts]) - 1
         np.clip(k, 0, width - 1, out=k)
-        h = tau[:, None] - st[cols, k]
-        jk, ak, vk = j[cols, k], a[cols, k], v[cols, k]
-        q = p[cols, k] + h * (vk + h * (ak / 2.0 + h * jk / 6.0))
+        k += first
+        h = tau[:, None] - st.take(k)
+        jk, ak, vk = j.take(k), a.take(k), v.take(k)
+        q = p.take(k) + h * (vk + h * (ak / 2.0 + h * jk / 6.0))
         return q, vk + h * (ak + h * jk / 2.0), ak + h * jk, jk
 
     return ev
