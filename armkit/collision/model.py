@@ -633,10 +633,9 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
     # indices, so each pair's first and second are Pinocchio's (min, max) of the block.
     overall = {obj.name: n_robot + k for k, obj in enumerate([*free, *held])}
     side = {b: {i: overall[name] for name, i in ids.items()} for b, ids in enumerate(index)}
-    sides = []
-    for b, i, j in pairs:
-        i, j = (side[b].get(x, x) for x in (min(i, j), max(i, j)))
-        sides.append((i, j))
+    sides = [
+        (side[b].get(min(i, j), min(i, j)), side[b].get(max(i, j), max(i, j))) for b, i, j in pairs
+    ]
     robot_objects = cm.geometry.geometryObjects
     made: dict[int, Any] = {}
 

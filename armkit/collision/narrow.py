@@ -72,8 +72,7 @@ class PairTests:
         self._requests: dict[float, Any] = {}
         self._functors: dict[int, Any] = {}
         self._guess = np.array([1.0, 0.0, 0.0])
-        self._q: np.ndarray | None = None
-        self._placed: dict[int, Any] = {}  # object index -> its coal placement at _q
+        self._placed: dict[int, Any] = {}  # object index -> its coal placement at the last q
 
     def request(self, margin: float) -> Any:
         """The collision request of the geometry's pairs, with security margin ``margin``."""
@@ -95,7 +94,7 @@ class PairTests:
         The joints now; each object when a pair of it is first tested.
         """
         pin.forwardKinematics(self.model, self.mdata, q)
-        self._q, self._placed = q, {}
+        self._placed = {}
 
     def _placement(self, i: int) -> Any:
         """Object i's placement at the last :meth:`place`, as coal's transform."""

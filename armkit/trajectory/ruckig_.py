@@ -113,7 +113,7 @@ def evaluator(traj: ruckig.Trajectory) -> Evaluator:
     # below picks the last of equal starts), so that one (n, width) array holds each field.
     width = max(len(r) for r in rows)
     table = np.array([r + [r[-1]] * (width - len(r)) for r in rows])  # (n, width, 5)
-    starts = table[:, :, 0]
+    starts = np.ascontiguousarray(table[:, :, 0])
     st, p, v, a, j = (np.ascontiguousarray(table[:, :, f]).ravel() for f in range(5))
     first = np.arange(len(rows)) * width  # dof d's phases are st[first[d]:first[d] + width]
 
