@@ -4,8 +4,8 @@ Run: python benchmarks/core_planning.py [LIMIT]            (with the core)
      ARMKIT_NO_NATIVE=1 python benchmarks/core_planning.py [LIMIT]   (armkit's Python paths)
 
 The first LIMIT (default 6) problems of each family of benchmarks/published.py that are
-usable, plan(robot, start, goal, scene=scene, rng=index, timeout=10.0), each whole call timed;
-prints the kernels in use, solved, median and mean [ms]. Run once each way, in two processes.
+usable, plan(robot, start, goal, scene=scene, rng=index, timeout=10.0) on a copy of the scene
+that armkit has not seen (as benchmarks/planning.py), each whole call timed; prints the kernels in use, solved, median and mean [ms]. Run once each way, in two processes.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).parent))
 from published import panda, problems
 
+from armkit import Scene
 from armkit._native import compiled
 from armkit.planning import plan
 
@@ -29,7 +30,8 @@ def main() -> None:
     for p in problems(robot, limit):
         if p.skip:
             continue
-        res = plan(robot, p.start, p.goal, scene=p.scene, rng=p.index, timeout=10.0)
+        scene = Scene.from_dict(p.scene.to_dict())  # new to armkit, as a user's scene is
+        res = plan(robot, p.start, p.goal, scene=scene, rng=p.index, timeout=10.0)
         ok += res.success
         times.append(res.planning_time)
     t = 1e3 * np.array(times)
