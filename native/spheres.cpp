@@ -6,7 +6,10 @@
  * placements oMj = oMparent · M_j · exp(ξ_j q_j), the sphere centres R_j c + p_j, then each
  * checked geometry pair's bounding spheres first and their spheres only where those touch,
  * then each free obstacle against each geometry's bounding sphere and, where it reaches, its
- * spheres (exact signed distances to spheres, boxes and z-axis cylinders). A configuration is a
+ * spheres (exact signed distances to spheres, boxes and z-axis cylinders). An obstacle whose
+ * world box is at least the margin from the box of all the bounding spheres is passed over
+ * whole, and a bounding sphere is tested against the obstacle's box before its shape: two
+ * tests that only ever skip what the exact ones would clear. A configuration is a
  * candidate at its first pair closer than the margin (0: touching). The pairs the spheres do
  * not clear go to GJK on the geometry itself (hulls, boxes, cylinders; see the GJK section),
  * which bounds their distance from both sides; only pairs it leaves undecided go to coal. In
@@ -75,6 +78,7 @@ namespace {
 typedef struct {
     const double *joints, *spheres, *coarse, *obstacles, *shapes, *verts;
     double *reach; /* per obstacle, bounding_radius */
+    double *box;   /* per obstacle, its axis-aligned bounding box in world axes: lo (3), hi (3) */
     int *warm;     /* per pair and side, its last support vertex (where hill climbing starts) */
     int *axis_start; /* per geometry, its farthest vertex along each of the 6 axis directions */
     const int *jint, *sjoint, *cjoint, *gpairs, *pair_start, *spairs, *geo_start, *geo_spheres, *adj_start, *adj;
@@ -87,7 +91,8 @@ static void place(const double *R, const double *p, const double *local, int joi
         out[r] = pj[r] + Rj[3 * r] * local[0] + Rj[3 * r + 1] * local[1] + Rj[3 * r + 2] * local[2];
 }
 
-/* Signed distance from world point x to obstacle o (spheres._signed3). */
+/* Signed distance from world point x to obstacle o (spheres._signed3). (std::max and std::min,
+   not fmax and fmin, here and in the loops below: they inline, and every input is finite.) */
 static double signed_distance(const double *o, const double *x) {
     const double *T = o + 4;
     double d0 = x[0] - T[3], d1 = x[1] - T[7], d2 = x[2] - T[11];
@@ -98,12 +103,12 @@ static double signed_distance(const double *o, const double *x) {
     if (shape == 0) return sqrt(lx * lx + ly * ly + lz * lz) - o[1];
     if (shape == 1 || shape == 3) {
         double qx = fabs(lx) - 0.5 * o[1], qy = fabs(ly) - 0.5 * o[2], qz = fabs(lz) - 0.5 * o[3];
-        double ox = fmax(qx, 0.0), oy = fmax(qy, 0.0), oz = fmax(qz, 0.0);
-        return sqrt(ox * ox + oy * oy + oz * oz) + fmin(fmax(fmax(qx, qy), qz), 0.0);
+        double ox = std::max(qx, 0.0), oy = std::max(qy, 0.0), oz = std::max(qz, 0.0);
+        return sqrt(ox * ox + oy * oy + oz * oz) + std::min(std::max(std::max(qx, qy), qz), 0.0);
     }
     double radial = sqrt(lx * lx + ly * ly) - o[1], axial = fabs(lz) - 0.5 * o[2];
-    double ro = fmax(radial, 0.0), ao = fmax(axial, 0.0);
-    return sqrt(ro * ro + ao * ao) + fmin(fmax(radial, axial), 0.0);
+    double ro = std::max(radial, 0.0), ao = std::max(axial, 0.0);
+    return sqrt(ro * ro + ao * ao) + std::min(std::max(radial, axial), 0.0);
 }
 
 /* Radius of a sphere about the obstacle's origin that holds it. */
@@ -112,6 +117,31 @@ static double bounding_radius(const double *o) {
     if (shape == 0) return o[1];
     if (shape == 1 || shape == 3) return 0.5 * sqrt(o[1] * o[1] + o[2] * o[2] + o[3] * o[3]);
     return sqrt(o[1] * o[1] + 0.25 * o[2] * o[2]);
+}
+
+/* The world axis-aligned box holding obstacle o: its centre +- |R| times its local half sides
+   (a sphere's radius each way; a cylinder's radius, radius and half length). */
+static void bounding_box(const double *o, double *lo, double *hi) {
+    const double *T = o + 4;
+    int shape = (int)o[0];
+    double h[3];
+    if (shape == 0) h[0] = h[1] = h[2] = o[1];
+    else if (shape == 1 || shape == 3) h[0] = 0.5 * o[1], h[1] = 0.5 * o[2], h[2] = 0.5 * o[3];
+    else h[0] = h[1] = o[1], h[2] = 0.5 * o[2];
+    for (int r = 0; r < 3; r++) {
+        double e = shape == 0 ? h[r] : fabs(T[4 * r]) * h[0] + fabs(T[4 * r + 1]) * h[1] + fabs(T[4 * r + 2]) * h[2];
+        lo[r] = T[4 * r + 3] - e, hi[r] = T[4 * r + 3] + e;
+    }
+}
+
+/* Is the point x within r of the box [lo, hi]? */
+static int near_box(const double *x, const double *lo, const double *hi, double r) {
+    double d2 = 0.0;
+    for (int k = 0; k < 3; k++) {
+        double e = x[k] < lo[k] ? lo[k] - x[k] : x[k] > hi[k] ? x[k] - hi[k] : 0.0;
+        d2 += e * e;
+    }
+    return d2 < r * r;
 }
 
 static int touches(const double *a, const double *b, double r) {
@@ -319,7 +349,7 @@ static void gjk_bounds(Shape *A, Shape *B, double hi, double lo, const double *u
         support(A, neg, sa);
         support(B, v, sb);
         for (int c = 0; c < 3; c++) w[c] = sa[c] - sb[c];
-        *lb = fmax(*lb, dot3(v, w) / *ub);
+        *lb = std::max(*lb, dot3(v, w) / *ub);
         double l = *lb, h = *ub;
         if ((l >= hi && l > 0.0) || h - l <= GJK_TOLERANCE) return;
         if (!((l < hi && hi <= h) || (l < lo && lo <= h) || (l <= 0.0 && h < lo))) return; /* decided */
@@ -436,11 +466,22 @@ static int uncleared(const Model *m, const double *q, double margin, double base
             }
         }
     }
+    double rlo[3] = {INFINITY, INFINITY, INFINITY}, rhi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (Py_ssize_t g = 0; m->O && g < m->G; g++) /* the box holding every geometry's bounding sphere */
+        for (int k = 0; k < 3; k++) {
+            double c = Gc[3 * g + k], r = m->coarse[4 * g + 3];
+            rlo[k] = std::min(rlo[k], c - r), rhi[k] = std::max(rhi[k], c + r);
+        }
     for (Py_ssize_t o = 0; o < m->O; o++) {
         const double *ob = m->obstacles + 20 * o, centre[3] = {ob[7], ob[11], ob[15]};
+        const double *lo = m->box + 6 * o, *hi = lo + 3;
+        int apart = 0;
+        for (int k = 0; k < 3; k++) apart |= rlo[k] - margin >= hi[k] || rhi[k] + margin <= lo[k];
+        if (apart) continue; /* the robot's box and the obstacle's, at least margin apart */
         for (Py_ssize_t g = 0; g < m->G; g++) {
             double Rg = m->coarse[4 * g + 3] + margin;
-            if (!touches(Gc + 3 * g, centre, Rg + m->reach[o])) continue; /* far: no sqrt */
+            if (!near_box(Gc + 3 * g, lo, hi, Rg) || !touches(Gc + 3 * g, centre, Rg + m->reach[o]))
+                continue; /* far: no sqrt */
             if (signed_distance(ob, Gc + 3 * g) >= Rg) continue;
             place_geometry(m, (int)g, R, p, C, placed);
             for (int e = m->geo_start[g]; e < m->geo_start[g + 1]; e++) {
@@ -605,7 +646,7 @@ class Checker {
         offsets_ok(m->adj_start, V, A, "adj_start");
         for (Py_ssize_t g = 0; g < G; g++) check_shape(g);
         codes_ = P + O * G;
-        work_.assign((size_t)(12 * nj + 3 * S + 3 * G + O + 1 + 2 * (codes_ + 1)), 0.0);
+        work_.assign((size_t)(12 * nj + 3 * S + 3 * G + O + 1 + 2 * (codes_ + 1) + 6 * O), 0.0);
         warm_.assign((size_t)(2 * codes_ + 1), 0); /* per pair, per side */
         axis_start_.assign((size_t)(6 * G + 1), 0);
         m->warm = warm_.data();
@@ -626,7 +667,11 @@ class Checker {
         m->reach = Gc_ + 3 * G;
         lb_ = m->reach + O + 1;
         ub_ = lb_ + codes_ + 1;
-        for (Py_ssize_t k = 0; k < O; k++) m->reach[k] = bounding_radius(m->obstacles + 20 * k);
+        m->box = ub_ + codes_ + 1;
+        for (Py_ssize_t k = 0; k < O; k++) {
+            m->reach[k] = bounding_radius(m->obstacles + 20 * k);
+            bounding_box(m->obstacles + 20 * k, m->box + 6 * k, m->box + 6 * k + 3);
+        }
     }
 
     /* (N,) bool, a row of Q (N, nq) each: true where the spheres come closer than margin. */

@@ -81,6 +81,29 @@ def test_c_flags_exactly_what_the_brute_force_finds(name, monkeypatch):
     assert np.all(margins[slow & ~fast] < 1e-4)
 
 
+@pytest.mark.parametrize("name", ["kr5", "puma560"])
+def test_c_margins_flag_what_the_brute_force_finds_near_and_far(name):
+    """At margins above 0 too, with obstacles the robot's box and each obstacle's box cull:
+    far away, tilted thin boards (boxes much larger than the board), cans and balls."""
+    robot = Robot.load(name)
+    cm, sm = robot.collision, robot.collision.spheres
+    s = scene()
+    s.add_box("far", (0.2, 0.2, 0.2), SE3.Trans(5.0, 0.0, 0.0))
+    s.add_box("board", (1.2, 0.4, 0.01), SE3.Trans(0.0, 0.6, 0.4) @ SE3.Rx(0.7) @ SE3.Rz(0.5))
+    s.add_cylinder("can", 0.03, 0.2, SE3.Trans(-0.4, -0.4, 0.3) @ SE3.Ry(1.1))
+    s.add_sphere("pea", 0.01, SE3.Trans(0.2, 0.2, 0.9))
+    checker = cm.checks(s).sphere_checker
+    obstacles = cm.checks(s).obstacles
+    rng = np.random.default_rng(27)
+    Q = np.array([robot.random_q(rng) for _ in range(300)])
+    margins = np.array([brute_force_margin(robot, sm, obstacles, q) for q in Q])
+    for margin in (0.0, 0.01, 0.03):
+        flagged = checker.candidates(Q, margin)
+        clear = np.abs(margins - margin) > 1e-9
+        np.testing.assert_array_equal(flagged[clear], margins[clear] < margin)
+        assert 0.05 < flagged.mean() < 0.95  # both answers occur
+
+
 def test_c_checks_the_robot_alone_and_an_empty_batch():
     robot = Robot.load("ur5_dh")
     cm, sm = robot.collision, robot.collision.spheres
