@@ -8,7 +8,7 @@ Two Panda robots in one process, alternated problem by problem with the same see
     which decides most; only the pairs it leaves go to coal on the meshes.
   * "coal only": every geometry marked as a shape the kernel's GJK does not model (kind 0), so
     every pair the spheres do not clear goes straight to coal on the meshes
-    (pinocchio.computeCollision on that pair, coal's default GJK guess) -- the path concave
+    (coal on that pair, narrow.PairTests, from its default GJK guess) -- the path concave
     meshes already take.
 Everything else (spheres, planner, shortcutting, timing) is the same. Each plan is a whole
 plan() call; every path and trajectory is re-checked on the meshes at 0.01 rad.
