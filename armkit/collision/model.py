@@ -172,10 +172,14 @@ class CollisionModel:
         geom.addCollisionPair(pin.CollisionPair(0, 1))
         return geom.createData().collisionRequests[0].saveToString()
 
+    def _link_names(self, pairs: list[tuple[int, int]]) -> tuple[tuple[str, str], ...]:
+        """Geometry index pairs as (link, link) names."""
+        return tuple((self._link[i], self._link[j]) for i, j in pairs)
+
     @property
     def pairs(self) -> list[tuple[str, str]]:
         """The checked pairs, as (link, link) names (a link with several geometries repeats)."""
-        return [(self._link[i], self._link[j]) for i, j in self._pairs]
+        return list(self._link_names(self._pairs))
 
     @property
     def geometry_links(self) -> list[str]:
@@ -221,10 +225,9 @@ class CollisionModel:
         keep = [p for p, h in zip(self._pairs, hits, strict=True) if 0 < h < limit]
         self._set_pairs(keep)
 
-        def names(ps: list[tuple[int, int]]) -> tuple[tuple[str, str], ...]:
-            return tuple((self._link[i], self._link[j]) for i, j in ps)
-
-        self.sampled = PairsRemoved(names(always_), names(never), int(n), len(keep))
+        self.sampled = PairsRemoved(
+            self._link_names(always_), self._link_names(never), int(n), len(keep)
+        )
         return self.sampled
 
     def disable_unneeded_pairs(self) -> PairsRemoved:
@@ -244,10 +247,9 @@ class CollisionModel:
         keep = [p for p in self._pairs if p not in drop]
         self._set_pairs(keep)
 
-        def names(ps: list[tuple[int, int]]) -> tuple[tuple[str, str], ...]:
-            return tuple((self._link[i], self._link[j]) for i, j in ps)
-
-        self.sampled = PairsRemoved(names(always), names(apart), SAMPLES, len(keep), True)
+        self.sampled = PairsRemoved(
+            self._link_names(always), self._link_names(apart), SAMPLES, len(keep), True
+        )
         return self.sampled
 
     def write_srdf(self, path: str | Path) -> Path:
@@ -654,12 +656,10 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
         blocks = []
         for b, group in enumerate(groups):
             geom = pin.GeometryModel()
-            for o in cm.geometry.geometryObjects:
+            for o in robot_objects:
                 geom.addGeometryObject(o)
-            for obj in group:
-                geom.addGeometryObject(_free_object(obj))
-            for _, go in held_objects:
-                geom.addGeometryObject(go)
+            for obj in [*group, *held]:  # the pair tests' objects, made once
+                geom.addGeometryObject(objects(overall[obj.name]))
             for k in local[b]:
                 _, i, j = pairs[k]
                 geom.addCollisionPair(pin.CollisionPair(min(i, j), max(i, j)))
