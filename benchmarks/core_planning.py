@@ -5,7 +5,8 @@ Run: python benchmarks/core_planning.py [LIMIT]            (with the core)
 
 The first LIMIT (default 6) problems of each family of benchmarks/published.py that are
 usable, plan(robot, start, goal, scene=scene, rng=index, timeout=10.0) on a copy of the scene
-that armkit has not seen (as benchmarks/planning.py), each whole call timed; prints the kernels in use, solved, median and mean [ms]. Run once each way, in two processes.
+that armkit has not seen (as benchmarks/planning.py), each whole call timed; prints the
+kernels in use, solved, median and mean [ms]. Run once each way, in two processes.
 """
 
 from __future__ import annotations
