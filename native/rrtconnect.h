@@ -22,6 +22,18 @@
  * Each node keeps the margin it was certified by, so the edges from it start from that
  * certificate instead of checking it again.
  *
+ * Two refinements of the published algorithm, both optional (Settings):
+ *   - the dynamic domain (Yershova, Jaillet, Siméon and LaValle, "Dynamic-domain RRTs",
+ *     ICRA 2005), with the radius adapted as in Jaillet, Yershova, LaValle and Siméon,
+ *     "Adaptive tuning of the sampling domain for dynamic-domain RRTs", IROS 2005: a node
+ *     whose extension failed gets a radius (`radius`), and a sample farther than its nearest
+ *     node's radius is passed over without a check. The radius grows by the factor 1 + alpha
+ *     at each success from the node and shrinks by 1 - alpha, down to `min_radius`, at each
+ *     failure. Samples near obstacles, where extensions fail, stop being drawn towards the
+ *     outside of the tree's free region.
+ *   - balanced trees: the smaller tree keeps growing while it has fewer than half the other's
+ *     nodes, instead of the trees taking turns.
+ *
  * The random numbers are xoshiro256** (Blackman and Vigna, 2018) seeded by splitmix64, and
  * uniform doubles are its top 53 bits: the same seed gives the same plan on every platform
  * (std::uniform_real_distribution is implementation-defined).
@@ -29,6 +41,7 @@
 #ifndef ARMKIT_RRTCONNECT_H
 #define ARMKIT_RRTCONNECT_H
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -68,12 +81,22 @@ inline double squared_distance(const double *a, const double *b, int n) {
     return d;
 }
 
-/* One tree: its nodes' configurations (flat, n each), parents (-1: a root) and margins. */
+/* The search's settings: the extension step [rad] and the refinements above (radius 0: no
+   dynamic domain). */
+struct Settings {
+    double range;
+    double radius = 0.0, min_radius = 0.0, alpha = 0.0;
+    bool balance = false;
+};
+
+/* One tree: its nodes' configurations (flat, n each), parents (-1: a root), margins and
+   dynamic-domain radii (infinite until an extension from the node fails). */
 struct Tree {
     int n;
     std::vector<double> q;
     std::vector<int> parent;
     std::vector<double> margin;
+    std::vector<double> radius;
 
     int size() const { return (int)parent.size(); }
     const double *at(int i) const { return q.data() + (size_t)n * i; }
@@ -81,6 +104,7 @@ struct Tree {
         q.insert(q.end(), x, x + n);
         parent.push_back(from);
         margin.push_back(certified);
+        radius.push_back(INFINITY);
         return size() - 1;
     }
     int nearest(const double *x) const { /* a linear scan: the trees stay small */
@@ -106,9 +130,10 @@ struct Result {
 template <class Clearance, class Motion, class Bound>
 class Search {
   public:
-    Search(int n, const double *lo, const double *hi, double range, Clearance &clearance, Motion &motion,
-           Bound &bound)
-        : n_(n), lo_(lo), hi_(hi), range_(range), clearance_(clearance), motion_(motion), bound_(bound) {}
+    Search(int n, const double *lo, const double *hi, const Settings &settings, Clearance &clearance,
+           Motion &motion, Bound &bound)
+        : n_(n), lo_(lo), hi_(hi), range_(settings.range), settings_(settings), clearance_(clearance),
+          motion_(motion), bound_(bound) {}
 
     /* Grow the trees until they join or `seconds` pass; `interrupted()` is asked now and then
        (a pending KeyboardInterrupt stops the search). Start and goals must be free, certified
@@ -129,7 +154,7 @@ class Search {
             if ((out.iterations & 63) == 0 && (clock::now() >= stop || interrupted())) break;
             for (int k = 0; k < n_; k++) sample[k] = lo_[k] + random.uniform() * (hi_[k] - lo_[k]);
             int added, met;
-            if (extend(*grow, sample.data(), &added) != TRAPPED) {
+            if (explore(*grow, sample.data(), &added) != TRAPPED) {
                 std::vector<double> target(grow->at(added), grow->at(added) + n_);
                 Grown c;
                 do c = extend(*other, target.data(), &met);
@@ -140,18 +165,37 @@ class Search {
                     break;
                 }
             }
-            Tree *t = grow;
-            grow = other, other = t;
+            if (!settings_.balance || 2 * grow->size() > other->size()) {
+                Tree *t = grow;
+                grow = other, other = t;
+            }
         }
         out.nodes = a.size() + b.size();
         return out;
     }
 
   private:
+    /* extend() towards a sample, within the dynamic domain: a sample beyond its nearest node's
+       radius is passed over (TRAPPED, no check made), and the radius adapts to the outcome. */
+    Grown explore(Tree &t, const double *x, int *node) {
+        const Settings &s = settings_;
+        int near = t.nearest(x);
+        if (s.radius > 0.0 && std::sqrt(squared_distance(x, t.at(near), n_)) > t.radius[near]) return TRAPPED;
+        Grown g = extend(t, x, node, near);
+        if (s.radius > 0.0) {
+            double &r = t.radius[near];
+            if (g != TRAPPED) {
+                if (r < INFINITY) r *= 1.0 + s.alpha;
+            } else
+                r = r < INFINITY ? std::max(r * (1.0 - s.alpha), s.min_radius) : s.radius;
+        }
+        return g;
+    }
+
     /* Step from `t`'s nearest node towards x by at most range_; add the node if the edge is
        free. `node`: the node added, or the one at x already. */
-    Grown extend(Tree &t, const double *x, int *node) {
-        int near = t.nearest(x);
+    Grown extend(Tree &t, const double *x, int *node, int near = -1) {
+        if (near < 0) near = t.nearest(x);
         *node = near;
         const double *y = t.at(near);
         double d = std::sqrt(squared_distance(x, y, n_));
@@ -180,6 +224,7 @@ class Search {
     int n_;
     const double *lo_, *hi_;
     double range_;
+    Settings settings_;
     Clearance &clearance_;
     Motion &motion_;
     Bound &bound_;

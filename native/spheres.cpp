@@ -750,7 +750,7 @@ class Checker {
                        Out<double, nb::ndim<1>> qbuf, Codes pairs, nb::callable mesh);
     nb::tuple rrtconnect(Vec start, Rows goals, Vec lo, Vec hi, Vec weights, double step, uint64_t seed,
                          double seconds, Vec rungs, double min_step, Out<double, nb::ndim<1>> qbuf, Codes pairs,
-                         nb::callable mesh);
+                         nb::callable mesh, std::array<double, 3> domain, bool balance);
 
   private:
     double certify(const Ladder &L, double need, long long *count);
@@ -976,7 +976,7 @@ nb::tuple Checker::shortcut(Rows path, Vec weights, uint64_t seed, int attempts,
    be free (the caller checks them). Returns (solved, path (K, nq), checks, nodes). */
 nb::tuple Checker::rrtconnect(Vec start, Rows goals, Vec lo, Vec hi, Vec weights, double step, uint64_t seed,
                               double seconds, Vec rungs, double min_step, Out<double, nb::ndim<1>> qbuf, Codes pairs,
-                              nb::callable mesh) {
+                              nb::callable mesh, std::array<double, 3> domain, bool balance) {
     const double *qs = one(start);
     need_q(goals.shape(1), "goals must be (G, nq)");
     need_q(lo.shape(0), "lo must be (nq,)");
@@ -984,6 +984,9 @@ nb::tuple Checker::rrtconnect(Vec start, Rows goals, Vec lo, Vec hi, Vec weights
     need_q(weights.shape(0), "weights must be (nq,)");
     if (goals.shape(0) < 1 || !(step > 0.0) || !(seconds >= 0.0))
         throw nb::value_error("rrtconnect: at least one goal, step > 0 and seconds >= 0");
+    rrt::Settings settings{step, domain[0], domain[1], domain[2], balance};
+    if (!(settings.radius >= 0.0 && settings.min_radius >= 0.0 && settings.alpha >= 0.0 && settings.alpha < 1.0))
+        throw nb::value_error("rrtconnect: domain (radius, min_radius, alpha) >= 0, alpha < 1");
     Ladder L = ladder_of(rungs, min_step, qbuf, pairs, mesh);
     const int n = (int)m_.nq;
     const double *w = weights.data();
@@ -1005,7 +1008,7 @@ nb::tuple Checker::rrtconnect(Vec start, Rows goals, Vec lo, Vec hi, Vec weights
     if (start_margin < 0.0) throw nb::value_error("rrtconnect: the start is in collision");
     for (double gm : goal_margins)
         if (gm < 0.0) throw nb::value_error("rrtconnect: a goal is in collision");
-    rrt::Search<decltype(clearance), decltype(motion), decltype(bound)> search(n, lo.data(), hi.data(), step,
+    rrt::Search<decltype(clearance), decltype(motion), decltype(bound)> search(n, lo.data(), hi.data(), settings,
                                                                                clearance, motion, bound);
     auto interrupted = [] { return PyErr_CheckSignals() != 0; };
     rrt::Result r = search.run(qs, start_margin, goals.data(), goal_margins.data(), (int)G, seed, seconds,
@@ -1054,6 +1057,7 @@ void bind_spheres(nb::module_ m) {
         .def("rrtconnect", &Checker::rrtconnect, "start"_a.noconvert(), "goals"_a.noconvert(), "lo"_a.noconvert(),
              "hi"_a.noconvert(), "weights"_a.noconvert(), "step"_a, "seed"_a, "seconds"_a, "rungs"_a.noconvert(),
              "min_step"_a, "qbuf"_a.noconvert(), "pairs"_a.noconvert(), "mesh"_a,
-             "rrtconnect(start, goals, lo, hi, weights, step, seed, seconds, rungs, min_step, qbuf, pairs, mesh) "
-             "-> (solved, path (K, nq), checks, nodes)");
+             "domain"_a = std::array<double, 3>{0.0, 0.0, 0.0}, "balance"_a = false,
+             "rrtconnect(start, goals, lo, hi, weights, step, seed, seconds, rungs, min_step, qbuf, pairs, mesh, "
+             "domain=(0, 0, 0), balance=False) -> (solved, path (K, nq), checks, nodes)");
 }

@@ -40,11 +40,16 @@ def rrtconnect(
     seed: int,
     seconds: float,
     resolution: float,
+    *,
+    domain: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    balance: bool = False,
 ) -> tuple[np.ndarray, int, bool] | None:
     """(path (K, nq), checks, solved) of a compiled RRT-Connect search, or None (no kernel).
 
     ``qs`` and ``goals`` are free and inside ``box`` (lo, hi), the joint box sampled; ``step``
-    [rad] is the extension step; the search stops after ``seconds``.
+    [rad] is the extension step; the search stops after ``seconds``. ``domain`` (radius [rad],
+    least radius [rad], alpha) turns on the dynamic domain (radius 0: off), ``balance`` the
+    balanced trees (both in native/rrtconnect.h).
     """
     found = _kernel(checks, resolution)
     if found is None:
@@ -53,7 +58,17 @@ def rrtconnect(
     lo, hi = (np.ascontiguousarray(b, dtype=float) for b in box)
     G = np.ascontiguousarray(np.array(goals, dtype=float))
     solved, path, count, _nodes = checker.rrtconnect(
-        np.ascontiguousarray(qs, dtype=float), G, lo, hi, weights, step, seed, seconds, *ladder
+        np.ascontiguousarray(qs, dtype=float),
+        G,
+        lo,
+        hi,
+        weights,
+        step,
+        seed,
+        seconds,
+        *ladder,
+        domain=tuple(float(x) for x in domain),
+        balance=bool(balance),
     )
     return np.array(path), int(count), bool(solved)
 

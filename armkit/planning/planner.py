@@ -61,11 +61,21 @@ SHORTCUT_ATTEMPTS = 4
 RANGE_FRACTION = 0.1
 
 #: The compiled RRT-Connect's extension step (:mod:`armkit.planning.compiled`), as a fraction
-#: of the joint box's diagonal: half of OMPL's planners' step, which on the published
-#: MotionBenchMaker problems roughly halves the mean search time and the p95 of the whole
-#: call, for a median a few milliseconds longer (benchmarks/step_sweep.py; the sweep is in
-#: benchmarks/RESULTS.md).
-STEP_FRACTION = 0.05
+#: of the joint box's diagonal (1.3 rad on the Panda), with the dynamic domain and balanced
+#: trees below: on the published MotionBenchMaker problems these three together halve the
+#: checks per plan and solve every usable problem (benchmarks/RESULTS.md, session 14). Without
+#: them, half this step was best (the sweep of session 12).
+STEP_FRACTION = 0.1
+
+#: The compiled RRT-Connect's dynamic domain (native/rrtconnect.h): a node's radius after its
+#: first failed extension and the least it shrinks to, as fractions of the joint box's diagonal
+#: (3.3 and 1.0 rad on the Panda), and the rate alpha at which it grows and shrinks. (VAMP's
+#: defaults on the Panda are 4 and 1 rad, alpha 1e-4; alpha 1e-2 gave long tails.)
+DOMAIN = (0.25, 0.077, 1e-4)
+
+#: Whether the compiled RRT-Connect grows its smaller tree while it has fewer than half the
+#: other's nodes (native/rrtconnect.h), instead of growing the trees in turn.
+BALANCE = True
 
 #: The most one goal IK solve may take [s] (robot.ik's default budget), within the plan's.
 _IK_TIMEOUT = 0.05
@@ -293,8 +303,21 @@ def _search(robot, checker, qs, goals, name, deadline, gen, resolution):
     found = None
     if name == "rrtconnect":  # compiled, where the sphere kernel applies
         box = _box(robot)
-        step = STEP_FRACTION * float(np.linalg.norm(box[1] - box[0]))
-        found = compiled.rrtconnect(checker, qs, goals, box, step, seed, left, resolution)
+        diagonal = float(np.linalg.norm(box[1] - box[0]))
+        radius, least, alpha = DOMAIN
+        domain = (radius * diagonal, least * diagonal, alpha)
+        found = compiled.rrtconnect(
+            checker,
+            qs,
+            goals,
+            box,
+            STEP_FRACTION * diagonal,
+            seed,
+            left,
+            resolution,
+            domain=domain,
+            balance=BALANCE,
+        )
     if found is None:
         found = _solve(robot, checker, qs, goals, name, left, seed, resolution)
     path, more, solved = found

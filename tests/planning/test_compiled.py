@@ -40,21 +40,38 @@ def free_pair(robot: Robot, scene: Scene, rng: np.random.Generator) -> tuple:
             return a, b
 
 
-def search(robot, scene, a, goals, seed, seconds=2.0):
+#: The planner's settings (the step, dynamic domain and balanced trees), and RRT-Connect as
+#: OMPL runs it (half the step, the trees in turn, no domain).
+PLANNER = (None, None, None)
+PLAIN = (0.05, (0.0, 0.0, 0.0), False)
+
+
+def search(robot, scene, a, goals, seed, seconds=2.0, settings=PLANNER):
+    fraction, domain, balance = settings
     box = planner._box(robot)
-    step = planner.STEP_FRACTION * float(np.linalg.norm(box[1] - box[0]))
+    diagonal = float(np.linalg.norm(box[1] - box[0]))
+    step = (fraction or planner.STEP_FRACTION) * diagonal
+    radius, least, alpha = domain or planner.DOMAIN
     checks = robot.collision.checks(scene)
-    return compiled.rrtconnect(checks, a, goals, box, step, seed, seconds, 0.01), step
+    found = compiled.rrtconnect(
+        checks, a, goals, box, step, seed, seconds, 0.01,
+        domain=(radius * diagonal, least * diagonal, alpha),
+        balance=planner.BALANCE if balance is None else balance,
+    )  # fmt: skip
+    return found, step
 
 
+@pytest.mark.parametrize("settings", [PLANNER, PLAIN], ids=["planner", "plain"])
 @pytest.mark.parametrize("name", ["kr5", "puma560"])
-def test_its_paths_join_start_and_goal_by_free_edges_no_longer_than_the_step(name):
+def test_its_paths_join_start_and_goal_by_free_edges_no_longer_than_the_step(name, settings):
     robot, scene = Robot.load(name), walls()
     rng = np.random.default_rng(2612)
     solved_count = 0
     for k in range(6):
         a, b = free_pair(robot, scene, rng)
-        (path, checks, solved), step = search(robot, scene, a, [b], seed=k + 1, seconds=0.5)
+        (path, checks, solved), step = search(
+            robot, scene, a, [b], seed=k + 1, seconds=0.5, settings=settings
+        )
         assert checks > 0
         if not solved:  # some pairs are not joined in this scene (OMPL fails on them too)
             assert path.shape == (0, robot.nq)
@@ -77,6 +94,29 @@ def test_equal_seeds_give_equal_paths_and_other_seeds_others():
     assert first[1] == again[1]
     others = [search(robot, scene, a, [b], seed=s)[0][0] for s in (12, 13, 14)]
     assert any(len(p) != len(first[0]) or not np.array_equal(p, first[0]) for p in others)
+
+
+def test_the_dynamic_domain_and_balanced_trees_repeat_for_a_seed():
+    robot, scene = Robot.load("kr5"), walls()
+    a, b = free_pair(robot, scene, np.random.default_rng(8))
+    for settings in [(0.1, (0.25, 0.077, 1e-4), False), (0.1, (0.0, 0.0, 0.0), True)]:
+        first, _ = search(robot, scene, a, [b], seed=21, settings=settings)
+        again, _ = search(robot, scene, a, [b], seed=21, settings=settings)
+        np.testing.assert_array_equal(first[0], again[0])
+        assert first[1] == again[1]
+
+
+@pytest.mark.parametrize(
+    "domain", [(-1.0, 0.5, 1e-4), (2.0, -0.5, 1e-4), (2.0, 0.5, -1e-4), (2.0, 0.5, 1.0)]
+)
+def test_the_kernel_refuses_a_dynamic_domain_out_of_range(domain):
+    robot, scene = Robot.load("kr5"), walls()
+    a, b = free_pair(robot, scene, np.random.default_rng(9))
+    checks = robot.collision.checks(scene)
+    with pytest.raises(ValueError, match="alpha < 1"):
+        compiled.rrtconnect(
+            checks, a, [b], planner._box(robot), 0.5, 1, 1.0, 0.01, domain=domain, balance=True
+        )
 
 
 def test_any_of_several_goals_ends_the_path():
