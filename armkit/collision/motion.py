@@ -296,24 +296,31 @@ class _Tests:
         GJK find ``margin`` apart; the others are at least that far apart: the same answer).
         """
         pairs = self.pairs
+        top_down = 3 if margin > self.base else 2  # the ladder's checks down to 0
         if n is None or pairs is None:
 
             def hit(m: float) -> bool:
                 return self.test(m)(q)
+
         else:
             pairs.place(q)
 
             def hit(m: float) -> bool:
                 return pairs.hit(n, m)
 
+            # The pairs the spheres and GJK leave are nearly always in collision (99 % of the
+            # states coal decides on the published planning problems, benchmarks/RESULTS.md):
+            # one test at 0 finds those, where the ladder from the top takes three. The count
+            # stays the ladder's, as the compiled checks count (decide in native/spheres.cpp).
+            if hit(0.0):
+                return -1.0, top_down
         if not hit(margin):
             return margin, 1
-        checks = 1
-        if margin > self.base:
-            checks += 1
-            if not hit(self.base):
-                return self.base, checks
-        return (0.0, checks + 1) if not hit(0.0) else (-1.0, checks + 1)
+        if margin > self.base and not hit(self.base):
+            return self.base, 2
+        if n is not None and pairs is not None:  # free at 0, tested first
+            return 0.0, top_down
+        return (0.0 if not hit(0.0) else -1.0), top_down
 
 
 def _tests(checks: Checks, res: float) -> _Tests:

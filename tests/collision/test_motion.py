@@ -121,3 +121,39 @@ def test_a_free_motion_is_free_between_its_checked_states_too():
                 grazing += 1
                 assert not robot.check_motion(a, b, scene=scene, resolution=0.02).free
     assert grazing >= 20
+
+
+class _Coal:
+    """Stands in for narrow.PairTests: in collision below ``depth`` [m] of margin."""
+
+    def __init__(self, depth: float):
+        self.depth, self.asked = depth, []
+
+    def place(self, q: np.ndarray) -> None:
+        pass
+
+    def hit(self, n: int, margin: float) -> bool:
+        self.asked.append(margin)
+        return margin >= self.depth
+
+
+@pytest.mark.parametrize(
+    ("depth", "asked", "found"),
+    [
+        (0.0, [0.0], (-1.0, 3)),  # in collision: one test at 0, the ladder's count
+        (0.001, [0.0, 0.04, 0.005], (0.0, 3)),  # free, closer than the base
+        (0.01, [0.0, 0.04, 0.005], (0.005, 2)),
+        (0.05, [0.0, 0.04], (0.04, 1)),
+    ],
+)
+def test_the_pairs_left_to_coal_are_tested_at_0_first(monkeypatch, depth, asked, found):
+    """The meshes decide the pairs the spheres and GJK leave: contact first, then the ladder."""
+    from armkit.collision.motion import _tests
+
+    robot = Robot.load("kr5")
+    t = _tests(robot.collision.checks(Scene()), 0.01)
+    coal = _Coal(depth)
+    monkeypatch.setattr(t, "pairs", coal)
+    assert (t.base, t.rungs[-1]) == (0.005, 0.04)
+    assert t.meshes(robot.random_q(np.random.default_rng(1)), 0.04, 2) == found
+    assert coal.asked == asked
