@@ -136,9 +136,14 @@ class Trajectory:
         if len(t) == 0:  # no times: four (0, n) arrays
             return tuple(np.empty((0, self.n)) for _ in range(4))
         idx = np.clip(np.searchsorted(self._starts, t, side="right") - 1, 0, len(self._pieces) - 1)
+        if np.all(idx[1:] >= idx[:-1]):  # sorted times (the sample grid): a slice per piece
+            edges = np.searchsorted(idx, np.arange(len(self._pieces) + 1))
+            runs = [(i, slice(edges[i], edges[i + 1])) for i in range(len(self._pieces))]
+            runs = [(i, sel) for i, sel in runs if sel.stop > sel.start]
+        else:
+            runs = [(i, idx == i) for i in np.unique(idx)]
         out = None
-        for i in np.unique(idx):
-            sel = idx == i
+        for i, sel in runs:
             p = self._pieces[i]
             tau = np.clip(t[sel] - p.start, 0.0, p.duration)
             vals = p.evaluate(tau)

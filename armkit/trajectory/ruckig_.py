@@ -113,15 +113,18 @@ def evaluator(traj: ruckig.Trajectory) -> Evaluator:
     # below picks the last of equal starts), so that one (n, width) array holds each field.
     width = max(len(r) for r in rows)
     table = np.array([r + [r[-1]] * (width - len(r)) for r in rows])  # (n, width, 5)
-    starts = np.ascontiguousarray(table[:, :, 0])
     st, p, v, a, j = (np.ascontiguousarray(table[:, :, f]).ravel() for f in range(5))
     first = np.arange(len(rows)) * width  # dof d's phases are st[first[d]:first[d] + width]
+    # One sorted array of every dof's phase starts, dof d's shifted by d * span (more than the
+    # trajectory lasts), so that one search finds each dof's phase at each time.
+    span = 2.0 * (float(st.max()) + 1.0)
+    shifted = st + np.repeat(np.arange(len(rows)) * span, width)
+    offsets = np.arange(len(rows)) * span
 
     def ev(tau: np.ndarray):
         # each dof's phase at each time: the last starting at or before it (flat indices)
-        k = np.column_stack([np.searchsorted(s, tau, side="right") for s in starts]) - 1
-        np.clip(k, 0, width - 1, out=k)
-        k += first
+        k = np.searchsorted(shifted, tau[:, None] + offsets, side="right") - 1
+        np.clip(k, first, first + width - 1, out=k)
         h = tau[:, None] - st.take(k)
         jk, ak, vk = j.take(k), a.take(k), v.take(k)
         q = p.take(k) + h * (vk + h * (ak / 2.0 + h * jk / 6.0))

@@ -39,6 +39,30 @@ def within(tr, vmax, amax, jmax, rtol=1e-9):
 
 
 # ----------------------------------------------------------------------------- joint
+def test_the_sample_grid_through_waypoints_matches_ruckig_segment_by_segment():
+    """The grid (sorted times, a slice per piece) against Ruckig's at_time of each segment,
+    and against the same times sampled in a shuffled order (a mask per piece)."""
+    rng = np.random.default_rng(5)
+    for _ in range(5):
+        points = [PANDA.random_q(rng) for _ in range(4)]
+        tr = tj.joint(points[0], points[-1], waypoints=points[1:-1], dt=0.01, **LIM)
+        vias, starts = tr.info["via_velocities"], np.cumsum([0.0, *tr.info["segments"]])
+        for k in range(3):
+            ref = ruckig_reference(points[k], points[k + 1], LIM["max_velocity"], 3.0, 20.0,
+                                   v0=vias[k] if k else None, v1=vias[k + 1] if k < 2 else None)  # fmt: skip
+            inside = (tr.t > starts[k] + 1e-9) & (tr.t < starts[k + 1] - 1e-9)
+            assert inside.sum() > 10
+            for i in np.flatnonzero(inside):
+                p, v, a = ref.at_time(tr.t[i] - starts[k])
+                np.testing.assert_allclose(tr.q[i], p, atol=1e-10)
+                np.testing.assert_allclose(tr.qd[i], v, atol=1e-10)
+                np.testing.assert_allclose(tr.qdd[i], a, atol=1e-10)
+        order = rng.permutation(len(tr.t))
+        shuffled = tr.sample_many(tr.t[order])
+        for grid, again in zip((tr.q, tr.qd, tr.qdd, tr.jerk), shuffled, strict=True):
+            np.testing.assert_allclose(again, grid[order], atol=1e-12)
+
+
 def test_state_to_state_matches_ruckig():
     rng = np.random.default_rng(0)
     for _ in range(20):
