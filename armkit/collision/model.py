@@ -495,7 +495,7 @@ class _Checker:
     names: list[tuple[str, str]]
     where: list[tuple[int, int]]
     #: Each pair's (first, second) object, as indices for ``objects`` (narrow.PairTests).
-    sides: list[tuple[int, int]]
+    sides: list[list[int]]
     objects: Callable[[int], Any]
     hits: dict = field(default_factory=dict)  # margin -> broad-phase test
     reach: np.ndarray | None = None
@@ -604,12 +604,20 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
     # each scene object's geometry index in its block: after the robot's, in the order added
     index = [{obj.name: n_robot + k for k, obj in enumerate([*group, *held])} for group in groups]
     block_of = {obj.name: b for b, group in enumerate(groups) for obj in group}
-    pairs: list[tuple[int, int, int]] = [(0, i, j) for i, j in cm._pairs]  # (block, i, j)
+    # The pairs as (block, i, j) rows, i and j the geometry indices in the block: the robot's
+    # own, then each free object against every robot geometry (the k-th free object is index
+    # n_robot + k % BLOCK of block k // BLOCK), then each held part's.
+    k = np.arange(len(free))
+    rows = [
+        np.column_stack([np.zeros(len(cm._pairs), int), np.array(cm._pairs, int).reshape(-1, 2)]),
+        np.column_stack([
+            np.repeat(k // BLOCK, n_robot),
+            np.tile(np.arange(n_robot), len(free)),
+            np.repeat(n_robot + k % BLOCK, n_robot),
+        ]),
+    ]  # fmt: skip
     names = [(cm._link[i], cm._link[j]) for i, j in cm._pairs]
-    for obj in free:
-        b = block_of[obj.name]
-        pairs += [(b, i, index[b][obj.name]) for i in range(n_robot)]
-        names += [(cm._link[i], obj.name) for i in range(n_robot)]
+    names += [(cm._link[i], obj.name) for obj in free for i in range(n_robot)]
     held_pairs = []
     for obj, (_, go) in zip(held, held_objects, strict=True):
         frame = model.frames[cm.km.frame_id(obj.attached_to)]
@@ -618,26 +626,34 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
         allowed = {obj.attached_to, *obj.touch_links, *rigid}
         robot = [i for i in range(n_robot) if cm._link[i] not in allowed]
         held_pairs.append((go, robot))
-        pairs += [(0, i, index[0][obj.name]) for i in robot]
+        rows.append(np.array([(0, i, index[0][obj.name]) for i in robot], int).reshape(-1, 3))
         names += [(cm._link[i], obj.name) for i in robot]
         for f in free:
             b = block_of[f.name]
-            pairs.append((b, index[b][obj.name], index[b][f.name]))
+            rows.append(np.array([[b, index[b][obj.name], index[b][f.name]]]))
             first = order[obj.name] < order[f.name]
             names.append((obj.name, f.name) if first else (f.name, obj.name))
-    local: list[list[int]] = [[] for _ in groups]
-    where = []
-    for k, (b, _, _) in enumerate(pairs):
-        where.append((b, len(local[b])))
-        local[b].append(k)
+    pairs = np.concatenate(rows)
+    block = pairs[:, 0]
+    # where[k]: pair k's (block, its rank among that block's pairs)
+    by_block = np.argsort(block, kind="stable")
+    rank = np.empty(len(pairs), int)
+    rank[by_block] = np.arange(len(pairs)) - np.searchsorted(block[by_block], block[by_block])
+    where = list(zip(block.tolist(), rank.tolist(), strict=True))
     # Each pair's two sides as indices into one list of every object (the robot's geometry,
     # then the free objects, then the held parts): within a block the same order as its own
     # indices, so each pair's first and second are Pinocchio's (min, max) of the block.
-    overall = {obj.name: n_robot + k for k, obj in enumerate([*free, *held])}
-    side = {b: {i: overall[name] for name, i in ids.items()} for b, ids in enumerate(index)}
-    sides = [
-        (side[b].get(min(i, j), min(i, j)), side[b].get(max(i, j), max(i, j))) for b, i, j in pairs
-    ]
+    in_group = np.array([len(g) for g in groups])[block]
+
+    def overall(x: np.ndarray) -> np.ndarray:
+        scene_k = x - n_robot  # a scene object's rank in its block: its group, then held parts
+        held_k = n_robot + len(free) + scene_k - in_group
+        free_k = n_robot + block * BLOCK + scene_k
+        return np.where(x < n_robot, x, np.where(scene_k < in_group, free_k, held_k))
+
+    ends = np.sort(pairs[:, 1:], axis=1)
+    position = {obj.name: n_robot + k for k, obj in enumerate([*free, *held])}
+    sides = np.column_stack([overall(ends[:, 0]), overall(ends[:, 1])]).tolist()
     robot_objects = cm.geometry.geometryObjects
     made: dict[int, Any] = {}
 
@@ -659,11 +675,11 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
             for o in robot_objects:
                 geom.addGeometryObject(o)
             for obj in [*group, *held]:  # the pair tests' objects, made once
-                geom.addGeometryObject(objects(overall[obj.name]))
-            for k in local[b]:
-                _, i, j = pairs[k]
-                geom.addCollisionPair(pin.CollisionPair(min(i, j), max(i, j)))
-            blocks.append(_Block(geom, geom.createData(), local[b]))
+                geom.addGeometryObject(objects(position[obj.name]))
+            local = np.flatnonzero(block == b).tolist()
+            for i, j in ends[local].tolist():
+                geom.addCollisionPair(pin.CollisionPair(i, j))
+            blocks.append(_Block(geom, geom.createData(), local))
         return blocks
 
     return _Checker(make_blocks, names, where, sides, objects, held=held_pairs, n_free=len(free))

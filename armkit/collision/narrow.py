@@ -60,7 +60,7 @@ class PairTests:
         self,
         model: Any,
         objects: Callable[[int], Any],
-        sides: list[tuple[int, int]],
+        sides: list[list[int]],
         template: str,
         codes: int,
     ):
