@@ -26,7 +26,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import NotSupported
-from .held import packed
+from .held import code_map, packed, parts_key
 from .motion import joint_reach
 from .narrow import PairTests
 from .spheres import kernel_checker
@@ -34,6 +34,9 @@ from .spheres import kernel_checker
 if TYPE_CHECKING:
     from .model import CollisionModel, _Checker
     from .scene import Scene
+
+#: How many sets of held parts the collision model keeps the kernel arrays and reach of.
+HELD_CACHE = 16
 
 #: ``q -> bool`` on a validated configuration (nq,).
 QTest = Callable[[np.ndarray], bool]
@@ -251,9 +254,26 @@ class Checks:
             base = self.cm.spheres.kernel_arrays()
             if base is None:  # not compiled, or joints it does not model
                 return None
-            arrays, code_map = packed(base, c.held, c.n_free)
-            c.kernel = (kernel_checker(arrays, self.obstacles), code_map)
+            arrays = self._by_parts("held.arrays", lambda: packed(base, c.held, 0)[0])
+            c.kernel = (kernel_checker(arrays, self.obstacles), code_map(base, c.held, c.n_free))
         return c.kernel
+
+    def _by_parts(self, name: str, make: Callable[[], Any]) -> Any:
+        """``make()``, kept in the collision model's cache per parts held (:func:`.parts_key`).
+
+        The same parts held in another scene need the same kernel arrays and reach (a
+        pick-and-place run builds many scenes holding one part); a held mesh is not kept.
+        """
+        key = parts_key(self._entry.held)
+        if key is None:
+            return make()
+        cache = self.cm.cache.setdefault(name, {})
+        key = (self.cm._version, key)
+        if key not in cache:
+            if len(cache) >= HELD_CACHE:
+                cache.pop(next(iter(cache)))  # the oldest
+            cache[key] = make()
+        return cache[key]
 
     @cached_property
     def pair_tests(self) -> tuple[Any, PairTests] | None:
@@ -284,7 +304,8 @@ class Checks:
                 cache["motion.reach"] = joint_reach(self.cm.km.model, robot)
             c.reach = cache["motion.reach"]
         if c.reach is None:  # with the held parts, which move with their links
-            c.reach = joint_reach(self.cm.km.model, [*robot, *(go for go, _ in c.held)])
+            parts = [*robot, *(go for go, _ in c.held)]
+            c.reach = self._by_parts("held.reach", lambda: joint_reach(self.cm.km.model, parts))
         return c.reach
 
     @property

@@ -32,7 +32,7 @@ def packed(base: tuple, held: list[tuple[Any, list[int]]], n_free: int) -> tuple
     """
     (joints, jint, spheres, sjoint, coarse, cjoint, gpairs, pair_start, spairs, geo_start,
      geo_spheres, shapes, verts, adj_start, adj) = base  # fmt: skip
-    G, P, S = len(coarse), len(gpairs), len(spheres)
+    G, S = len(coarse), len(spheres)
     new_spheres, new_sjoint, new_coarse, new_cjoint, new_shapes = [], [], [], [], []
     new_verts, new_adj = [], []
     n_verts = len(verts)
@@ -81,7 +81,37 @@ def packed(base: tuple, held: list[tuple[Any, list[int]]], n_free: int) -> tuple
         np.concatenate([[0], np.cumsum(degree)]).astype(i32),
         np.concatenate([adj, np.array([k for n in new_adj for k in n], dtype=i32)]).astype(i32),
     )
-    return out, _code_map(G, P, [len(r) for _, r in held], n_free)
+    return out, code_map(base, held, n_free)
+
+
+def code_map(base: tuple, held: list[tuple[Any, list[int]]], n_free: int) -> np.ndarray:
+    """:func:`packed`'s code map alone: it depends on the scene's free objects, the arrays not."""
+    return _code_map(len(base[4]), len(base[6]), [len(r) for _, r in held], n_free)
+
+
+def parts_key(held: list[tuple[Any, list[int]]]) -> tuple | None:
+    """What :func:`packed`'s arrays depend on in the held parts, or None (a held mesh).
+
+    Per part: its joint, its placement on it, its primitive's type and dimensions, and the
+    robot geometries it is checked against. The same parts held in another scene give the
+    same arrays (a pick-and-place run builds many scenes holding one part).
+    """
+    key = []
+    for go, robots in held:
+        g = go.geometry
+        kind = type(g).__name__
+        if kind == "Box":
+            size = tuple(np.asarray(g.halfSide).tolist())
+        elif kind == "Sphere":
+            size = (float(g.radius),)
+        elif kind == "Cylinder":
+            size = (float(g.radius), float(g.halfLength))
+        else:
+            return None
+        M = go.placement
+        pose = tuple(np.asarray(M.homogeneous).ravel().tolist())
+        key.append((int(go.parentJoint), pose, kind, size, tuple(robots)))
+    return tuple(key)
 
 
 def _code_map(G: int, P: int, held_robots: list[int], n_free: int) -> np.ndarray:

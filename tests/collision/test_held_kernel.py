@@ -90,3 +90,32 @@ def test_motion_checks_with_parts_equal_the_broad_phase_ones(name, tool, monkeyp
         assert motion_fields(fast) == motion_fields(slow)
         verdicts.add(fast.free)
     assert verdicts == {True, False}
+
+
+def test_the_same_parts_held_in_another_scene_reuse_their_arrays_and_check_alike():
+    """The kernel arrays and reach are kept per parts held; a scene with other free objects
+    holding the same parts uses them and gives the meshes' verdicts; other parts do not."""
+    robot = Robot.load("kr5")
+    first = holding("tool")
+    checks = robot.collision.checks(first)
+    checks.free(robot.neutral())
+    assert checks.reach is not None
+    cache = robot.collision.cache
+    assert len(cache["held.arrays"]) == 1 and len(cache["held.reach"]) == 1
+    moved = holding("tool")
+    moved.remove("post")
+    moved.add_box("shelf", (0.5, 0.3, 0.02), SE3.Trans(0.3, -0.4, 0.5))
+    checks = robot.collision.checks(moved)
+    assert checks.sphere_checker is not None and checks.reach is not None
+    assert len(cache["held.arrays"]) == 1 and len(cache["held.reach"]) == 1  # reused
+    fresh = Robot.load("kr5").collision.checks(moved)  # built from nothing
+    np.testing.assert_array_equal(checks.reach, fresh.reach)
+    rng = np.random.default_rng(33)
+    Q = np.array([robot.random_q(rng) for _ in range(800)])
+    fast = robot.collision.in_collision_batch(Q, scene=moved)
+    np.testing.assert_array_equal(fast, [fresh.hit_test()(q) for q in Q])
+    assert 0 < fast.sum() < len(Q)
+    other = holding("tool")
+    other.remove("ball")  # other parts held: their own arrays
+    robot.collision.checks(other).free(robot.neutral())
+    assert len(cache["held.arrays"]) == 2
