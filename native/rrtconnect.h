@@ -29,9 +29,9 @@
  *     whose extension failed gets a radius (`radius`), and a sample farther than its nearest
  *     node's radius is passed over without a check. The radius grows by the factor 1 + alpha
  *     at each success from the node and shrinks by 1 - alpha, down to `min_radius`, at each
- *     failure. Samples near obstacles, where extensions fail, stop being drawn towards the
- *     outside of the tree's free region.
- *   - balanced trees: the smaller tree keeps growing while it has fewer than half the other's
+ *     failure. A node at an obstacle, whose extensions keep failing, is then extended only
+ *     towards samples near it, not towards far ones across the obstacle.
+ *   - balanced trees: the smaller tree keeps growing while it has at most half the other's
  *     nodes, instead of the trees taking turns.
  *
  * The random numbers are xoshiro256** (Blackman and Vigna, 2018) seeded by splitmix64, and

@@ -86,7 +86,8 @@ def packed(base: tuple, held: list[tuple[Any, list[int]]], n_free: int) -> tuple
 
 def code_map(base: tuple, held: list[tuple[Any, list[int]]], n_free: int) -> np.ndarray:
     """:func:`packed`'s code map alone: it depends on the scene's free objects, the arrays not."""
-    return _code_map(len(base[4]), len(base[6]), [len(r) for _, r in held], n_free)
+    coarse, gpairs = base[4], base[6]  # the robot's geometries and their pairs (see packed)
+    return _code_map(len(coarse), len(gpairs), [len(r) for _, r in held], n_free)
 
 
 def parts_key(held: list[tuple[Any, list[int]]]) -> tuple | None:

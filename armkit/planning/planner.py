@@ -62,9 +62,10 @@ RANGE_FRACTION = 0.1
 
 #: The compiled RRT-Connect's extension step (:mod:`armkit.planning.compiled`), as a fraction
 #: of the joint box's diagonal (1.3 rad on the Panda), with the dynamic domain and balanced
-#: trees below: on the published MotionBenchMaker problems these three together halve the
-#: checks per plan and solve every usable problem (benchmarks/RESULTS.md, session 14). Without
-#: them, half this step was best (the sweep of session 12).
+#: trees below: on the published MotionBenchMaker problems these three together need a third
+#: of the checks per plan of the trees in turn at half the step, and solve every usable
+#: problem (benchmarks/step_sweep.py; the sweeps of sessions 12 and 14 are in
+#: benchmarks/RESULTS.md). Without the two refinements, half this step was best.
 STEP_FRACTION = 0.1
 
 #: The compiled RRT-Connect's dynamic domain (native/rrtconnect.h): a node's radius after its
@@ -73,7 +74,7 @@ STEP_FRACTION = 0.1
 #: defaults on the Panda are 4 and 1 rad, alpha 1e-4; alpha 1e-2 gave long tails.)
 DOMAIN = (0.25, 0.077, 1e-4)
 
-#: Whether the compiled RRT-Connect grows its smaller tree while it has fewer than half the
+#: Whether the compiled RRT-Connect grows its smaller tree while it has at most half the
 #: other's nodes (native/rrtconnect.h), instead of growing the trees in turn.
 BALANCE = True
 
