@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -495,7 +495,7 @@ class _Checker:
     names: list[tuple[str, str]]
     where: list[tuple[int, int]]
     #: Each pair's (first, second) object, as indices for ``objects`` (narrow.PairTests).
-    sides: list[list[int]]
+    sides: Sequence[Sequence[int]]
     objects: Callable[[int], Any]
     hits: dict = field(default_factory=dict)  # margin -> broad-phase test
     reach: np.ndarray | None = None
