@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 import threading
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -495,7 +495,7 @@ class _Checker:
     names: list[tuple[str, str]]
     where: list[tuple[int, int]]
     #: Each pair's (first, second) object, as indices for ``objects`` (narrow.PairTests).
-    sides: Sequence[Sequence[int]]
+    sides: list[tuple[int, int]]
     objects: Callable[[int], Any]
     hits: dict = field(default_factory=dict)  # margin -> broad-phase test
     reach: np.ndarray | None = None
@@ -653,7 +653,8 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
 
     ends = np.sort(pairs[:, 1:], axis=1)
     position = {obj.name: n_robot + k for k, obj in enumerate([*free, *held])}
-    sides = np.column_stack([overall(ends[:, 0]), overall(ends[:, 1])]).tolist()
+    # tuples, which the garbage collector stops tracking (the scene cache keeps them)
+    sides = list(zip(overall(ends[:, 0]).tolist(), overall(ends[:, 1]).tolist(), strict=True))
     robot_objects = cm.geometry.geometryObjects
     made: dict[int, Any] = {}
 

@@ -29,7 +29,7 @@ hull can miss a box or cylinder through one of its faces (see :mod:`armkit.colli
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -60,7 +60,7 @@ class PairTests:
         self,
         model: Any,
         objects: Callable[[int], Any],
-        sides: Sequence[Sequence[int]],
+        sides: list[tuple[int, int]],
         template: str,
         codes: int,
     ):
