@@ -269,11 +269,12 @@ class Checks:
             return make()
         cache = self.cm.cache.setdefault(name, {})
         key = (self.cm._version, key)
-        if key not in cache:
+        found = cache.get(key)
+        if found is None:
             if len(cache) >= HELD_CACHE:
-                cache.pop(next(iter(cache)))  # the oldest
-            cache[key] = make()
-        return cache[key]
+                cache.clear()  # as the scene cache does: atomic, whatever other threads do
+            found = cache[key] = make()
+        return found
 
     @cached_property
     def pair_tests(self) -> tuple[Any, PairTests] | None:
