@@ -601,13 +601,13 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
     order = {o.name: k for k, o in enumerate(scene)}  # scene order names a pair's two sides
     groups = [free[k : k + BLOCK] for k in range(0, len(free), BLOCK)] or [[]]
     held_objects = [(obj.name, _held_object(cm, obj)) for obj in held]  # once: in every block
-    # each scene object's geometry index in its block: after the robot's, in the order added
-    index = [{obj.name: n_robot + k for k, obj in enumerate([*group, *held])} for group in groups]
-    block_of = {obj.name: b for b, group in enumerate(groups) for obj in group}
-    # The pairs as (block, i, j) rows, i and j the geometry indices in the block: the robot's
-    # own, then each free object against every robot geometry (the k-th free object is index
-    # n_robot + k % BLOCK of block k // BLOCK), then each held part's.
+    # The pairs as (block, i, j) rows, i and j the geometry indices in the block: the robot's,
+    # then its group of free objects, then the held parts (the k-th free object is index
+    # n_robot + k % BLOCK of block k // BLOCK; held part h, n_robot + len(group) + h in every
+    # block). First the robot's own pairs, then each free object against every robot geometry,
+    # then each held part's.
     k = np.arange(len(free))
+    group_len = np.array([len(g) for g in groups])
     rows = [
         np.column_stack([np.zeros(len(cm._pairs), int), np.array(cm._pairs, int).reshape(-1, 2)]),
         np.column_stack([
@@ -619,20 +619,24 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
     names = [(cm._link[i], cm._link[j]) for i, j in cm._pairs]
     names += [(cm._link[i], obj.name) for obj in free for i in range(n_robot)]
     held_pairs = []
-    for obj, (_, go) in zip(held, held_objects, strict=True):
+    for h, (obj, (_, go)) in enumerate(zip(held, held_objects, strict=True)):
         frame = model.frames[cm.km.frame_id(obj.attached_to)]
         # it may touch its link, the links rigid with it (a gripper's), and touch_links
         rigid = {cm._link[i] for i in range(n_robot) if cm._joint[i] == frame.parentJoint}
         allowed = {obj.attached_to, *obj.touch_links, *rigid}
         robot = [i for i in range(n_robot) if cm._link[i] not in allowed]
         held_pairs.append((go, robot))
-        rows.append(np.array([(0, i, index[0][obj.name]) for i in robot], int).reshape(-1, 3))
+        r = np.array(robot, int)
+        rows.append(
+            np.column_stack([np.zeros_like(r), r, np.full_like(r, n_robot + group_len[0] + h)])
+        )
         names += [(cm._link[i], obj.name) for i in robot]
-        for f in free:
-            b = block_of[f.name]
-            rows.append(np.array([[b, index[b][obj.name], index[b][f.name]]]))
-            first = order[obj.name] < order[f.name]
-            names.append((obj.name, f.name) if first else (f.name, obj.name))
+        b = k // BLOCK  # each free object's block, and the part's index there
+        rows.append(np.column_stack([b, n_robot + group_len[b] + h, n_robot + k % BLOCK]))
+        names += [
+            (obj.name, f.name) if order[obj.name] < order[f.name] else (f.name, obj.name)
+            for f in free
+        ]
     pairs = np.concatenate(rows)
     block = pairs[:, 0]
     # where[k]: pair k's (block, its rank among that block's pairs)
@@ -643,7 +647,7 @@ def _with_scene(cm: CollisionModel, scene: Scene) -> _Checker:
     # Each pair's two sides as indices into one list of every object (the robot's geometry,
     # then the free objects, then the held parts): within a block the same order as its own
     # indices, so each pair's first and second are Pinocchio's (min, max) of the block.
-    in_group = np.array([len(g) for g in groups])[block]
+    in_group = group_len[block]
 
     def overall(x: np.ndarray) -> np.ndarray:
         scene_k = x - n_robot  # a scene object's rank in its block: its group, then held parts
