@@ -117,9 +117,8 @@ def evaluator(traj: ruckig.Trajectory) -> Evaluator:
     first = np.arange(len(rows)) * width  # dof d's phases are st[first[d]:first[d] + width]
     # One sorted array of every dof's phase starts, dof d's shifted by d * span (more than the
     # trajectory lasts), so that one search finds each dof's phase at each time.
-    span = 2.0 * (float(st.max()) + 1.0)
-    shifted = st + np.repeat(np.arange(len(rows)) * span, width)
-    offsets = np.arange(len(rows)) * span
+    offsets = np.arange(len(rows)) * 2.0 * (float(st.max()) + 1.0)
+    shifted = st + np.repeat(offsets, width)
 
     def ev(tau: np.ndarray):
         # each dof's phase at each time: the last starting at or before it (flat indices)
