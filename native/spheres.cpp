@@ -33,8 +33,10 @@
  *   .shortcut(path, weights, seed, attempts, seconds, rungs, min_step, qbuf, pairs, mesh)
  *                                                  planning.shortcut's two passes (shortcut.h)
  *   .rrtconnect(start, goals, lo, hi, weights, step, seed, seconds, rungs, min_step, qbuf,
- *               pairs, mesh) -> (solved, path, checks, nodes)
- *                                                  RRT-Connect (rrtconnect.h) on these checks
+ *               pairs, mesh, domain=(0, 0, 0), balance=False) -> (solved, path, checks, nodes)
+ *                                                  RRT-Connect (rrtconnect.h) on these checks,
+ *                                                  with its dynamic domain (radius, min_radius,
+ *                                                  alpha; radius 0: off) and balanced trees
  *   .verdict(q, code, margin), .support(q, g, u)   GJK on one pair, one support point (tests)
  *
  *   Q (N, nq) float64; joints (nj, 15) float64: R (9, row-major), t (3), unit axis (3) of
